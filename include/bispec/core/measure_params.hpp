@@ -1,0 +1,74 @@
+#pragma once
+// Every option of `bispec measure` (SPEC §6, §12) in one typed struct. Flags and an INI file fill
+// the same struct; validate() rejects inconsistent values before any work starts.
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace bispec {
+
+enum class InputFormat { Auto, GadgetHdf5, Gadget, MeshHdf5 };
+enum class MassAssignment { NGP = 1, CIC = 2, TSC = 3, PCS = 4 };  // value = order p (SPEC §2)
+enum class ShotNoiseMode { Auto, Poisson, None };
+enum class LengthUnit { Auto, Mpc, Kpc };
+enum class MeshKind { Delta, Density };
+enum class Precision { Single, Double };
+
+struct MeasureParams {
+  std::string input;
+  InputFormat format = InputFormat::Auto;
+  std::string dataset;        // mesh dataset name; empty: the file's only 3-D dataset
+  MeshKind mesh_kind = MeshKind::Delta;
+  int ngrid = 0;              // required for particles; from the dataset for a mesh
+  double box = 0;             // Mpc/h; 0: from the file
+  MassAssignment mas = MassAssignment::CIC;
+  bool interlace = false;
+  std::optional<bool> deconvolve;  // unset: on for particles, off for a mesh (SPEC §2)
+  double dk = 3;              // bin width in units of k_f
+  double kmin = 0;            // h/Mpc; 0: Δk/2
+  double kmax = 0;            // h/Mpc; 0: largest edge <= N k_f / 3
+  bool open_triangles = false;
+  bool allow_aliasing = false;
+  LengthUnit length_unit = LengthUnit::Auto;
+  ShotNoiseMode shot_noise = ShotNoiseMode::Auto;
+  std::vector<int> ptypes = {1};  // Gadget particle types read
+  std::optional<double> fnl;      // label a member (SPEC §9); overrides the header
+  std::optional<long long> seed;
+  std::string output;         // HDF5 result
+  std::string text;           // optional text table
+  bool overwrite = false;
+  bool quiet = false;
+  Precision precision = Precision::Single;  // of the shell fields (accumulation is always double)
+  int threads = 0;            // per rank; 0: the cores this rank may use
+  std::string cache_dir;      // triangle-count cache; empty: under the user's cache folder
+  double memory_budget_gb = 0;  // per rank; 0: no limit
+  std::string config_file;    // the INI file the values came from, if any
+
+  // Throws bispec::Error naming the option for any invalid or missing value, and for an output
+  // that exists without `overwrite`. Looks at the file system only, so every rank agrees.
+  void validate() const;
+  // (name, value) pairs of every option as given, for the output's attributes and the log. Names
+  // are the INI keys (long flag names without "--"); a value parses back through --config, "" means
+  // "not given" (deconvolve unset is "auto"). Some names equal SPEC §7 root attributes that hold
+  // the resolved numbers (ngrid, kmin, ...): write these pairs where they cannot collide with them.
+  std::vector<std::pair<std::string, std::string>> as_attributes() const;
+};
+
+const char* to_string(InputFormat f);
+const char* to_string(MassAssignment m);
+const char* to_string(ShotNoiseMode s);
+const char* to_string(LengthUnit u);
+const char* to_string(MeshKind k);
+const char* to_string(Precision p);
+
+// Inverses of to_string(), case-insensitive. An unknown name throws bispec::Error(where, ...) whose
+// message lists the allowed names.
+InputFormat parse_input_format(const std::string& name, const std::string& where = "");
+MassAssignment parse_mass_assignment(const std::string& name, const std::string& where = "");
+ShotNoiseMode parse_shot_noise_mode(const std::string& name, const std::string& where = "");
+LengthUnit parse_length_unit(const std::string& name, const std::string& where = "");
+MeshKind parse_mesh_kind(const std::string& name, const std::string& where = "");
+Precision parse_precision(const std::string& name, const std::string& where = "");
+
+}  // namespace bispec

@@ -1,0 +1,51 @@
+#pragma once
+// The result of one `bispec measure` run: the rows and attributes of SPEC §7, as held on the root
+// rank before writing.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace bispec {
+
+struct PowerSpectrumTable {
+  std::vector<double> k_lo, k_hi, k_center, k_eff, P;  // h/Mpc, (Mpc/h)^3
+  std::vector<std::int64_t> n_modes;
+  std::size_t size() const { return P.size(); }
+};
+
+struct BispectrumTable {
+  std::vector<int> i1, i2, i3;
+  std::vector<double> k1, k2, k3;              // bin centres, h/Mpc
+  std::vector<double> k1_eff, k2_eff, k3_eff;  // effective triangle, h/Mpc
+  std::vector<double> cos12_eff;
+  std::vector<std::int64_t> ntri;              // ordered fundamental triangles
+  std::vector<double> B, B_shot, Q, P1, P2, P3, var_gauss;
+  std::size_t size() const { return B.size(); }
+};
+
+struct Measurement {
+  // Root attributes of SPEC §7.
+  double box_size = 0;
+  int ngrid = 0;
+  std::uint64_t n_particles = 0;  // 0 for a mesh
+  std::string mas;
+  bool interlacing = false;
+  double dk = 0, kmin = 0, kmax = 0;  // dk in units of k_f; kmin, kmax (edges) in h/Mpc
+  double shot_noise = 0;              // P_shot used
+  std::string shot_noise_mode;        // "poisson" or "none"
+  double redshift = 0;
+  std::string input;
+  int n_ranks = 1;
+  std::string version;
+  std::optional<double> fnl;
+  std::optional<long long> seed;
+  // Every option as used (written as attributes of the group "options").
+  std::vector<std::pair<std::string, std::string>> options;
+
+  PowerSpectrumTable power;
+  BispectrumTable bispectrum;
+};
+
+}  // namespace bispec

@@ -1,0 +1,50 @@
+#pragma once
+// FFTW3-MPI plans for in-place transforms of SlabField<T>, owned by RAII types. A plan is made once
+// (collectively) against one field and executed on any field with the same layout.
+//
+// Conventions (SPEC §1): forward() computes Σ_x f(x) e^{-ik·x} (unnormalised; callers scale by
+// 1/N^3 to get δ_k), inverse() computes Σ_k f_k e^{+ik·x} over the full grid.
+#include <mpi.h>
+
+#include <memory>
+
+#include "bispec/grid/slab_field.hpp"
+
+namespace bispec {
+
+template <class T>
+class SlabFft {
+ public:
+  // Plans both directions on `example`'s buffer (its contents are destroyed if flags measure).
+  SlabFft(SlabField<T>& example, MPI_Comm comm, unsigned fftw_flags);
+  ~SlabFft();
+  SlabFft(const SlabFft&) = delete;
+  SlabFft& operator=(const SlabFft&) = delete;
+  SlabFft(SlabFft&& other) noexcept;
+  SlabFft& operator=(SlabFft&&) = delete;
+
+  void forward(SlabField<T>& field) const;  // real -> modes, in place
+  void inverse(SlabField<T>& field) const;  // modes -> real, in place
+
+ private:
+  void* forward_plan_ = nullptr;
+  void* inverse_plan_ = nullptr;
+  SlabLayout layout_;
+};
+
+extern template class SlabFft<float>;
+extern template class SlabFft<double>;
+
+// In place: real δ(x) -> δ_k = (1/N^3) Σ_x δ(x) e^{-ik·x} (SPEC §1). Collective.
+void forward_transform_normalised(SlabField<double>& field, MPI_Comm comm);
+
+// FFTW-MPI library set-up; one instance lives for the program (or test binary), after MPI_Init.
+class FftwMpiSession {
+ public:
+  FftwMpiSession();
+  ~FftwMpiSession();
+  FftwMpiSession(const FftwMpiSession&) = delete;
+  FftwMpiSession& operator=(const FftwMpiSession&) = delete;
+};
+
+}  // namespace bispec

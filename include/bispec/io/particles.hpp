@@ -1,0 +1,31 @@
+#pragma once
+// What a particle reader hands the pipeline: this rank's share of the particles, in Mpc/h, and the
+// snapshot's metadata (the same on every rank).
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace bispec {
+
+struct SnapshotInfo {
+  std::string path;            // what the user named
+  std::vector<std::string> files;  // every piece read
+  double box = 0;              // Mpc/h, after unit conversion
+  double redshift = 0;
+  double length_to_mpc = 1;    // factor applied to the file's lengths (1e-3 for kpc/h)
+  std::uint64_t n_total = 0;   // particles of the selected types over all pieces
+  bool lattice_ics = false;    // written by `bispec ics`: shot noise is not Poisson (SPEC §5)
+  std::optional<double> fnl;
+  std::optional<long long> seed;
+  // Shot-noise weights: n_effective = (Σm)^2 / Σm^2 (= n_total for equal masses).
+  double n_effective = 0;
+};
+
+struct ParticleSet {
+  std::vector<double> pos;     // x0 y0 z0 x1 y1 z1 ... in Mpc/h, wrapped into [0, box)
+  std::vector<double> mass;    // empty: all particles weigh the same
+  std::size_t size() const { return pos.size() / 3; }
+};
+
+}  // namespace bispec

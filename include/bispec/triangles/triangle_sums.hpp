@@ -1,0 +1,19 @@
+#pragma once
+// The estimator's inner loop: for every triangle (i, j, l), the local sum over the mesh of the
+// product of three shell fields, Σ_x A_i(x) B_j(x) C_l(x). By the convolution theorem this is N^3
+// times the sum over closed triples of modes (SPEC §5), so one pass over the mesh gives every
+// triangle bin at once. Sums are local to the rank; callers reduce them.
+#include <vector>
+
+#include "bispec/shells/binning.hpp"
+
+namespace bispec {
+
+// `a`, `b`, `c` hold one pointer per bin to `length` contiguous values (a real-space slab, with
+// zeroed padding). Accumulates in double whatever T is.
+template <class T>
+std::vector<double> triangle_sums(const std::vector<const T*>& a, const std::vector<const T*>& b,
+                                  const std::vector<const T*>& c, std::size_t length,
+                                  const std::vector<Triangle>& triangles);
+
+}  // namespace bispec

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Installs bispec's build and test dependencies from Debian's packages. Safe to re-run: packages
+# already present are left alone. Needs root (or sudo) only when something is missing.
+set -euo pipefail
+packages=(build-essential cmake pkg-config openmpi-bin libopenmpi-dev
+          libfftw3-dev libfftw3-mpi-dev libhdf5-openmpi-dev libeigen3-dev
+          libgtest-dev libbenchmark-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all packages present"
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+$SUDO apt-get update -q
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"

@@ -1,0 +1,53 @@
+#include "bispec/estimate/power_spectrum.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "bispec/shells/shell_modes.hpp"
+
+namespace bispec {
+
+PowerSpectrumTable measure_power_spectrum(const SlabField<double>& delta, const Binning& binning, double p_shot,
+                                          MPI_Comm comm) {
+  const SlabLayout& layout = delta.layout();
+  const std::ptrdiff_t n = layout.n;
+  const std::size_t nb = static_cast<std::size_t>(binning.n_power);
+  // power, Σ|n| and mode count per bin, reduced together.
+  std::vector<double> sums(3 * nb, 0.0);
+  const std::complex<double>* modes = delta.modes();
+  for (std::ptrdiff_t xl = 0; xl < layout.local_n0; ++xl) {
+    const std::int64_t nx = signed_mode(layout.local_0_start + xl, n);
+    for (std::ptrdiff_t y = 0; y < n; ++y) {
+      const std::int64_t ny = signed_mode(y, n);
+      for (std::ptrdiff_t kz = 0; kz < layout.nz_complex(); ++kz) {
+        const std::int64_t n2 = nx * nx + ny * ny + static_cast<std::int64_t>(kz) * kz;
+        const int b = binning.bin_of(n2);
+        if (b < 0) continue;
+        const double w = mode_multiplicity(kz, n);
+        const std::size_t bb = static_cast<std::size_t>(b);
+        sums[bb] += w * std::norm(modes[layout.complex_index(xl, y, kz)]);
+        sums[nb + bb] += w * std::sqrt(static_cast<double>(n2));
+        sums[2 * nb + bb] += w;
+      }
+    }
+  }
+  MPI_Allreduce(MPI_IN_PLACE, sums.data(), static_cast<int>(sums.size()), MPI_DOUBLE, MPI_SUM, comm);
+
+  const double kf = binning.kf();
+  const double volume = binning.box * binning.box * binning.box;
+  PowerSpectrumTable table;
+  for (std::size_t b = 0; b < nb; ++b) {
+    const double count = sums[2 * nb + b];
+    const int bi = static_cast<int>(b);
+    table.k_lo.push_back(binning.lo(bi) * kf);
+    table.k_hi.push_back(binning.hi(bi) * kf);
+    table.k_center.push_back(binning.center(bi) * kf);
+    table.n_modes.push_back(static_cast<std::int64_t>(std::llround(count)));
+    table.k_eff.push_back(count > 0 ? kf * sums[nb + b] / count : NAN);
+    table.P.push_back(count > 0 ? volume * sums[b] / count - p_shot : NAN);
+  }
+  return table;
+}
+
+}  // namespace bispec

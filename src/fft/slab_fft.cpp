@@ -1,0 +1,108 @@
+#include "bispec/fft/slab_fft.hpp"
+
+#include <fftw3-mpi.h>
+
+#include <cmath>
+
+#include "bispec/core/error.hpp"
+
+namespace bispec {
+
+namespace {
+template <class T>
+struct Fftw;
+template <>
+struct Fftw<double> {
+  using plan = fftw_plan;
+  using complex = fftw_complex;
+  static plan r2c(const SlabLayout& l, double* data, MPI_Comm comm, unsigned flags) {
+    return fftw_mpi_plan_dft_r2c_3d(l.n, l.n, l.n, data, reinterpret_cast<complex*>(data), comm, flags);
+  }
+  static plan c2r(const SlabLayout& l, double* data, MPI_Comm comm, unsigned flags) {
+    return fftw_mpi_plan_dft_c2r_3d(l.n, l.n, l.n, reinterpret_cast<complex*>(data), data, comm, flags);
+  }
+  static void exec_r2c(plan p, double* data) {
+    fftw_mpi_execute_dft_r2c(p, data, reinterpret_cast<complex*>(data));
+  }
+  static void exec_c2r(plan p, double* data) {
+    fftw_mpi_execute_dft_c2r(p, reinterpret_cast<complex*>(data), data);
+  }
+  static void destroy(plan p) { fftw_destroy_plan(p); }
+};
+template <>
+struct Fftw<float> {
+  using plan = fftwf_plan;
+  using complex = fftwf_complex;
+  static plan r2c(const SlabLayout& l, float* data, MPI_Comm comm, unsigned flags) {
+    return fftwf_mpi_plan_dft_r2c_3d(l.n, l.n, l.n, data, reinterpret_cast<complex*>(data), comm, flags);
+  }
+  static plan c2r(const SlabLayout& l, float* data, MPI_Comm comm, unsigned flags) {
+    return fftwf_mpi_plan_dft_c2r_3d(l.n, l.n, l.n, reinterpret_cast<complex*>(data), data, comm, flags);
+  }
+  static void exec_r2c(plan p, float* data) {
+    fftwf_mpi_execute_dft_r2c(p, data, reinterpret_cast<complex*>(data));
+  }
+  static void exec_c2r(plan p, float* data) {
+    fftwf_mpi_execute_dft_c2r(p, reinterpret_cast<complex*>(data), data);
+  }
+  static void destroy(plan p) { fftwf_destroy_plan(p); }
+};
+}  // namespace
+
+template <class T>
+SlabFft<T>::SlabFft(SlabField<T>& example, MPI_Comm comm, unsigned fftw_flags) : layout_(example.layout()) {
+  auto f = Fftw<T>::r2c(layout_, example.real(), comm, fftw_flags);
+  auto b = Fftw<T>::c2r(layout_, example.real(), comm, fftw_flags);
+  if (!f || !b) throw Error("fft", "FFTW could not plan the transform");
+  forward_plan_ = reinterpret_cast<void*>(f);
+  inverse_plan_ = reinterpret_cast<void*>(b);
+}
+
+template <class T>
+SlabFft<T>::SlabFft(SlabFft&& other) noexcept
+    : forward_plan_(other.forward_plan_), inverse_plan_(other.inverse_plan_), layout_(other.layout_) {
+  other.forward_plan_ = other.inverse_plan_ = nullptr;
+}
+
+template <class T>
+SlabFft<T>::~SlabFft() {
+  using plan = typename Fftw<T>::plan;
+  if (forward_plan_) Fftw<T>::destroy(reinterpret_cast<plan>(forward_plan_));
+  if (inverse_plan_) Fftw<T>::destroy(reinterpret_cast<plan>(inverse_plan_));
+}
+
+template <class T>
+void SlabFft<T>::forward(SlabField<T>& field) const {
+  Fftw<T>::exec_r2c(reinterpret_cast<typename Fftw<T>::plan>(forward_plan_), field.real());
+}
+
+template <class T>
+void SlabFft<T>::inverse(SlabField<T>& field) const {
+  Fftw<T>::exec_c2r(reinterpret_cast<typename Fftw<T>::plan>(inverse_plan_), field.real());
+}
+
+template class SlabFft<float>;
+template class SlabFft<double>;
+
+void forward_transform_normalised(SlabField<double>& field, MPI_Comm comm) {
+  // FFTW_ESTIMATE plans without touching the data already in the buffer.
+  const SlabFft<double> fft(field, comm, FFTW_ESTIMATE);
+  fft.forward(field);
+  const SlabLayout& l = field.layout();
+  const double scale = 1.0 / std::pow(static_cast<double>(l.n), 3);
+  std::complex<double>* modes = field.modes();
+  const std::size_t count = static_cast<std::size_t>(l.local_n0 * l.n * l.nz_complex());
+  for (std::size_t m = 0; m < count; ++m) modes[m] *= scale;
+}
+
+
+FftwMpiSession::FftwMpiSession() {
+  fftw_mpi_init();
+  fftwf_mpi_init();
+}
+FftwMpiSession::~FftwMpiSession() {
+  fftw_mpi_cleanup();
+  fftwf_mpi_cleanup();
+}
+
+}  // namespace bispec
