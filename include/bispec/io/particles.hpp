@@ -20,6 +20,7 @@ struct SnapshotInfo {
   std::optional<long long> seed;
   // Shot-noise weights: n_effective = (Σm)^2 / Σm^2 (= n_total for equal masses).
   double n_effective = 0;
+  std::uint64_t n_wrapped = 0;  // particles that were outside [0, box) and wrapped (SPEC §2)
 };
 
 struct ParticleSet {

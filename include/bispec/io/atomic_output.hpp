@@ -1,0 +1,32 @@
+#pragma once
+// Output files appear complete or not at all (SPEC §6): they are written under a temporary name
+// and renamed into place.
+#include <string>
+
+namespace bispec {
+
+// Throws Error(path, ...) if `path` exists and `overwrite` is false.
+void ensure_can_write(const std::string& path, bool overwrite);
+
+// The temporary name `PATH.tmp.<pid>` of one output; the destructor removes it unless commit()
+// renamed it to PATH.
+class TemporaryOutput {
+ public:
+  explicit TemporaryOutput(std::string final_path);
+  TemporaryOutput(const TemporaryOutput&) = delete;
+  TemporaryOutput& operator=(const TemporaryOutput&) = delete;
+  TemporaryOutput(TemporaryOutput&& other) noexcept;
+  TemporaryOutput& operator=(TemporaryOutput&&) = delete;
+  ~TemporaryOutput();
+
+  const std::string& path() const { return temp_path_; }
+  const std::string& final_path() const { return final_path_; }
+  // Renames the temporary to the final name; throws Error(final name, ...) on failure.
+  void commit();
+
+ private:
+  std::string final_path_, temp_path_;
+  bool pending_ = true;
+};
+
+}  // namespace bispec

@@ -1,0 +1,36 @@
+#pragma once
+// Gadget-4 / SWIFT / AREPO HDF5 snapshots, one file or several pieces, read in parallel: every rank
+// reads its own contiguous share of the particles by hyperslab.
+#include <mpi.h>
+
+#include <string>
+#include <vector>
+
+#include "bispec/core/measure_params.hpp"
+#include "bispec/io/particles.hpp"
+
+namespace bispec {
+
+struct ParticleReadOptions {
+  LengthUnit length_unit = LengthUnit::Auto;  // SPEC §6
+  double box_override = 0;                    // Mpc/h; > 0 replaces Header/BoxSize
+  std::vector<int> ptypes = {1};              // Gadget particle types read
+};
+
+struct ParticleInput {
+  SnapshotInfo info;      // identical on every rank
+  ParticleSet particles;  // this rank's share, Mpc/h, wrapped into [0, box)
+};
+
+// Collective over `comm`. The global particle sequence is, for each selected type in the order
+// given, that type's particles of piece 0, 1, ...; rank r of R receives the r-th of R contiguous,
+// near-equal parts of it. The root reads and checks the headers; every failure (bad header, bad
+// shape, non-finite coordinate on any rank) is thrown as the same bispec::Error on every rank.
+ParticleInput read_gadget_hdf5(const std::string& path, const ParticleReadOptions& options, MPI_Comm comm);
+
+// The factor taking the snapshot's lengths to Mpc/h, by SPEC §6: an explicit unit wins; otherwise
+// UnitLength_in_cm (Gadget convention: the unit carries the implicit 1/h, so 3.085678e21 is kpc/h)
+// when present (`unit_length_in_cm` > 0), else BoxSize > 20000 means kpc/h, else Mpc/h.
+double length_to_mpc_factor(LengthUnit requested, double unit_length_in_cm, double header_box);
+
+}  // namespace bispec

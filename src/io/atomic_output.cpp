@@ -1,0 +1,41 @@
+#include "bispec/io/atomic_output.hpp"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <utility>
+
+#include "bispec/core/error.hpp"
+
+namespace bispec {
+
+void ensure_can_write(const std::string& path, bool overwrite) {
+  if (!overwrite && ::access(path.c_str(), F_OK) == 0)
+    throw Error(path, "output exists (pass --overwrite to replace it)");
+}
+
+TemporaryOutput::TemporaryOutput(std::string final_path)
+    : final_path_(std::move(final_path)),
+      temp_path_(final_path_ + ".tmp." + std::to_string(static_cast<long>(::getpid()))) {}
+
+TemporaryOutput::TemporaryOutput(TemporaryOutput&& other) noexcept
+    : final_path_(std::move(other.final_path_)),
+      temp_path_(std::move(other.temp_path_)),
+      pending_(other.pending_) {
+  other.pending_ = false;
+}
+
+TemporaryOutput::~TemporaryOutput() {
+  if (pending_) std::remove(temp_path_.c_str());
+}
+
+void TemporaryOutput::commit() {
+  if (std::rename(temp_path_.c_str(), final_path_.c_str()) != 0)
+    throw Error(final_path_,
+                std::string("cannot rename the finished output into place: ") + std::strerror(errno));
+  pending_ = false;
+}
+
+}  // namespace bispec

@@ -1,0 +1,72 @@
+#pragma once
+// Metadata read on the root rank travels to the others as one byte buffer: the root packs, everyone
+// (the root included) unpacks the broadcast copy in the same order, so there is one code path.
+#include <mpi.h>
+
+#include <cstdint>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+namespace bispec::detail {
+
+class BroadcastBuffer {
+ public:
+  template <class T>
+  void put(const T& value) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    const auto* bytes = reinterpret_cast<const char*>(&value);
+    bytes_.insert(bytes_.end(), bytes, bytes + sizeof(T));
+  }
+  void put_string(const std::string& value) {
+    put(static_cast<std::uint64_t>(value.size()));
+    bytes_.insert(bytes_.end(), value.begin(), value.end());
+  }
+  template <class T>
+  void put_vector(const std::vector<T>& values) {
+    put(static_cast<std::uint64_t>(values.size()));
+    for (const T& v : values) put(v);
+  }
+
+  template <class T>
+  T get() {
+    static_assert(std::is_trivially_copyable_v<T>);
+    T value;
+    take(&value, sizeof(T));
+    return value;
+  }
+  std::string get_string() {
+    std::string value(static_cast<std::size_t>(get<std::uint64_t>()), '\0');
+    take(value.data(), value.size());
+    return value;
+  }
+  template <class T>
+  std::vector<T> get_vector() {
+    std::vector<T> values(static_cast<std::size_t>(get<std::uint64_t>()));
+    for (T& v : values) v = get<T>();
+    return values;
+  }
+
+  // Collective: afterwards every rank holds the root's bytes, ready to be read from the start.
+  void broadcast(int root, MPI_Comm comm) {
+    auto size = static_cast<unsigned long long>(bytes_.size());
+    MPI_Bcast(&size, 1, MPI_UNSIGNED_LONG_LONG, root, comm);
+    bytes_.resize(static_cast<std::size_t>(size));
+    // MPI counts are int; metadata is far below 2 GB.
+    MPI_Bcast(bytes_.data(), static_cast<int>(size), MPI_BYTE, root, comm);
+    read_at_ = 0;
+  }
+
+ private:
+  void take(void* out, std::size_t count) {
+    if (read_at_ + count > bytes_.size()) throw std::logic_error("BroadcastBuffer: read past the end");
+    std::memcpy(out, bytes_.data() + read_at_, count);
+    read_at_ += count;
+  }
+  std::vector<char> bytes_;
+  std::size_t read_at_ = 0;
+};
+
+}  // namespace bispec::detail

@@ -1,0 +1,403 @@
+#include "bispec/io/gadget_hdf5_reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <set>
+
+#include "bispec/core/collective.hpp"
+#include "bispec/core/error.hpp"
+#include "bispec/io/hdf5_handle.hpp"
+#include "bispec/io/input_format.hpp"
+#include "broadcast_buffer.hpp"
+
+namespace bispec {
+
+namespace {
+
+constexpr double kpc_in_cm = 3.085678e21;
+constexpr double mpc_in_cm = 3.085678e24;
+// BoxSize above this (in the file's unit) can only be kpc/h for a cosmological box (SPEC §6).
+constexpr double kpc_box_threshold = 20000;
+
+std::string type_group(int ptype) { return "PartType" + std::to_string(ptype); }
+
+std::string type_list(const std::vector<int>& ptypes) {
+  std::string list;
+  for (const int t : ptypes) list += (list.empty() ? "" : ", ") + std::to_string(t);
+  return list;
+}
+
+bool nearly_equal(double a, double b, double relative) {
+  return std::abs(a - b) <= relative * std::max({std::abs(a), std::abs(b), 1.0});
+}
+
+// What every rank needs to read its share: the metadata plus, per selected type (outer) and piece
+// (inner), the particle count and the MassTable entry (0: per-particle Masses).
+struct SnapshotLayout {
+  SnapshotInfo info;
+  std::vector<std::uint64_t> counts;
+  std::vector<double> table_masses;
+};
+
+struct PieceHeader {
+  double box = 0, redshift = 0;
+  long long num_files = 0;
+  std::vector<long long> this_file;
+  std::vector<double> mass_table;
+};
+
+PieceHeader read_piece_header(hid_t header, const std::string& file) {
+  PieceHeader h;
+  h.box = h5::read_attribute_double(header, "BoxSize", "Header", file);
+  h.redshift = h5::read_attribute_double(header, "Redshift", "Header", file);
+  h.num_files = h5::read_attribute_integer(header, "NumFilesPerSnapshot", "Header", file);
+  h.this_file = h5::read_attribute_integers(header, "NumPart_ThisFile", "Header", file);
+  h.mass_table = h5::read_attribute_doubles(header, "MassTable", "Header", file);
+  for (const long long n : h.this_file)
+    if (n < 0) throw Error(file, "negative Header/NumPart_ThisFile");
+  return h;
+}
+
+std::vector<std::uint64_t> read_totals(hid_t header, const std::string& file) {
+  const auto low = h5::read_attribute_integers(header, "NumPart_Total", "Header", file);
+  std::vector<long long> high(low.size(), 0);
+  if (h5::has_attribute(header, "NumPart_Total_HighWord")) {
+    high = h5::read_attribute_integers(header, "NumPart_Total_HighWord", "Header", file);
+    if (high.size() != low.size())
+      throw Error(file, "Header/NumPart_Total_HighWord and Header/NumPart_Total differ in length");
+  }
+  std::vector<std::uint64_t> totals(low.size());
+  for (std::size_t t = 0; t < low.size(); ++t) {
+    if (low[t] < 0 || high[t] < 0) throw Error(file, "negative Header/NumPart_Total");
+    const auto low_word = static_cast<std::uint64_t>(low[t]);
+    // Gadget-2 stores the low 32 bits here; Gadget-4 stores the whole 64-bit count (and zero or
+    // a redundant high word), which a value that does not fit in 32 bits gives away.
+    totals[t] = low_word > 0xffffffffULL ? low_word : low_word + (static_cast<std::uint64_t>(high[t]) << 32);
+  }
+  return totals;
+}
+
+// UnitLength_in_cm from the first of the groups codes keep it in; 0 if none has it.
+double find_unit_length(hid_t file, const std::string& path) {
+  for (const char* group : {"Parameters", "Header", "Units"}) {
+    if (!h5::is_group(file, group)) continue;
+    const h5::Id g = h5::open_group(file, group, path);
+    if (h5::has_attribute(g.get(), "UnitLength_in_cm"))
+      return h5::read_attribute_double(g.get(), "UnitLength_in_cm", group, path);
+  }
+  return 0;
+}
+
+void check_dataset_shape(hid_t file, const std::string& name, std::uint64_t rows, hsize_t columns,
+                         const std::string& path) {
+  const h5::Id dataset = h5::open_dataset(file, name, path);
+  const auto dims = h5::dataset_dims(dataset.get(), name, path);
+  const bool matches = columns == 1 ? (dims.size() == 1 && dims[0] == rows)
+                                    : (dims.size() == 2 && dims[0] == rows && dims[1] == columns);
+  if (!matches) {
+    std::string shape;
+    for (const hsize_t d : dims) shape += (shape.empty() ? "" : ",") + std::to_string(d);
+    throw Error(path, "dataset " + name + " has shape (" + shape + "), expected (" + std::to_string(rows) +
+                          (columns == 1 ? "" : "," + std::to_string(columns)) +
+                          ") from Header/NumPart_ThisFile");
+  }
+  const H5T_class_t type_class = h5::dataset_class(dataset.get(), name, path);
+  if (type_class != H5T_FLOAT && (columns != 1 || type_class != H5T_INTEGER))
+    throw Error(path, "dataset " + name + " is not floating point");
+}
+
+// Root only: every header read and checked against the others.
+SnapshotLayout read_layout(const std::string& path, const ParticleReadOptions& options) {
+  if (options.ptypes.empty()) throw Error(path, "no particle types selected");
+  if (std::set<int>(options.ptypes.begin(), options.ptypes.end()).size() != options.ptypes.size())
+    throw Error(path, "particle type selected twice (" + type_list(options.ptypes) + ")");
+  if (!(options.box_override >= 0) || !std::isfinite(options.box_override))
+    throw Error(path, "box override must be a positive length");
+
+  SnapshotLayout layout;
+  SnapshotInfo& info = layout.info;
+  info.path = path;
+  info.files = resolve_snapshot_pieces(path);
+  const std::size_t n_pieces = info.files.size(), n_types = options.ptypes.size();
+  layout.counts.assign(n_types * n_pieces, 0);
+  layout.table_masses.assign(n_types * n_pieces, 0);
+
+  PieceHeader first;
+  std::vector<std::uint64_t> totals;
+  double unit_length_in_cm = 0;
+  for (std::size_t p = 0; p < n_pieces; ++p) {
+    const std::string& file_path = info.files[p];
+    const h5::Id file = h5::open_file(file_path);
+    const h5::Id header = h5::open_group(file.get(), "Header", file_path);
+    const PieceHeader piece = read_piece_header(header.get(), file_path);
+    if (p == 0) {
+      first = piece;
+      totals = read_totals(header.get(), file_path);
+      unit_length_in_cm = find_unit_length(file.get(), file_path);
+      if (h5::has_attribute(header.get(), "fnl"))
+        info.fnl = h5::read_attribute_double(header.get(), "fnl", "Header", file_path);
+      if (h5::has_attribute(header.get(), "seed"))
+        info.seed = h5::read_attribute_integer(header.get(), "seed", "Header", file_path);
+      if (h5::has_attribute(header.get(), "BispecLatticeICs"))
+        info.lattice_ics =
+            h5::read_attribute_integer(header.get(), "BispecLatticeICs", "Header", file_path) == 1;
+    } else {
+      if (!nearly_equal(piece.box, first.box, 1e-9))
+        throw Error(file_path, "Header/BoxSize = " + std::to_string(piece.box) + " differs from " +
+                                   std::to_string(first.box) + " in " + info.files[0]);
+      if (!nearly_equal(piece.redshift, first.redshift, 1e-9))
+        throw Error(file_path, "Header/Redshift = " + std::to_string(piece.redshift) + " differs from " +
+                                   std::to_string(first.redshift) + " in " + info.files[0]);
+    }
+    if (piece.num_files != static_cast<long long>(n_pieces))
+      throw Error(file_path, "Header/NumFilesPerSnapshot = " + std::to_string(piece.num_files) +
+                                 " differs from the " + std::to_string(n_pieces) + " pieces found");
+    for (std::size_t k = 0; k < n_types; ++k) {
+      const int t = options.ptypes[k];
+      if (t < 0 || static_cast<std::size_t>(t) >= piece.this_file.size() ||
+          static_cast<std::size_t>(t) >= piece.mass_table.size() ||
+          static_cast<std::size_t>(t) >= totals.size())
+        throw Error(file_path, "no particle type " + std::to_string(t) + " in Header/NumPart_ThisFile");
+      const auto count = static_cast<std::uint64_t>(piece.this_file[static_cast<std::size_t>(t)]);
+      const double table_mass = piece.mass_table[static_cast<std::size_t>(t)];
+      if (!std::isfinite(table_mass) || table_mass < 0)
+        throw Error(file_path, "Header/MassTable[" + std::to_string(t) + "] is negative or not finite");
+      layout.counts[k * n_pieces + p] = count;
+      layout.table_masses[k * n_pieces + p] = table_mass;
+      if (count == 0) continue;
+      check_dataset_shape(file.get(), type_group(t) + "/Coordinates", count, 3, file_path);
+      if (table_mass == 0) check_dataset_shape(file.get(), type_group(t) + "/Masses", count, 1, file_path);
+    }
+  }
+
+  for (std::size_t k = 0; k < n_types; ++k) {
+    const int t = options.ptypes[k];
+    std::uint64_t sum = 0;
+    for (std::size_t p = 0; p < n_pieces; ++p) sum += layout.counts[k * n_pieces + p];
+    if (sum != totals[static_cast<std::size_t>(t)])
+      throw Error(info.files[0], "NumPart_ThisFile[" + std::to_string(t) + "] summed over " +
+                                     std::to_string(n_pieces) + " piece(s) is " + std::to_string(sum) +
+                                     " but Header/NumPart_Total says " +
+                                     std::to_string(totals[static_cast<std::size_t>(t)]));
+    info.n_total += sum;
+  }
+  if (info.n_total == 0) throw Error(path, "no particles of type " + type_list(options.ptypes));
+
+  if (!(first.box > 0) || !std::isfinite(first.box))
+    throw Error(info.files[0], "Header/BoxSize = " + std::to_string(first.box) + " is not a positive length");
+  info.length_to_mpc = length_to_mpc_factor(options.length_unit, unit_length_in_cm, first.box);
+  info.box = options.box_override > 0 ? options.box_override : first.box * info.length_to_mpc;
+  info.redshift = first.redshift;
+  return layout;
+}
+
+void pack(const SnapshotLayout& layout, detail::BroadcastBuffer& buffer) {
+  const SnapshotInfo& info = layout.info;
+  buffer.put_string(info.path);
+  buffer.put(static_cast<std::uint64_t>(info.files.size()));
+  for (const auto& f : info.files) buffer.put_string(f);
+  buffer.put(info.box);
+  buffer.put(info.redshift);
+  buffer.put(info.length_to_mpc);
+  buffer.put(info.n_total);
+  buffer.put(static_cast<int>(info.lattice_ics));
+  buffer.put(static_cast<int>(info.fnl.has_value()));
+  buffer.put(info.fnl.value_or(0.0));
+  buffer.put(static_cast<int>(info.seed.has_value()));
+  buffer.put(info.seed.value_or(0LL));
+  buffer.put_vector(layout.counts);
+  buffer.put_vector(layout.table_masses);
+}
+
+SnapshotLayout unpack(detail::BroadcastBuffer& buffer) {
+  SnapshotLayout layout;
+  SnapshotInfo& info = layout.info;
+  info.path = buffer.get_string();
+  info.files.resize(static_cast<std::size_t>(buffer.get<std::uint64_t>()));
+  for (auto& f : info.files) f = buffer.get_string();
+  info.box = buffer.get<double>();
+  info.redshift = buffer.get<double>();
+  info.length_to_mpc = buffer.get<double>();
+  info.n_total = buffer.get<std::uint64_t>();
+  info.lattice_ics = buffer.get<int>() != 0;
+  const bool has_fnl = buffer.get<int>() != 0;
+  const double fnl = buffer.get<double>();
+  if (has_fnl) info.fnl = fnl;
+  const bool has_seed = buffer.get<int>() != 0;
+  const auto seed = buffer.get<long long>();
+  if (has_seed) info.seed = seed;
+  layout.counts = buffer.get_vector<std::uint64_t>();
+  layout.table_masses = buffer.get_vector<double>();
+  return layout;
+}
+
+// Rows [first_row, first_row + rows) of a 1-D or (n, columns) dataset, as doubles.
+void read_rows(hid_t file, const std::string& name, std::uint64_t first_row, std::uint64_t rows,
+               hsize_t columns, double* out, const std::string& path) {
+  const h5::Id dataset = h5::open_dataset(file, name, path);
+  const h5::Id file_space(H5Dget_space(dataset.get()), H5Sclose);
+  const int rank = columns == 1 ? 1 : 2;
+  const hsize_t start[2] = {first_row, 0}, count[2] = {rows, columns};
+  const h5::Id memory_space(H5Screate_simple(rank, count, nullptr), H5Sclose);
+  if (!file_space || !memory_space ||
+      H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr) < 0 ||
+      H5Dread(dataset.get(), H5T_NATIVE_DOUBLE, memory_space.get(), file_space.get(), H5P_DEFAULT, out) < 0)
+    throw Error(path, "cannot read rows " + std::to_string(first_row) + ".." +
+                          std::to_string(first_row + rows) + " of dataset " + name);
+}
+
+double wrap_periodic(double x, double box, bool& wrapped) {
+  if (x >= 0 && x < box) return x;
+  wrapped = true;
+  double w = std::fmod(x, box);
+  if (w < 0) w += box;
+  return w < box ? w : 0.0;  // -tiny + box rounds to box
+}
+
+// First particle of rank `rank`'s share when `n` particles are split over `size` ranks.
+std::uint64_t share_begin(std::uint64_t n, int rank, int size) {
+  const auto r = static_cast<std::uint64_t>(rank), s = static_cast<std::uint64_t>(size);
+  return n / s * r + std::min(r, n % s);
+}
+
+struct LocalRead {
+  ParticleSet particles;
+  std::uint64_t n_wrapped = 0;
+};
+
+LocalRead read_share(const SnapshotLayout& layout, const ParticleReadOptions& options, bool per_particle_mass,
+                     int rank, int size) {
+  const SnapshotInfo& info = layout.info;
+  const std::uint64_t begin = share_begin(info.n_total, rank, size),
+                      end = share_begin(info.n_total, rank + 1, size);
+  LocalRead local;
+  ParticleSet& particles = local.particles;
+  particles.pos.resize(3 * static_cast<std::size_t>(end - begin));
+  if (per_particle_mass) particles.mass.resize(static_cast<std::size_t>(end - begin));
+
+  const std::size_t n_pieces = info.files.size();
+  std::uint64_t segment_start = 0, filled = 0;
+  for (std::size_t k = 0; k < options.ptypes.size(); ++k) {
+    const std::string group = type_group(options.ptypes[k]);
+    for (std::size_t p = 0; p < n_pieces; ++p) {
+      const std::uint64_t count = layout.counts[k * n_pieces + p];
+      const std::uint64_t lo = std::max(begin, segment_start), hi = std::min(end, segment_start + count);
+      segment_start += count;
+      if (lo >= hi) continue;
+      const std::string& path = info.files[p];
+      const h5::Id file = h5::open_file(path);
+      const std::uint64_t first_row = lo - (segment_start - count), rows = hi - lo;
+      double* pos = particles.pos.data() + 3 * filled;
+      read_rows(file.get(), group + "/Coordinates", first_row, rows, 3, pos, path);
+      for (std::uint64_t i = 0; i < rows; ++i) {
+        bool wrapped = false;
+        for (int d = 0; d < 3; ++d) {
+          double& x = pos[3 * i + static_cast<std::uint64_t>(d)];
+          if (!std::isfinite(x))
+            throw Error(path, "non-finite coordinate in " + group + "/Coordinates row " +
+                                  std::to_string(first_row + i));
+          x = wrap_periodic(x * info.length_to_mpc, info.box, wrapped);
+        }
+        local.n_wrapped += wrapped ? 1 : 0;
+      }
+      if (per_particle_mass) {
+        double* mass = particles.mass.data() + filled;
+        const double table_mass = layout.table_masses[k * n_pieces + p];
+        if (table_mass > 0) {
+          std::fill(mass, mass + rows, table_mass);
+        } else {
+          read_rows(file.get(), group + "/Masses", first_row, rows, 1, mass, path);
+          for (std::uint64_t i = 0; i < rows; ++i)
+            if (!std::isfinite(mass[i]) || mass[i] < 0)
+              throw Error(path, "negative or non-finite mass in " + group + "/Masses row " +
+                                    std::to_string(first_row + i));
+        }
+      }
+      filled += rows;
+    }
+  }
+  return local;
+}
+
+// Equal masses known from MassTable alone: every selected (type, piece) with particles has the
+// same non-zero entry.
+bool uniform_table_mass(const SnapshotLayout& layout) {
+  double common = -1;
+  for (std::size_t i = 0; i < layout.counts.size(); ++i) {
+    if (layout.counts[i] == 0) continue;
+    if (layout.table_masses[i] == 0) return false;
+    if (common < 0) common = layout.table_masses[i];
+    if (layout.table_masses[i] != common) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+double length_to_mpc_factor(LengthUnit requested, double unit_length_in_cm, double header_box) {
+  switch (requested) {
+    case LengthUnit::Mpc:
+      return 1.0;
+    case LengthUnit::Kpc:
+      return 1e-3;
+    case LengthUnit::Auto:
+      break;
+  }
+  if (unit_length_in_cm > 0) {
+    if (nearly_equal(unit_length_in_cm, kpc_in_cm, 1e-3)) return 1e-3;
+    if (nearly_equal(unit_length_in_cm, mpc_in_cm, 1e-3)) return 1.0;
+    return unit_length_in_cm / mpc_in_cm;
+  }
+  return header_box > kpc_box_threshold ? 1e-3 : 1.0;
+}
+
+ParticleInput read_gadget_hdf5(const std::string& path, const ParticleReadOptions& options, MPI_Comm comm) {
+  h5::silence_error_printing();
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+
+  detail::BroadcastBuffer buffer;
+  collective_try(comm, [&] {
+    if (rank == 0) pack(read_layout(path, options), buffer);
+  });
+  buffer.broadcast(0, comm);
+  const SnapshotLayout layout = unpack(buffer);
+
+  const bool per_particle_mass = !uniform_table_mass(layout);
+  LocalRead local;
+  collective_try(comm, [&] { local = read_share(layout, options, per_particle_mass, rank, size); });
+
+  ParticleInput input{layout.info, std::move(local.particles)};
+  SnapshotInfo& info = input.info;
+  MPI_Allreduce(&local.n_wrapped, &info.n_wrapped, 1, MPI_UINT64_T, MPI_SUM, comm);
+
+  info.n_effective = static_cast<double>(info.n_total);
+  if (per_particle_mass) {
+    auto& mass = input.particles.mass;
+    double sums[2] = {0, 0}, global_sums[2] = {0, 0};
+    double extremes[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+    for (const double m : mass) {
+      sums[0] += m;
+      sums[1] += m * m;
+      extremes[0] = std::min(extremes[0], m);
+      extremes[1] = std::min(extremes[1], -m);
+    }
+    double global_extremes[2] = {0, 0};
+    MPI_Allreduce(sums, global_sums, 2, MPI_DOUBLE, MPI_SUM, comm);
+    MPI_Allreduce(extremes, global_extremes, 2, MPI_DOUBLE, MPI_MIN, comm);
+    // Every rank holds the same reductions, so this throws everywhere or nowhere.
+    if (!(global_sums[0] > 0)) throw Error(path, "total particle mass is zero");
+    if (global_extremes[0] == -global_extremes[1]) {
+      mass.clear();
+      mass.shrink_to_fit();
+    } else {
+      info.n_effective = global_sums[0] * global_sums[0] / global_sums[1];
+    }
+  }
+  return input;
+}
+
+}  // namespace bispec

@@ -1,0 +1,177 @@
+#include "bispec/io/mesh_hdf5.hpp"
+
+#include <cmath>
+
+#include "bispec/core/collective.hpp"
+#include "bispec/core/error.hpp"
+#include "bispec/io/atomic_output.hpp"
+#include "bispec/io/hdf5_handle.hpp"
+#include "broadcast_buffer.hpp"
+
+namespace bispec {
+
+namespace {
+
+// The attribute on the dataset if there, else on the root; false if on neither.
+bool find_attribute(hid_t dataset, hid_t root, const std::string& name, hid_t& owner) {
+  if (h5::has_attribute(dataset, name))
+    owner = dataset;
+  else if (h5::has_attribute(root, name))
+    owner = root;
+  else
+    return false;
+  return true;
+}
+
+std::string owner_name(hid_t owner, hid_t dataset, const std::string& dataset_name) {
+  return owner == dataset ? dataset_name : std::string();
+}
+
+MeshInfo read_info_serial(const std::string& path, const std::string& requested) {
+  MeshInfo info;
+  info.path = path;
+  const h5::Id file = h5::open_file(path);
+  if (requested.empty()) {
+    const auto candidates = h5::datasets_of_rank(file.get(), 3);
+    if (candidates.empty()) throw Error(path, "no 3-D dataset (name one with --dataset)");
+    if (candidates.size() > 1)
+      throw Error(path, "more than one 3-D dataset (" + candidates[0] + ", " + candidates[1] +
+                            ", ...); name one with --dataset");
+    info.dataset = candidates[0];
+  } else {
+    info.dataset = requested;
+  }
+  const h5::Id dataset = h5::open_dataset(file.get(), info.dataset, path);
+  const auto dims = h5::dataset_dims(dataset.get(), info.dataset, path);
+  if (dims.size() != 3 || dims[0] != dims[1] || dims[0] != dims[2])
+    throw Error(path, "dataset " + info.dataset + " is not an NxNxN cube");
+  if (dims[0] % 2 != 0 || dims[0] == 0 || dims[0] > (1u << 20))
+    throw Error(path, "dataset " + info.dataset + " has N = " + std::to_string(dims[0]) +
+                          "; the estimator needs an even N");
+  if (h5::dataset_class(dataset.get(), info.dataset, path) != H5T_FLOAT)
+    throw Error(path, "dataset " + info.dataset + " is not floating point");
+  info.ngrid = static_cast<int>(dims[0]);
+
+  const hid_t root = file.get();  // a file id addresses the root group's attributes
+  hid_t owner = H5I_INVALID_HID;
+  if (!find_attribute(dataset.get(), root, "BoxSize", owner))
+    throw Error(path, "no attribute BoxSize on dataset " + info.dataset + " or the file");
+  info.box =
+      h5::read_attribute_double(owner, "BoxSize", owner_name(owner, dataset.get(), info.dataset), path);
+  if (!(info.box > 0) || !std::isfinite(info.box)) throw Error(path, "BoxSize is not a positive length");
+  for (const char* name : {"redshift", "Redshift"}) {
+    if (find_attribute(dataset.get(), root, name, owner)) {
+      info.redshift =
+          h5::read_attribute_double(owner, name, owner_name(owner, dataset.get(), info.dataset), path);
+      break;
+    }
+  }
+  if (find_attribute(dataset.get(), root, "fnl", owner))
+    info.fnl = h5::read_attribute_double(owner, "fnl", owner_name(owner, dataset.get(), info.dataset), path);
+  if (find_attribute(dataset.get(), root, "seed", owner))
+    info.seed =
+        h5::read_attribute_integer(owner, "seed", owner_name(owner, dataset.get(), info.dataset), path);
+  return info;
+}
+
+}  // namespace
+
+MeshInfo read_mesh_info(const std::string& path, const std::string& dataset, MPI_Comm comm) {
+  h5::silence_error_printing();
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  detail::BroadcastBuffer buffer;
+  collective_try(comm, [&] {
+    if (rank != 0) return;
+    const MeshInfo info = read_info_serial(path, dataset);
+    buffer.put_string(info.path);
+    buffer.put_string(info.dataset);
+    buffer.put(info.ngrid);
+    buffer.put(info.box);
+    buffer.put(info.redshift);
+    buffer.put(static_cast<int>(info.fnl.has_value()));
+    buffer.put(info.fnl.value_or(0.0));
+    buffer.put(static_cast<int>(info.seed.has_value()));
+    buffer.put(info.seed.value_or(0LL));
+  });
+  buffer.broadcast(0, comm);
+  MeshInfo info;
+  info.path = buffer.get_string();
+  info.dataset = buffer.get_string();
+  info.ngrid = buffer.get<int>();
+  info.box = buffer.get<double>();
+  info.redshift = buffer.get<double>();
+  const bool has_fnl = buffer.get<int>() != 0;
+  const double fnl = buffer.get<double>();
+  if (has_fnl) info.fnl = fnl;
+  const bool has_seed = buffer.get<int>() != 0;
+  const auto seed = buffer.get<long long>();
+  if (has_seed) info.seed = seed;
+  return info;
+}
+
+void read_mesh_slab(const MeshInfo& info, SlabField<double>& field, MPI_Comm comm) {
+  h5::silence_error_printing();
+  const SlabLayout& layout = field.layout();
+  collective_try(comm, [&] {
+    if (layout.n != info.ngrid)
+      throw Error(info.path, "mesh has N = " + std::to_string(info.ngrid) +
+                                 " but the grid has N = " + std::to_string(layout.n));
+    if (layout.local_n0 == 0) return;
+    const h5::Id file = h5::open_file(info.path);
+    const h5::Id dataset = h5::open_dataset(file.get(), info.dataset, info.path);
+    const auto n = static_cast<hsize_t>(layout.n);
+    const hsize_t planes = static_cast<hsize_t>(layout.local_n0);
+    const hsize_t file_start[3] = {static_cast<hsize_t>(layout.local_0_start), 0, 0};
+    const hsize_t memory_start[3] = {0, 0, 0};
+    const hsize_t count[3] = {planes, n, n};
+    // The memory side is the padded r2c array; selecting its first n z-entries lets HDF5 scatter
+    // the planes into place without a staging copy.
+    const hsize_t memory_dims[3] = {planes, n, static_cast<hsize_t>(layout.nz_padded())};
+    const h5::Id file_space(H5Dget_space(dataset.get()), H5Sclose);
+    const h5::Id memory_space(H5Screate_simple(3, memory_dims, nullptr), H5Sclose);
+    if (!file_space || !memory_space ||
+        H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, file_start, nullptr, count, nullptr) < 0 ||
+        H5Sselect_hyperslab(memory_space.get(), H5S_SELECT_SET, memory_start, nullptr, count, nullptr) < 0 ||
+        H5Dread(dataset.get(), H5T_NATIVE_DOUBLE, memory_space.get(), file_space.get(), H5P_DEFAULT,
+                field.real()) < 0)
+      throw Error(info.path, "cannot read planes " + std::to_string(layout.local_0_start) + ".." +
+                                 std::to_string(layout.local_0_start + layout.local_n0) + " of dataset " +
+                                 info.dataset);
+    double* values = field.real();
+    for (std::ptrdiff_t x = 0; x < layout.local_n0; ++x)
+      for (std::ptrdiff_t y = 0; y < layout.n; ++y) {
+        for (std::ptrdiff_t z = 0; z < layout.n; ++z)
+          if (!std::isfinite(values[layout.real_index(x, y, z)]))
+            throw Error(info.path, "non-finite value in dataset " + info.dataset + " at (" +
+                                       std::to_string(layout.local_0_start + x) + "," + std::to_string(y) +
+                                       "," + std::to_string(z) + ")");
+        for (std::ptrdiff_t z = layout.n; z < layout.nz_padded(); ++z) values[layout.real_index(x, y, z)] = 0;
+      }
+  });
+}
+
+void write_mesh_hdf5(const std::string& path, const std::string& dataset, int ngrid, double box,
+                     const std::vector<double>& values, bool single_precision, double redshift) {
+  if (ngrid <= 0 || ngrid % 2 != 0) throw Error(path, "mesh N must be even and positive");
+  if (!(box > 0) || !std::isfinite(box)) throw Error(path, "mesh box must be a positive length");
+  if (dataset.empty()) throw Error(path, "mesh dataset needs a name");
+  const auto n = static_cast<hsize_t>(ngrid);
+  if (values.size() != n * n * n) throw Error(path, "mesh values are not N^3");
+
+  TemporaryOutput output(path);
+  h5::Id file = h5::create_file(output.path());
+  {
+    h5::write_dataset(file.get(), dataset, values.data(), {n, n, n},
+                      single_precision ? H5T_IEEE_F32LE : H5T_IEEE_F64LE, path);
+    const h5::Id data = h5::open_dataset(file.get(), dataset, path);
+    for (const hid_t object : {data.get(), file.get()}) {
+      h5::write_attribute(object, "BoxSize", box, path);
+      h5::write_attribute(object, "Redshift", redshift, path);
+    }
+  }
+  h5::close_file(file, path);
+  output.commit();
+}
+
+}  // namespace bispec
