@@ -1,0 +1,27 @@
+#pragma once
+// Depositing particles onto the mesh with a B-spline scheme (SPEC §2) and turning the deposit into
+// the density contrast δ = ρ/ρ̄ − 1 (SPEC §1).
+#include <mpi.h>
+
+#include <vector>
+
+#include "bispec/core/measure_params.hpp"
+#include "bispec/grid/slab_field.hpp"
+#include "bispec/io/particles.hpp"
+
+namespace bispec {
+
+// Deposits the particles' weights (mass, or 1 each) with scheme `mas`, every position shifted by
+// shift_cells * H along each axis (0 normally; 0.5 for the interlaced copy; at most 0.5), into
+// `field`'s owned planes (padded real layout, z padding left 0), overwriting its content. Every
+// particle must sit on the owner of its base plane (exchange_to_slab_owners first): one that does
+// not, or has a non-finite position, throws bispec::Error on every rank. Collective (ghost fold).
+// Returns the global sum of the weights deposited, which equals the mesh total.
+double assign_mass(const ParticleSet& particles, double box, MassAssignment mas, double shift_cells,
+                   SlabField<double>& field, const std::vector<int>& owners, MPI_Comm comm);
+
+// Converts deposited weights to δ = ρ/ρ̄ − 1 with ρ̄ = total_weight / N^3 (owned planes only; the
+// z padding stays 0). total_weight is assign_mass's return value (the same on every rank).
+void to_density_contrast(SlabField<double>& field, double total_weight);
+
+}  // namespace bispec

@@ -1,0 +1,22 @@
+#pragma once
+// Moving particles to the rank that deposits them: the owner of the x-plane of their base node
+// floor(x/H) mod N. Ghost planes (assign/ghost_slab.hpp) cover the rest of each stencil.
+#include <mpi.h>
+
+#include <vector>
+
+#include "bispec/io/particles.hpp"
+
+namespace bispec {
+
+// Sends every particle to the rank owning the x-plane floor(x/H) mod N, H = box / owners.size(),
+// with MPI_Alltoallv (counts first, then positions and, if any rank has them, masses).
+// owners = plane_owners(layout, comm). Particles should already be wrapped into [0, box); others are
+// routed by their periodic image. Collective; a non-finite position, or masses on some ranks but not
+// on others that hold particles, throws bispec::Error on every rank. The result is grouped by x-plane
+// (one plane-ordered run per sending rank; one run on a single rank), which keeps the deposit's
+// memory access local: assign_mass is much slower on particles in random order.
+ParticleSet exchange_to_slab_owners(ParticleSet local, const std::vector<int>& owners, double box,
+                                    MPI_Comm comm);
+
+}  // namespace bispec

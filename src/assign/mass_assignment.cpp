@@ -1,0 +1,144 @@
+#include "bispec/assign/mass_assignment.hpp"
+
+#include <string>
+
+#include "bispec/assign/ghost_slab.hpp"
+#include "bispec/assign/mas_kernel.hpp"
+#include "bispec/core/error.hpp"
+
+namespace bispec {
+
+namespace {
+
+struct DepositTally {
+  double weight = 0;     // sum of the weights deposited here
+  double misplaced = 0;  // particles whose stencil misses this rank's planes and ghosts, or unusable
+};
+
+// The periodic image in [0, n) of a node index in [-n, 2n).
+inline std::ptrdiff_t wrap_once(std::ptrdiff_t i, std::ptrdiff_t n) {
+  return i < 0 ? i + n : (i >= n ? i - n : i);
+}
+
+// The deposit loop, with the order a compile-time constant so the stencil loops unroll.
+template <int P>
+DepositTally deposit(const ParticleSet& particles, double inv_h, double shift, GhostSlab& slab) {
+  const SlabLayout& layout = slab.layout();
+  const std::ptrdiff_t n = layout.n;
+  const std::ptrdiff_t stride = slab.row_stride();
+  const std::ptrdiff_t extended = slab.extended_planes();
+  const std::ptrdiff_t first_extended = slab.left() - layout.local_0_start;  // extended index of base plane 0
+  const bool has_mass = !particles.mass.empty();
+  const double* pos = particles.pos.data();
+  const std::size_t count = particles.size();
+
+  DepositTally tally;
+  for (std::size_t i = 0; i < count; ++i) {
+    // Each axis: base node (wrapped) plus a stencil evaluated at the in-cell offset, so the node
+    // offsets stay small and wrapping needs one comparison.
+    std::ptrdiff_t base[3];
+    double offset[3];
+    if (!split_grid_coordinate(pos[3 * i] * inv_h, n, base[0], offset[0]) ||
+        !split_grid_coordinate(pos[3 * i + 1] * inv_h, n, base[1], offset[1]) ||
+        !split_grid_coordinate(pos[3 * i + 2] * inv_h, n, base[2], offset[2])) {
+      tally.misplaced += 1;
+      continue;
+    }
+    double wx[4], wy[4], wz[4];
+    std::ptrdiff_t fx = 0, fy = 0, fz = 0;
+    mas_stencil_order<P>(offset[0] + shift, fx, wx);
+    mas_stencil_order<P>(offset[1] + shift, fy, wy);
+    mas_stencil_order<P>(offset[2] + shift, fz, wz);
+    const std::ptrdiff_t ex = base[0] + first_extended + fx;
+    if (ex < 0 || ex + P > extended) {
+      tally.misplaced += 1;
+      continue;
+    }
+    std::ptrdiff_t row[4], col[4];
+    for (int k = 0; k < P; ++k) {
+      row[k] = wrap_once(base[1] + fy + k, n) * stride;
+      col[k] = wrap_once(base[2] + fz + k, n);
+    }
+    const double m = has_mass ? particles.mass[i] : 1.0;
+    tally.weight += m;
+    const std::ptrdiff_t z0 = base[2] + fz;
+    const bool z_contiguous = z0 >= 0 && z0 + P <= n;  // all but the stencils crossing z = 0
+    for (int a = 0; a < P; ++a) {
+      double* plane = slab.plane(ex + a);
+      const double wa = m * wx[a];
+      for (int b = 0; b < P; ++b) {
+        double* line = plane + row[b];
+        const double wab = wa * wy[b];
+        if (z_contiguous)
+          for (int c = 0; c < P; ++c) line[z0 + c] += wab * wz[c];
+        else
+          for (int c = 0; c < P; ++c) line[col[c]] += wab * wz[c];
+      }
+    }
+  }
+  return tally;
+}
+
+}  // namespace
+
+double assign_mass(const ParticleSet& particles, double box, MassAssignment mas, double shift_cells,
+                   SlabField<double>& field, const std::vector<int>& owners, MPI_Comm comm) {
+  const SlabLayout& layout = field.layout();
+  // Checks on values every rank shares, so every rank throws alike.
+  if (layout.n < 4) throw Error("mass assignment", "the mesh needs at least 4 points per side");
+  if (!(box > 0)) throw Error("mass assignment", "the box size must be positive");
+  if (!(shift_cells >= 0 && shift_cells <= 0.5))
+    throw Error("mass assignment", "the shift must lie in [0, 1/2] cells");
+
+  field.fill_zero();
+  GhostSlab slab(field, mas, owners, comm);
+  const double inv_h = static_cast<double>(layout.n) / box;
+  DepositTally tally;
+  const bool shape_ok =
+      particles.pos.size() % 3 == 0 && (particles.mass.empty() || particles.mass.size() == particles.size());
+  if (!shape_ok)
+    tally.misplaced = 1;
+  else if (layout.local_n0 == 0)
+    tally.misplaced = static_cast<double>(particles.size());
+  else
+    switch (mas) {
+      case MassAssignment::NGP:
+        tally = deposit<1>(particles, inv_h, shift_cells, slab);
+        break;
+      case MassAssignment::CIC:
+        tally = deposit<2>(particles, inv_h, shift_cells, slab);
+        break;
+      case MassAssignment::TSC:
+        tally = deposit<3>(particles, inv_h, shift_cells, slab);
+        break;
+      case MassAssignment::PCS:
+        tally = deposit<4>(particles, inv_h, shift_cells, slab);
+        break;
+    }
+
+  double sums[2] = {tally.weight, tally.misplaced};
+  MPI_Allreduce(MPI_IN_PLACE, sums, 2, MPI_DOUBLE, MPI_SUM, comm);
+  if (sums[1] > 0)
+    throw Error("mass assignment",
+                std::to_string(static_cast<long long>(sums[1])) +
+                    " particle(s) could not be deposited: not on the rank owning their base plane, a "
+                    "non-finite position, or masses not matching positions");
+  slab.fold_ghosts();
+  return sums[0];
+}
+
+void to_density_contrast(SlabField<double>& field, double total_weight) {
+  const SlabLayout& layout = field.layout();
+  if (!(total_weight > 0))
+    throw Error("mass assignment", "no mass was deposited: the density contrast is undefined");
+  const double n = static_cast<double>(layout.n);
+  const double inv_mean = n * n * n / total_weight;
+  double* data = field.real();
+  for (std::ptrdiff_t x = 0; x < layout.local_n0; ++x)
+    for (std::ptrdiff_t y = 0; y < layout.n; ++y) {
+      double* row = data + layout.real_index(x, y, 0);
+      for (std::ptrdiff_t z = 0; z < layout.n; ++z) row[z] = row[z] * inv_mean - 1;
+    }
+}
+
+}  // namespace bispec
