@@ -70,5 +70,7 @@ ShotNoiseMode parse_shot_noise_mode(const std::string& name, const std::string& 
 LengthUnit parse_length_unit(const std::string& name, const std::string& where = "");
 MeshKind parse_mesh_kind(const std::string& name, const std::string& where = "");
 Precision parse_precision(const std::string& name, const std::string& where = "");
+// true/false, yes/no, 1/0, case-insensitive; anything else throws bispec::Error(where, ...).
+bool parse_bool(const std::string& text, const std::string& where = "");
 
 }  // namespace bispec

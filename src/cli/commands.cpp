@@ -1,0 +1,191 @@
+#include "bispec/cli/commands.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+
+#include "bispec/cli/options.hpp"
+#include "bispec/core/collective.hpp"
+#include "bispec/core/error.hpp"
+#include "bispec/example/demo_snapshot.hpp"
+#include "bispec/pipeline/measure.hpp"
+#include "bispec/version.hpp"
+
+namespace bispec {
+
+namespace {
+
+using Args = std::vector<std::string>;
+
+void print_on_root(MPI_Comm comm, const std::string& text) {
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  if (rank == 0) {
+    std::fputs(text.c_str(), stdout);
+    std::fflush(stdout);
+  }
+}
+
+bool asks_for_help(const Args& args) {
+  return std::any_of(args.begin(), args.end(),
+                     [](const std::string& a) { return a == "--help" || a == "-h"; });
+}
+
+int measure_command(const Args& args, MPI_Comm comm) {
+  if (asks_for_help(args)) {
+    print_on_root(comm, measure_usage());
+    return 0;
+  }
+  MeasureParams params;
+  // Every rank parses the same argv, but the INI file and the output checks read the file system,
+  // which need not look the same from every node; collective_try makes any failure everyone's.
+  collective_try(comm, [&] {
+    params = parse_measure_args(args);
+    params.validate();
+  });
+  run_measure(params, comm);
+  return 0;
+}
+
+std::string example_usage() {
+  return "Usage: [mpirun -np R] bispec example --output STEM [options]\n"
+         "\n"
+         "Writes the built-in demonstration snapshot STEM.hdf5 (Gadget-4 layout): a Zel'dovich-displaced\n"
+         "lattice from a Gaussian field with a BBKS spectrum (sigma8 = 0.81). Options:\n"
+         "\n" +
+         example_options_help();
+}
+
+void validate_example(const ExampleParams& params) {
+  if (params.stem.empty()) throw Error("--output", "is required (the snapshot is written to STEM.hdf5)");
+  const int np = params.snapshot.particles_per_side;
+  if (np < 4 || np % 2 != 0)
+    throw Error("--particles", "must be an even number >= 4, got " + std::to_string(np));
+  if (!(params.snapshot.box > 0)) throw Error("--box", "must be > 0");
+  const std::string file = params.stem + ".hdf5";
+  if (!params.overwrite && std::filesystem::exists(file))
+    throw Error(file, "exists; use --overwrite to replace it");
+}
+
+int example_command(const Args& args, MPI_Comm comm) {
+  if (asks_for_help(args)) {
+    print_on_root(comm, example_usage());
+    return 0;
+  }
+  ExampleParams params;
+  collective_try(comm, [&] {
+    params = parse_example_args(args);
+    validate_example(params);
+  });
+  for (const std::string& file : write_demo_snapshot(params.stem, params.snapshot, comm))
+    print_on_root(comm, "wrote " + file + "\n");
+  return 0;
+}
+
+struct Subcommand {
+  const char* name;
+  const char* summary;
+  std::string (*usage)();
+  int (*run)(const Args& args, MPI_Comm comm);
+};
+
+// Later subcommands (ics, suite, combine, theory; SPEC §8-§11) are added here.
+const Subcommand kSubcommands[] = {
+    {"measure", "P(k) and B(k1,k2,k3) of a snapshot or mesh", measure_usage, measure_command},
+    {"example", "write the built-in demonstration snapshot", example_usage, example_command},
+};
+
+const Subcommand& find_subcommand(const std::string& name) {
+  for (const auto& command : kSubcommands)
+    if (name == command.name) return command;
+  std::string known;
+  for (const auto& command : kSubcommands) known += (known.empty() ? "" : ", ") + std::string(command.name);
+  throw Error(name, "unknown subcommand; known subcommands: " + known + " (see bispec --help)");
+}
+
+}  // namespace
+
+std::string program_usage() {
+  std::string text = std::string("bispec ") + version_string +
+                     ": FFT power spectrum and bispectrum of periodic N-body snapshots\n"
+                     "\n"
+                     "Usage: [mpirun -np R] bispec SUBCOMMAND [options]\n"
+                     "\n"
+                     "Subcommands:\n";
+  for (const auto& command : kSubcommands) {
+    std::string name = std::string("  ") + command.name;
+    name.resize(std::max<std::size_t>(name.size() + 2, 14), ' ');
+    text += name + command.summary + "\n";
+  }
+  text +=
+      "  help [SUBCOMMAND]\n"
+      "\n"
+      "  --help      this text\n"
+      "  --version   print the version\n"
+      "\n"
+      "Run `bispec SUBCOMMAND --help` for its options.\n";
+  return text;
+}
+
+std::string measure_usage() {
+  return "Usage: [mpirun -np R] bispec measure --input PATH --output OUT.h5 [options]\n"
+         "\n"
+         "Measures P(k) in every shell up to k_Ny and B(k1,k2,k3) for every triangle of shells up to kmax,\n"
+         "with exact triangle counts, effective triangles and Gaussian errors. Options (also INI keys for\n"
+         "--config, without the \"--\"; `--flag=value` works too):\n"
+         "\n" +
+         measure_options_help();
+}
+
+int run_command_line(const std::vector<std::string>& args, MPI_Comm comm) {
+  if (args.empty()) throw Error("missing subcommand; run `bispec --help` for the list");
+  const std::string& first = args.front();
+  if (first == "--help" || first == "-h") {
+    print_on_root(comm, program_usage());
+    return 0;
+  }
+  if (first == "--version") {
+    print_on_root(comm, std::string("bispec ") + version_string + "\n");
+    return 0;
+  }
+  if (first == "help") {
+    print_on_root(comm, args.size() > 1 ? find_subcommand(args[1]).usage() : program_usage());
+    return 0;
+  }
+  const Subcommand& command = find_subcommand(first);
+  return command.run(Args(args.begin() + 1, args.end()), comm);
+}
+
+FailureHandshake::FailureHandshake(MPI_Comm comm) : comm_(comm) { MPI_Comm_dup(comm, &handshake_comm_); }
+
+FailureHandshake::~FailureHandshake() {
+  if (handshake_comm_ != MPI_COMM_NULL) MPI_Comm_free(&handshake_comm_);
+}
+
+int FailureHandshake::exit_status(const std::string& message, double grace_seconds) const {
+  int rank = 0;
+  MPI_Comm_rank(handshake_comm_, &rank);
+  std::fflush(stdout);
+  MPI_Request arrived;
+  MPI_Ibarrier(handshake_comm_, &arrived);
+  const double deadline = MPI_Wtime() + grace_seconds;
+  int everyone_failed = 0;
+  for (;;) {
+    MPI_Test(&arrived, &everyone_failed, MPI_STATUS_IGNORE);
+    if (everyone_failed || MPI_Wtime() > deadline) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  if (everyone_failed) {
+    if (rank == 0) std::fprintf(stderr, "bispec: %s\n", message.c_str());
+    std::fflush(stderr);
+    return 1;
+  }
+  std::fprintf(stderr, "bispec: %s (on rank %d only; aborting the other ranks)\n", message.c_str(), rank);
+  std::fflush(stderr);
+  MPI_Abort(comm_, 1);
+  return 1;
+}
+
+}  // namespace bispec

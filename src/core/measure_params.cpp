@@ -1,0 +1,235 @@
+#include "bispec/core/measure_params.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <iterator>
+#include <system_error>
+
+#include "bispec/core/error.hpp"
+
+namespace bispec {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+template <class E>
+struct NamedValue {
+  E value;
+  const char* name;
+};
+
+// One table per enum serves both directions, so a name cannot be printable but unparsable.
+constexpr NamedValue<InputFormat> kInputFormats[] = {{InputFormat::Auto, "auto"},
+                                                     {InputFormat::GadgetHdf5, "gadget-hdf5"},
+                                                     {InputFormat::Gadget, "gadget"},
+                                                     {InputFormat::MeshHdf5, "mesh-hdf5"}};
+constexpr NamedValue<MassAssignment> kMassAssignments[] = {{MassAssignment::NGP, "ngp"},
+                                                           {MassAssignment::CIC, "cic"},
+                                                           {MassAssignment::TSC, "tsc"},
+                                                           {MassAssignment::PCS, "pcs"}};
+constexpr NamedValue<ShotNoiseMode> kShotNoiseModes[] = {
+    {ShotNoiseMode::Auto, "auto"}, {ShotNoiseMode::Poisson, "poisson"}, {ShotNoiseMode::None, "none"}};
+constexpr NamedValue<LengthUnit> kLengthUnits[] = {
+    {LengthUnit::Auto, "auto"}, {LengthUnit::Mpc, "mpc"}, {LengthUnit::Kpc, "kpc"}};
+constexpr NamedValue<MeshKind> kMeshKinds[] = {{MeshKind::Delta, "delta"}, {MeshKind::Density, "density"}};
+constexpr NamedValue<Precision> kPrecisions[] = {{Precision::Single, "single"},
+                                                 {Precision::Double, "double"}};
+
+template <class E, std::size_t N>
+const char* name_of(const NamedValue<E> (&table)[N], E value) {
+  for (const auto& entry : table)
+    if (entry.value == value) return entry.name;
+  return "?";
+}
+
+std::string lower(std::string text) {
+  std::transform(text.begin(), text.end(), text.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return text;
+}
+
+template <class E, std::size_t N>
+E value_of(const NamedValue<E> (&table)[N], const std::string& name, const std::string& where) {
+  const std::string wanted = lower(name);
+  std::string allowed;
+  for (const auto& entry : table) {
+    if (wanted == entry.name) return entry.value;
+    allowed += allowed.empty() ? "" : ", ";
+    allowed += entry.name;
+  }
+  throw Error(where, "'" + name + "' is not one of " + allowed);
+}
+
+// Shortest text that reads back as the same double, so attributes neither lose nor invent digits.
+std::string format_number(double value) {
+  char buffer[64];
+  const auto result = std::to_chars(std::begin(buffer), std::end(buffer), value);
+  return std::string(buffer, result.ptr);
+}
+
+std::string format_bool(bool value) { return value ? "true" : "false"; }
+
+std::string join_ptypes(const std::vector<int>& ptypes) {
+  std::string joined;
+  for (int type : ptypes) joined += (joined.empty() ? "" : ",") + std::to_string(type);
+  return joined;
+}
+
+// The stem a multi-file snapshot's pieces share: "snap_005.3.hdf5" and "snap_005.hdf5" -> "snap_005".
+fs::path snapshot_stem(const fs::path& path) {
+  std::string text = fs::weakly_canonical(path).string();
+  const std::string hdf5 = ".hdf5";
+  if (text.size() > hdf5.size() && text.compare(text.size() - hdf5.size(), hdf5.size(), hdf5) == 0)
+    text.resize(text.size() - hdf5.size());
+  const auto dot = text.find_last_of('.');
+  if (dot != std::string::npos && dot + 1 < text.size() &&
+      std::all_of(text.begin() + static_cast<std::ptrdiff_t>(dot) + 1, text.end(),
+                  [](unsigned char c) { return std::isdigit(c); }))
+    text.resize(dot);
+  return text;
+}
+
+// An output must not replace the input, nor any piece of the snapshot the input names.
+void check_not_input(const std::string& option, const std::string& output, const std::string& input) {
+  if (fs::weakly_canonical(output) == fs::weakly_canonical(input) ||
+      snapshot_stem(output) == snapshot_stem(input))
+    throw Error(option, "'" + output + "' would overwrite the input '" + input + "'");
+}
+
+// Checked before any work starts so that an hour-long run does not end in a refused write.
+void check_writable_output(const std::string& option, const std::string& path, bool overwrite) {
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (fs::exists(status)) {
+    if (fs::is_directory(status)) throw Error(path, "is a directory, not a file (" + option + ")");
+    if (!overwrite) throw Error(path, "exists; use --overwrite to replace it");
+  }
+  fs::path directory = fs::path(path).parent_path();
+  if (directory.empty()) directory = ".";
+  if (!fs::is_directory(directory, ec))
+    throw Error(path, "cannot be written: directory '" + directory.string() + "' does not exist");
+  if (access(directory.c_str(), W_OK) != 0)
+    throw Error(path, "cannot be written: directory '" + directory.string() + "' is not writable");
+}
+
+}  // namespace
+
+const char* to_string(InputFormat f) { return name_of(kInputFormats, f); }
+const char* to_string(MassAssignment m) { return name_of(kMassAssignments, m); }
+const char* to_string(ShotNoiseMode s) { return name_of(kShotNoiseModes, s); }
+const char* to_string(LengthUnit u) { return name_of(kLengthUnits, u); }
+const char* to_string(MeshKind k) { return name_of(kMeshKinds, k); }
+const char* to_string(Precision p) { return name_of(kPrecisions, p); }
+
+InputFormat parse_input_format(const std::string& name, const std::string& where) {
+  return value_of(kInputFormats, name, where);
+}
+MassAssignment parse_mass_assignment(const std::string& name, const std::string& where) {
+  return value_of(kMassAssignments, name, where);
+}
+ShotNoiseMode parse_shot_noise_mode(const std::string& name, const std::string& where) {
+  return value_of(kShotNoiseModes, name, where);
+}
+LengthUnit parse_length_unit(const std::string& name, const std::string& where) {
+  return value_of(kLengthUnits, name, where);
+}
+MeshKind parse_mesh_kind(const std::string& name, const std::string& where) {
+  return value_of(kMeshKinds, name, where);
+}
+Precision parse_precision(const std::string& name, const std::string& where) {
+  return value_of(kPrecisions, name, where);
+}
+
+bool parse_bool(const std::string& text, const std::string& where) {
+  const std::string word = lower(text);
+  if (word == "true" || word == "yes" || word == "1") return true;
+  if (word == "false" || word == "no" || word == "0") return false;
+  throw Error(where, "'" + text + "' is not one of true, false, yes, no, 1, 0");
+}
+
+void MeasureParams::validate() const {
+  const auto require_finite = [](const char* option, double value) {
+    if (!std::isfinite(value)) throw Error(option, "must be a finite number");
+  };
+  if (input.empty()) throw Error("--input", "is required (the snapshot or mesh file to measure)");
+  if (output.empty())
+    throw Error("--output", "is required (the HDF5 result file; --text only adds a text table beside it)");
+
+  const bool particle_format = format == InputFormat::GadgetHdf5 || format == InputFormat::Gadget;
+  if (ngrid < 0 || (ngrid != 0 && (ngrid < 4 || ngrid % 2 != 0)))
+    throw Error("--ngrid", "must be an even number >= 4, got " + std::to_string(ngrid));
+  if (ngrid == 0 && particle_format)
+    throw Error("--ngrid",
+                std::string("is required for particle input (--format ") + to_string(format) + ")");
+  require_finite("--box", box);
+  if (box < 0) throw Error("--box", "must be >= 0 (0: from the file), got " + format_number(box));
+  require_finite("--dk", dk);
+  if (dk <= 0) throw Error("--dk", "must be > 0 (bin width in units of k_f), got " + format_number(dk));
+  require_finite("--kmin", kmin);
+  if (kmin < 0) throw Error("--kmin", "must be >= 0 (0: dk/2), got " + format_number(kmin));
+  require_finite("--kmax", kmax);
+  if (kmax < 0)
+    throw Error("--kmax", "must be >= 0 (0: the largest edge <= N k_f/3), got " + format_number(kmax));
+  if (kmax > 0 && kmax <= kmin)
+    throw Error("--kmax",
+                "must be larger than --kmin (" + format_number(kmin) + "), got " + format_number(kmax));
+  if (ptypes.empty()) throw Error("--ptype", "must name at least one particle type");
+  for (int type : ptypes)
+    if (type < 0 || type > 5) throw Error("--ptype", "particle types are 0..5, got " + std::to_string(type));
+  if (fnl) require_finite("--fnl", *fnl);
+  if (threads < 0)
+    throw Error("--threads", "must be >= 0 (0: all cores available), got " + std::to_string(threads));
+  require_finite("--memory-budget", memory_budget_gb);
+  if (memory_budget_gb < 0)
+    throw Error("--memory-budget", "must be >= 0 GB (0: no limit), got " + format_number(memory_budget_gb));
+
+  check_not_input("--output", output, input);
+  check_writable_output("--output", output, overwrite);
+  if (!text.empty()) {
+    check_not_input("--text", text, input);
+    if (fs::weakly_canonical(text) == fs::weakly_canonical(output))
+      throw Error("--text", "'" + text + "' is also the --output file");
+    check_writable_output("--text", text, overwrite);
+  }
+}
+
+std::vector<std::pair<std::string, std::string>> MeasureParams::as_attributes() const {
+  return {
+      {"input", input},
+      {"format", to_string(format)},
+      {"dataset", dataset},
+      {"mesh-kind", to_string(mesh_kind)},
+      {"ngrid", std::to_string(ngrid)},
+      {"box", format_number(box)},
+      {"mas", to_string(mas)},
+      {"interlace", format_bool(interlace)},
+      {"deconvolve", deconvolve ? format_bool(*deconvolve) : "auto"},
+      {"dk", format_number(dk)},
+      {"kmin", format_number(kmin)},
+      {"kmax", format_number(kmax)},
+      {"open-triangles", format_bool(open_triangles)},
+      {"allow-aliasing", format_bool(allow_aliasing)},
+      {"length-unit", to_string(length_unit)},
+      {"shot-noise", to_string(shot_noise)},
+      {"ptype", join_ptypes(ptypes)},
+      {"fnl", fnl ? format_number(*fnl) : ""},
+      {"seed", seed ? std::to_string(*seed) : ""},
+      {"output", output},
+      {"text", text},
+      {"overwrite", format_bool(overwrite)},
+      {"quiet", format_bool(quiet)},
+      {"precision", to_string(precision)},
+      {"threads", std::to_string(threads)},
+      {"cache-dir", cache_dir},
+      {"memory-budget", format_number(memory_budget_gb)},
+      {"config", config_file},
+  };
+}
+
+}  // namespace bispec
