@@ -1,0 +1,22 @@
+#pragma once
+// The density contrast in Fourier space, δ_k with SPEC §1 normalisation, on this rank's slab: from
+// particles (distribute → assign → FFT → deconvolve, optionally interlaced) or from a mesh file.
+#include <mpi.h>
+
+#include "bispec/core/log.hpp"
+#include "bispec/core/measure_params.hpp"
+#include "bispec/grid/slab_field.hpp"
+#include "bispec/io/mesh_hdf5.hpp"
+#include "bispec/io/particles.hpp"
+
+namespace bispec {
+
+// Consumes `particles` (this rank's share, as read). Collective.
+SlabField<double> density_modes_from_particles(ParticleSet particles, const SlabLayout& layout, double box,
+                                               const MeasureParams& params, const Log& log, MPI_Comm comm);
+
+// Reads the mesh slab by slab. Collective.
+SlabField<double> density_modes_from_mesh(const MeshInfo& mesh, const SlabLayout& layout,
+                                          const MeasureParams& params, const Log& log, MPI_Comm comm);
+
+}  // namespace bispec

@@ -1,0 +1,190 @@
+#include "bispec/pipeline/measure.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "bispec/core/collective.hpp"
+#include "bispec/core/error.hpp"
+#include "bispec/core/log.hpp"
+#include "bispec/estimate/bispectrum.hpp"
+#include "bispec/estimate/power_spectrum.hpp"
+#include "bispec/estimate/triangle_geometry.hpp"
+#include "bispec/io/atomic_output.hpp"
+#include "bispec/io/gadget_hdf5_reader.hpp"
+#include "bispec/io/input_format.hpp"
+#include "bispec/io/measurement_writer.hpp"
+#include "bispec/io/mesh_hdf5.hpp"
+#include "bispec/pipeline/density_field.hpp"
+#include "bispec/shells/shell_modes.hpp"
+#include "bispec/version.hpp"
+
+namespace bispec {
+
+namespace {
+
+std::string format_memory(double bytes) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.2f GB", bytes / 1e9);
+  return text;
+}
+
+// Decides P_shot (SPEC §5): none for a mesh or for particles still near a lattice under `auto`.
+ShotNoise choose_shot_noise(ShotNoiseMode mode, bool particles, bool lattice, double n_effective, double volume) {
+  ShotNoise shot;
+  shot.poisson = mode == ShotNoiseMode::Poisson || (mode == ShotNoiseMode::Auto && particles && !lattice);
+  if (shot.poisson) {
+    if (!(n_effective > 0)) throw Error("--shot-noise", "Poisson shot noise needs particles");
+    shot.nbar = n_effective / volume;
+    shot.p_shot = volume / n_effective;
+  }
+  return shot;
+}
+
+InputFormat resolve_format(const MeasureParams& params, MPI_Comm comm) {
+  InputFormat format = params.format;
+  if (format == InputFormat::Auto) collective_try(comm, [&] { format = detect_format(params.input); });
+  if (format == InputFormat::Gadget)
+    throw Error(params.input, "Gadget binary snapshots are not supported yet; convert to HDF5 or use a mesh");
+  return format;
+}
+
+}  // namespace
+
+Measurement run_measure(const MeasureParams& params, MPI_Comm comm) {
+  const Log log(comm, params.quiet);
+  int n_ranks = 1;
+  MPI_Comm_size(comm, &n_ranks);
+  const double t_start = MPI_Wtime();
+  {
+    std::ostringstream banner;
+    banner << "bispec " << version_string << " measure: " << n_ranks << " rank(s), 1 thread each, shell fields in "
+           << to_string(params.precision) << " precision";
+    log.info(banner.str());
+  }
+
+  const InputFormat format = resolve_format(params, comm);
+  const bool is_mesh = format == InputFormat::MeshHdf5;
+
+  Measurement m;
+  m.input = params.input;
+  m.n_ranks = n_ranks;
+  m.version = version_string;
+  m.options = params.as_attributes();
+
+  // Read.
+  ParticleInput particles;
+  MeshInfo mesh;
+  int ngrid = params.ngrid;
+  double box = 0;
+  bool lattice = false;
+  double n_effective = 0;
+  {
+    StageTimer timer(log, comm, "read");
+    if (is_mesh) {
+      mesh = read_mesh_info(params.input, params.dataset, comm);
+      if (ngrid != 0 && ngrid != mesh.ngrid) {
+        throw Error(params.input, "mesh is " + std::to_string(mesh.ngrid) + "^3 but --ngrid " +
+                                      std::to_string(ngrid) + " was given");
+      }
+      ngrid = mesh.ngrid;
+      box = params.box > 0 ? params.box : mesh.box;
+      m.redshift = mesh.redshift;
+      m.fnl = mesh.fnl;
+      m.seed = mesh.seed;
+      timer.done("mesh " + std::to_string(ngrid) + "^3");
+    } else {
+      if (ngrid == 0) throw Error("--ngrid", "required for particle input");
+      ParticleReadOptions options;
+      options.length_unit = params.length_unit;
+      options.box_override = params.box;
+      options.ptypes = params.ptypes;
+      particles = read_gadget_hdf5(params.input, options, comm);
+      const SnapshotInfo& info = particles.info;
+      box = info.box;
+      lattice = info.lattice_ics;
+      n_effective = info.n_effective;
+      m.n_particles = info.n_total;
+      m.redshift = info.redshift;
+      m.fnl = info.fnl;
+      m.seed = info.seed;
+      std::ostringstream detail;
+      detail << info.n_total << " particles from " << info.files.size() << " file(s), box " << box << " Mpc/h";
+      if (info.n_wrapped > 0) detail << ", " << info.n_wrapped << " wrapped into the box";
+      timer.done(detail.str());
+    }
+  }
+  if (params.fnl) m.fnl = params.fnl;
+  if (params.seed) m.seed = params.seed;
+
+  const Binning binning =
+      make_binning(ngrid, box, params.dk, params.kmin, params.kmax, params.allow_aliasing);
+  const SlabLayout layout = make_slab_layout(ngrid, comm);
+  {
+    std::ostringstream msg;
+    msg << "grid " << ngrid << "^3, box " << box << " Mpc/h, k_f = " << binning.kf() << " h/Mpc, "
+        << binning.n_power << " P bins, " << binning.n_bispec << " B bins up to kmax = " << binning.kmax()
+        << " h/Mpc";
+    log.info(msg.str());
+  }
+
+  // Density contrast in Fourier space.
+  SlabField<double> delta = is_mesh ? density_modes_from_mesh(mesh, layout, params, log, comm)
+                                    : density_modes_from_particles(std::move(particles.particles), layout, box,
+                                                                   params, log, comm);
+
+  const double volume = box * box * box;
+  const ShotNoise shot = choose_shot_noise(params.shot_noise, !is_mesh, lattice, n_effective, volume);
+
+  StageTimer power_timer(log, comm, "power spectrum");
+  const PowerSpectrumTable power = measure_power_spectrum(delta, binning, shot.p_shot, comm);
+  power_timer.done();
+
+  std::vector<Triangle> triangles = make_triangles(binning, params.open_triangles);
+  const ShellModes shells = collect_shell_modes(layout, binning);
+
+  StageTimer geometry_timer(log, comm, "triangle counts");
+  const TriangleGeometry geometry = compute_triangle_geometry(layout, binning, shells, triangles, comm);
+  geometry_timer.done(std::to_string(triangles.size()) + " triangle bins, " + std::to_string(4 * binning.n_bispec) +
+                      " unit-shell FFTs");
+
+  StageTimer bispectrum_timer(log, comm, "bispectrum");
+  const std::vector<double> sums =
+      bispectrum_mode_sums(delta, binning, shells, triangles, params.precision, comm);
+  bispectrum_timer.done(std::to_string(binning.n_bispec) + " shell FFTs");
+
+  m.box_size = box;
+  m.ngrid = ngrid;
+  m.mas = is_mesh ? "none" : to_string(params.mas);
+  m.interlacing = params.interlace && !is_mesh;
+  m.dk = binning.dk_f;
+  m.kmin = binning.lo(0) * binning.kf();
+  m.kmax = binning.kmax();
+  m.shot_noise = shot.p_shot;
+  m.shot_noise_mode = shot.poisson ? "poisson" : "none";
+  m.power = power;
+  m.bispectrum = assemble_bispectrum(triangles, binning, geometry, sums, power, shot);
+
+  StageTimer write_timer(log, comm, "write");
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  collective_try(comm, [&] {
+    if (rank != 0) return;
+    // Refuse before writing anything, so that a refused text file cannot leave a new HDF5 file behind.
+    if (!params.output.empty()) ensure_can_write(params.output, params.overwrite);
+    if (!params.text.empty()) ensure_can_write(params.text, params.overwrite);
+    if (!params.output.empty()) write_measurement_hdf5(m, params.output, params.overwrite);
+    if (!params.text.empty()) write_measurement_text(m, params.text, params.overwrite);
+  });
+  write_timer.done(params.output);
+
+  double peak = peak_memory_bytes(), peak_max = 0;
+  MPI_Reduce(&peak, &peak_max, 1, MPI_DOUBLE, MPI_MAX, 0, comm);
+  std::ostringstream done;
+  done << "done: " << m.bispectrum.size() << " triangles, " << power.size() << " P bins in "
+       << MPI_Wtime() - t_start << " s; peak memory per rank " << format_memory(peak_max);
+  log.info(done.str());
+  return m;
+}
+
+}  // namespace bispec
