@@ -110,7 +110,8 @@ std::vector<std::string> write_demo_snapshot(const std::string& stem, const Demo
         for (int d = 0; d < 3; ++d) {
           double x = std::fmod(q[d] + psi[d].real()[at], spec.box);
           if (x < 0) x += spec.box;
-          if (x >= spec.box) x = 0;
+          // Stored in single precision: a value that rounds up to L would be read back as wrapped.
+          if (x >= spec.box || static_cast<float>(x) >= static_cast<float>(spec.box)) x = 0;
           local.push_back(x);
         }
       }

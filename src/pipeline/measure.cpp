@@ -63,6 +63,11 @@ Measurement run_measure(const MeasureParams& params, MPI_Comm comm) {
     log.info(banner.str());
   }
 
+  // SPEC §12 performance options are parsed and recorded, but this version does not act on them yet.
+  if (params.threads > 1) log.info("note: --threads is not used yet; each rank runs one thread");
+  if (!params.cache_dir.empty()) log.info("note: --cache-dir is not used yet; triangle counts are recomputed");
+  if (params.memory_budget_gb > 0) log.info("note: --memory-budget is not enforced yet");
+
   const InputFormat format = resolve_format(params, comm);
   const bool is_mesh = format == InputFormat::MeshHdf5;
 
