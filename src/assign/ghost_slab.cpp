@@ -6,33 +6,9 @@
 
 #include "bispec/assign/mas_kernel.hpp"
 #include "bispec/core/error.hpp"
+#include "bispec/core/mpi_datatype.hpp"
 
 namespace bispec {
-
-namespace {
-
-class ContiguousType {
- public:
-  ContiguousType(int count, MPI_Datatype element) {
-    MPI_Type_contiguous(count, element, &type_);
-    MPI_Type_commit(&type_);
-  }
-  ~ContiguousType() { MPI_Type_free(&type_); }
-  ContiguousType(const ContiguousType&) = delete;
-  ContiguousType& operator=(const ContiguousType&) = delete;
-  MPI_Datatype get() const { return type_; }
-
- private:
-  MPI_Datatype type_ = MPI_DATATYPE_NULL;
-};
-
-std::vector<int> displacements(const std::vector<int>& counts) {
-  std::vector<int> displs(counts.size(), 0);
-  for (std::size_t r = 1; r < counts.size(); ++r) displs[r] = displs[r - 1] + counts[r - 1];
-  return displs;
-}
-
-}  // namespace
 
 GhostSlab::GhostSlab(SlabField<double>& field, int left, int right, const std::vector<int>& owners,
                      MPI_Comm comm)

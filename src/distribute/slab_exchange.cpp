@@ -7,26 +7,11 @@
 
 #include "bispec/assign/mas_kernel.hpp"
 #include "bispec/core/error.hpp"
+#include "bispec/core/mpi_datatype.hpp"
 
 namespace bispec {
 
 namespace {
-
-// A committed contiguous MPI datatype, freed with its owner.
-class ContiguousType {
- public:
-  ContiguousType(int count, MPI_Datatype element) {
-    MPI_Type_contiguous(count, element, &type_);
-    MPI_Type_commit(&type_);
-  }
-  ~ContiguousType() { MPI_Type_free(&type_); }
-  ContiguousType(const ContiguousType&) = delete;
-  ContiguousType& operator=(const ContiguousType&) = delete;
-  MPI_Datatype get() const { return type_; }
-
- private:
-  MPI_Datatype type_ = MPI_DATATYPE_NULL;
-};
 
 // Base x-plane of a particle, or -1 if its position cannot be located.
 inline std::ptrdiff_t base_plane(const double* xyz, double inv_h, std::ptrdiff_t n) {
@@ -36,12 +21,6 @@ inline std::ptrdiff_t base_plane(const double* xyz, double inv_h, std::ptrdiff_t
     if (!std::isfinite(xyz[d])) return -1;
   if (!split_grid_coordinate(xyz[0] * inv_h, n, base, offset)) return -1;
   return base;
-}
-
-std::vector<int> displacements(const std::vector<int>& counts) {
-  std::vector<int> displs(counts.size(), 0);
-  for (std::size_t r = 1; r < counts.size(); ++r) displs[r] = displs[r - 1] + counts[r - 1];
-  return displs;
 }
 
 }  // namespace

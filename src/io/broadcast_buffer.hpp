@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -31,11 +32,23 @@ class BroadcastBuffer {
   }
 
   template <class T>
+  void put_optional(const std::optional<T>& value) {
+    put(static_cast<int>(value.has_value()));
+    put(value.value_or(T{}));
+  }
+
+  template <class T>
   T get() {
     static_assert(std::is_trivially_copyable_v<T>);
     T value;
     take(&value, sizeof(T));
     return value;
+  }
+  template <class T>
+  std::optional<T> get_optional() {
+    const bool present = get<int>() != 0;
+    const T value = get<T>();
+    return present ? std::optional<T>(value) : std::nullopt;
   }
   std::string get_string() {
     std::string value(static_cast<std::size_t>(get<std::uint64_t>()), '\0');

@@ -203,10 +203,8 @@ void pack(const SnapshotLayout& layout, detail::BroadcastBuffer& buffer) {
   buffer.put(info.length_to_mpc);
   buffer.put(info.n_total);
   buffer.put(static_cast<int>(info.lattice_ics));
-  buffer.put(static_cast<int>(info.fnl.has_value()));
-  buffer.put(info.fnl.value_or(0.0));
-  buffer.put(static_cast<int>(info.seed.has_value()));
-  buffer.put(info.seed.value_or(0LL));
+  buffer.put_optional(info.fnl);
+  buffer.put_optional(info.seed);
   buffer.put_vector(layout.counts);
   buffer.put_vector(layout.table_masses);
 }
@@ -222,12 +220,8 @@ SnapshotLayout unpack(detail::BroadcastBuffer& buffer) {
   info.length_to_mpc = buffer.get<double>();
   info.n_total = buffer.get<std::uint64_t>();
   info.lattice_ics = buffer.get<int>() != 0;
-  const bool has_fnl = buffer.get<int>() != 0;
-  const double fnl = buffer.get<double>();
-  if (has_fnl) info.fnl = fnl;
-  const bool has_seed = buffer.get<int>() != 0;
-  const auto seed = buffer.get<long long>();
-  if (has_seed) info.seed = seed;
+  info.fnl = buffer.get_optional<double>();
+  info.seed = buffer.get_optional<long long>();
   layout.counts = buffer.get_vector<std::uint64_t>();
   layout.table_masses = buffer.get_vector<double>();
   return layout;

@@ -89,10 +89,8 @@ MeshInfo read_mesh_info(const std::string& path, const std::string& dataset, MPI
     buffer.put(info.ngrid);
     buffer.put(info.box);
     buffer.put(info.redshift);
-    buffer.put(static_cast<int>(info.fnl.has_value()));
-    buffer.put(info.fnl.value_or(0.0));
-    buffer.put(static_cast<int>(info.seed.has_value()));
-    buffer.put(info.seed.value_or(0LL));
+    buffer.put_optional(info.fnl);
+    buffer.put_optional(info.seed);
   });
   buffer.broadcast(0, comm);
   MeshInfo info;
@@ -101,12 +99,8 @@ MeshInfo read_mesh_info(const std::string& path, const std::string& dataset, MPI
   info.ngrid = buffer.get<int>();
   info.box = buffer.get<double>();
   info.redshift = buffer.get<double>();
-  const bool has_fnl = buffer.get<int>() != 0;
-  const double fnl = buffer.get<double>();
-  if (has_fnl) info.fnl = fnl;
-  const bool has_seed = buffer.get<int>() != 0;
-  const auto seed = buffer.get<long long>();
-  if (has_seed) info.seed = seed;
+  info.fnl = buffer.get_optional<double>();
+  info.seed = buffer.get_optional<long long>();
   return info;
 }
 

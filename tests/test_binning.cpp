@@ -1,0 +1,106 @@
+// Shells and triangle bins (SPEC §3, §4): the integer tie rule, the default and maximal kmax, and
+// the triangle list, against values worked out by hand or by plain integer arithmetic.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "bispec/core/error.hpp"
+#include "bispec/shells/binning.hpp"
+
+namespace bispec {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+TEST(Binning, DefaultsFollowThePaper) {
+  // Δk = 3 k_f, kmin = Δk/2: centres at Δk, 2Δk, …; N = 256 gives 27 bispectrum shells below N/3.
+  const Binning b = make_binning(256, 1000.0, 3.0, 0.0, 0.0, false);
+  EXPECT_DOUBLE_EQ(b.kmin_f, 1.5);
+  EXPECT_DOUBLE_EQ(b.center(0), 3.0);
+  EXPECT_DOUBLE_EQ(b.center(4), 15.0);
+  EXPECT_EQ(b.n_bispec, 27);  // hi(26) = 82.5 <= 85.33 < hi(27) = 85.5
+  EXPECT_LE(b.hi(b.n_bispec - 1), 256 / 3.0);
+  EXPECT_GT(b.hi(b.n_bispec), 256 / 3.0);
+  // P(k) shells reach the one holding k_Ny = 128 k_f: lo(42) = 127.5.
+  EXPECT_EQ(b.n_power, 43);
+  EXPECT_NEAR(b.kf(), 2 * kPi / 1000.0, 1e-15);
+  EXPECT_NEAR(b.kmax(), 82.5 * b.kf(), 1e-12);
+}
+
+TEST(Binning, TieOnAnEdgeGoesToTheUpperShell) {
+  // dk = 2, kmin = k_f: edges at |n| = 1, 3, 5, …, so |n|^2 = 1, 9 and 25 sit exactly on edges.
+  // kmin as a user types it, to 12 digits: kmin/k_f = 1.000000000000066 in floating point, which
+  // would move |n| = 1 and 3 out of their shells unless edges are snapped to their intended values.
+  const Binning b = make_binning(32, 1000.0, 2.0, 0.00628318530718, 0.0, false);
+  EXPECT_DOUBLE_EQ(b.kmin_f, 1.0);
+  EXPECT_EQ(b.bin_of(0), -1);  // k = 0 is never counted
+  EXPECT_EQ(b.bin_of(1), 0);   // on the lower edge of shell 0
+  EXPECT_EQ(b.bin_of(8), 0);
+  EXPECT_EQ(b.bin_of(9), 1);   // |n| = 3: upper edge of shell 0, lower edge of shell 1
+  EXPECT_EQ(b.bin_of(24), 1);
+  EXPECT_EQ(b.bin_of(25), 2);
+}
+
+TEST(Binning, EveryModeAgreesWithIntegerEdgeArithmetic) {
+  // Integer edges e_b = 1 + 2b: shell b iff e_b^2 <= n2 < e_{b+1}^2, compared in integers only.
+  const Binning b = make_binning(64, 500.0, 2.0, 2 * kPi / 500.0, 0.0, false);
+  for (std::int64_t n2 = 0; n2 <= 3 * 32 * 32; ++n2) {
+    int expected = -1;
+    for (int s = 0; s < b.n_power; ++s) {
+      const std::int64_t lo = 1 + 2 * s, hi = 3 + 2 * s;
+      if (lo * lo <= n2 && n2 < hi * hi) expected = s;
+    }
+    ASSERT_EQ(b.bin_of(n2), expected) << "n2 = " << n2;
+  }
+}
+
+TEST(Binning, KmaxAboveTheAliasFreeLimitNeedsPermission) {
+  const double kf = 2 * kPi / 1000.0;
+  EXPECT_THROW(make_binning(64, 1000.0, 3.0, 0.0, 25 * kf, false), Error);
+  const Binning b = make_binning(64, 1000.0, 3.0, 0.0, 25 * kf, true);
+  EXPECT_EQ(b.n_bispec, 7);  // hi = 4.5, 7.5, …, 22.5 <= 25
+  // A smaller kmax keeps only the shells whose upper edge fits.
+  EXPECT_EQ(make_binning(64, 1000.0, 3.0, 0.0, 10.6 * kf, false).n_bispec, 3);
+  try {
+    make_binning(64, 1000.0, 3.0, 0.0, 25 * kf, false);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where(), "--kmax");
+  }
+}
+
+TEST(Binning, RejectsImpossibleGrids) {
+  EXPECT_THROW(make_binning(15, 1000.0, 3.0, 0.0, 0.0, false), Error);
+  EXPECT_THROW(make_binning(2, 1000.0, 3.0, 0.0, 0.0, false), Error);
+  EXPECT_THROW(make_binning(64, -1.0, 3.0, 0.0, 0.0, false), Error);
+  EXPECT_THROW(make_binning(64, 1000.0, 0.0, 0.0, 0.0, false), Error);
+  EXPECT_THROW(make_binning(8, 1000.0, 3.0, 0.0, 0.0, false), Error);  // first shell ends above N/3
+}
+
+TEST(Triangles, ClosedTriplesOfThreeShells) {
+  // Centres 3, 6, 9: every sorted triple with c_l <= c_i + c_j.
+  const Binning b = make_binning(32, 1000.0, 3.0, 0.0, 0.0, false);
+  ASSERT_EQ(b.n_bispec, 3);
+  const auto t = make_triangles(b, false);
+  const std::vector<std::array<int, 3>> expected = {{0, 0, 0}, {0, 0, 1}, {0, 1, 1}, {0, 1, 2}, {0, 2, 2},
+                                                    {1, 1, 1}, {1, 1, 2}, {1, 2, 2}, {2, 2, 2}};
+  ASSERT_EQ(t.size(), expected.size());
+  for (std::size_t r = 0; r < t.size(); ++r) {
+    EXPECT_EQ((std::array<int, 3>{t[r].i, t[r].j, t[r].l}), expected[r]);
+    EXPECT_TRUE(t[r].closed);
+  }
+  // Open triples add (0,0,2): lo_2 = 7.5 < hi_0 + hi_0 = 9.
+  const auto open = make_triangles(b, true);
+  ASSERT_EQ(open.size(), expected.size() + 1);
+  EXPECT_FALSE(open[2].closed);
+  EXPECT_EQ((std::array<int, 3>{open[2].i, open[2].j, open[2].l}), (std::array<int, 3>{0, 0, 2}));
+}
+
+TEST(Triangles, SymmetryFactors) {
+  EXPECT_EQ(symmetry_factor({2, 2, 2, true}), 6);
+  EXPECT_EQ(symmetry_factor({1, 2, 2, true}), 2);
+  EXPECT_EQ(symmetry_factor({1, 1, 2, true}), 2);
+  EXPECT_EQ(symmetry_factor({0, 1, 2, true}), 1);
+}
+
+}  // namespace
+}  // namespace bispec
