@@ -24,6 +24,7 @@ fi
 head -c 4000 valid.hdf5 > truncated.hdf5
 : > empty.hdf5
 printf 'not a snapshot\n' > notes.txt
+printf 'previous result, must survive\n' > kept.h5
 
 for launch in plain 1 2; do
   check "$launch" "truncated HDF5 file" "truncated.hdf5" --input truncated.hdf5 --ngrid 16 --output bk.h5
@@ -33,6 +34,8 @@ for launch in plain 1 2; do
   check "$launch" "kmax above N k_f/3" "--kmax" --input valid.hdf5 --ngrid 16 --kmax 5 --output bk.h5
   check "$launch" "odd grid" "--ngrid" --input valid.hdf5 --ngrid 15 --output bk.h5
   check "$launch" "output folder missing" "no_such_dir" --input valid.hdf5 --ngrid 16 --output no_such_dir/bk.h5
+  check "$launch" "valid input, existing output" "kept.h5" --input valid.hdf5 --ngrid 16 --output kept.h5
+  check "$launch" "valid input, output is the input" "valid.hdf5" --input valid.hdf5 --ngrid 16 --output valid.hdf5 --overwrite
 done
 
 # Positive control: the valid snapshot measures at 1 and 2 ranks to the same rows.
