@@ -2,11 +2,10 @@
 # One bispectrum measurement of one snapshot with bispec (SPEC §6).
 # Submit: sbatch jobscripts/measure.slurm /path/to/snap_005 results/snap_005_bk.h5
 #
-# Sizing (from the estimator's design): the shell fields dominate memory. Per rank, about
-#   (N^3 / ranks) * 8 bytes * (3 * n_bins)   for the triangle counts (double unit shells), then
-#   (N^3 / ranks) * 4 bytes * n_bins          for the density shells,
-# with n_bins ~ N/(3 dk) bispectrum shells (27 at N = 256, dk = 3). At N = 256 that is ~11 GB in
-# total, at N = 512 ~90 GB: spread it over enough nodes. Ranks must not exceed N (slabs along x).
+# Sizing: the shell fields dominate memory. Peak per rank is about
+#   N^2 (N+2) / ranks * (24 n_bins + 16) bytes
+# with n_bins ~ N/(3 dk) bispectrum shells (27 at N = 256, dk = 3): ~11 GB in total at N = 256,
+# ~90 GB at N = 512. Spread it over enough nodes. Ranks must not exceed N (slabs along x).
 #SBATCH --job-name=bispec-measure
 #SBATCH --nodes=2
 #SBATCH --ntasks-per-node=32
