@@ -5,7 +5,7 @@
 # Sizing: the shell fields dominate memory. Peak per rank is about
 #   N^2 (N+2) / ranks * (24 n_bins + 16) bytes
 # with n_bins ~ N/(3 dk) bispectrum shells (27 at N = 256, dk = 3): ~11 GB in total at N = 256,
-# ~90 GB at N = 512. Spread it over enough nodes. Ranks must not exceed N (slabs along x).
+# ~180 GB at N = 512 (56 shells). Spread it over enough nodes. Ranks must not exceed N (slabs along x).
 #SBATCH --job-name=bispec-measure
 #SBATCH --nodes=2
 #SBATCH --ntasks-per-node=32
