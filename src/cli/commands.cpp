@@ -80,7 +80,7 @@ int example_command(const Args& args, MPI_Comm comm) {
     validate_example(params);
   });
   for (const std::string& file : write_demo_snapshot(params.stem, params.snapshot, comm))
-    print_on_root(comm, "wrote " + file + "\n");
+    if (!params.quiet) print_on_root(comm, "wrote " + file + "\n");
   return 0;
 }
 

@@ -179,6 +179,8 @@ const OptionTable<ExampleParams> kExampleOptions = {
      }},
     {"overwrite", nullptr, "replace an existing STEM.hdf5",
      [](ExampleParams& p, const std::string& v) { p.overwrite = parse_bool(v); }},
+    {"quiet", nullptr, "do not print the files written",
+     [](ExampleParams& p, const std::string& v) { p.quiet = parse_bool(v); }},
 };
 
 template <class P>

@@ -40,6 +40,7 @@ std::string measure_options_help();
 struct ExampleParams {
   std::string stem;  // writes stem.hdf5
   bool overwrite = false;
+  bool quiet = false;
   DemoSnapshotSpec snapshot;
 };
 ExampleParams parse_example_args(const std::vector<std::string>& args);
