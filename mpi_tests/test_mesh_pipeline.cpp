@@ -43,6 +43,7 @@ TEST(MeshPipeline, MatchesDirectSumAtEveryRankCount) {
     MeasureParams p;
     p.input = mesh_path;
     p.quiet = true;
+    p.cache_dir = "none";  // compare freshly computed counts with the direct sum
     p.output = std::string(dir) + "/out_" + std::to_string(s) + ".h5";
     run_measure(p, sub);
     MPI_Comm_free(&sub);

@@ -86,6 +86,7 @@ class RankConsistency : public ::testing::Test {
     p.mas = mas;
     p.interlace = interlace;
     p.quiet = true;
+    p.cache_dir = "none";  // every rank count must compute the triangle geometry itself
     p.shot_noise = ShotNoiseMode::Poisson;
     return p;
   }

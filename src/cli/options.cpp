@@ -156,7 +156,9 @@ const OptionTable<MeasureParams> kMeasureOptions = {
      [](MeasureParams& p, const std::string& v) { p.precision = parse_precision(v); }},
     {"threads", "T", "threads per rank (default 0: the cores the rank may use)",
      [](MeasureParams& p, const std::string& v) { p.threads = parse_int(v); }},
-    {"cache-dir", "DIR", "triangle-count cache (default: in the user's cache folder)",
+    {"cache-dir", "DIR",
+     "cache of triangle counts (default: $BISPEC_CACHE_DIR, $XDG_CACHE_HOME/bispec or ~/.cache/bispec;"
+     " none: off)",
      [](MeasureParams& p, const std::string& v) { p.cache_dir = v; }},
     {"memory-budget", "GB", "memory per rank in GB (default 0: no limit)",
      [](MeasureParams& p, const std::string& v) { p.memory_budget_gb = parse_double(v); }},

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <sstream>
 
 #include "bispec/core/collective.hpp"
@@ -12,6 +13,7 @@
 #include "bispec/estimate/triangle_geometry.hpp"
 #include "bispec/io/atomic_output.hpp"
 #include "bispec/io/gadget_hdf5_reader.hpp"
+#include "bispec/io/geometry_cache.hpp"
 #include "bispec/io/input_format.hpp"
 #include "bispec/io/measurement_writer.hpp"
 #include "bispec/io/mesh_hdf5.hpp"
@@ -53,8 +55,9 @@ InputFormat resolve_format(const MeasureParams& params, MPI_Comm comm) {
 
 Measurement run_measure(const MeasureParams& params, MPI_Comm comm) {
   const Log log(comm, params.quiet);
-  int n_ranks = 1;
+  int n_ranks = 1, rank = 0;
   MPI_Comm_size(comm, &n_ranks);
+  MPI_Comm_rank(comm, &rank);
   const double t_start = MPI_Wtime();
   {
     std::ostringstream banner;
@@ -65,7 +68,6 @@ Measurement run_measure(const MeasureParams& params, MPI_Comm comm) {
 
   // SPEC §12 performance options are parsed and recorded, but this version does not act on them yet.
   if (params.threads > 1) log.info("note: --threads is not used yet; each rank runs one thread");
-  if (!params.cache_dir.empty()) log.info("note: --cache-dir is not used yet; triangle counts are recomputed");
   if (params.memory_budget_gb > 0) log.info("note: --memory-budget is not enforced yet");
 
   const InputFormat format = resolve_format(params, comm);
@@ -149,9 +151,17 @@ Measurement run_measure(const MeasureParams& params, MPI_Comm comm) {
   const ShellModes shells = collect_shell_modes(layout, binning);
 
   StageTimer geometry_timer(log, comm, "triangle counts");
-  const TriangleGeometry geometry = compute_triangle_geometry(layout, binning, shells, triangles, comm);
-  geometry_timer.done(std::to_string(triangles.size()) + " triangle bins, " + std::to_string(4 * binning.n_bispec) +
-                      " unit-shell FFTs");
+  const std::string cache_dir = resolve_cache_dir(params.cache_dir);
+  const std::string cache_file = cache_dir.empty() ? "" : geometry_cache_file(cache_dir, binning, triangles);
+  std::optional<TriangleGeometry> cached;
+  if (!cache_file.empty()) cached = load_geometry(cache_file, binning, triangles, log, comm);
+  const TriangleGeometry geometry =
+      cached ? *cached : compute_triangle_geometry(layout, binning, shells, triangles, comm);
+  if (!cached && !cache_file.empty() && rank == 0) store_geometry(cache_file, binning, triangles, geometry, log);
+  geometry_timer.done(std::to_string(triangles.size()) + " triangle bins, " +
+                      (cached ? "from the cache " + cache_file
+                              : std::to_string(4 * binning.n_bispec) + " unit-shell FFTs" +
+                                    (cache_file.empty() ? "" : ", cached in " + cache_file)));
 
   StageTimer bispectrum_timer(log, comm, "bispectrum");
   const std::vector<double> sums =
@@ -171,8 +181,6 @@ Measurement run_measure(const MeasureParams& params, MPI_Comm comm) {
   m.bispectrum = assemble_bispectrum(triangles, binning, geometry, sums, power, shot);
 
   StageTimer write_timer(log, comm, "write");
-  int rank = 0;
-  MPI_Comm_rank(comm, &rank);
   collective_try(comm, [&] {
     if (rank != 0) return;
     // Refuse before writing anything, so that a refused text file cannot leave a new HDF5 file behind.

@@ -4,6 +4,8 @@
 # Open MPI's mpirun adds its own multi-line notice when a rank exits non-zero; what is tested here is
 # the program's output, so that notice is switched off (`mpirun -q` does the same by hand).
 export OMPI_MCA_orte_execute_quiet=1
+# Triangle-count caches go to the test's own folder, never to the user's cache.
+export BISPEC_CACHE_DIR="$work/cache"
 
 # Names and checksums of everything in the run directory, hidden files included.
 directory_state() { find . -type f -exec md5sum {} + | sort -k 2; }
