@@ -29,14 +29,19 @@ std::string make_shared_dir() {
   return dir;
 }
 
-void expect_identical_geometry(const Measurement& a, const Measurement& b) {
+// Geometry from the cache is bit-identical; B also is on the same communicator, and equal to
+// round-off (`b_tolerance`, relative) on another rank count.
+void expect_identical_geometry(const Measurement& a, const Measurement& b, double b_tolerance = 0) {
   ASSERT_EQ(a.bispectrum.size(), b.bispectrum.size());
   for (std::size_t t = 0; t < a.bispectrum.size(); ++t) {
     EXPECT_EQ(a.bispectrum.ntri[t], b.bispectrum.ntri[t]);
     EXPECT_DOUBLE_EQ(a.bispectrum.k1_eff[t], b.bispectrum.k1_eff[t]);
     EXPECT_DOUBLE_EQ(a.bispectrum.k3_eff[t], b.bispectrum.k3_eff[t]);
     EXPECT_DOUBLE_EQ(a.bispectrum.cos12_eff[t], b.bispectrum.cos12_eff[t]);
-    EXPECT_DOUBLE_EQ(a.bispectrum.B[t], b.bispectrum.B[t]);
+    if (b_tolerance == 0)
+      EXPECT_DOUBLE_EQ(a.bispectrum.B[t], b.bispectrum.B[t]);
+    else
+      EXPECT_NEAR(a.bispectrum.B[t] / b.bispectrum.B[t], 1.0, b_tolerance);
   }
 }
 
@@ -72,7 +77,7 @@ TEST(GeometryCache, WrittenReusedAndReplacedWhenDamaged) {
   MPI_Comm single = MPI_COMM_NULL;
   MPI_Comm_split(MPI_COMM_WORLD, rank == 0 ? 0 : MPI_UNDEFINED, 0, &single);
   if (single != MPI_COMM_NULL) {
-    expect_identical_geometry(first, run_measure(p, single));
+    expect_identical_geometry(first, run_measure(p, single), 1e-6);
     MPI_Comm_free(&single);
   }
 

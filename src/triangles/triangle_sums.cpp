@@ -10,6 +10,8 @@ namespace {
 // Elements per cache block: the product buffer plus one block of each field stays in L1/L2 while
 // every triangle that shares a pair (i, j) reuses it.
 constexpr std::size_t kBlock = 2048;
+// Elements per partial sum in the fields' own precision (16 SIMD lanes x 16 terms each).
+constexpr std::size_t kChunk = 256;
 
 struct PairGroup {
   int i, j;
@@ -34,6 +36,38 @@ std::vector<PairGroup> group_by_pair(const std::vector<Triangle>& triangles) {
 }
 }  // namespace
 
+// Σ_x p[x] c_m[x] for M third fields at once: p is loaded once per M multiply-adds. Partial sums
+// run in T over chunks short enough that their rounding stays at the level of the shell fields'
+// own, and are then added in double.
+template <class T, int M>
+void dot_block(const T* p, const T* const* c, std::size_t count, double* out) {
+  for (std::size_t chunk = 0; chunk < count; chunk += kChunk) {
+    const std::size_t end = std::min(count, chunk + kChunk);
+    T partial[M] = {};
+    if constexpr (M == 4) {
+      T s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+      const T *c0 = c[0], *c1 = c[1], *c2 = c[2], *c3 = c[3];
+#pragma omp simd reduction(+ : s0, s1, s2, s3)
+      for (std::size_t x = chunk; x < end; ++x) {
+        s0 += p[x] * c0[x];
+        s1 += p[x] * c1[x];
+        s2 += p[x] * c2[x];
+        s3 += p[x] * c3[x];
+      }
+      partial[0] = s0, partial[1] = s1, partial[2] = s2, partial[3] = s3;
+    } else {
+      for (int m = 0; m < M; ++m) {
+        T s = 0;
+        const T* cm = c[m];
+#pragma omp simd reduction(+ : s)
+        for (std::size_t x = chunk; x < end; ++x) s += p[x] * cm[x];
+        partial[m] = s;
+      }
+    }
+    for (int m = 0; m < M; ++m) out[m] += static_cast<double>(partial[m]);
+  }
+}
+
 template <class T>
 std::vector<double> triangle_sums(const std::vector<const T*>& a, const std::vector<const T*>& b,
                                   const std::vector<const T*>& c, std::size_t length,
@@ -48,12 +82,19 @@ std::vector<double> triangle_sums(const std::vector<const T*>& a, const std::vec
       const T* bj = b[static_cast<std::size_t>(g.j)] + start;
 #pragma omp simd
       for (std::size_t x = 0; x < count; ++x) product[x] = ai[x] * bj[x];
-      for (std::size_t k = 0; k < g.l.size(); ++k) {
-        const T* cl = c[static_cast<std::size_t>(g.l[k])] + start;
-        double s = 0.0;
-#pragma omp simd reduction(+ : s)
-        for (std::size_t x = 0; x < count; ++x) s += static_cast<double>(product[x]) * static_cast<double>(cl[x]);
-        sums[g.t[k]] += s;
+      std::size_t k = 0;
+      for (; k + 4 <= g.l.size(); k += 4) {
+        const T* third[4];
+        double block[4] = {0, 0, 0, 0};
+        for (int m = 0; m < 4; ++m) third[m] = c[static_cast<std::size_t>(g.l[k + m])] + start;
+        dot_block<T, 4>(product, third, count, block);
+        for (int m = 0; m < 4; ++m) sums[g.t[k + m]] += block[m];
+      }
+      for (; k < g.l.size(); ++k) {
+        const T* third = c[static_cast<std::size_t>(g.l[k])] + start;
+        double block = 0;
+        dot_block<T, 1>(product, &third, count, &block);
+        sums[g.t[k]] += block;
       }
     }
   }
