@@ -11,6 +11,7 @@
 #include "bispec/core/error.hpp"
 #include "bispec/example/demo_snapshot.hpp"
 #include "bispec/pipeline/measure.hpp"
+#include "bispec/theory/run_theory.hpp"
 #include "bispec/version.hpp"
 
 namespace bispec {
@@ -84,6 +85,35 @@ int example_command(const Args& args, MPI_Comm comm) {
   return 0;
 }
 
+std::string theory_usage() {
+  std::string text =
+      "Usage: [mpirun -np R] bispec theory ACTION [options]\n"
+      "\n"
+      "Tree-level perturbation theory for the paper's cosmology (SPEC §8, §10, §11): linear P with EH98\n"
+      "(or a CAMB transfer file), B0 (local fNL), B112 (gravity), and the SC01 fitting formula. Actions:\n"
+      "\n"
+      "  summary      print D, f, sigma8 (at z), k_nl and the cosmology as `name: value` lines\n"
+      "  power        table `k P_lin P_nowiggle` at nk log-spaced k\n"
+      "  bispectrum   table `k1 k2 k3 B0 B112 B_tree B_sc01` (with --from: `i1 i2 i3` first)\n";
+  for (const TheoryAction action : {TheoryAction::summary, TheoryAction::power, TheoryAction::bispectrum})
+    text += std::string("\nbispec theory ") + to_string(action) + " options:\n" + theory_options_help(action);
+  return text;
+}
+
+int theory_command(const Args& args, MPI_Comm comm) {
+  if (asks_for_help(args)) {
+    print_on_root(comm, theory_usage());
+    return 0;
+  }
+  TheoryParams params;
+  collective_try(comm, [&] {
+    params = parse_theory_args(args);
+    params.validate();
+  });
+  run_theory(params, comm);
+  return 0;
+}
+
 struct Subcommand {
   const char* name;
   const char* summary;
@@ -91,10 +121,11 @@ struct Subcommand {
   int (*run)(const Args& args, MPI_Comm comm);
 };
 
-// Later subcommands (ics, suite, combine, theory; SPEC §8-§11) are added here.
+// Later subcommands (ics, suite, combine; SPEC §8-§9) are added here.
 const Subcommand kSubcommands[] = {
     {"measure", "P(k) and B(k1,k2,k3) of a snapshot or mesh", measure_usage, measure_command},
     {"example", "write the built-in demonstration snapshot", example_usage, example_command},
+    {"theory", "tree-level predictions: summary, power, bispectrum", theory_usage, theory_command},
 };
 
 const Subcommand& find_subcommand(const std::string& name) {

@@ -7,6 +7,7 @@
 
 #include "bispec/core/measure_params.hpp"
 #include "bispec/example/demo_snapshot.hpp"
+#include "bispec/theory/theory_params.hpp"
 
 namespace bispec {
 
@@ -45,5 +46,11 @@ struct ExampleParams {
 };
 ExampleParams parse_example_args(const std::vector<std::string>& args);
 std::string example_options_help();
+
+// `bispec theory ACTION [options]` (SPEC §11): ARGS starts with the action (summary, power,
+// bispectrum); each action has its own option table (an option another action takes is unknown
+// here), same flag and INI rules as measure, INI section [theory]. Ranges are left to validate().
+TheoryParams parse_theory_args(const std::vector<std::string>& args);
+std::string theory_options_help(TheoryAction action);
 
 }  // namespace bispec

@@ -1,0 +1,63 @@
+#pragma once
+// Tree-level matter bispectrum with local primordial non-Gaussianity (paper §2, SPEC §8, §11), and the
+// Scoccimarro & Couchman (2001, MNRAS 325, 1312; "SC01") fitting formula for Gaussian initial
+// conditions. Triangles are given by their sides; k in h/Mpc, B in (Mpc/h)⁶.
+#include "bispec/theory/linear_power.hpp"
+
+namespace bispec {
+
+struct TriangleSides {
+  double k1 = 0, k2 = 0, k3 = 0;
+};
+
+// cos θ12 = (k3² − k1² − k2²)/(2 k1 k2), the angle between k1 and k2 with k1 + k2 + k3 = 0 (SPEC §4).
+// Sides that do not close by more than 1e-6 relative throw bispec::Error; round-off is clamped.
+double cos_theta12(const TriangleSides& t);
+
+// The second-order PT kernel, F2 = 5/7 + (μ/2)(k1/k2 + k2/k1) + (2/7) μ² (e.g. Bernardeau et al. 2002).
+double kernel_f2(double k1, double k2, double mu);
+
+// SC01 eqs. 9–13 (§3) with their original coefficients a1..a6 = 0.25, 3.5, 2, 1, 2, −0.2:
+//   a = [1 + σ8(z)^{a6} √(0.7 Q3(n)) (q a1)^{n+a2}] / [1 + (q a1)^{n+a2}],
+//   b = [1 + 0.2 a3 (n+3) q^{n+3}] / [1 + q^{n+3.5}],
+//   c = [1 + 4.5 a4 / (1.5 + (n+3)⁴) (q a5)^{n+3}] / [1 + (q a5)^{n+3.5}],
+// with Q3(n) = (4 − 2ⁿ)/(1 + 2^{n+1}), q = k/k_nl, n the no-wiggle slope at k (SPEC §11).
+struct Sc01Coefficients {
+  double a = 1, b = 1, c = 1;
+};
+Sc01Coefficients sc01_coefficients(double n, double q, double sigma8_z);
+
+// SC01 §3: F2_eff = (5/7) a1 a2 + (μ/2)(k1/k2 + k2/k1) b1 b2 + (2/7) μ² c1 c2.
+double kernel_f2_sc01(double k1, double k2, double mu, const Sc01Coefficients& c1,
+                      const Sc01Coefficients& c2);
+
+struct TreeLevelBispectrum {
+  double B0 = 0;      // primordial, paper eq. B0 with eq. Blc
+  double B112 = 0;    // gravitational, paper eq. B112I
+  double B_tree = 0;  // B0 + B112
+  double B_sc01 = 0;  // SC01, Gaussian initial conditions (no B0 term)
+};
+
+// Everything that depends on z only once (D, σ8(z), k_nl), for evaluating many triangles.
+class TreeLevelModel {
+ public:
+  TreeLevelModel(const LinearPower& power, double z, double fnl);
+
+  // B0 = M1 M2 M3 · 2 fNL [P_φ1 P_φ2 + 2 perm.] (paper eqs. B0, Blc; SPEC §8).
+  double primordial(const TriangleSides& t) const;
+  // B112^I = 2 F2(k1,k2) P(k1) P(k2) + 2 perm. with the linear P (paper eq. B112I).
+  double gravitational(const TriangleSides& t) const;
+  // 2 F2_eff(k1,k2) P(k1) P(k2) + 2 perm. with F2_eff of SC01 and the linear P with wiggles (SPEC §11).
+  double sc01(const TriangleSides& t) const;
+  TreeLevelBispectrum evaluate(const TriangleSides& t) const;
+
+  double sigma8_z() const { return sigma8_z_; }
+  double k_nl() const { return k_nl_; }
+  Sc01Coefficients coefficients_at(double k) const;
+
+ private:
+  const LinearPower& power_;
+  double z_, fnl_, sigma8_z_, k_nl_;
+};
+
+}  // namespace bispec

@@ -1,0 +1,73 @@
+#include "bispec/theory/theory_params.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include "bispec/core/error.hpp"
+#include "bispec/io/atomic_output.hpp"
+
+namespace bispec {
+
+const char* to_string(TheoryAction action) {
+  switch (action) {
+    case TheoryAction::summary:
+      return "summary";
+    case TheoryAction::power:
+      return "power";
+    case TheoryAction::bispectrum:
+      return "bispectrum";
+  }
+  return "?";
+}
+
+TheoryAction parse_theory_action(const std::string& name) {
+  for (const TheoryAction action : {TheoryAction::summary, TheoryAction::power, TheoryAction::bispectrum})
+    if (name == to_string(action)) return action;
+  throw Error(name,
+              "unknown theory action; known actions: summary, power, bispectrum (see bispec theory --help)");
+}
+
+namespace {
+
+bool same_file(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  return std::filesystem::equivalent(a, b, ec) && !ec;
+}
+
+}  // namespace
+
+void TheoryParams::validate() const {
+  if (one_loop)
+    throw Error("--one-loop", "not implemented yet: `bispec theory` gives tree level only (issue 5)");
+  if (z && !(std::isfinite(*z) && *z > -1)) throw Error("--z", "must be > -1");
+  if (!z && from.empty()) throw Error("--z", "is required (the redshift of the prediction)");
+  cosmology.validate();
+
+  if (action == TheoryAction::power) {
+    if (!kmin) throw Error("--kmin", "is required");
+    if (!kmax) throw Error("--kmax", "is required");
+    if (!nk) throw Error("--nk", "is required");
+    if (!(*kmin > 0)) throw Error("--kmin", "must be > 0");
+    if (!(*kmax > *kmin)) throw Error("--kmax", "must be > --kmin");
+    if (*nk < 2) throw Error("--nk", "must be >= 2");
+  }
+  if (action == TheoryAction::bispectrum) {
+    if (triangles.empty() == from.empty())
+      throw Error("--triangles", "give exactly one of --triangles TRI.txt and --from MEAS.h5");
+  }
+  if (action != TheoryAction::summary) {
+    if (output.empty()) throw Error("--output", "is required");
+    const std::filesystem::path path(output);
+    if (path.extension() == ".h5" || path.extension() == ".hdf5")
+      throw Error(output, "HDF5 output is not implemented yet; use a text file name (e.g. T.txt)");
+    for (const std::string& input : {from, triangles, transfer})
+      if (!input.empty() && same_file(output, input))
+        throw Error(output, "is also an input of this run; choose another --output");
+    const auto folder = path.parent_path();
+    if (!folder.empty() && !std::filesystem::is_directory(folder))
+      throw Error(output, "the output folder " + folder.string() + " does not exist");
+    ensure_can_write(output, overwrite);
+  }
+}
+
+}  // namespace bispec

@@ -1,0 +1,104 @@
+#include "bispec/theory/tree_level.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "bispec/core/error.hpp"
+
+namespace bispec {
+
+namespace {
+
+// cos of the angle between the vectors a and b of a closed triangle a + b + c = 0 with sides ka, kb, kc.
+double cos_between(double ka, double kb, double kc) { return cos_theta12({ka, kb, kc}); }
+
+}  // namespace
+
+double cos_theta12(const TriangleSides& t) {
+  if (!(t.k1 > 0) || !(t.k2 > 0) || !(t.k3 > 0) || !std::isfinite(t.k1 + t.k2 + t.k3)) {
+    std::ostringstream what;
+    what << "triangle sides must be finite and > 0, got " << t.k1 << " " << t.k2 << " " << t.k3;
+    throw Error(what.str());
+  }
+  const double mu = (t.k3 * t.k3 - t.k1 * t.k1 - t.k2 * t.k2) / (2.0 * t.k1 * t.k2);
+  if (std::abs(mu) > 1.0 + 1e-6) {
+    std::ostringstream what;
+    what << "sides " << t.k1 << " " << t.k2 << " " << t.k3 << " do not close a triangle";
+    throw Error(what.str());
+  }
+  return std::clamp(mu, -1.0, 1.0);
+}
+
+double kernel_f2(double k1, double k2, double mu) {
+  return 5.0 / 7.0 + 0.5 * mu * (k1 / k2 + k2 / k1) + 2.0 / 7.0 * mu * mu;
+}
+
+Sc01Coefficients sc01_coefficients(double n, double q, double sigma8_z) {
+  // SC01's original fit (eqs. 9–13), not the Gil-Marín et al. (2012) refit.
+  constexpr double a1 = 0.25, a2 = 3.5, a3 = 2.0, a4 = 1.0, a5 = 2.0, a6 = -0.2;
+  // Q3 < 0 only for n > 2, far steeper than any CDM spectrum; the clamp keeps the root real.
+  const double Q3 = std::max(0.0, (4.0 - std::pow(2.0, n)) / (1.0 + std::pow(2.0, n + 1.0)));
+  Sc01Coefficients c;
+  const double qa = std::pow(q * a1, n + a2);
+  c.a = (1.0 + std::pow(sigma8_z, a6) * std::sqrt(0.7 * Q3) * qa) / (1.0 + qa);
+  c.b = (1.0 + 0.2 * a3 * (n + 3.0) * std::pow(q, n + 3.0)) / (1.0 + std::pow(q, n + 3.5));
+  const double qc = q * a5;
+  c.c =
+      (1.0 + 4.5 * a4 / (1.5 + std::pow(n + 3.0, 4)) * std::pow(qc, n + 3.0)) / (1.0 + std::pow(qc, n + 3.5));
+  return c;
+}
+
+double kernel_f2_sc01(double k1, double k2, double mu, const Sc01Coefficients& c1,
+                      const Sc01Coefficients& c2) {
+  return 5.0 / 7.0 * c1.a * c2.a + 0.5 * mu * (k1 / k2 + k2 / k1) * c1.b * c2.b +
+         2.0 / 7.0 * mu * mu * c1.c * c2.c;
+}
+
+TreeLevelModel::TreeLevelModel(const LinearPower& power, double z, double fnl)
+    : power_(power), z_(z), fnl_(fnl) {
+  const Background& background = power.background();
+  // SPEC §11: σ8(z) = σ8 D(z)/D(0).
+  sigma8_z_ = power.sigma8(0.0) * background.growth_factor(z) / background.growth_factor(0.0);
+  k_nl_ = power.nonlinear_scale(z);
+}
+
+double TreeLevelModel::primordial(const TriangleSides& t) const {
+  if (fnl_ == 0) return 0.0;
+  const double P1 = power_.primordial_power(t.k1), P2 = power_.primordial_power(t.k2),
+               P3 = power_.primordial_power(t.k3);
+  const double B_phi = 2.0 * fnl_ * (P1 * P2 + P1 * P3 + P2 * P3);  // paper eq. Blc
+  return power_.poisson_factor(t.k1, z_) * power_.poisson_factor(t.k2, z_) * power_.poisson_factor(t.k3, z_) *
+         B_phi;  // paper eq. B0
+}
+
+double TreeLevelModel::gravitational(const TriangleSides& t) const {
+  const double P1 = power_.linear(t.k1, z_), P2 = power_.linear(t.k2, z_), P3 = power_.linear(t.k3, z_);
+  // paper eq. B112I, the three pairs (12), (13), (23).
+  return 2.0 * (kernel_f2(t.k1, t.k2, cos_between(t.k1, t.k2, t.k3)) * P1 * P2 +
+                kernel_f2(t.k1, t.k3, cos_between(t.k1, t.k3, t.k2)) * P1 * P3 +
+                kernel_f2(t.k2, t.k3, cos_between(t.k2, t.k3, t.k1)) * P2 * P3);
+}
+
+Sc01Coefficients TreeLevelModel::coefficients_at(double k) const {
+  return sc01_coefficients(power_.no_wiggle_slope(k), k / k_nl_, sigma8_z_);
+}
+
+double TreeLevelModel::sc01(const TriangleSides& t) const {
+  const double P1 = power_.linear(t.k1, z_), P2 = power_.linear(t.k2, z_), P3 = power_.linear(t.k3, z_);
+  const Sc01Coefficients c1 = coefficients_at(t.k1), c2 = coefficients_at(t.k2), c3 = coefficients_at(t.k3);
+  return 2.0 * (kernel_f2_sc01(t.k1, t.k2, cos_between(t.k1, t.k2, t.k3), c1, c2) * P1 * P2 +
+                kernel_f2_sc01(t.k1, t.k3, cos_between(t.k1, t.k3, t.k2), c1, c3) * P1 * P3 +
+                kernel_f2_sc01(t.k2, t.k3, cos_between(t.k2, t.k3, t.k1), c2, c3) * P2 * P3);
+}
+
+TreeLevelBispectrum TreeLevelModel::evaluate(const TriangleSides& t) const {
+  TreeLevelBispectrum b;
+  b.B0 = primordial(t);
+  b.B112 = gravitational(t);
+  b.B_tree = b.B0 + b.B112;
+  b.B_sc01 = sc01(t);
+  return b;
+}
+
+}  // namespace bispec
