@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <set>
 
 #include "bispec/core/collective.hpp"
@@ -11,6 +10,7 @@
 #include "bispec/io/hdf5_handle.hpp"
 #include "bispec/io/input_format.hpp"
 #include "broadcast_buffer.hpp"
+#include "particle_share.hpp"
 
 namespace bispec {
 
@@ -23,11 +23,7 @@ constexpr double kpc_box_threshold = 20000;
 
 std::string type_group(int ptype) { return "PartType" + std::to_string(ptype); }
 
-std::string type_list(const std::vector<int>& ptypes) {
-  std::string list;
-  for (const int t : ptypes) list += (list.empty() ? "" : ", ") + std::to_string(t);
-  return list;
-}
+using detail::type_list;
 
 bool nearly_equal(double a, double b, double relative) {
   return std::abs(a - b) <= relative * std::max({std::abs(a), std::abs(b), 1.0});
@@ -242,20 +238,6 @@ void read_rows(hid_t file, const std::string& name, std::uint64_t first_row, std
                           std::to_string(first_row + rows) + " of dataset " + name);
 }
 
-double wrap_periodic(double x, double box, bool& wrapped) {
-  if (x >= 0 && x < box) return x;
-  wrapped = true;
-  double w = std::fmod(x, box);
-  if (w < 0) w += box;
-  return w < box ? w : 0.0;  // -tiny + box rounds to box
-}
-
-// First particle of rank `rank`'s share when `n` particles are split over `size` ranks.
-std::uint64_t share_begin(std::uint64_t n, int rank, int size) {
-  const auto r = static_cast<std::uint64_t>(rank), s = static_cast<std::uint64_t>(size);
-  return n / s * r + std::min(r, n % s);
-}
-
 struct LocalRead {
   ParticleSet particles;
   std::uint64_t n_wrapped = 0;
@@ -264,8 +246,8 @@ struct LocalRead {
 LocalRead read_share(const SnapshotLayout& layout, const ParticleReadOptions& options, bool per_particle_mass,
                      int rank, int size) {
   const SnapshotInfo& info = layout.info;
-  const std::uint64_t begin = share_begin(info.n_total, rank, size),
-                      end = share_begin(info.n_total, rank + 1, size);
+  const std::uint64_t begin = detail::share_begin(info.n_total, rank, size),
+                      end = detail::share_begin(info.n_total, rank + 1, size);
   LocalRead local;
   ParticleSet& particles = local.particles;
   particles.pos.resize(3 * static_cast<std::size_t>(end - begin));
@@ -292,7 +274,7 @@ LocalRead read_share(const SnapshotLayout& layout, const ParticleReadOptions& op
           if (!std::isfinite(x))
             throw Error(path, "non-finite coordinate in " + group + "/Coordinates row " +
                                   std::to_string(first_row + i));
-          x = wrap_periodic(x * info.length_to_mpc, info.box, wrapped);
+          x = detail::wrap_periodic(x * info.length_to_mpc, info.box, wrapped);
         }
         local.n_wrapped += wrapped ? 1 : 0;
       }
@@ -365,32 +347,7 @@ ParticleInput read_gadget_hdf5(const std::string& path, const ParticleReadOption
   collective_try(comm, [&] { local = read_share(layout, options, per_particle_mass, rank, size); });
 
   ParticleInput input{layout.info, std::move(local.particles)};
-  SnapshotInfo& info = input.info;
-  MPI_Allreduce(&local.n_wrapped, &info.n_wrapped, 1, MPI_UINT64_T, MPI_SUM, comm);
-
-  info.n_effective = static_cast<double>(info.n_total);
-  if (per_particle_mass) {
-    auto& mass = input.particles.mass;
-    double sums[2] = {0, 0}, global_sums[2] = {0, 0};
-    double extremes[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
-    for (const double m : mass) {
-      sums[0] += m;
-      sums[1] += m * m;
-      extremes[0] = std::min(extremes[0], m);
-      extremes[1] = std::min(extremes[1], -m);
-    }
-    double global_extremes[2] = {0, 0};
-    MPI_Allreduce(sums, global_sums, 2, MPI_DOUBLE, MPI_SUM, comm);
-    MPI_Allreduce(extremes, global_extremes, 2, MPI_DOUBLE, MPI_MIN, comm);
-    // Every rank holds the same reductions, so this throws everywhere or nowhere.
-    if (!(global_sums[0] > 0)) throw Error(path, "total particle mass is zero");
-    if (global_extremes[0] == -global_extremes[1]) {
-      mass.clear();
-      mass.shrink_to_fit();
-    } else {
-      info.n_effective = global_sums[0] * global_sums[0] / global_sums[1];
-    }
-  }
+  detail::finish_particle_input(input, per_particle_mass, local.n_wrapped, path, comm);
   return input;
 }
 

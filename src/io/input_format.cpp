@@ -126,9 +126,13 @@ InputFormat detect_format(const std::string& path, const std::string& dataset) {
   h5::silence_error_printing();
   std::string file_path = path;
   if (!h5::file_exists(path)) {
-    const auto first = find_first_piece(path);
-    if (!first) throw Error(path, "no such file");
-    file_path = *first;
+    if (const auto first = find_first_piece(path)) {
+      file_path = *first;
+    } else if (h5::file_exists(path + ".0")) {
+      file_path = path + ".0";  // the stem of a Gadget binary snapshot: pieces have no extension (SPEC §6)
+    } else {
+      throw Error(path, "no such file");
+    }
   }
   if (H5Fis_hdf5(file_path.c_str()) > 0) {
     const h5::Id file = h5::open_file(file_path);

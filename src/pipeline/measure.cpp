@@ -12,11 +12,11 @@
 #include "bispec/estimate/power_spectrum.hpp"
 #include "bispec/estimate/triangle_geometry.hpp"
 #include "bispec/io/atomic_output.hpp"
-#include "bispec/io/gadget_hdf5_reader.hpp"
 #include "bispec/io/geometry_cache.hpp"
 #include "bispec/io/input_format.hpp"
 #include "bispec/io/measurement_writer.hpp"
 #include "bispec/io/mesh_hdf5.hpp"
+#include "bispec/io/particle_reader.hpp"
 #include "bispec/pipeline/density_field.hpp"
 #include "bispec/shells/shell_modes.hpp"
 #include "bispec/version.hpp"
@@ -46,8 +46,6 @@ ShotNoise choose_shot_noise(ShotNoiseMode mode, bool particles, bool lattice, do
 InputFormat resolve_format(const MeasureParams& params, MPI_Comm comm) {
   InputFormat format = params.format;
   if (format == InputFormat::Auto) collective_try(comm, [&] { format = detect_format(params.input); });
-  if (format == InputFormat::Gadget)
-    throw Error(params.input, "Gadget binary snapshots are not supported yet; convert to HDF5 or use a mesh");
   return format;
 }
 
@@ -106,7 +104,7 @@ Measurement run_measure(const MeasureParams& params, MPI_Comm comm) {
       options.length_unit = params.length_unit;
       options.box_override = params.box;
       options.ptypes = params.ptypes;
-      particles = read_gadget_hdf5(params.input, options, comm);
+      particles = read_particles(format, params.input, options, comm);
       const SnapshotInfo& info = particles.info;
       box = info.box;
       lattice = info.lattice_ics;

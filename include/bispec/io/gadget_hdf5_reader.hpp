@@ -4,23 +4,11 @@
 #include <mpi.h>
 
 #include <string>
-#include <vector>
 
 #include "bispec/core/measure_params.hpp"
 #include "bispec/io/particles.hpp"
 
 namespace bispec {
-
-struct ParticleReadOptions {
-  LengthUnit length_unit = LengthUnit::Auto;  // SPEC §6
-  double box_override = 0;                    // Mpc/h; > 0 replaces Header/BoxSize
-  std::vector<int> ptypes = {1};              // Gadget particle types read
-};
-
-struct ParticleInput {
-  SnapshotInfo info;      // identical on every rank
-  ParticleSet particles;  // this rank's share, Mpc/h, wrapped into [0, box)
-};
 
 // Collective over `comm`. The global particle sequence is, for each selected type in the order
 // given, that type's particles of piece 0, 1, ...; rank r of R receives the r-th of R contiguous,

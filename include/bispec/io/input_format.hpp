@@ -10,14 +10,16 @@ namespace bispec {
 
 // GadgetHdf5: HDF5 with a group `Header`. MeshHdf5: HDF5 holding `dataset` (when given) or some
 // 3-D dataset. Gadget: a binary file opening with a Fortran record marker of 256 (the header
-// block) or 8 (a SnapFormat 2 label block), in either byte order. A stem of a multi-file HDF5
-// snapshot is detected through its first piece. Throws Error(path, ...) for anything else.
+// block) or 8 (a SnapFormat 2 label block), in either byte order. A stem of a multi-file
+// snapshot is detected through its first piece (STEM.0.hdf5, or STEM.0 for Gadget binary).
+// Throws Error(path, ...) for anything else.
 InputFormat detect_format(const std::string& path, const std::string& dataset = "");
 
-// Every piece of the HDF5 snapshot `path` names, in order. `path` may be one piece
-// (`snap_005.3.hdf5`, or `snap_005.3` without extension) or the stem (`snap_005`, meaning
-// `snap_005.hdf5` or `snap_005.0.hdf5` ...); Header/NumFilesPerSnapshot of the piece found says
-// how many there are. Throws Error naming the missing piece, or `path` if nothing is found.
+// Every piece of the HDF5 snapshot `path` names, in order (for Gadget binary snapshots see
+// resolve_gadget_binary_pieces). `path` may be one piece (`snap_005.3.hdf5`, or `snap_005.3`
+// without extension) or the stem (`snap_005`, meaning `snap_005.hdf5` or `snap_005.0.hdf5` ...);
+// Header/NumFilesPerSnapshot of the piece found says how many there are. Throws Error naming the
+// missing piece, or `path` if nothing is found.
 std::vector<std::string> resolve_snapshot_pieces(const std::string& path);
 
 }  // namespace bispec

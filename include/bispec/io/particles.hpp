@@ -1,10 +1,12 @@
 #pragma once
-// What a particle reader hands the pipeline: this rank's share of the particles, in Mpc/h, and the
-// snapshot's metadata (the same on every rank).
+// What every particle reader takes (the options) and hands the pipeline: this rank's share of the
+// particles, in Mpc/h, and the snapshot's metadata (the same on every rank).
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "bispec/core/measure_params.hpp"
 
 namespace bispec {
 
@@ -27,6 +29,17 @@ struct ParticleSet {
   std::vector<double> pos;     // x0 y0 z0 x1 y1 z1 ... in Mpc/h, wrapped into [0, box)
   std::vector<double> mass;    // empty: all particles weigh the same
   std::size_t size() const { return pos.size() / 3; }
+};
+
+struct ParticleReadOptions {
+  LengthUnit length_unit = LengthUnit::Auto;  // SPEC §6
+  double box_override = 0;                    // Mpc/h; > 0 replaces Header/BoxSize
+  std::vector<int> ptypes = {1};              // Gadget particle types read
+};
+
+struct ParticleInput {
+  SnapshotInfo info;      // identical on every rank
+  ParticleSet particles;  // this rank's share, Mpc/h, wrapped into [0, box)
 };
 
 }  // namespace bispec

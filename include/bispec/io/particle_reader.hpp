@@ -1,0 +1,17 @@
+#pragma once
+// The particle snapshot readers behind one call, chosen by format (SPEC §6).
+#include <mpi.h>
+
+#include <string>
+
+#include "bispec/core/measure_params.hpp"
+#include "bispec/io/particles.hpp"
+
+namespace bispec {
+
+// Collective. GadgetHdf5 → read_gadget_hdf5, Gadget → read_gadget_binary; any other format (a mesh,
+// or Auto, which the caller resolves first) throws Error(path, ...) naming the particle formats.
+ParticleInput read_particles(InputFormat format, const std::string& path, const ParticleReadOptions& options,
+                             MPI_Comm comm);
+
+}  // namespace bispec

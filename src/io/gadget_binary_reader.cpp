@@ -1,0 +1,286 @@
+#include "bispec/io/gadget_binary_reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <set>
+
+#include "bispec/core/collective.hpp"
+#include "bispec/core/error.hpp"
+#include "bispec/io/gadget_binary_layout.hpp"
+#include "bispec/io/gadget_hdf5_reader.hpp"
+#include "broadcast_buffer.hpp"
+#include "byte_order.hpp"
+#include "particle_share.hpp"
+
+namespace bispec {
+
+namespace {
+
+using detail::type_list;
+
+// Particles converted per read, so a rank's staging buffer stays small whatever its share.
+constexpr std::uint64_t particles_per_chunk = 1 << 18;
+
+bool nearly_equal(double a, double b, double relative) {
+  return std::abs(a - b) <= relative * std::max({std::abs(a), std::abs(b), 1.0});
+}
+
+// Where one piece's data lies, as every rank needs it.
+struct PieceAccess {
+  std::uint64_t pos_offset = 0;
+  std::uint64_t mass_offset = 0;
+  std::int32_t pos_value_bytes = 4;
+  std::int32_t mass_value_bytes = 4;
+  std::int32_t swap = 0;
+};
+
+// One selected type in one piece: its particles are rows [pos_first, pos_first + count) of the
+// POS block and, when table_mass is 0, rows [mass_first, ...) of the MASS block.
+struct Segment {
+  std::uint64_t count = 0;
+  std::uint64_t pos_first = 0;
+  std::uint64_t mass_first = 0;
+  double table_mass = 0;
+};
+
+struct SnapshotLayout {
+  SnapshotInfo info;
+  std::vector<PieceAccess> pieces;
+  std::vector<Segment> segments;  // selected type (outer) × piece (inner)
+};
+
+void check_options(const std::string& path, const ParticleReadOptions& options) {
+  if (options.ptypes.empty()) throw Error(path, "no particle types selected");
+  if (std::set<int>(options.ptypes.begin(), options.ptypes.end()).size() != options.ptypes.size())
+    throw Error(path, "particle type selected twice (" + type_list(options.ptypes) + ")");
+  for (const int t : options.ptypes)
+    if (t < 0 || t >= gadget_binary_types)
+      throw Error(path,
+                  "no particle type " + std::to_string(t) + " in a Gadget binary file (types are 0..5)");
+  if (!(options.box_override >= 0) || !std::isfinite(options.box_override))
+    throw Error(path, "box override must be a positive length");
+}
+
+// Root only: every piece scanned, checked, and checked against the first.
+SnapshotLayout read_layout(const std::string& path, const ParticleReadOptions& options) {
+  check_options(path, options);
+  SnapshotLayout layout;
+  SnapshotInfo& info = layout.info;
+  info.path = path;
+  info.files = resolve_gadget_binary_pieces(path);
+  const std::size_t n_pieces = info.files.size(), n_types = options.ptypes.size();
+  layout.segments.resize(n_types * n_pieces);
+
+  GadgetBinaryHeader first;
+  for (std::size_t p = 0; p < n_pieces; ++p) {
+    const std::string& file = info.files[p];
+    const GadgetBinaryPiece piece = scan_gadget_binary_piece(file);
+    const GadgetBinaryHeader& h = piece.header;
+    if (p == 0) {
+      first = h;
+    } else {
+      if (!nearly_equal(h.box, first.box, 1e-9))
+        throw Error(file, "header BoxSize = " + std::to_string(h.box) + " differs from " +
+                              std::to_string(first.box) + " in " + info.files[0]);
+      if (!nearly_equal(h.redshift, first.redshift, 1e-9))
+        throw Error(file, "header redshift = " + std::to_string(h.redshift) + " differs from " +
+                              std::to_string(first.redshift) + " in " + info.files[0]);
+    }
+    if (h.num_files != static_cast<std::int32_t>(n_pieces))
+      throw Error(file, "header num_files = " + std::to_string(h.num_files) + " differs from the " +
+                            std::to_string(n_pieces) + " pieces found");
+    layout.pieces.push_back({piece.pos.offset, piece.mass.offset, piece.pos_value_bytes,
+                             piece.mass_value_bytes, piece.swap ? 1 : 0});
+
+    // Offsets of each type inside the blocks: POS holds every type in type order, MASS only the
+    // types with header mass 0 (Gadget-2 io.c).
+    std::uint64_t pos_first[gadget_binary_types] = {}, mass_first[gadget_binary_types] = {};
+    for (std::size_t t = 1; t < gadget_binary_types; ++t) {
+      const auto previous = static_cast<std::uint64_t>(h.npart[t - 1]);
+      pos_first[t] = pos_first[t - 1] + previous;
+      mass_first[t] = mass_first[t - 1] + (h.mass[t - 1] == 0 ? previous : 0);
+    }
+    for (std::size_t k = 0; k < n_types; ++k) {
+      const auto t = static_cast<std::size_t>(options.ptypes[k]);
+      Segment& segment = layout.segments[k * n_pieces + p];
+      segment = {static_cast<std::uint64_t>(h.npart[t]), pos_first[t], mass_first[t], h.mass[t]};
+      if (segment.count > 0 && segment.table_mass == 0 && piece.mass.bytes == 0)
+        throw Error(file, "header mass[" + std::to_string(t) +
+                              "] = 0 (per-particle masses) but there is no MASS block");
+    }
+  }
+
+  for (std::size_t k = 0; k < n_types; ++k) {
+    const int t = options.ptypes[k];
+    std::uint64_t sum = 0;
+    for (std::size_t p = 0; p < n_pieces; ++p) sum += layout.segments[k * n_pieces + p].count;
+    if (sum != first.total(t))
+      throw Error(info.files[0], "npart[" + std::to_string(t) + "] summed over " + std::to_string(n_pieces) +
+                                     " piece(s) is " + std::to_string(sum) +
+                                     " but the header's npartTotal (+ HighWord) says " +
+                                     std::to_string(first.total(t)));
+    info.n_total += sum;
+  }
+  if (info.n_total == 0) throw Error(path, "no particles of type " + type_list(options.ptypes));
+
+  // No unit in the file: SPEC §6's BoxSize rule, unless --length-unit says otherwise.
+  info.length_to_mpc = length_to_mpc_factor(options.length_unit, 0, first.box);
+  info.box = options.box_override > 0 ? options.box_override : first.box * info.length_to_mpc;
+  info.redshift = first.redshift;
+  return layout;
+}
+
+void pack(const SnapshotLayout& layout, detail::BroadcastBuffer& buffer) {
+  const SnapshotInfo& info = layout.info;
+  buffer.put_string(info.path);
+  buffer.put(static_cast<std::uint64_t>(info.files.size()));
+  for (const auto& f : info.files) buffer.put_string(f);
+  buffer.put(info.box);
+  buffer.put(info.redshift);
+  buffer.put(info.length_to_mpc);
+  buffer.put(info.n_total);
+  buffer.put_vector(layout.pieces);
+  buffer.put_vector(layout.segments);
+}
+
+SnapshotLayout unpack(detail::BroadcastBuffer& buffer) {
+  SnapshotLayout layout;
+  SnapshotInfo& info = layout.info;
+  info.path = buffer.get_string();
+  info.files.resize(static_cast<std::size_t>(buffer.get<std::uint64_t>()));
+  for (auto& f : info.files) f = buffer.get_string();
+  info.box = buffer.get<double>();
+  info.redshift = buffer.get<double>();
+  info.length_to_mpc = buffer.get<double>();
+  info.n_total = buffer.get<std::uint64_t>();
+  layout.pieces = buffer.get_vector<PieceAccess>();
+  layout.segments = buffer.get_vector<Segment>();
+  return layout;
+}
+
+// `count` float or double values at byte `offset` of `path`, converted to double into `out`.
+void read_values(std::ifstream& in, const std::string& path, std::uint64_t offset, std::uint64_t count,
+                 int value_bytes, bool swap, std::vector<unsigned char>& staging, double* out) {
+  const std::uint64_t bytes = count * static_cast<std::uint64_t>(value_bytes);
+  staging.resize(static_cast<std::size_t>(bytes));
+  in.seekg(static_cast<std::streamoff>(offset));
+  if (!in.read(reinterpret_cast<char*>(staging.data()), static_cast<std::streamsize>(bytes)))
+    throw Error(path, "cannot read " + std::to_string(bytes) + " bytes at byte " + std::to_string(offset) +
+                          " (file changed since its header was read?)");
+  const unsigned char* at = staging.data();
+  if (value_bytes == 4) {
+    for (std::uint64_t i = 0; i < count; ++i, at += 4)
+      out[i] = static_cast<double>(detail::load<float>(at, swap));
+  } else {
+    for (std::uint64_t i = 0; i < count; ++i, at += 8) out[i] = detail::load<double>(at, swap);
+  }
+}
+
+struct LocalRead {
+  ParticleSet particles;
+  std::uint64_t n_wrapped = 0;
+};
+
+LocalRead read_share(const SnapshotLayout& layout, const ParticleReadOptions& options, bool per_particle_mass,
+                     int rank, int size) {
+  const SnapshotInfo& info = layout.info;
+  const std::uint64_t begin = detail::share_begin(info.n_total, rank, size),
+                      end = detail::share_begin(info.n_total, rank + 1, size);
+  LocalRead local;
+  ParticleSet& particles = local.particles;
+  particles.pos.resize(3 * static_cast<std::size_t>(end - begin));
+  if (per_particle_mass) particles.mass.resize(static_cast<std::size_t>(end - begin));
+
+  const std::size_t n_pieces = info.files.size();
+  std::vector<unsigned char> staging;
+  std::uint64_t segment_start = 0, filled = 0;
+  for (std::size_t k = 0; k < options.ptypes.size(); ++k) {
+    const int ptype = options.ptypes[k];
+    for (std::size_t p = 0; p < n_pieces; ++p) {
+      const Segment& segment = layout.segments[k * n_pieces + p];
+      const std::uint64_t lo = std::max(begin, segment_start),
+                          hi = std::min(end, segment_start + segment.count);
+      segment_start += segment.count;
+      if (lo >= hi) continue;
+      const std::string& path = info.files[p];
+      const PieceAccess& piece = layout.pieces[p];
+      std::ifstream in(path, std::ios::binary);
+      if (!in) throw Error(path, "cannot open for reading");
+      const std::uint64_t first_row = lo - (segment_start - segment.count);
+      const auto pos_row_bytes = 3 * static_cast<std::uint64_t>(piece.pos_value_bytes);
+      for (std::uint64_t row = first_row; row < first_row + (hi - lo); row += particles_per_chunk) {
+        const std::uint64_t rows = std::min(particles_per_chunk, first_row + (hi - lo) - row);
+        double* pos = particles.pos.data() + 3 * filled;
+        read_values(in, path, piece.pos_offset + (segment.pos_first + row) * pos_row_bytes, 3 * rows,
+                    piece.pos_value_bytes, piece.swap != 0, staging, pos);
+        for (std::uint64_t i = 0; i < rows; ++i) {
+          bool wrapped = false;
+          for (std::uint64_t d = 0; d < 3; ++d) {
+            double& x = pos[3 * i + d];
+            if (!std::isfinite(x))
+              throw Error(path, "non-finite coordinate of type " + std::to_string(ptype) + " particle " +
+                                    std::to_string(row + i) + " in the POS block");
+            x = detail::wrap_periodic(x * info.length_to_mpc, info.box, wrapped);
+          }
+          local.n_wrapped += wrapped ? 1 : 0;
+        }
+        if (per_particle_mass) {
+          double* mass = particles.mass.data() + filled;
+          if (segment.table_mass > 0) {
+            std::fill(mass, mass + rows, segment.table_mass);
+          } else {
+            const auto mass_bytes = static_cast<std::uint64_t>(piece.mass_value_bytes);
+            read_values(in, path, piece.mass_offset + (segment.mass_first + row) * mass_bytes, rows,
+                        piece.mass_value_bytes, piece.swap != 0, staging, mass);
+            for (std::uint64_t i = 0; i < rows; ++i)
+              if (!std::isfinite(mass[i]) || mass[i] < 0)
+                throw Error(path, "negative or non-finite mass of type " + std::to_string(ptype) +
+                                      " particle " + std::to_string(row + i) + " in the MASS block");
+          }
+        }
+        filled += rows;
+      }
+    }
+  }
+  return local;
+}
+
+// Equal masses known from the header alone: every selected (type, piece) with particles has the
+// same non-zero mass table entry.
+bool uniform_table_mass(const SnapshotLayout& layout) {
+  double common = -1;
+  for (const Segment& segment : layout.segments) {
+    if (segment.count == 0) continue;
+    if (segment.table_mass == 0) return false;
+    if (common < 0) common = segment.table_mass;
+    if (segment.table_mass != common) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+ParticleInput read_gadget_binary(const std::string& path, const ParticleReadOptions& options, MPI_Comm comm) {
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+
+  detail::BroadcastBuffer buffer;
+  collective_try(comm, [&] {
+    if (rank == 0) pack(read_layout(path, options), buffer);
+  });
+  buffer.broadcast(0, comm);
+  const SnapshotLayout layout = unpack(buffer);
+
+  const bool per_particle_mass = !uniform_table_mass(layout);
+  LocalRead local;
+  collective_try(comm, [&] { local = read_share(layout, options, per_particle_mass, rank, size); });
+
+  ParticleInput input{layout.info, std::move(local.particles)};
+  detail::finish_particle_input(input, per_particle_mass, local.n_wrapped, path, comm);
+  return input;
+}
+
+}  // namespace bispec

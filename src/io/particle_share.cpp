@@ -1,0 +1,59 @@
+#include "particle_share.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "bispec/core/error.hpp"
+
+namespace bispec::detail {
+
+std::uint64_t share_begin(std::uint64_t n, int rank, int size) {
+  const auto r = static_cast<std::uint64_t>(rank), s = static_cast<std::uint64_t>(size);
+  return n / s * r + std::min(r, n % s);
+}
+
+double wrap_periodic(double x, double box, bool& wrapped) {
+  if (x >= 0 && x < box) return x;
+  wrapped = true;
+  double w = std::fmod(x, box);
+  if (w < 0) w += box;
+  return w < box ? w : 0.0;  // -tiny + box rounds to box
+}
+
+std::string type_list(const std::vector<int>& ptypes) {
+  std::string list;
+  for (const int t : ptypes) list += (list.empty() ? "" : ", ") + std::to_string(t);
+  return list;
+}
+
+void finish_particle_input(ParticleInput& input, bool per_particle_mass, std::uint64_t local_wrapped,
+                           const std::string& path, MPI_Comm comm) {
+  SnapshotInfo& info = input.info;
+  MPI_Allreduce(&local_wrapped, &info.n_wrapped, 1, MPI_UINT64_T, MPI_SUM, comm);
+
+  info.n_effective = static_cast<double>(info.n_total);
+  if (!per_particle_mass) return;
+  auto& mass = input.particles.mass;
+  double sums[2] = {0, 0}, global_sums[2] = {0, 0};
+  double extremes[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  for (const double m : mass) {
+    sums[0] += m;
+    sums[1] += m * m;
+    extremes[0] = std::min(extremes[0], m);
+    extremes[1] = std::min(extremes[1], -m);
+  }
+  double global_extremes[2] = {0, 0};
+  MPI_Allreduce(sums, global_sums, 2, MPI_DOUBLE, MPI_SUM, comm);
+  MPI_Allreduce(extremes, global_extremes, 2, MPI_DOUBLE, MPI_MIN, comm);
+  // Every rank holds the same reductions, so this throws everywhere or nowhere.
+  if (!(global_sums[0] > 0)) throw Error(path, "total particle mass is zero");
+  if (global_extremes[0] == -global_extremes[1]) {
+    mass.clear();
+    mass.shrink_to_fit();
+  } else {
+    info.n_effective = global_sums[0] * global_sums[0] / global_sums[1];
+  }
+}
+
+}  // namespace bispec::detail
