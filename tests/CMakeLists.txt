@@ -4,6 +4,7 @@ file(GLOB BISPEC_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 add_executable(bispec_unit_tests ${BISPEC_UNIT_TEST_SOURCES})
 target_link_libraries(bispec_unit_tests PRIVATE bispec_core GTest::gtest)
 target_include_directories(bispec_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(bispec_unit_tests PRIVATE BISPEC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 bispec_set_warnings(bispec_unit_tests)
 # The units still call MPI (one rank), so the binary has its own main that initialises it.
 add_test(NAME unit_tests COMMAND bispec_unit_tests)
