@@ -247,19 +247,6 @@ LocalRead read_share(const SnapshotLayout& layout, const ParticleReadOptions& op
   return local;
 }
 
-// Equal masses known from the header alone: every selected (type, piece) with particles has the
-// same non-zero mass table entry.
-bool uniform_table_mass(const SnapshotLayout& layout) {
-  double common = -1;
-  for (const Segment& segment : layout.segments) {
-    if (segment.count == 0) continue;
-    if (segment.table_mass == 0) return false;
-    if (common < 0) common = segment.table_mass;
-    if (segment.table_mass != common) return false;
-  }
-  return true;
-}
-
 }  // namespace
 
 ParticleInput read_gadget_binary(const std::string& path, const ParticleReadOptions& options, MPI_Comm comm) {
@@ -274,7 +261,13 @@ ParticleInput read_gadget_binary(const std::string& path, const ParticleReadOpti
   buffer.broadcast(0, comm);
   const SnapshotLayout layout = unpack(buffer);
 
-  const bool per_particle_mass = !uniform_table_mass(layout);
+  std::vector<std::uint64_t> counts;
+  std::vector<double> table_masses;
+  for (const Segment& segment : layout.segments) {
+    counts.push_back(segment.count);
+    table_masses.push_back(segment.table_mass);
+  }
+  const bool per_particle_mass = !detail::uniform_table_mass(counts, table_masses);
   LocalRead local;
   collective_try(comm, [&] { local = read_share(layout, options, per_particle_mass, rank, size); });
 

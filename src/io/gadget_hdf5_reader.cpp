@@ -297,19 +297,6 @@ LocalRead read_share(const SnapshotLayout& layout, const ParticleReadOptions& op
   return local;
 }
 
-// Equal masses known from MassTable alone: every selected (type, piece) with particles has the
-// same non-zero entry.
-bool uniform_table_mass(const SnapshotLayout& layout) {
-  double common = -1;
-  for (std::size_t i = 0; i < layout.counts.size(); ++i) {
-    if (layout.counts[i] == 0) continue;
-    if (layout.table_masses[i] == 0) return false;
-    if (common < 0) common = layout.table_masses[i];
-    if (layout.table_masses[i] != common) return false;
-  }
-  return true;
-}
-
 }  // namespace
 
 double length_to_mpc_factor(LengthUnit requested, double unit_length_in_cm, double header_box) {
@@ -342,7 +329,7 @@ ParticleInput read_gadget_hdf5(const std::string& path, const ParticleReadOption
   buffer.broadcast(0, comm);
   const SnapshotLayout layout = unpack(buffer);
 
-  const bool per_particle_mass = !uniform_table_mass(layout);
+  const bool per_particle_mass = !detail::uniform_table_mass(layout.counts, layout.table_masses);
   LocalRead local;
   collective_try(comm, [&] { local = read_share(layout, options, per_particle_mass, rank, size); });
 

@@ -56,4 +56,15 @@ void finish_particle_input(ParticleInput& input, bool per_particle_mass, std::ui
   }
 }
 
+bool uniform_table_mass(const std::vector<std::uint64_t>& counts, const std::vector<double>& table_masses) {
+  double common = -1;
+  for (std::size_t i = 0; i < counts.size(); ++i) {
+    if (counts[i] == 0) continue;
+    if (table_masses[i] == 0) return false;
+    if (common < 0) common = table_masses[i];
+    if (table_masses[i] != common) return false;
+  }
+  return true;
+}
+
 }  // namespace bispec::detail

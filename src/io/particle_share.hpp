@@ -19,6 +19,10 @@ std::uint64_t share_begin(std::uint64_t n, int rank, int size);
 // `x` (Mpc/h, finite) taken into [0, box); sets `wrapped` when it was outside.
 double wrap_periodic(double x, double box, bool& wrapped);
 
+// Equal masses known from the mass table alone: every selected (type, piece) with particles has
+// the same non-zero table entry. counts[i] and table_masses[i] describe one (type, piece).
+bool uniform_table_mass(const std::vector<std::uint64_t>& counts, const std::vector<double>& table_masses);
+
 // "0, 1, 4": a type selection for messages.
 std::string type_list(const std::vector<int>& ptypes);
 
