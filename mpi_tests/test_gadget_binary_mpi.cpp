@@ -24,49 +24,16 @@
 #include "bispec/io/gadget_hdf5_reader.hpp"
 #include "bispec/io/gadget_hdf5_writer.hpp"
 #include "bispec/pipeline/measure.hpp"
+#include "mpi_test_support.hpp"
 
 namespace bispec {
 namespace {
 
 namespace fs = std::filesystem;
-
-int rank_of(MPI_Comm comm) {
-  int rank = 0;
-  MPI_Comm_rank(comm, &rank);
-  return rank;
-}
-
-int size_of(MPI_Comm comm) {
-  int size = 1;
-  MPI_Comm_size(comm, &size);
-  return size;
-}
-
-// A directory made by rank 0 and known to every rank.
-std::string shared_temp_dir(MPI_Comm comm) {
-  char buffer[256] = {0};
-  if (rank_of(comm) == 0) {
-    std::string pattern = (fs::temp_directory_path() / "bispec_gbin_mpi_XXXXXX").string();
-    if (::mkdtemp(pattern.data()) != nullptr) std::snprintf(buffer, sizeof buffer, "%s", pattern.c_str());
-  }
-  MPI_Bcast(buffer, sizeof buffer, MPI_CHAR, 0, comm);
-  return buffer;
-}
-
-// Every rank's values, concatenated in rank order on rank 0 (empty elsewhere).
-std::vector<double> gather_on_root(const std::vector<double>& local, MPI_Comm comm) {
-  const int size = size_of(comm);
-  int count = static_cast<int>(local.size());
-  std::vector<int> counts(static_cast<std::size_t>(size)), offsets(static_cast<std::size_t>(size), 0);
-  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
-  for (int r = 1; r < size; ++r)
-    offsets[static_cast<std::size_t>(r)] =
-        offsets[static_cast<std::size_t>(r - 1)] + counts[static_cast<std::size_t>(r - 1)];
-  std::vector<double> all(rank_of(comm) == 0 ? static_cast<std::size_t>(offsets.back() + counts.back()) : 0);
-  MPI_Gatherv(local.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0,
-              comm);
-  return all;
-}
+using testing::gather_on_root;
+using testing::rank_of;
+using testing::shared_temp_dir;
+using testing::size_of;
 
 GadgetBinaryWriteSpec binary_spec(double box, int nfiles, int snap_format, bool big_endian, bool kpc) {
   GadgetBinaryWriteSpec spec;
@@ -83,7 +50,7 @@ GadgetBinaryWriteSpec binary_spec(double box, int nfiles, int snap_format, bool 
 class GadgetBinaryMpiTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = shared_temp_dir(comm_);
+    dir_ = shared_temp_dir("bispec_gbin_mpi", comm_);
     ASSERT_FALSE(dir_.empty());
   }
   void TearDown() override {

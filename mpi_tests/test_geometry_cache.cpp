@@ -12,22 +12,11 @@
 #include "bispec/io/geometry_cache.hpp"
 #include "bispec/io/mesh_hdf5.hpp"
 #include "bispec/pipeline/measure.hpp"
+#include "mpi_test_support.hpp"
 #include "test_fields.hpp"
 
 namespace bispec {
 namespace {
-
-std::string make_shared_dir() {
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  char dir[256] = {0};
-  if (rank == 0) {
-    char pattern[] = "/tmp/bispec_cache_XXXXXX";
-    if (mkdtemp(pattern)) std::snprintf(dir, sizeof dir, "%s", pattern);
-  }
-  MPI_Bcast(dir, sizeof dir, MPI_CHAR, 0, MPI_COMM_WORLD);
-  return dir;
-}
 
 // Geometry from the cache is bit-identical; B also is on the same communicator, and equal to
 // round-off (`b_tolerance`, relative) on another rank count.
@@ -49,7 +38,7 @@ TEST(GeometryCache, WrittenReusedAndReplacedWhenDamaged) {
   int rank = 0, size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
-  const std::string dir = make_shared_dir();
+  const std::string dir = testing::shared_temp_dir("bispec_cache", MPI_COMM_WORLD);
   const int n = 32;
   if (rank == 0) write_mesh_hdf5(dir + "/mesh.h5", "delta", n, 300.0, testing::quadratic_field(5, n, 0.3), true);
   MPI_Barrier(MPI_COMM_WORLD);

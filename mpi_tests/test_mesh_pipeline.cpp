@@ -11,6 +11,7 @@
 #include "bispec/io/mesh_hdf5.hpp"
 #include "bispec/pipeline/measure.hpp"
 #include "direct_sum.hpp"
+#include "mpi_test_support.hpp"
 #include "test_fields.hpp"
 
 namespace bispec {
@@ -23,13 +24,8 @@ TEST(MeshPipeline, MatchesDirectSumAtEveryRankCount) {
   int rank = 0, size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
-  char dir[256] = {0};
-  if (rank == 0) {
-    char pattern[] = "/tmp/bispec_mesh_XXXXXX";
-    if (mkdtemp(pattern)) std::snprintf(dir, sizeof dir, "%s", pattern);
-  }
-  MPI_Bcast(dir, sizeof dir, MPI_CHAR, 0, MPI_COMM_WORLD);
-  const std::string mesh_path = std::string(dir) + "/delta.h5";
+  const std::string dir = testing::shared_temp_dir("bispec_mesh", MPI_COMM_WORLD);
+  const std::string mesh_path = dir + "/delta.h5";
   const std::vector<double> values = testing::quadratic_field(11, kN, 0.5);
   if (rank == 0) write_mesh_hdf5(mesh_path, "delta", kN, kBox, values, false, 1.0);
   MPI_Barrier(MPI_COMM_WORLD);
@@ -44,7 +40,7 @@ TEST(MeshPipeline, MatchesDirectSumAtEveryRankCount) {
     p.input = mesh_path;
     p.quiet = true;
     p.cache_dir = "none";  // compare freshly computed counts with the direct sum
-    p.output = std::string(dir) + "/out_" + std::to_string(s) + ".h5";
+    p.output = dir + "/out_" + std::to_string(s) + ".h5";
     run_measure(p, sub);
     MPI_Comm_free(&sub);
     if (rank != 0) continue;
@@ -74,7 +70,7 @@ TEST(MeshPipeline, MatchesDirectSumAtEveryRankCount) {
     }
   }
   MPI_Barrier(MPI_COMM_WORLD);
-  if (rank == 0) std::system(("rm -rf '" + std::string(dir) + "'").c_str());
+  if (rank == 0) std::system(("rm -rf '" + dir + "'").c_str());
 }
 
 }  // namespace

@@ -18,39 +18,23 @@
 #include "bispec/io/gadget_hdf5_writer.hpp"
 #include "bispec/io/hdf5_handle.hpp"
 #include "bispec/io/mesh_hdf5.hpp"
+#include "mpi_test_support.hpp"
 
 namespace bispec {
 namespace {
 
 namespace fs = std::filesystem;
-
-int rank_of(MPI_Comm comm) {
-  int rank = 0;
-  MPI_Comm_rank(comm, &rank);
-  return rank;
-}
-
-int size_of(MPI_Comm comm) {
-  int size = 1;
-  MPI_Comm_size(comm, &size);
-  return size;
-}
+using testing::gather_on_root;
+using testing::rank_of;
+using testing::shared_temp_dir;
+using testing::size_of;
 
 // A directory made by rank 0 and known to every rank; removed by rank 0 when done.
 class ParallelReadTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    std::string name;
-    if (rank_of(comm_) == 0) {
-      std::string pattern = (fs::temp_directory_path() / "bispec_pread_XXXXXX").string();
-      if (::mkdtemp(pattern.data()) != nullptr) name = pattern;
-    }
-    int length = static_cast<int>(name.size());
-    MPI_Bcast(&length, 1, MPI_INT, 0, comm_);
-    name.resize(static_cast<std::size_t>(length));
-    MPI_Bcast(name.data(), length, MPI_CHAR, 0, comm_);
-    ASSERT_FALSE(name.empty());
-    dir_ = name;
+    dir_ = shared_temp_dir("bispec_pread", comm_);
+    ASSERT_FALSE(dir_.empty());
   }
   void TearDown() override {
     MPI_Barrier(comm_);
@@ -81,21 +65,6 @@ GadgetHdf5WriteSpec double_spec(double box, int nfiles) {
   spec.nfiles = nfiles;
   spec.double_precision = true;
   return spec;
-}
-
-// Every rank's particles, concatenated in rank order on rank 0 (empty elsewhere).
-std::vector<double> gather_on_root(const std::vector<double>& local, MPI_Comm comm) {
-  const int size = size_of(comm);
-  int count = static_cast<int>(local.size());
-  std::vector<int> counts(static_cast<std::size_t>(size)), offsets(static_cast<std::size_t>(size), 0);
-  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
-  for (int r = 1; r < size; ++r)
-    offsets[static_cast<std::size_t>(r)] =
-        offsets[static_cast<std::size_t>(r - 1)] + counts[static_cast<std::size_t>(r - 1)];
-  std::vector<double> all(rank_of(comm) == 0 ? static_cast<std::size_t>(offsets.back() + counts.back()) : 0);
-  MPI_Gatherv(local.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0,
-              comm);
-  return all;
 }
 
 TEST_F(ParallelReadTest, SharesAreContiguousBalancedAndTogetherTheWrittenParticles) {

@@ -10,22 +10,10 @@
 
 #include "bispec/example/demo_snapshot.hpp"
 #include "bispec/pipeline/measure.hpp"
+#include "mpi_test_support.hpp"
 
 namespace bispec {
 namespace {
-
-std::string shared_temp_dir() {
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  char buffer[256] = {0};
-  if (rank == 0) {
-    char pattern[] = "/tmp/bispec_consistency_XXXXXX";
-    const char* made = mkdtemp(pattern);
-    if (made) std::snprintf(buffer, sizeof buffer, "%s", made);
-  }
-  MPI_Bcast(buffer, sizeof buffer, MPI_CHAR, 0, MPI_COMM_WORLD);
-  return buffer;
-}
 
 void expect_same(const Measurement& a, const Measurement& b, double tolerance, const std::string& what) {
   ASSERT_EQ(a.power.size(), b.power.size());
@@ -66,7 +54,7 @@ void check_every_rank_count(MeasureParams params, const std::string& what) {
 class RankConsistency : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = shared_temp_dir();
+    dir_ = testing::shared_temp_dir("bispec_consistency", MPI_COMM_WORLD);
     DemoSnapshotSpec spec;
     spec.particles_per_side = 40;
     spec.box = 400.0;

@@ -190,34 +190,14 @@ SnapshotLayout read_layout(const std::string& path, const ParticleReadOptions& o
 }
 
 void pack(const SnapshotLayout& layout, detail::BroadcastBuffer& buffer) {
-  const SnapshotInfo& info = layout.info;
-  buffer.put_string(info.path);
-  buffer.put(static_cast<std::uint64_t>(info.files.size()));
-  for (const auto& f : info.files) buffer.put_string(f);
-  buffer.put(info.box);
-  buffer.put(info.redshift);
-  buffer.put(info.length_to_mpc);
-  buffer.put(info.n_total);
-  buffer.put(static_cast<int>(info.lattice_ics));
-  buffer.put_optional(info.fnl);
-  buffer.put_optional(info.seed);
+  detail::pack_snapshot_info(layout.info, buffer);
   buffer.put_vector(layout.counts);
   buffer.put_vector(layout.table_masses);
 }
 
 SnapshotLayout unpack(detail::BroadcastBuffer& buffer) {
   SnapshotLayout layout;
-  SnapshotInfo& info = layout.info;
-  info.path = buffer.get_string();
-  info.files.resize(static_cast<std::size_t>(buffer.get<std::uint64_t>()));
-  for (auto& f : info.files) f = buffer.get_string();
-  info.box = buffer.get<double>();
-  info.redshift = buffer.get<double>();
-  info.length_to_mpc = buffer.get<double>();
-  info.n_total = buffer.get<std::uint64_t>();
-  info.lattice_ics = buffer.get<int>() != 0;
-  info.fnl = buffer.get_optional<double>();
-  info.seed = buffer.get_optional<long long>();
+  layout.info = detail::unpack_snapshot_info(buffer);
   layout.counts = buffer.get_vector<std::uint64_t>();
   layout.table_masses = buffer.get_vector<double>();
   return layout;

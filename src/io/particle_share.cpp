@@ -67,4 +67,32 @@ bool uniform_table_mass(const std::vector<std::uint64_t>& counts, const std::vec
   return true;
 }
 
+void pack_snapshot_info(const SnapshotInfo& info, BroadcastBuffer& buffer) {
+  buffer.put_string(info.path);
+  buffer.put(static_cast<std::uint64_t>(info.files.size()));
+  for (const auto& f : info.files) buffer.put_string(f);
+  buffer.put(info.box);
+  buffer.put(info.redshift);
+  buffer.put(info.length_to_mpc);
+  buffer.put(info.n_total);
+  buffer.put(static_cast<int>(info.lattice_ics));
+  buffer.put_optional(info.fnl);
+  buffer.put_optional(info.seed);
+}
+
+SnapshotInfo unpack_snapshot_info(BroadcastBuffer& buffer) {
+  SnapshotInfo info;
+  info.path = buffer.get_string();
+  info.files.resize(static_cast<std::size_t>(buffer.get<std::uint64_t>()));
+  for (auto& f : info.files) f = buffer.get_string();
+  info.box = buffer.get<double>();
+  info.redshift = buffer.get<double>();
+  info.length_to_mpc = buffer.get<double>();
+  info.n_total = buffer.get<std::uint64_t>();
+  info.lattice_ics = buffer.get<int>() != 0;
+  info.fnl = buffer.get_optional<double>();
+  info.seed = buffer.get_optional<long long>();
+  return info;
+}
+
 }  // namespace bispec::detail

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "bispec/io/gadget_hdf5_reader.hpp"
+#include "broadcast_buffer.hpp"
 
 namespace bispec::detail {
 
@@ -22,6 +23,10 @@ double wrap_periodic(double x, double box, bool& wrapped);
 // Equal masses known from the mass table alone: every selected (type, piece) with particles has
 // the same non-zero table entry. counts[i] and table_masses[i] describe one (type, piece).
 bool uniform_table_mass(const std::vector<std::uint64_t>& counts, const std::vector<double>& table_masses);
+
+// The snapshot metadata every reader sends from the root to all ranks, in one fixed order.
+void pack_snapshot_info(const SnapshotInfo& info, BroadcastBuffer& buffer);
+SnapshotInfo unpack_snapshot_info(BroadcastBuffer& buffer);
 
 // "0, 1, 4": a type selection for messages.
 std::string type_list(const std::vector<int>& ptypes);
