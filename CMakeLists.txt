@@ -18,6 +18,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 find_package(MPI REQUIRED COMPONENTS CXX C)
 find_package(FFTW3 REQUIRED)
 find_package(HDF5Parallel REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Eigen3 3.3 NO_MODULE)
 
 include(BispecCompilerFlags)
@@ -33,7 +34,8 @@ add_library(bispec_core STATIC ${BISPEC_CORE_SOURCES})
 target_include_directories(bispec_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                               ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(bispec_core PUBLIC MPI::MPI_CXX FFTW3::fftw3_mpi FFTW3::fftw3f_mpi
-                                         HDF5Parallel::hdf5)
+                                         FFTW3::fftw3_omp FFTW3::fftw3f_omp HDF5Parallel::hdf5
+                                         OpenMP::OpenMP_CXX)
 if(TARGET Eigen3::Eigen)
   target_link_libraries(bispec_core PUBLIC Eigen3::Eigen)
 endif()

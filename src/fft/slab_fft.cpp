@@ -97,6 +97,9 @@ void forward_transform_normalised(SlabField<double>& field, MPI_Comm comm) {
 
 
 FftwMpiSession::FftwMpiSession() {
+  // Threads first, as FFTW's MPI interface requires; plans use one thread until set_threads().
+  fftw_init_threads();
+  fftwf_init_threads();
   fftw_mpi_init();
   fftwf_mpi_init();
 }

@@ -8,6 +8,7 @@
 #include "bispec/core/collective.hpp"
 #include "bispec/core/error.hpp"
 #include "bispec/core/log.hpp"
+#include "bispec/core/threads.hpp"
 #include "bispec/estimate/bispectrum.hpp"
 #include "bispec/estimate/power_spectrum.hpp"
 #include "bispec/estimate/triangle_geometry.hpp"
@@ -57,15 +58,16 @@ Measurement run_measure(const MeasureParams& params, MPI_Comm comm) {
   MPI_Comm_size(comm, &n_ranks);
   MPI_Comm_rank(comm, &rank);
   const double t_start = MPI_Wtime();
+  const int threads = resolve_threads(params.threads, comm);
+  set_threads(threads);
   {
     std::ostringstream banner;
-    banner << "bispec " << version_string << " measure: " << n_ranks << " rank(s), 1 thread each, shell fields in "
-           << to_string(params.precision) << " precision";
+    banner << "bispec " << version_string << " measure: " << n_ranks << " rank(s), " << threads
+           << " thread(s) each, shell fields in " << to_string(params.precision) << " precision";
     log.info(banner.str());
   }
 
-  // SPEC §12 performance options are parsed and recorded, but this version does not act on them yet.
-  if (params.threads > 1) log.info("note: --threads is not used yet; each rank runs one thread");
+  // The SPEC §12 memory budget is parsed and recorded, but this version does not act on it yet.
   if (params.memory_budget_gb > 0) log.info("note: --memory-budget is not enforced yet");
 
   const InputFormat format = resolve_format(params, comm);

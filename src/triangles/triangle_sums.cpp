@@ -1,5 +1,7 @@
 #include "bispec/triangles/triangle_sums.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <map>
 #include <utility>
@@ -72,32 +74,45 @@ template <class T>
 std::vector<double> triangle_sums(const std::vector<const T*>& a, const std::vector<const T*>& b,
                                   const std::vector<const T*>& c, std::size_t length,
                                   const std::vector<Triangle>& triangles) {
-  std::vector<double> sums(triangles.size(), 0.0);
   const std::vector<PairGroup> groups = group_by_pair(triangles);
-  alignas(64) T product[kBlock];
-  for (std::size_t start = 0; start < length; start += kBlock) {
-    const std::size_t count = std::min(kBlock, length - start);
-    for (const PairGroup& g : groups) {
-      const T* ai = a[static_cast<std::size_t>(g.i)] + start;
-      const T* bj = b[static_cast<std::size_t>(g.j)] + start;
+  const std::size_t n_blocks = (length + kBlock - 1) / kBlock;
+  // Each thread sums a fixed (static) set of blocks into its own row; the rows are added in thread
+  // order, so a given thread count always gives the same result.
+  std::vector<std::vector<double>> per_thread(static_cast<std::size_t>(omp_get_max_threads()),
+                                              std::vector<double>(triangles.size(), 0.0));
+#pragma omp parallel
+  {
+    std::vector<double>& sums = per_thread[static_cast<std::size_t>(omp_get_thread_num())];
+    alignas(64) T product[kBlock];
+#pragma omp for schedule(static)
+    for (std::size_t block = 0; block < n_blocks; ++block) {
+      const std::size_t start = block * kBlock;
+      const std::size_t count = std::min(kBlock, length - start);
+      for (const PairGroup& g : groups) {
+        const T* ai = a[static_cast<std::size_t>(g.i)] + start;
+        const T* bj = b[static_cast<std::size_t>(g.j)] + start;
 #pragma omp simd
-      for (std::size_t x = 0; x < count; ++x) product[x] = ai[x] * bj[x];
-      std::size_t k = 0;
-      for (; k + 4 <= g.l.size(); k += 4) {
-        const T* third[4];
-        double block[4] = {0, 0, 0, 0};
-        for (int m = 0; m < 4; ++m) third[m] = c[static_cast<std::size_t>(g.l[k + m])] + start;
-        dot_block<T, 4>(product, third, count, block);
-        for (int m = 0; m < 4; ++m) sums[g.t[k + m]] += block[m];
-      }
-      for (; k < g.l.size(); ++k) {
-        const T* third = c[static_cast<std::size_t>(g.l[k])] + start;
-        double block = 0;
-        dot_block<T, 1>(product, &third, count, &block);
-        sums[g.t[k]] += block;
+        for (std::size_t x = 0; x < count; ++x) product[x] = ai[x] * bj[x];
+        std::size_t k = 0;
+        for (; k + 4 <= g.l.size(); k += 4) {
+          const T* third[4];
+          double block_sums[4] = {0, 0, 0, 0};
+          for (int m = 0; m < 4; ++m) third[m] = c[static_cast<std::size_t>(g.l[k + m])] + start;
+          dot_block<T, 4>(product, third, count, block_sums);
+          for (int m = 0; m < 4; ++m) sums[g.t[k + m]] += block_sums[m];
+        }
+        for (; k < g.l.size(); ++k) {
+          const T* third = c[static_cast<std::size_t>(g.l[k])] + start;
+          double block_sum = 0;
+          dot_block<T, 1>(product, &third, count, &block_sum);
+          sums[g.t[k]] += block_sum;
+        }
       }
     }
   }
+  std::vector<double> sums(triangles.size(), 0.0);
+  for (const auto& row : per_thread)
+    for (std::size_t t = 0; t < sums.size(); ++t) sums[t] += row[t];
   return sums;
 }
 
