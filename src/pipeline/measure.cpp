@@ -18,7 +18,9 @@
 #include "bispec/io/measurement_writer.hpp"
 #include "bispec/io/mesh_hdf5.hpp"
 #include "bispec/io/particle_reader.hpp"
+#include "bispec/io/hdf5_handle.hpp"
 #include "bispec/pipeline/density_field.hpp"
+#include "bispec/pipeline/memory_estimate.hpp"
 #include "bispec/shells/shell_modes.hpp"
 #include "bispec/version.hpp"
 
@@ -135,6 +137,29 @@ Measurement run_measure(const MeasureParams& params, MPI_Comm comm) {
     log.info(msg.str());
   }
 
+  const std::vector<Triangle> triangles = make_triangles(binning, params.open_triangles);
+  const std::string cache_dir = resolve_cache_dir(params.cache_dir);
+  const std::string cache_file = cache_dir.empty() ? "" : geometry_cache_file(cache_dir, binning, triangles);
+  {
+    // Predicted peak per rank (the largest slab and share), before the large allocations.
+    const std::size_t mine = is_mesh ? 0 : particles.particles.size();
+    unsigned long long most_particles = mine, largest_slab = static_cast<unsigned long long>(layout.local_n0);
+    MPI_Allreduce(MPI_IN_PLACE, &most_particles, 1, MPI_UNSIGNED_LONG_LONG, MPI_MAX, comm);
+    MPI_Allreduce(MPI_IN_PLACE, &largest_slab, 1, MPI_UNSIGNED_LONG_LONG, MPI_MAX, comm);
+    SlabLayout widest = layout;
+    widest.local_n0 = static_cast<std::ptrdiff_t>(largest_slab);
+    widest.alloc_complex = widest.local_n0 * widest.n * widest.nz_complex();
+    const bool cached = !cache_file.empty() && h5::file_exists(cache_file);
+    const MemoryEstimate memory =
+        estimate_memory(widest, binning.n_bispec, static_cast<std::size_t>(most_particles),
+                        !is_mesh && !particles.particles.mass.empty(), params.interlace && !is_mesh,
+                        params.precision, cached);
+    log.info("memory estimate per rank: " + format_memory(memory.peak()) + " (assignment " +
+             format_memory(memory.assignment) + ", triangle counts " +
+             (cached ? std::string("cached") : format_memory(memory.triangle_counts)) + ", bispectrum " +
+             format_memory(memory.bispectrum) + ")");
+  }
+
   // Density contrast in Fourier space.
   SlabField<double> delta = is_mesh ? density_modes_from_mesh(mesh, layout, params, log, comm)
                                     : density_modes_from_particles(std::move(particles.particles), layout, box,
@@ -147,12 +172,9 @@ Measurement run_measure(const MeasureParams& params, MPI_Comm comm) {
   const PowerSpectrumTable power = measure_power_spectrum(delta, binning, shot.p_shot, comm);
   power_timer.done();
 
-  std::vector<Triangle> triangles = make_triangles(binning, params.open_triangles);
   const ShellModes shells = collect_shell_modes(layout, binning);
 
   StageTimer geometry_timer(log, comm, "triangle counts");
-  const std::string cache_dir = resolve_cache_dir(params.cache_dir);
-  const std::string cache_file = cache_dir.empty() ? "" : geometry_cache_file(cache_dir, binning, triangles);
   std::optional<TriangleGeometry> cached;
   if (!cache_file.empty()) cached = load_geometry(cache_file, binning, triangles, log, comm);
   const TriangleGeometry geometry =
