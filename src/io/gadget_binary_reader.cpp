@@ -169,64 +169,57 @@ struct LocalRead {
   std::uint64_t n_wrapped = 0;
 };
 
+std::vector<std::uint64_t> segment_counts(const SnapshotLayout& layout) {
+  std::vector<std::uint64_t> counts;
+  for (const Segment& segment : layout.segments) counts.push_back(segment.count);
+  return counts;
+}
+
 LocalRead read_share(const SnapshotLayout& layout, const ParticleReadOptions& options, bool per_particle_mass,
                      int rank, int size) {
   const SnapshotInfo& info = layout.info;
-  const std::uint64_t begin = detail::share_begin(info.n_total, rank, size),
-                      end = detail::share_begin(info.n_total, rank + 1, size);
+  const std::size_t n_pieces = info.files.size();
+  const std::vector<detail::ShareSlice> slices = detail::share_slices(segment_counts(layout), rank, size);
+  const std::uint64_t share = slices.empty() ? 0 : slices.back().offset + slices.back().rows;
   LocalRead local;
   ParticleSet& particles = local.particles;
-  particles.pos.resize(3 * static_cast<std::size_t>(end - begin));
-  if (per_particle_mass) particles.mass.resize(static_cast<std::size_t>(end - begin));
+  particles.pos.resize(3 * static_cast<std::size_t>(share));
+  if (per_particle_mass) particles.mass.resize(static_cast<std::size_t>(share));
 
-  const std::size_t n_pieces = info.files.size();
   std::vector<unsigned char> staging;
-  std::uint64_t segment_start = 0, filled = 0;
-  for (std::size_t k = 0; k < options.ptypes.size(); ++k) {
-    const int ptype = options.ptypes[k];
-    for (std::size_t p = 0; p < n_pieces; ++p) {
-      const Segment& segment = layout.segments[k * n_pieces + p];
-      const std::uint64_t lo = std::max(begin, segment_start),
-                          hi = std::min(end, segment_start + segment.count);
-      segment_start += segment.count;
-      if (lo >= hi) continue;
-      const std::string& path = info.files[p];
-      const PieceAccess& piece = layout.pieces[p];
-      std::ifstream in(path, std::ios::binary);
-      if (!in) throw Error(path, "cannot open for reading");
-      const std::uint64_t first_row = lo - (segment_start - segment.count);
-      const auto pos_row_bytes = 3 * static_cast<std::uint64_t>(piece.pos_value_bytes);
-      for (std::uint64_t row = first_row; row < first_row + (hi - lo); row += particles_per_chunk) {
-        const std::uint64_t rows = std::min(particles_per_chunk, first_row + (hi - lo) - row);
-        double* pos = particles.pos.data() + 3 * filled;
-        read_values(in, path, piece.pos_offset + (segment.pos_first + row) * pos_row_bytes, 3 * rows,
-                    piece.pos_value_bytes, piece.swap != 0, staging, pos);
-        for (std::uint64_t i = 0; i < rows; ++i) {
-          bool wrapped = false;
-          for (std::uint64_t d = 0; d < 3; ++d) {
-            double& x = pos[3 * i + d];
-            if (!std::isfinite(x))
-              throw Error(path, "non-finite coordinate of type " + std::to_string(ptype) + " particle " +
-                                    std::to_string(row + i) + " in the POS block");
-            x = detail::wrap_periodic(x * info.length_to_mpc, info.box, wrapped);
-          }
-          local.n_wrapped += wrapped ? 1 : 0;
+  for (const detail::ShareSlice& slice : slices) {
+    const int ptype = options.ptypes[slice.segment / n_pieces];
+    const std::string& path = info.files[slice.segment % n_pieces];
+    const PieceAccess& piece = layout.pieces[slice.segment % n_pieces];
+    const Segment& segment = layout.segments[slice.segment];
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error(path, "cannot open for reading");
+    const auto pos_row_bytes = 3 * static_cast<std::uint64_t>(piece.pos_value_bytes);
+    const std::uint64_t last_row = slice.first_row + slice.rows;
+    for (std::uint64_t row = slice.first_row; row < last_row; row += particles_per_chunk) {
+      const std::uint64_t rows = std::min(particles_per_chunk, last_row - row);
+      const std::uint64_t filled = slice.offset + (row - slice.first_row);
+      double* pos = particles.pos.data() + 3 * filled;
+      read_values(in, path, piece.pos_offset + (segment.pos_first + row) * pos_row_bytes, 3 * rows,
+                  piece.pos_value_bytes, piece.swap != 0, staging, pos);
+      local.n_wrapped +=
+          detail::to_box_coordinates(pos, rows, info.length_to_mpc, info.box, path, [&](std::uint64_t i) {
+            return "of type " + std::to_string(ptype) + " particle " + std::to_string(row + i) +
+                   " in the POS block";
+          });
+      if (per_particle_mass) {
+        double* mass = particles.mass.data() + filled;
+        if (segment.table_mass > 0) {
+          std::fill(mass, mass + rows, segment.table_mass);
+        } else {
+          const auto mass_bytes = static_cast<std::uint64_t>(piece.mass_value_bytes);
+          read_values(in, path, piece.mass_offset + (segment.mass_first + row) * mass_bytes, rows,
+                      piece.mass_value_bytes, piece.swap != 0, staging, mass);
+          detail::check_masses(mass, rows, path, [&](std::uint64_t i) {
+            return "of type " + std::to_string(ptype) + " particle " + std::to_string(row + i) +
+                   " in the MASS block";
+          });
         }
-        if (per_particle_mass) {
-          double* mass = particles.mass.data() + filled;
-          if (segment.table_mass > 0) {
-            std::fill(mass, mass + rows, segment.table_mass);
-          } else {
-            const auto mass_bytes = static_cast<std::uint64_t>(piece.mass_value_bytes);
-            read_values(in, path, piece.mass_offset + (segment.mass_first + row) * mass_bytes, rows,
-                        piece.mass_value_bytes, piece.swap != 0, staging, mass);
-            for (std::uint64_t i = 0; i < rows; ++i)
-              if (!std::isfinite(mass[i]) || mass[i] < 0)
-                throw Error(path, "negative or non-finite mass of type " + std::to_string(ptype) +
-                                      " particle " + std::to_string(row + i) + " in the MASS block");
-          }
-        }
-        filled += rows;
       }
     }
   }
@@ -247,13 +240,9 @@ ParticleInput read_gadget_binary(const std::string& path, const ParticleReadOpti
   buffer.broadcast(0, comm);
   const SnapshotLayout layout = unpack(buffer);
 
-  std::vector<std::uint64_t> counts;
   std::vector<double> table_masses;
-  for (const Segment& segment : layout.segments) {
-    counts.push_back(segment.count);
-    table_masses.push_back(segment.table_mass);
-  }
-  const bool per_particle_mass = !detail::uniform_table_mass(counts, table_masses);
+  for (const Segment& segment : layout.segments) table_masses.push_back(segment.table_mass);
+  const bool per_particle_mass = !detail::uniform_table_mass(segment_counts(layout), table_masses);
   LocalRead local;
   collective_try(comm, [&] { local = read_share(layout, options, per_particle_mass, rank, size); });
 

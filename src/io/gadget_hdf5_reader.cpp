@@ -226,52 +226,35 @@ struct LocalRead {
 LocalRead read_share(const SnapshotLayout& layout, const ParticleReadOptions& options, bool per_particle_mass,
                      int rank, int size) {
   const SnapshotInfo& info = layout.info;
-  const std::uint64_t begin = detail::share_begin(info.n_total, rank, size),
-                      end = detail::share_begin(info.n_total, rank + 1, size);
+  const std::size_t n_pieces = info.files.size();
+  const std::vector<detail::ShareSlice> slices = detail::share_slices(layout.counts, rank, size);
+  const std::uint64_t share = slices.empty() ? 0 : slices.back().offset + slices.back().rows;
   LocalRead local;
   ParticleSet& particles = local.particles;
-  particles.pos.resize(3 * static_cast<std::size_t>(end - begin));
-  if (per_particle_mass) particles.mass.resize(static_cast<std::size_t>(end - begin));
+  particles.pos.resize(3 * static_cast<std::size_t>(share));
+  if (per_particle_mass) particles.mass.resize(static_cast<std::size_t>(share));
 
-  const std::size_t n_pieces = info.files.size();
-  std::uint64_t segment_start = 0, filled = 0;
-  for (std::size_t k = 0; k < options.ptypes.size(); ++k) {
-    const std::string group = type_group(options.ptypes[k]);
-    for (std::size_t p = 0; p < n_pieces; ++p) {
-      const std::uint64_t count = layout.counts[k * n_pieces + p];
-      const std::uint64_t lo = std::max(begin, segment_start), hi = std::min(end, segment_start + count);
-      segment_start += count;
-      if (lo >= hi) continue;
-      const std::string& path = info.files[p];
-      const h5::Id file = h5::open_file(path);
-      const std::uint64_t first_row = lo - (segment_start - count), rows = hi - lo;
-      double* pos = particles.pos.data() + 3 * filled;
-      read_rows(file.get(), group + "/Coordinates", first_row, rows, 3, pos, path);
-      for (std::uint64_t i = 0; i < rows; ++i) {
-        bool wrapped = false;
-        for (int d = 0; d < 3; ++d) {
-          double& x = pos[3 * i + static_cast<std::uint64_t>(d)];
-          if (!std::isfinite(x))
-            throw Error(path, "non-finite coordinate in " + group + "/Coordinates row " +
-                                  std::to_string(first_row + i));
-          x = detail::wrap_periodic(x * info.length_to_mpc, info.box, wrapped);
-        }
-        local.n_wrapped += wrapped ? 1 : 0;
+  for (const detail::ShareSlice& slice : slices) {
+    const std::string group = type_group(options.ptypes[slice.segment / n_pieces]);
+    const std::string& path = info.files[slice.segment % n_pieces];
+    const h5::Id file = h5::open_file(path);
+    const std::uint64_t first_row = slice.first_row, rows = slice.rows;
+    double* pos = particles.pos.data() + 3 * slice.offset;
+    read_rows(file.get(), group + "/Coordinates", first_row, rows, 3, pos, path);
+    local.n_wrapped += detail::to_box_coordinates(
+        pos, rows, info.length_to_mpc, info.box, path,
+        [&](std::uint64_t i) { return "in " + group + "/Coordinates row " + std::to_string(first_row + i); });
+    if (per_particle_mass) {
+      double* mass = particles.mass.data() + slice.offset;
+      const double table_mass = layout.table_masses[slice.segment];
+      if (table_mass > 0) {
+        std::fill(mass, mass + rows, table_mass);
+      } else {
+        read_rows(file.get(), group + "/Masses", first_row, rows, 1, mass, path);
+        detail::check_masses(mass, rows, path, [&](std::uint64_t i) {
+          return "in " + group + "/Masses row " + std::to_string(first_row + i);
+        });
       }
-      if (per_particle_mass) {
-        double* mass = particles.mass.data() + filled;
-        const double table_mass = layout.table_masses[k * n_pieces + p];
-        if (table_mass > 0) {
-          std::fill(mass, mass + rows, table_mass);
-        } else {
-          read_rows(file.get(), group + "/Masses", first_row, rows, 1, mass, path);
-          for (std::uint64_t i = 0; i < rows; ++i)
-            if (!std::isfinite(mass[i]) || mass[i] < 0)
-              throw Error(path, "negative or non-finite mass in " + group + "/Masses row " +
-                                    std::to_string(first_row + i));
-        }
-      }
-      filled += rows;
     }
   }
   return local;

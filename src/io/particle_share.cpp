@@ -56,6 +56,21 @@ void finish_particle_input(ParticleInput& input, bool per_particle_mass, std::ui
   }
 }
 
+std::vector<ShareSlice> share_slices(const std::vector<std::uint64_t>& segment_counts, int rank, int size) {
+  std::uint64_t n_total = 0;
+  for (const std::uint64_t c : segment_counts) n_total += c;
+  const std::uint64_t begin = share_begin(n_total, rank, size), end = share_begin(n_total, rank + 1, size);
+  std::vector<ShareSlice> slices;
+  std::uint64_t segment_start = 0;
+  for (std::size_t s = 0; s < segment_counts.size(); ++s) {
+    const std::uint64_t lo = std::max(begin, segment_start),
+                        hi = std::min(end, segment_start + segment_counts[s]);
+    if (lo < hi) slices.push_back({s, lo - segment_start, hi - lo, lo - begin});
+    segment_start += segment_counts[s];
+  }
+  return slices;
+}
+
 bool uniform_table_mass(const std::vector<std::uint64_t>& counts, const std::vector<double>& table_masses) {
   double common = -1;
   for (std::size_t i = 0; i < counts.size(); ++i) {

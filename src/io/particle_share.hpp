@@ -4,10 +4,12 @@
 // per-particle masses into the shot-noise weight n_effective (SPEC §5).
 #include <mpi.h>
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "bispec/core/error.hpp"
 #include "bispec/io/gadget_hdf5_reader.hpp"
 #include "broadcast_buffer.hpp"
 
@@ -19,6 +21,41 @@ std::uint64_t share_begin(std::uint64_t n, int rank, int size);
 
 // `x` (Mpc/h, finite) taken into [0, box); sets `wrapped` when it was outside.
 double wrap_periodic(double x, double box, bool& wrapped);
+
+// One stretch of rank `rank`'s share that lies in one segment of the global particle sequence
+// (segments are the selected (type, piece) blocks in reading order): rows [first_row, first_row +
+// rows) of segment `segment` go to particles [offset, offset + rows) of this rank.
+struct ShareSlice {
+  std::size_t segment = 0;
+  std::uint64_t first_row = 0, rows = 0, offset = 0;
+};
+std::vector<ShareSlice> share_slices(const std::vector<std::uint64_t>& segment_counts, int rank, int size);
+
+// In place: `rows` positions in file units to Mpc/h wrapped into [0, box) (SPEC §2); returns how
+// many were outside. A non-finite value throws Error(path, "non-finite coordinate " + where(i)),
+// i the row within this call.
+template <class Where>
+std::uint64_t to_box_coordinates(double* pos, std::uint64_t rows, double length_to_mpc, double box,
+                                 const std::string& path, Where where) {
+  std::uint64_t n_wrapped = 0;
+  for (std::uint64_t i = 0; i < rows; ++i) {
+    bool wrapped = false;
+    for (std::uint64_t d = 0; d < 3; ++d) {
+      double& x = pos[3 * i + d];
+      if (!std::isfinite(x)) throw Error(path, "non-finite coordinate " + where(i));
+      x = wrap_periodic(x * length_to_mpc, box, wrapped);
+    }
+    n_wrapped += wrapped ? 1 : 0;
+  }
+  return n_wrapped;
+}
+
+// Throws Error(path, "negative or non-finite mass " + where(i)) for the first bad mass.
+template <class Where>
+void check_masses(const double* mass, std::uint64_t rows, const std::string& path, Where where) {
+  for (std::uint64_t i = 0; i < rows; ++i)
+    if (!std::isfinite(mass[i]) || mass[i] < 0) throw Error(path, "negative or non-finite mass " + where(i));
+}
 
 // Equal masses known from the mass table alone: every selected (type, piece) with particles has
 // the same non-zero table entry. counts[i] and table_masses[i] describe one (type, piece).
