@@ -21,22 +21,16 @@
 #include "bispec/io/gadget_binary_reader.hpp"
 #include "bispec/io/gadget_binary_writer.hpp"
 #include "bispec/io/input_format.hpp"
+#include "temp_dir_test.hpp"
 
 namespace bispec {
 namespace {
 
 namespace fs = std::filesystem;
 
-class GadgetBinaryTest : public ::testing::Test {
+class GadgetBinaryTest : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "bispec_gbin_XXXXXX").string();
-    ASSERT_NE(::mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (fs::path(dir_) / name).string(); }
-  std::string dir_;
+  GadgetBinaryTest() : TempDirTest("bispec_gbin") {}
 };
 
 std::vector<double> random_positions(std::size_t n, double box, unsigned seed) {

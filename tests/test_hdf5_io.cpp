@@ -25,28 +25,22 @@
 #include "bispec/io/input_format.hpp"
 #include "bispec/io/measurement_writer.hpp"
 #include "bispec/io/mesh_hdf5.hpp"
+#include "temp_dir_test.hpp"
 
 namespace bispec {
 namespace {
 
 namespace fs = std::filesystem;
 
-class Hdf5IoTest : public ::testing::Test {
+class Hdf5IoTest : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "bispec_io_XXXXXX").string();
-    ASSERT_NE(::mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (fs::path(dir_) / name).string(); }
+  Hdf5IoTest() : TempDirTest("bispec_io") {}
   std::vector<std::string> directory_listing() const {
     std::vector<std::string> names;
     for (const auto& entry : fs::directory_iterator(dir_)) names.push_back(entry.path().filename().string());
     std::sort(names.begin(), names.end());
     return names;
   }
-  std::string dir_;
 };
 
 std::vector<double> random_positions(std::size_t n, double box, unsigned seed) {
