@@ -6,16 +6,8 @@
 # Usage: bash bad_files.sh BISPEC MPIEXEC "MPIEXEC FLAGS"
 set -u
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-bispec=$(realpath "$1")
-mpiexec=$2
-read -r -a mpiexec_flags <<< "${3//;/ }"
-
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-mkdir "$work/run" "$work/logs"
-cd "$work/run" || exit 1
 # shellcheck source=../support/regression_harness.bash
-source "$here/../support/regression_harness.bash"
+source "$here/../support/regression_harness.bash" "$@"
 
 # A valid 16^3-particle snapshot, and damaged copies of it.
 if ! "$bispec" example --particles 16 --box 100 --output valid > "$work/logs/example" 2>&1; then

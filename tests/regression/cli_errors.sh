@@ -6,17 +6,8 @@
 # Usage: bash cli_errors.sh BISPEC MPIEXEC "MPIEXEC FLAGS"
 set -u
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-bispec=$(realpath "$1")
-mpiexec=$2
-# CMake may hand over its list form ("--oversubscribe;--allow-run-as-root").
-read -r -a mpiexec_flags <<< "${3//;/ }"
-
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-mkdir "$work/run" "$work/logs"
-cd "$work/run" || exit 1
 # shellcheck source=../support/regression_harness.bash
-source "$here/../support/regression_harness.bash"
+source "$here/../support/regression_harness.bash" "$@"
 
 # Files the cases refer to; an unknown key on line 3 of the config file.
 printf '[measure]\nngrid = 16\nngird = 16\n' > bad_key.ini

@@ -7,16 +7,9 @@
 # Usage: bash gadget_binary.sh BISPEC MPIEXEC "MPIEXEC FLAGS"
 set -u
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-bispec=$(realpath "$1")
-mpiexec=$2
-read -r -a mpiexec_flags <<< "${3//;/ }"
-
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-mkdir "$work/run" "$work/logs" "$work/out"
-cd "$work/run" || exit 1
 # shellcheck source=../support/regression_harness.bash
-source "$here/../support/regression_harness.bash"
+source "$here/../support/regression_harness.bash" "$@"
+mkdir "$work/out"
 
 # write_snapshot STEM FORMAT(1|2) ENDIAN(little|big) PRECISION(f|d) PIECES KPC(0|1): 16^3 type-1
 # particles, a displaced lattice in a 100 Mpc/h box (some outside it: the reader wraps them).

@@ -5,17 +5,10 @@
 # cosmology; and that bad invocations fail with one `bispec:` line and leave the directory unchanged.
 # Usage: bash theory_cli.sh BISPEC MPIEXEC "MPIEXEC FLAGS"
 set -u
-bispec=$(realpath "$1")
-mpiexec=$2
-read -r -a mpiexec_flags <<< "${3//;/ }"
-export OMPI_MCA_orte_execute_quiet=1
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+# shellcheck source=../support/regression_harness.bash
+source "$here/../support/regression_harness.bash" "$@"
 
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-mkdir "$work/run" "$work/logs"
-cd "$work/run" || exit 1
-
-failures=0
 fail() { echo "FAIL $*"; failures=$((failures + 1)); }
 pass() { echo "PASS $*"; }
 
@@ -129,49 +122,21 @@ else
   fail "[plain] power --transfer FILE: exit status $?"; cat "$work/logs/stderr"
 fi
 
-# Errors: non-zero exit, one `bispec:` line naming NEEDLE, the directory unchanged.
+# Errors: non-zero exit within 20 s, one `bispec:` line naming NEEDLE, the directory unchanged.
 printf 'previous table, must survive\n' > existing.txt
 printf '0.1 0.1 0.1\n0.1 0.1 0.5\n' > open.txt
-directory_state() { find . -type f -exec md5sum {} + | sort -k 2; }
-check_error() {
-  local launch=$1 label=$2 needle=$3
-  shift 3
-  local before after status
-  before=$(directory_state)
-  run "$launch" "$@"
-  status=$?
-  after=$(directory_state)
-  local lines first
-  lines=$(grep -c '' "$work/logs/stderr")
-  first=$(head -n 1 "$work/logs/stderr")
-  if [ "$status" -eq 0 ] || [ "$status" -eq 124 ]; then
-    fail "[$launch] $label: exit status $status"
-  elif [ "$lines" -ne 1 ] || [ "${first#bispec:}" = "$first" ]; then
-    fail "[$launch] $label: expected one 'bispec:' line on stderr, got: $(cat "$work/logs/stderr")"
-  elif ! grep -qF -- "$needle" "$work/logs/stderr"; then
-    fail "[$launch] $label: stderr does not name '$needle': $first"
-  elif [ "$before" != "$after" ]; then
-    fail "[$launch] $label: the directory changed"
-  else
-    pass "[$launch] $label: $first"
-  fi
-}
 for launch in plain 2; do
-  check_error "$launch" "one loop" "not implemented yet" theory power --z 0 --kmin 0.01 --kmax 1 --nk 4 --one-loop --output new.txt
-  check_error "$launch" "unknown option" "--bogus" theory power --z 0 --kmin 0.01 --kmax 1 --nk 4 --bogus 1 --output new.txt
-  check_error "$launch" "option of another action" "--kmin" theory summary --z 0 --kmin 0.01
-  check_error "$launch" "unknown action" "spectrum" theory spectrum --z 0
-  check_error "$launch" "missing --z" "--z" theory power --kmin 0.01 --kmax 1 --nk 4 --output new.txt
-  check_error "$launch" "malformed number" "--nk" theory power --z 0 --kmin 0.01 --kmax 1 --nk 4x --output new.txt
-  check_error "$launch" "existing output" "existing.txt" theory power --z 0 --kmin 0.01 --kmax 1 --nk 4 --output existing.txt
-  check_error "$launch" "triangle that does not close" "open.txt:2" theory bispectrum --triangles open.txt --z 0 --output new.txt
-  check_error "$launch" "both inputs" "--triangles" theory bispectrum --triangles tri.txt --from meas.h5 --z 0 --output new.txt
-  check_error "$launch" "missing measurement" "no_such.h5" theory bispectrum --from no_such.h5 --output new.txt
-  check_error "$launch" "unknown transfer" "eh99" theory summary --z 0 --transfer eh99
+  check_command "$launch" "one loop" "not implemented yet" theory power --z 0 --kmin 0.01 --kmax 1 --nk 4 --one-loop --output new.txt
+  check_command "$launch" "unknown option" "--bogus" theory power --z 0 --kmin 0.01 --kmax 1 --nk 4 --bogus 1 --output new.txt
+  check_command "$launch" "option of another action" "--kmin" theory summary --z 0 --kmin 0.01
+  check_command "$launch" "unknown action" "spectrum" theory spectrum --z 0
+  check_command "$launch" "missing --z" "--z" theory power --kmin 0.01 --kmax 1 --nk 4 --output new.txt
+  check_command "$launch" "malformed number" "--nk" theory power --z 0 --kmin 0.01 --kmax 1 --nk 4x --output new.txt
+  check_command "$launch" "existing output" "existing.txt" theory power --z 0 --kmin 0.01 --kmax 1 --nk 4 --output existing.txt
+  check_command "$launch" "triangle that does not close" "open.txt:2" theory bispectrum --triangles open.txt --z 0 --output new.txt
+  check_command "$launch" "both inputs" "--triangles" theory bispectrum --triangles tri.txt --from meas.h5 --z 0 --output new.txt
+  check_command "$launch" "missing measurement" "no_such.h5" theory bispectrum --from no_such.h5 --output new.txt
+  check_command "$launch" "unknown transfer" "eh99" theory summary --z 0 --transfer eh99
 done
 
-if [ "$failures" -ne 0 ]; then
-  echo "theory_cli: $failures case(s) failed"
-  exit 1
-fi
-echo "theory_cli: all cases passed"
+finish theory_cli

@@ -1,6 +1,17 @@
-# Shared by the end-to-end error tests (sourced, not run by ctest): runs `bispec measure` and checks
-# that it fails as SPEC §6 requires. Expects $bispec, $mpiexec, the array mpiexec_flags and $work
-# (with $work/logs) to be set, and the current directory to be the run directory.
+# Shared by the end-to-end tests (sourced, not run by ctest), as
+#   source regression_harness.bash "$@"     # the script's arguments: BISPEC MPIEXEC "MPIEXEC FLAGS"
+# Sets $bispec, $mpiexec and the array mpiexec_flags, makes $work (removed on exit) with run/ and
+# logs/, and enters $work/run. check_command runs the program and checks that it fails as SPEC §6
+# requires.
+bispec=$(realpath "$1")
+mpiexec=$2
+# CMake may hand over its list form ("--oversubscribe;--allow-run-as-root").
+read -r -a mpiexec_flags <<< "${3//;/ }"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+mkdir "$work/run" "$work/logs"
+cd "$work/run" || exit 1
+
 # Open MPI's mpirun adds its own multi-line notice when a rank exits non-zero; what is tested here is
 # the program's output, so that notice is switched off (`mpirun -q` does the same by hand).
 export OMPI_MCA_orte_execute_quiet=1
@@ -11,15 +22,17 @@ export BISPEC_CACHE_DIR="$work/cache"
 directory_state() { find . -type f -exec md5sum {} + | sort -k 2; }
 
 failures=0
-# check LAUNCH LABEL NEEDLE ARGS... : runs `bispec measure ARGS...`, LAUNCH is "plain" or a rank count.
-check() {
+# check_command LAUNCH LABEL NEEDLE ARGS... : runs `bispec ARGS...` (LAUNCH is "plain" or a rank
+# count), which must exit non-zero within 20 s with exactly one `bispec:` line on stderr naming
+# NEEDLE, and leave the run directory as it was.
+check_command() {
   local launch=$1 label=$2 needle=$3
   shift 3
   local -a launcher=()
   [ "$launch" = plain ] || launcher=("$mpiexec" "${mpiexec_flags[@]}" -np "$launch")
   local before after status problem=""
   before=$(directory_state)
-  timeout 20 "${launcher[@]}" "$bispec" measure "$@" > "$work/logs/stdout" 2> "$work/logs/stderr"
+  timeout 20 "${launcher[@]}" "$bispec" "$@" > "$work/logs/stdout" 2> "$work/logs/stderr"
   status=$?
   after=$(directory_state)
   local lines first
@@ -47,6 +60,13 @@ check() {
   fi
 }
 
+
+# check LAUNCH LABEL NEEDLE ARGS... : check_command for `bispec measure ARGS...`.
+check() {
+  local launch=$1 label=$2 needle=$3
+  shift 3
+  check_command "$launch" "$label" "$needle" measure "$@"
+}
 
 # finish NAME: prints the summary and exits with the right status.
 finish() {
