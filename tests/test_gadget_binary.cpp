@@ -21,6 +21,7 @@
 #include "bispec/io/gadget_binary_reader.hpp"
 #include "bispec/io/gadget_binary_writer.hpp"
 #include "bispec/io/input_format.hpp"
+#include "error_of.hpp"
 #include "temp_dir_test.hpp"
 
 namespace bispec {
@@ -66,16 +67,7 @@ ParticleInput read(const std::string& p, const ParticleReadOptions& options = {}
   return read_gadget_binary(p, options, MPI_COMM_SELF);
 }
 
-template <class F>
-Error error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no bispec::Error thrown";
-  return Error("", "");
-}
+using testing::error_of;
 
 // The Error reading `file` gives: it must name `where` and contain `needle`.
 void expect_refused(const std::string& file, const std::string& where, const std::string& needle,

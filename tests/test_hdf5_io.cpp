@@ -25,6 +25,7 @@
 #include "bispec/io/input_format.hpp"
 #include "bispec/io/measurement_writer.hpp"
 #include "bispec/io/mesh_hdf5.hpp"
+#include "error_of.hpp"
 #include "temp_dir_test.hpp"
 
 namespace bispec {
@@ -57,17 +58,7 @@ ParticleInput read(const std::string& path, const ParticleReadOptions& options =
   return read_gadget_hdf5(path, options, MPI_COMM_SELF);
 }
 
-// The Error thrown by `f`, for looking at where it points.
-template <class F>
-Error error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no bispec::Error thrown";
-  return Error("", "");
-}
+using testing::error_of;
 
 // Raw edits of a written file, to make the bad files the readers must refuse.
 h5::Id open_for_edit(const std::string& path) {

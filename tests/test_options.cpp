@@ -11,6 +11,7 @@
 #include "bispec/cli/options.hpp"
 #include "bispec/core/error.hpp"
 #include "bispec/core/measure_params.hpp"
+#include "error_of.hpp"
 
 namespace bispec {
 namespace {
@@ -18,17 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 using Args = std::vector<std::string>;
 
-// The Error a call throws; fails the test if it throws nothing.
-template <class F>
-Error error_of(F&& call) {
-  try {
-    call();
-  } catch (const Error& e) {
-    return e;
-  }
-  ADD_FAILURE() << "expected bispec::Error";
-  return Error("", "no error");
-}
+using testing::error_of;
 
 Error parse_error(const Args& args) {
   return error_of([&] { parse_measure_args(args); });
