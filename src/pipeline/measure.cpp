@@ -54,75 +54,135 @@ InputFormat resolve_format(const MeasureParams& params, MPI_Comm comm) {
 
 }  // namespace
 
-Measurement run_measure(const MeasureParams& params, MPI_Comm comm) {
-  const Log log(comm, params.quiet);
-  int n_ranks = 1, rank = 0;
-  MPI_Comm_size(comm, &n_ranks);
-  MPI_Comm_rank(comm, &rank);
-  const double t_start = MPI_Wtime();
-  const int threads = resolve_threads(params.threads, comm);
-  set_threads(threads);
-  {
-    std::ostringstream banner;
-    banner << "bispec " << version_string << " measure: " << n_ranks << " rank(s), " << threads
-           << " thread(s) each, shell fields in " << to_string(params.precision) << " precision";
-    log.info(banner.str());
-  }
+namespace {
 
-  // The SPEC §12 memory budget is parsed and recorded, but this version does not act on it yet.
-  if (params.memory_budget_gb > 0) log.info("note: --memory-budget is not enforced yet");
+// What the read stage hands the estimator: a mesh to read slab by slab, or this rank's particles.
+struct Source {
+  bool is_mesh = false;
+  MeshInfo mesh;
+  ParticleInput particles;
+  int ngrid = 0;
+  double box = 0;
+  bool lattice = false;
+  double n_effective = 0;
+};
 
-  const InputFormat format = resolve_format(params, comm);
-  const bool is_mesh = format == InputFormat::MeshHdf5;
-
+Measurement new_measurement(const MeasureParams& params, int n_ranks) {
   Measurement m;
   m.input = params.input;
   m.n_ranks = n_ranks;
   m.version = version_string;
   m.options = params.as_attributes();
+  return m;
+}
 
-  // Read.
-  ParticleInput particles;
-  MeshInfo mesh;
-  int ngrid = params.ngrid;
-  double box = 0;
-  bool lattice = false;
-  double n_effective = 0;
+void log_banner(const Log& log, const MeasureParams& params, int threads, MPI_Comm comm) {
+  int n_ranks = 1;
+  MPI_Comm_size(comm, &n_ranks);
+  std::ostringstream banner;
+  banner << "bispec " << version_string << " measure: " << n_ranks << " rank(s), " << threads
+         << " thread(s) each, shell fields in " << to_string(params.precision) << " precision";
+  log.info(banner.str());
+  // The SPEC §12 memory budget is parsed and recorded, but this version does not act on it yet.
+  if (params.memory_budget_gb > 0) log.info("note: --memory-budget is not enforced yet");
+}
+
+// The particle half of the read stage's bookkeeping, shared by files and particles in memory.
+void take_particle_info(Source& source, Measurement& m) {
+  const SnapshotInfo& info = source.particles.info;
+  source.box = info.box;
+  source.lattice = info.lattice_ics;
+  source.n_effective = info.n_effective;
+  m.n_particles = info.n_total;
+  m.redshift = info.redshift;
+  m.fnl = info.fnl;
+  m.seed = info.seed;
+}
+
+Measurement estimate(Source source, Measurement m, const MeasureParams& params, const Log& log, double t_start,
+                     MPI_Comm comm);
+
+}  // namespace
+
+Measurement run_measure(const MeasureParams& params, MPI_Comm comm) {
+  const Log log(comm, params.quiet);
+  int n_ranks = 1;
+  MPI_Comm_size(comm, &n_ranks);
+  const double t_start = MPI_Wtime();
+  const int threads = resolve_threads(params.threads, comm);
+  set_threads(threads);
+  log_banner(log, params, threads, comm);
+
+  const InputFormat format = resolve_format(params, comm);
+  Source source;
+  source.is_mesh = format == InputFormat::MeshHdf5;
+  Measurement m = new_measurement(params, n_ranks);
+  source.ngrid = params.ngrid;
   {
     StageTimer timer(log, comm, "read");
-    if (is_mesh) {
+    if (source.is_mesh) {
+      MeshInfo& mesh = source.mesh;
       mesh = read_mesh_info(params.input, params.dataset, comm);
-      if (ngrid != 0 && ngrid != mesh.ngrid) {
+      if (source.ngrid != 0 && source.ngrid != mesh.ngrid) {
         throw Error(params.input, "mesh is " + std::to_string(mesh.ngrid) + "^3 but --ngrid " +
-                                      std::to_string(ngrid) + " was given");
+                                      std::to_string(source.ngrid) + " was given");
       }
-      ngrid = mesh.ngrid;
-      box = params.box > 0 ? params.box : mesh.box;
+      source.ngrid = mesh.ngrid;
+      source.box = params.box > 0 ? params.box : mesh.box;
       m.redshift = mesh.redshift;
       m.fnl = mesh.fnl;
       m.seed = mesh.seed;
-      timer.done("mesh " + std::to_string(ngrid) + "^3");
+      timer.done("mesh " + std::to_string(source.ngrid) + "^3");
     } else {
-      if (ngrid == 0) throw Error("--ngrid", "required for particle input");
+      if (source.ngrid == 0) throw Error("--ngrid", "required for particle input");
       ParticleReadOptions options;
       options.length_unit = params.length_unit;
       options.box_override = params.box;
       options.ptypes = params.ptypes;
-      particles = read_particles(format, params.input, options, comm);
-      const SnapshotInfo& info = particles.info;
-      box = info.box;
-      lattice = info.lattice_ics;
-      n_effective = info.n_effective;
-      m.n_particles = info.n_total;
-      m.redshift = info.redshift;
-      m.fnl = info.fnl;
-      m.seed = info.seed;
+      source.particles = read_particles(format, params.input, options, comm);
+      take_particle_info(source, m);
+      const SnapshotInfo& info = source.particles.info;
       std::ostringstream detail;
-      detail << info.n_total << " particles from " << info.files.size() << " file(s), box " << box << " Mpc/h";
+      detail << info.n_total << " particles from " << info.files.size() << " file(s), box " << source.box
+             << " Mpc/h";
       if (info.n_wrapped > 0) detail << ", " << info.n_wrapped << " wrapped into the box";
       timer.done(detail.str());
     }
   }
+  return estimate(std::move(source), std::move(m), params, log, t_start, comm);
+}
+
+Measurement measure_particles(ParticleInput particles, const MeasureParams& params, MPI_Comm comm) {
+  const Log log(comm, params.quiet);
+  int n_ranks = 1;
+  MPI_Comm_size(comm, &n_ranks);
+  const double t_start = MPI_Wtime();
+  const int threads = resolve_threads(params.threads, comm);
+  set_threads(threads);
+  log_banner(log, params, threads, comm);
+  if (params.ngrid == 0) throw Error("--ngrid", "required for particle input");
+  Source source;
+  source.ngrid = params.ngrid;
+  source.particles = std::move(particles);
+  Measurement m = new_measurement(params, n_ranks);
+  take_particle_info(source, m);
+  if (params.box > 0) source.box = params.box;
+  return estimate(std::move(source), std::move(m), params, log, t_start, comm);
+}
+
+namespace {
+
+Measurement estimate(Source source, Measurement m, const MeasureParams& params, const Log& log, double t_start,
+                     MPI_Comm comm) {
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  const bool is_mesh = source.is_mesh;
+  const int ngrid = source.ngrid;
+  const double box = source.box;
+  const bool lattice = source.lattice;
+  const double n_effective = source.n_effective;
+  MeshInfo& mesh = source.mesh;
+  ParticleInput& particles = source.particles;
   if (params.fnl) m.fnl = params.fnl;
   if (params.seed) m.seed = params.seed;
 
@@ -221,5 +281,7 @@ Measurement run_measure(const MeasureParams& params, MPI_Comm comm) {
   log.info(done.str());
   return m;
 }
+
+}  // namespace
 
 }  // namespace bispec

@@ -1,0 +1,74 @@
+#include "option_table.hpp"
+
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <limits>
+
+namespace bispec::cli {
+
+namespace {
+
+// from_chars does not take a leading '+'; people write "+100" for fNL.
+const char* skip_plus(const std::string& text) {
+  const char* first = text.data();
+  if (text.size() > 1 && text[0] == '+' &&
+      (std::isdigit(static_cast<unsigned char>(text[1])) || text[1] == '.'))
+    ++first;
+  return first;
+}
+
+}  // namespace
+
+std::string trim(const std::string& text) {
+  const auto is_space = [](unsigned char c) { return std::isspace(c) != 0; };
+  const auto first = std::find_if_not(text.begin(), text.end(), is_space);
+  const auto last = std::find_if_not(text.rbegin(), text.rend(), is_space).base();
+  return first < last ? std::string(first, last) : std::string();
+}
+
+bool starts_with(const std::string& text, const std::string& prefix) {
+  return text.compare(0, prefix.size(), prefix) == 0;
+}
+
+long long parse_long(const std::string& text) {
+  const char* last = text.data() + text.size();
+  long long value = 0;
+  const auto [ptr, ec] = std::from_chars(skip_plus(text), last, value);
+  if (ec == std::errc::result_out_of_range) throw Error("'" + text + "' is out of range");
+  if (text.empty() || ec != std::errc() || ptr != last) throw Error("'" + text + "' is not an integer");
+  return value;
+}
+
+int parse_int(const std::string& text) {
+  const long long value = parse_long(text);
+  if (value < std::numeric_limits<int>::min() || value > std::numeric_limits<int>::max())
+    throw Error("'" + text + "' is out of range");
+  return static_cast<int>(value);
+}
+
+double parse_double(const std::string& text) {
+  const char* last = text.data() + text.size();
+  double value = 0;
+  const auto [ptr, ec] = std::from_chars(skip_plus(text), last, value);
+  if (ec == std::errc::result_out_of_range) throw Error("'" + text + "' is out of range");
+  if (text.empty() || ec != std::errc() || ptr != last) throw Error("'" + text + "' is not a number");
+  if (!std::isfinite(value)) throw Error("'" + text + "' is not a finite number");
+  return value;
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i)
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[a.size()][b.size()];
+}
+
+}  // namespace bispec::cli

@@ -1,0 +1,100 @@
+// Option tables of `bispec theory` (SPEC §11).
+#include <initializer_list>
+
+#include "bispec/cli/options.hpp"
+#include "option_table.hpp"
+
+namespace bispec {
+
+namespace {
+
+using namespace cli;
+
+// `bispec theory` (SPEC §11): options shared by every action, then each action's own, so that an
+// option an action does not use is an unknown option there.
+const OptionTable<TheoryParams> kTheoryCommonOptions = {
+    {"z", "Z", "redshift (required; with --from the default is the measurement's redshift)",
+     [](TheoryParams& p, const std::string& v) { p.z = parse_double(v); }},
+    {"transfer", "eh98|eh98-nowiggle|FILE", "transfer function, or a CAMB transfer file (default eh98)",
+     [](TheoryParams& p, const std::string& v) { p.transfer = v; }},
+    {"h", "H", "H0 / (100 km/s/Mpc) (default 0.7)",
+     [](TheoryParams& p, const std::string& v) { p.cosmology.h = parse_double(v); }},
+    {"omega-m", "OM", "matter density today, flat LCDM (default 0.279)",
+     [](TheoryParams& p, const std::string& v) { p.cosmology.omega_m = parse_double(v); }},
+    {"omega-b", "OB", "baryon density today (default 0.0462)",
+     [](TheoryParams& p, const std::string& v) { p.cosmology.omega_b = parse_double(v); }},
+    {"ns", "NS", "primordial spectral index (default 0.96)",
+     [](TheoryParams& p, const std::string& v) { p.cosmology.ns = parse_double(v); }},
+    {"A-phi", "A", "Delta^2_phi at k0 = 0.02/Mpc (default 7.96e-10)",
+     [](TheoryParams& p, const std::string& v) { p.cosmology.A_phi = parse_double(v); }},
+    {"sigma8", "S8", "normalise to this sigma8(z=0) instead of --A-phi",
+     [](TheoryParams& p, const std::string& v) { p.cosmology.sigma8 = parse_double(v); }},
+    {"T-cmb", "K", "CMB temperature for EH98 (default 2.7255)",
+     [](TheoryParams& p, const std::string& v) { p.cosmology.T_cmb = parse_double(v); }},
+    {"config", "FILE.ini", "read options from an INI file ([theory] section) first; flags override it",
+     [](TheoryParams& p, const std::string& v) { p.config_file = v; }},
+};
+
+const OptionTable<TheoryParams> kTheoryOutputOptions = {
+    {"fnl", "F", "local fNL of the initial conditions (default 0)",
+     [](TheoryParams& p, const std::string& v) { p.fnl = parse_double(v); }},
+    {"one-loop", nullptr, "one-loop terms (not implemented yet: an error)",
+     [](TheoryParams& p, const std::string& v) { p.one_loop = parse_bool(v); }},
+    {"output", "T.txt", "text table; required", [](TheoryParams& p, const std::string& v) { p.output = v; }},
+    {"overwrite", nullptr, "replace an existing output",
+     [](TheoryParams& p, const std::string& v) { p.overwrite = parse_bool(v); }},
+};
+
+const OptionTable<TheoryParams> kTheoryPowerOptions = {
+    {"kmin", "A", "smallest k in h/Mpc; required",
+     [](TheoryParams& p, const std::string& v) { p.kmin = parse_double(v); }},
+    {"kmax", "B", "largest k in h/Mpc; required",
+     [](TheoryParams& p, const std::string& v) { p.kmax = parse_double(v); }},
+    {"nk", "N", "number of log-spaced k from kmin to kmax, both included; required",
+     [](TheoryParams& p, const std::string& v) { p.nk = parse_int(v); }},
+};
+
+const OptionTable<TheoryParams> kTheoryBispectrumOptions = {
+    {"triangles", "TRI.txt", "whitespace table of k1 k2 k3 (h/Mpc)",
+     [](TheoryParams& p, const std::string& v) { p.triangles = v; }},
+    {"from", "MEAS.h5", "evaluate at the effective triangles of a `bispec measure` file",
+     [](TheoryParams& p, const std::string& v) { p.from = v; }},
+};
+
+const OptionTable<TheoryParams>& theory_options(TheoryAction action) {
+  const auto join = [](std::initializer_list<const OptionTable<TheoryParams>*> parts) {
+    OptionTable<TheoryParams> table;
+    for (const auto* part : parts) table.insert(table.end(), part->begin(), part->end());
+    return table;
+  };
+  static const OptionTable<TheoryParams> summary = kTheoryCommonOptions;
+  static const OptionTable<TheoryParams> power =
+      join({&kTheoryPowerOptions, &kTheoryCommonOptions, &kTheoryOutputOptions});
+  static const OptionTable<TheoryParams> bispectrum =
+      join({&kTheoryBispectrumOptions, &kTheoryCommonOptions, &kTheoryOutputOptions});
+  switch (action) {
+    case TheoryAction::power:
+      return power;
+    case TheoryAction::bispectrum:
+      return bispectrum;
+    case TheoryAction::summary:
+      break;
+  }
+  return summary;
+}
+
+}  // namespace
+
+TheoryParams parse_theory_args(const std::vector<std::string>& args) {
+  if (args.empty() || starts_with(args.front(), "--"))
+    throw Error("theory", "missing action: summary, power or bispectrum (see bispec theory --help)");
+  const TheoryAction action = parse_theory_action(args.front());
+  TheoryParams params =
+      parse_options(theory_options(action), "theory", std::vector<std::string>(args.begin() + 1, args.end()));
+  params.action = action;
+  return params;
+}
+
+std::string theory_options_help(TheoryAction action) { return options_help(theory_options(action)); }
+
+}  // namespace bispec
