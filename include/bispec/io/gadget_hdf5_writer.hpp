@@ -1,8 +1,12 @@
 #pragma once
-// Gadget-4-layout HDF5 snapshots, for tests, the built-in example and initial conditions. Serial:
-// one process writes every piece.
+// Gadget-4-layout HDF5 snapshots: a serial writer (tests, the built-in example) and a parallel one
+// (`bispec ics`, where every rank writes its own particles by MPI-IO).
+#include <mpi.h>
+
+#include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace bispec {
@@ -16,8 +20,14 @@ struct GadgetHdf5WriteSpec {
   std::optional<double> fnl;
   std::optional<long long> seed;
   bool lattice_ics = false;  // Header/BispecLatticeICs = 1
-  double particle_mass = 1.0;
+  double particle_mass = 1.0;  // MassTable entry, 1e10 Msun/h for Gadget
   int ptype = 1;
+  // Gadget's cosmology attributes Omega0, OmegaLambda, OmegaBaryon, HubbleParam go in the Header
+  // when hubble_param > 0.
+  double omega0 = 0, omega_lambda = 0, omega_baryon = 0, hubble_param = 0;
+  // Further Header attributes, in order (e.g. every `bispec ics` parameter).
+  std::vector<std::pair<std::string, double>> extra_numbers;
+  std::vector<std::pair<std::string, std::string>> extra_strings;
 };
 
 // `pos`: x y z triplets in Mpc/h. Writes STEM.hdf5 (nfiles == 1) or STEM.0.hdf5 ... STEM.K-1.hdf5,
@@ -29,5 +39,19 @@ struct GadgetHdf5WriteSpec {
 // none is renamed into place unless all were written. Returns the file names.
 std::vector<std::string> write_gadget_hdf5(const std::string& stem, const GadgetHdf5WriteSpec& spec,
                                            const std::vector<double>& pos);
+
+// Collective. Rank r holds particles [first, first + local_pos.size()/3) of the whole snapshot, and
+// the ranks' ranges follow each other in rank order and cover it (checked; ranks may hold none).
+// Positions in Mpc/h; velocities (x y z triplets in km/s, Gadget's u = v_pec/sqrt(a)) may be empty on
+// every rank, and then no Velocities dataset is written. Writes the same pieces, split at the same
+// near-equal boundaries and with the same Header, as write_gadget_hdf5, plus PartType{t}/Velocities
+// (float): rank 0 creates each piece under a temporary name with its Header and allocated datasets,
+// then every rank writes its overlap with each piece by hyperslab through MPI-IO, and rank 0 renames
+// the pieces into place only after every rank has written every piece. Any failure is an Error on
+// every rank and leaves no file behind. Returns the file names (on every rank).
+std::vector<std::string> write_gadget_hdf5_parallel(const std::string& stem, const GadgetHdf5WriteSpec& spec,
+                                                    const std::vector<double>& local_pos,
+                                                    const std::vector<float>& local_vel, std::uint64_t first,
+                                                    MPI_Comm comm);
 
 }  // namespace bispec

@@ -35,4 +35,22 @@ void read_mesh_slab(const MeshInfo& info, SlabField<double>& field, MPI_Comm com
 void write_mesh_hdf5(const std::string& path, const std::string& dataset, int ngrid, double box,
                      const std::vector<double>& values, bool single_precision, double redshift = 0);
 
+// What the parallel mesh writer records besides the values (read back by read_mesh_info).
+struct MeshWriteSpec {
+  std::string dataset = "delta";
+  double box = 0;  // Mpc/h
+  double redshift = 0;
+  std::optional<double> fnl;
+  std::optional<long long> seed;
+  bool single_precision = false;
+  bool overwrite = false;  // an existing file is an Error naming it unless set
+};
+
+// Collective. Each rank writes its planes of `field` (padded real layout, the n^3 values of the
+// layout) by hyperslab through MPI-IO into a file created under a temporary name and renamed into
+// place by rank 0 once every rank has written. BoxSize, redshift, fnl, seed go on the dataset and the
+// root. Errors on every rank; no file is left behind on failure.
+void write_mesh_slab(const std::string& path, const MeshWriteSpec& spec, const SlabField<double>& field,
+                     MPI_Comm comm);
+
 }  // namespace bispec
