@@ -2,6 +2,8 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
+
 #include "bispec/core/error.hpp"
 
 namespace bispec::h5 {
@@ -370,5 +372,76 @@ BISPEC_H5_INSTANTIATE(unsigned long)
 BISPEC_H5_INSTANTIATE(long long)
 BISPEC_H5_INSTANTIATE(unsigned long long)
 #undef BISPEC_H5_INSTANTIATE
+
+Id open_file_mpio(const std::string& path, MPI_Comm comm, const std::string& file) {
+  silence_error_printing();
+  const Id fapl = checked(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, file, "cannot create an HDF5 property list");
+  if (H5Pset_fapl_mpio(fapl.get(), comm, MPI_INFO_NULL) < 0)
+    throw Error(file, "cannot set up MPI-IO file access");
+  return checked(H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.get()), H5Fclose, file,
+                 "cannot open for parallel writing");
+}
+
+Id create_dataset(hid_t loc, const std::string& name, hid_t file_type, const std::vector<hsize_t>& dims,
+                  const std::string& file, bool allocate_early) {
+  const Id space = checked(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose,
+                           file, "cannot create an HDF5 dataspace");
+  const Id lcpl = link_creation_with_parents(file);
+  const Id dcpl =
+      checked(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, file, "cannot create an HDF5 property list");
+  if (allocate_early && H5Pset_alloc_time(dcpl.get(), H5D_ALLOC_TIME_EARLY) < 0)
+    throw Error(file, "cannot create an HDF5 property list");
+  return checked(H5Dcreate2(loc, name.c_str(), file_type, space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT),
+                 H5Dclose, file, "cannot create dataset " + name);
+}
+
+template <class T>
+void write_block(hid_t dataset, const std::string& name, const T* data,
+                 const std::vector<hsize_t>& memory_dims, const std::vector<hsize_t>& file_start,
+                 const std::vector<hsize_t>& count, bool collective, const std::string& file) {
+  const std::string problem = "cannot write dataset " + name;
+  if (memory_dims.size() != count.size() || file_start.size() != count.size() || count.empty())
+    throw Error(file, problem + " (block and memory of different ranks)");
+  bool empty = false;
+  for (std::size_t d = 0; d < count.size(); ++d) {
+    if (count[d] > memory_dims[d]) throw Error(file, problem + " (block larger than the memory array)");
+    empty = empty || count[d] == 0;
+  }
+  const Id file_space = checked(H5Dget_space(dataset), H5Sclose, file, problem);
+  // A memory space needs a non-zero extent; with nothing selected its shape does not matter.
+  std::vector<hsize_t> memory_shape = memory_dims;
+  for (hsize_t& d : memory_shape) d = std::max<hsize_t>(d, 1);
+  const Id memory_space =
+      checked(H5Screate_simple(static_cast<int>(memory_shape.size()), memory_shape.data(), nullptr), H5Sclose,
+              file, problem);
+  const std::vector<hsize_t> memory_start(count.size(), 0);
+  if (empty) {
+    if (H5Sselect_none(file_space.get()) < 0 || H5Sselect_none(memory_space.get()) < 0)
+      throw Error(file, problem);
+  } else if (H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, file_start.data(), nullptr, count.data(),
+                                 nullptr) < 0 ||
+             H5Sselect_hyperslab(memory_space.get(), H5S_SELECT_SET, memory_start.data(), nullptr,
+                                 count.data(), nullptr) < 0) {
+    throw Error(file, problem + " (block outside the dataset)");
+  }
+  const Id dxpl = checked(H5Pcreate(H5P_DATASET_XFER), H5Pclose, file, "cannot create an HDF5 property list");
+  if (collective && H5Pset_dxpl_mpio(dxpl.get(), H5FD_MPIO_COLLECTIVE) < 0)
+    throw Error(file, "cannot set up a collective MPI-IO transfer");
+  // HDF5 rejects a null buffer even when nothing is selected.
+  const T dummy{};
+  if (H5Dwrite(dataset, native_type<T>(), memory_space.get(), file_space.get(), dxpl.get(),
+               data != nullptr ? data : &dummy) < 0)
+    throw Error(file, problem);
+}
+
+#define BISPEC_H5_INSTANTIATE_BLOCK(T)                                                           \
+  template void write_block<T>(hid_t, const std::string&, const T*, const std::vector<hsize_t>&, \
+                               const std::vector<hsize_t>&, const std::vector<hsize_t>&, bool,   \
+                               const std::string&);
+BISPEC_H5_INSTANTIATE_BLOCK(float)
+BISPEC_H5_INSTANTIATE_BLOCK(double)
+BISPEC_H5_INSTANTIATE_BLOCK(unsigned long)
+BISPEC_H5_INSTANTIATE_BLOCK(unsigned long long)
+#undef BISPEC_H5_INSTANTIATE_BLOCK
 
 }  // namespace bispec::h5

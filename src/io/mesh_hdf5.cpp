@@ -1,6 +1,9 @@
 #include "bispec/io/mesh_hdf5.hpp"
 
 #include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "bispec/core/collective.hpp"
 #include "bispec/core/error.hpp"
@@ -72,6 +75,27 @@ MeshInfo read_info_serial(const std::string& path, const std::string& requested)
     info.seed =
         h5::read_attribute_integer(owner, "seed", owner_name(owner, dataset.get(), info.dataset), path);
   return info;
+}
+
+void check_mesh_output(const std::string& path, const std::string& dataset, int ngrid, double box) {
+  if (ngrid <= 0 || ngrid % 2 != 0) throw Error(path, "mesh N must be even and positive");
+  if (!(box > 0) || !std::isfinite(box)) throw Error(path, "mesh box must be a positive length");
+  if (dataset.empty()) throw Error(path, "mesh dataset needs a name");
+}
+
+hid_t mesh_file_type(bool single_precision) { return single_precision ? H5T_IEEE_F32LE : H5T_IEEE_F64LE; }
+
+// On the dataset and on the root, where read_mesh_info looks for them (in that order). Redshift is
+// capitalised as in a Gadget Header; read_mesh_info accepts either spelling.
+void write_mesh_attributes(hid_t file, hid_t dataset, double box, double redshift,
+                           const std::optional<double>& fnl, const std::optional<long long>& seed,
+                           const std::string& path) {
+  for (const hid_t object : {dataset, file}) {
+    h5::write_attribute(object, "BoxSize", box, path);
+    h5::write_attribute(object, "Redshift", redshift, path);
+    if (fnl) h5::write_attribute(object, "fnl", *fnl, path);
+    if (seed) h5::write_attribute(object, "seed", *seed, path);
+  }
 }
 
 }  // namespace
@@ -147,25 +171,99 @@ void read_mesh_slab(const MeshInfo& info, SlabField<double>& field, MPI_Comm com
 
 void write_mesh_hdf5(const std::string& path, const std::string& dataset, int ngrid, double box,
                      const std::vector<double>& values, bool single_precision, double redshift) {
-  if (ngrid <= 0 || ngrid % 2 != 0) throw Error(path, "mesh N must be even and positive");
-  if (!(box > 0) || !std::isfinite(box)) throw Error(path, "mesh box must be a positive length");
-  if (dataset.empty()) throw Error(path, "mesh dataset needs a name");
+  check_mesh_output(path, dataset, ngrid, box);
   const auto n = static_cast<hsize_t>(ngrid);
   if (values.size() != n * n * n) throw Error(path, "mesh values are not N^3");
 
   TemporaryOutput output(path);
   h5::Id file = h5::create_file(output.path());
   {
-    h5::write_dataset(file.get(), dataset, values.data(), {n, n, n},
-                      single_precision ? H5T_IEEE_F32LE : H5T_IEEE_F64LE, path);
+    h5::write_dataset(file.get(), dataset, values.data(), {n, n, n}, mesh_file_type(single_precision), path);
     const h5::Id data = h5::open_dataset(file.get(), dataset, path);
-    for (const hid_t object : {data.get(), file.get()}) {
-      h5::write_attribute(object, "BoxSize", box, path);
-      h5::write_attribute(object, "Redshift", redshift, path);
-    }
+    write_mesh_attributes(file.get(), data.get(), box, redshift, std::nullopt, std::nullopt, path);
   }
   h5::close_file(file, path);
   output.commit();
+}
+
+void write_mesh_slab(const std::string& path, const MeshWriteSpec& spec, const SlabField<double>& field,
+                     MPI_Comm comm) {
+  h5::silence_error_printing();
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  const SlabLayout& layout = field.layout();
+  collective_try(comm, [&] {
+    if (layout.n > (1 << 20)) throw Error(path, "mesh N = " + std::to_string(layout.n) + " is too large");
+    check_mesh_output(path, spec.dataset, static_cast<int>(layout.n), spec.box);
+  });
+  // The ranks' planes must tile the mesh in rank order, as FFTW-MPI's slabs do; a field of another
+  // layout would leave holes or write twice.
+  const long long mine[3] = {static_cast<long long>(layout.n), static_cast<long long>(layout.local_0_start),
+                             static_cast<long long>(layout.local_n0)};
+  std::vector<long long> all(3 * static_cast<std::size_t>(size));
+  MPI_Allgather(mine, 3, MPI_LONG_LONG, all.data(), 3, MPI_LONG_LONG, comm);
+  collective_try(comm, [&] {
+    long long next = 0;
+    for (std::size_t r = 0; r < static_cast<std::size_t>(size); ++r) {
+      if (all[3 * r] != all[0]) throw Error(path, "ranks hold meshes of different N");
+      // FFTW reports start 0 for a rank without planes; only a rank that holds some must go on from
+      // where the ranks before it stopped.
+      if (all[3 * r + 2] < 0 || (all[3 * r + 2] > 0 && all[3 * r + 1] != next))
+        throw Error(path, "rank " + std::to_string(r) + " holds planes from " +
+                              std::to_string(all[3 * r + 1]) + " but the ranks before it end at " +
+                              std::to_string(next));
+      next += all[3 * r + 2];
+    }
+    if (next != all[0])
+      throw Error(path, "the ranks hold " + std::to_string(next) + " of the " + std::to_string(all[0]) +
+                            " planes of the mesh");
+  });
+
+  // Rank 0 creates the file under a temporary name (named after its pid, so the others receive the
+  // name) with the dataset allocated: allocation changes metadata, which under MPI-IO only a
+  // collective call may do, so the ranks are left with raw data to write. Only rank 0 owns the
+  // temporary: it removes it if anything below fails, as the Error every rank throws unwinds this.
+  const auto n = static_cast<hsize_t>(layout.n);
+  std::optional<TemporaryOutput> output;
+  detail::BroadcastBuffer temporary;
+  collective_try(comm, [&] {
+    if (rank != 0) return;
+    ensure_can_write(path, spec.overwrite);  // existing output is kept unless asked (SPEC §6)
+    output.emplace(path);
+    h5::Id file = h5::create_file(output->path());
+    {
+      const h5::Id data = h5::create_dataset(file.get(), spec.dataset, mesh_file_type(spec.single_precision),
+                                             {n, n, n}, path, /*allocate_early=*/true);
+      write_mesh_attributes(file.get(), data.get(), spec.box, spec.redshift, spec.fnl, spec.seed, path);
+    }
+    h5::close_file(file, path);
+    temporary.put_string(output->path());
+  });
+  temporary.broadcast(0, comm);
+  const std::string temporary_path = temporary.get_string();
+
+  // Collective transfer: MPI-IO merges the ranks' slabs into large writes. The memory side is the
+  // padded r2c array, of which the first n z-entries of each row are selected, so no staging copy
+  // is made; for a single-precision file HDF5 converts in its own small buffer (and then does the
+  // transfer independently, which is still correct).
+  collective_try(comm, [&] {
+    h5::Id file = h5::open_file_mpio(temporary_path, comm, path);
+    {
+      const h5::Id data = h5::open_dataset(file.get(), spec.dataset, path);
+      const auto planes = static_cast<hsize_t>(layout.local_n0);
+      h5::write_block(data.get(), spec.dataset, field.real(),
+                      {planes, n, static_cast<hsize_t>(layout.nz_padded())},
+                      {static_cast<hsize_t>(layout.local_0_start), 0, 0}, {planes, n, n}, true, path);
+    }
+    // The MPI-IO driver refuses to close a file with objects still open, hence the block above.
+    h5::close_file(file, path);
+  });
+
+  // Every rank has closed the file (the collective_try above): rank 0 renames it into place.
+  collective_try(comm, [&] {
+    if (rank == 0) output->commit();
+  });
 }
 
 }  // namespace bispec

@@ -2,6 +2,7 @@
 // Owning HDF5 ids and the few checked HDF5 operations the readers and writers need. Every failure
 // becomes a bispec::Error naming the file, never an HDF5 error stack on stderr.
 #include <hdf5.h>
+#include <mpi.h>
 
 #include <cstdint>
 #include <string>
@@ -110,5 +111,25 @@ void write_dataset(hid_t loc, const std::string& name, const T* data, const std:
 // Reads a whole 1-D dataset, converting to T.
 template <class T>
 std::vector<T> read_dataset_1d(hid_t loc, const std::string& name, const std::string& file);
+
+// --- Parallel writing (MPI-IO) ------------------------------------------------------------------
+
+// Collective over `comm`: opens an existing file for writing through MPI-IO. Errors name `file`
+// (the name the user will look for, when `path` is a temporary one).
+Id open_file_mpio(const std::string& path, MPI_Comm comm, const std::string& file);
+// Creates a dataset of shape `dims` (intermediate groups in `name` are created) without writing
+// it. With `allocate_early` its storage is allocated at creation, so that ranks writing into it
+// later by MPI-IO change no metadata (a parallel write may not allocate space independently).
+Id create_dataset(hid_t loc, const std::string& name, hid_t file_type, const std::vector<hsize_t>& dims,
+                  const std::string& file, bool allocate_early = false);
+// Writes the block of `count` elements starting at `file_start` of `dataset` from `data`, a C-order
+// array of shape `memory_dims` whose block starting at 0 is taken (so a padded row can be skipped:
+// memory_dims may exceed count). A zero count selects nothing, but with `collective` the call must
+// still be made on every rank of the file's communicator (H5FD_MPIO_COLLECTIVE transfer); the
+// dataset must then have been opened through open_file_mpio.
+template <class T>
+void write_block(hid_t dataset, const std::string& name, const T* data,
+                 const std::vector<hsize_t>& memory_dims, const std::vector<hsize_t>& file_start,
+                 const std::vector<hsize_t>& count, bool collective, const std::string& file);
 
 }  // namespace bispec::h5
