@@ -90,9 +90,11 @@ void apply_config_file(const OptionTable<P>& table, const std::string& subcomman
 }
 
 // Flags of `bispec SUBCOMMAND`; a --config file (if the table has that option) is applied first.
+// With `positionals` null every argument must be an option; otherwise the tokens that do not start
+// with "--" (and every token after a lone "--") are collected there, in order.
 template <class P>
 P parse_options(const OptionTable<P>& table, const std::string& subcommand,
-                const std::vector<std::string>& args) {
+                const std::vector<std::string>& args, std::vector<std::string>* positionals = nullptr) {
   struct GivenFlag {
     const OptionSpec<P>* spec;
     std::string flag;
@@ -102,6 +104,14 @@ P parse_options(const OptionTable<P>& table, const std::string& subcommand,
   std::vector<GivenFlag> given;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& token = args[i];
+    if (positionals && token == "--") {
+      positionals->insert(positionals->end(), args.begin() + static_cast<std::ptrdiff_t>(i) + 1, args.end());
+      break;
+    }
+    if (positionals && !starts_with(token, "--")) {
+      positionals->push_back(token);
+      continue;
+    }
     if (token.size() <= 2 || !starts_with(token, "--"))
       throw Error(token, "unexpected argument; options start with \"--\"" + see_help);
     const auto equals = token.find('=');
@@ -149,6 +159,39 @@ std::string options_help(const OptionTable<P>& table) {
     help += left + spec.help + "\n";
   }
   return help;
+}
+
+}  // namespace bispec::cli
+
+namespace bispec::cli {
+
+// The flat ΛCDM and primordial parameters (SPEC §8, §10) as options of any settings struct with a
+// `cosmology` member (bispec ics, bispec suite).
+template <class P>
+OptionTable<P> cosmology_options() {
+  return {
+      {"h", "H", "H0 / (100 km/s/Mpc) (default 0.7)",
+       [](P& p, const std::string& v) { p.cosmology.h = parse_double(v); }},
+      {"omega-m", "OM", "matter density today, flat LCDM (default 0.279)",
+       [](P& p, const std::string& v) { p.cosmology.omega_m = parse_double(v); }},
+      {"omega-b", "OB", "baryon density today (default 0.0462)",
+       [](P& p, const std::string& v) { p.cosmology.omega_b = parse_double(v); }},
+      {"ns", "NS", "primordial spectral index (default 0.96)",
+       [](P& p, const std::string& v) { p.cosmology.ns = parse_double(v); }},
+      {"A-phi", "A", "Delta^2_phi at k0 = 0.02/Mpc (default 7.96e-10)",
+       [](P& p, const std::string& v) { p.cosmology.A_phi = parse_double(v); }},
+      {"sigma8", "S8", "normalise to this sigma8(z=0) instead of --A-phi",
+       [](P& p, const std::string& v) { p.cosmology.sigma8 = parse_double(v); }},
+      {"T-cmb", "K", "CMB temperature for EH98 (default 2.7255)",
+       [](P& p, const std::string& v) { p.cosmology.T_cmb = parse_double(v); }},
+  };
+}
+
+// `first` followed by `rest`: option tables built from parts.
+template <class P>
+OptionTable<P> joined(OptionTable<P> first, const OptionTable<P>& rest) {
+  first.insert(first.end(), rest.begin(), rest.end());
+  return first;
 }
 
 }  // namespace bispec::cli

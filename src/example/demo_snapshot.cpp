@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "bispec/core/collective.hpp"
+#include "bispec/core/counter_rng.hpp"
 #include "bispec/fft/slab_fft.hpp"
 #include "bispec/io/gadget_hdf5_writer.hpp"
 
@@ -35,19 +36,6 @@ double sigma8_of_shape(const DemoSnapshotSpec& s) {
   return std::sqrt(sum * h / (2 * kPi * kPi));
 }
 
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-// Counter-based normal deviate for mesh point `index`: the same field at any rank count.
-double normal_deviate(std::uint64_t seed, std::uint64_t index) {
-  auto uniform = [&](std::uint64_t c) {
-    return (static_cast<double>(mix(mix(seed) ^ c) >> 11) + 0.5) * (1.0 / 9007199254740992.0);
-  };
-  return std::sqrt(-2 * std::log(uniform(2 * index))) * std::cos(2 * kPi * uniform(2 * index + 1));
-}
 }  // namespace
 
 double demo_linear_power(double k, const DemoSnapshotSpec& spec) {
@@ -68,7 +56,7 @@ std::vector<std::string> write_demo_snapshot(const std::string& stem, const Demo
     for (std::ptrdiff_t y = 0; y < n; ++y)
       for (std::ptrdiff_t z = 0; z < n; ++z) {
         const auto index = static_cast<std::uint64_t>(((layout.local_0_start + xl) * n + y) * n + z);
-        noise.real()[layout.real_index(xl, y, z)] = normal_deviate(spec.seed, index);
+        noise.real()[layout.real_index(xl, y, z)] = counter_normal(spec.seed, index);
       }
   forward_transform_normalised(noise, comm);
 

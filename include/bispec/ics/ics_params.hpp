@@ -1,0 +1,41 @@
+#pragma once
+// Settings of `bispec ics` (SPEC §8, §9, §10): local-fNL initial conditions on an NP^3 lattice.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bispec/theory/cosmology.hpp"
+
+namespace bispec {
+
+struct IcsParams {
+  int particles = 0;                   // NP per side; required
+  double box = 1600;                   // Mpc/h (SPEC §10)
+  std::optional<long long> seed;       // required, >= 0
+  double fnl = 0;
+  std::optional<double> redshift;      // where the particles are displaced to; default redshift_initial
+  double redshift_initial = 99;        // start of an N-body run from these ICs (SPEC §10)
+  int lpt = 2;                         // 1: Zel'dovich, 2: 2LPT
+  std::string transfer = "eh98";       // eh98 | eh98-nowiggle | FILE (CAMB transfer table)
+  int nfiles = 1;                      // snapshot pieces
+  std::string output;                  // STEM: writes STEM.hdf5 or STEM.i.hdf5
+  std::string mesh_out;                // optional δ_L(x, z) on the lattice grid
+  bool overwrite = false;
+  bool quiet = false;
+  int threads = 0;
+  CosmologyParams cosmology;
+  std::string config_file;
+
+  double target_redshift() const { return redshift.value_or(redshift_initial); }
+  // The snapshot's files: STEM.hdf5, or STEM.0.hdf5 ... for nfiles > 1.
+  std::vector<std::string> snapshot_files() const;
+  // Ranges, required options and the output rules of SPEC §6 (existing outputs need --overwrite).
+  // Throws bispec::Error naming the flag or the file.
+  void validate() const;
+  // (name, value) of every setting, for the snapshot Header and the log.
+  std::vector<std::pair<std::string, std::string>> describe() const;
+};
+
+}  // namespace bispec

@@ -1,0 +1,29 @@
+#pragma once
+// The linear density of local non-Gaussian initial conditions on an NP^3 slab grid (SPEC §8, paper
+// §2.1, §3): a Gaussian potential φ from a counter-based stream, Φ = φ + fNL (φ² − ⟨φ²⟩) in real
+// space, and δ_L(k, z) = M(k, z) Φ_k. Fourier amplitudes follow SPEC §1: f_k = (1/N³) Σ_x f(x) e^{−ik·x},
+// so that ⟨|f_k|²⟩ = P(k)/V.
+#include <mpi.h>
+
+#include <cstdint>
+
+#include "bispec/grid/slab_field.hpp"
+#include "bispec/theory/linear_power.hpp"
+
+namespace bispec {
+
+// Collective. Φ_k on `layout` for a box of side `box` (Mpc/h): unit white noise w(x) drawn with
+// counter_normal(seed, global cell index) is transformed and shaped, φ_k = w_k √(P_φ(k) N³/V), with
+// the k = 0 mode set to zero; then Φ(x) = φ(x) + fNL [φ(x)² − ⟨φ²⟩] with ⟨φ²⟩ the box mean, and Φ_k
+// is returned. The same seed gives the same φ for every fNL and at any rank count.
+SlabField<double> primordial_potential_modes(const SlabLayout& layout, double box, std::uint64_t seed,
+                                             double fnl, const LinearPower& power, MPI_Comm comm);
+
+// In place: Φ_k → δ_L(k, z) = M(k, z) Φ_k (SPEC §8), with the k = 0 mode zero.
+void apply_poisson_factor(SlabField<double>& modes, double box, const LinearPower& power, double z);
+
+// Collective. The real-space field f(x) = Σ_k f_k e^{ik·x} of `modes` (SPEC §1 amplitudes), in a new
+// field's padded real layout; `modes` is left as it was.
+SlabField<double> real_space_copy(const SlabField<double>& modes, MPI_Comm comm);
+
+}  // namespace bispec

@@ -1,0 +1,43 @@
+#pragma once
+// `bispec ics` (SPEC §8, §9): local-fNL initial conditions written as a Gadget-4-layout snapshot, and
+// the pieces `bispec suite` reuses to hand the same particles straight to the estimator.
+#include <mpi.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bispec/ics/ics_params.hpp"
+#include "bispec/ics/lpt.hpp"
+#include "bispec/io/gadget_hdf5_writer.hpp"
+#include "bispec/io/particles.hpp"
+#include "bispec/theory/linear_power.hpp"
+
+namespace bispec {
+
+// The linear power of the ICs: T from `transfer` (eh98, eh98-nowiggle or a CAMB file), no-wiggle EH98
+// for the rest of the theory.
+std::unique_ptr<LinearPower> ics_linear_power(const CosmologyParams& cosmology, const std::string& transfer);
+
+// One member's field: δ_L(k, z = 0) modes on the NP^3 lattice and its LPT displacement.
+struct MemberField {
+  SlabLayout layout;
+  std::unique_ptr<SlabField<double>> delta0;  // δ_L(k, 0) = M(k, 0) Φ_k
+  LptDisplacement displacement;               // for D1 = D(z)/D(0)
+};
+// Collective.
+MemberField make_member_field(int particles, double box, std::uint64_t seed, double fnl, int lpt,
+                              const LinearPower& power, MPI_Comm comm);
+
+// The Header of a snapshot of `params` at redshift z: lattice flag, fnl, seed, cosmology, mass, and
+// every ics setting as Bispec* attributes.
+GadgetHdf5WriteSpec snapshot_spec(const IcsParams& params, double z, double sigma8);
+
+// The particles as `measure_particles` takes them (SnapshotInfo says: lattice ICs, fnl, seed).
+ParticleInput lattice_input(const LatticeParticles& particles, double box, double z, double fnl, long long seed,
+                            const std::string& label);
+
+// Writes the snapshot (and --mesh-out) of `params`. Collective; errors on every rank.
+void run_ics(const IcsParams& params, MPI_Comm comm);
+
+}  // namespace bispec
