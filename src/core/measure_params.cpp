@@ -11,6 +11,7 @@
 #include <system_error>
 
 #include "bispec/core/error.hpp"
+#include "bispec/core/format.hpp"
 
 namespace bispec {
 
@@ -67,11 +68,7 @@ E value_of(const NamedValue<E> (&table)[N], const std::string& name, const std::
 }
 
 // Shortest text that reads back as the same double, so attributes neither lose nor invent digits.
-std::string format_number(double value) {
-  char buffer[64];
-  const auto result = std::to_chars(std::begin(buffer), std::end(buffer), value);
-  return std::string(buffer, result.ptr);
-}
+std::string format_number(double value) { return exact_number(value); }
 
 std::string format_bool(bool value) { return value ? "true" : "false"; }
 

@@ -8,6 +8,7 @@
 #include "bispec/core/collective.hpp"
 #include "bispec/core/counter_rng.hpp"
 #include "bispec/fft/slab_fft.hpp"
+#include "bispec/ics/lpt.hpp"
 #include "bispec/io/gadget_hdf5_writer.hpp"
 
 namespace bispec {
@@ -96,11 +97,7 @@ std::vector<std::string> write_demo_snapshot(const std::string& stem, const Demo
         const double q[3] = {static_cast<double>(layout.local_0_start + xl) * cell, static_cast<double>(y) * cell,
                              static_cast<double>(z) * cell};
         for (int d = 0; d < 3; ++d) {
-          double x = std::fmod(q[d] + psi[d].real()[at], spec.box);
-          if (x < 0) x += spec.box;
-          // Stored in single precision: a value that rounds up to L would be read back as wrapped.
-          if (x >= spec.box || static_cast<float>(x) >= static_cast<float>(spec.box)) x = 0;
-          local.push_back(x);
+          local.push_back(wrap_into_box(q[d] + psi[d].real()[at], spec.box));
         }
       }
 

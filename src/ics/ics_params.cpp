@@ -5,19 +5,9 @@
 #include <sstream>
 
 #include "bispec/core/error.hpp"
+#include "bispec/core/format.hpp"
 
 namespace bispec {
-
-namespace {
-
-std::string text_of(double value) {
-  std::ostringstream out;
-  out.precision(17);
-  out << value;
-  return out.str();
-}
-
-}  // namespace
 
 std::vector<std::string> IcsParams::snapshot_files() const {
   if (nfiles == 1) return {output + ".hdf5"};
@@ -52,11 +42,11 @@ void IcsParams::validate() const {
 std::vector<std::pair<std::string, std::string>> IcsParams::describe() const {
   std::vector<std::pair<std::string, std::string>> out = {
       {"particles", std::to_string(particles)},
-      {"box", text_of(box)},
+      {"box", exact_number(box)},
       {"seed", seed ? std::to_string(*seed) : ""},
-      {"fnl", text_of(fnl)},
-      {"redshift", text_of(target_redshift())},
-      {"redshift-initial", text_of(redshift_initial)},
+      {"fnl", exact_number(fnl)},
+      {"redshift", exact_number(target_redshift())},
+      {"redshift-initial", exact_number(redshift_initial)},
       {"lpt", std::to_string(lpt)},
       {"transfer", transfer},
       {"nfiles", std::to_string(nfiles)},

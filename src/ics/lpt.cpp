@@ -147,11 +147,7 @@ LatticeParticles displace_lattice(const LptDisplacement& displacement, double bo
         for (int d = 0; d < 3; ++d) {
           const double s1 = displacement.psi1[d].real()[at];
           const double s2 = second ? displacement.psi2[d].real()[at] : 0.0;
-          double x = std::fmod(q[d] + growth.D1 * s1 + growth.D2 * s2, box);
-          if (x < 0) x += box;
-          // Stored in single precision: a value that rounds up to L would read back as outside the box.
-          if (x >= box || static_cast<float>(x) >= static_cast<float>(box)) x = 0;
-          out.pos.push_back(x);
+          out.pos.push_back(wrap_into_box(q[d] + growth.D1 * s1 + growth.D2 * s2, box));
           out.vel.push_back(static_cast<float>(
               velocity_scale * (growth.f1 * growth.D1 * s1 + growth.f2 * growth.D2 * s2)));
         }

@@ -4,18 +4,14 @@
 #include <sstream>
 
 #include "bispec/core/error.hpp"
+#include "bispec/core/format.hpp"
 #include "quadrature.hpp"
 
 namespace bispec {
 
 namespace {
 
-std::string format_number(double value) {
-  std::ostringstream out;
-  out.precision(10);
-  out << value;
-  return out.str();
-}
+std::string format_number(double value) { return short_number(value, 10); }
 
 void require(bool ok, const char* flag, const std::string& what) {
   if (!ok) throw Error(flag, what);

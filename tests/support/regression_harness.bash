@@ -68,6 +68,20 @@ check() {
   check_command "$launch" "$label" "$needle" measure "$@"
 }
 
+# pass/fail MESSAGE: one result line of a script's own checks (fail counts towards finish's status).
+fail() { echo "FAIL $*"; failures=$((failures + 1)); }
+pass() { echo "PASS $*"; }
+
+# run LAUNCH ARGS...: `bispec ARGS...` as a plain process or at LAUNCH ranks, stdout and stderr to
+# $work/logs, within $run_timeout seconds (default 60); returns the program's status.
+run() {
+  local launch=$1
+  shift
+  local -a launcher=()
+  [ "$launch" = plain ] || launcher=("$mpiexec" "${mpiexec_flags[@]}" -np "$launch")
+  timeout "${run_timeout:-60}" "${launcher[@]}" "$bispec" "$@" > "$work/logs/stdout" 2> "$work/logs/stderr"
+}
+
 # finish NAME: prints the summary and exits with the right status.
 finish() {
   if [ "$failures" -ne 0 ]; then

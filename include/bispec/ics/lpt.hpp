@@ -6,6 +6,7 @@
 // and peculiar velocities v = a H(z) [f1 D1 ψ1 + f2 D2 ψ2], f1 = dlnD1/dlna, f2 ≈ 2 Ωm(z)^{6/11}.
 #include <mpi.h>
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -41,6 +42,15 @@ struct LptGrowth {
 };
 // D1 = D(z)/D(z_field) for a field given at z_field; the rest from the flat ΛCDM background at z.
 LptGrowth lpt_growth(const CosmologyParams& cosmology, double z, double z_field);
+
+// x wrapped into [0, box), and to 0 where it would round to box in single precision (a file stored in
+// float would otherwise hold a coordinate outside the box).
+inline double wrap_into_box(double x, double box) {
+  x = std::fmod(x, box);
+  if (x < 0) x += box;
+  if (x >= box || static_cast<float>(x) >= static_cast<float>(box)) x = 0;
+  return x;
+}
 
 // This rank's lattice planes displaced with `growth`: particle (ix, iy, iz) starts at q = (ix, iy, iz) L/NP.
 LatticeParticles displace_lattice(const LptDisplacement& displacement, double box, const LptGrowth& growth);

@@ -1,0 +1,25 @@
+#pragma once
+// Numbers as text: exactly (settings and attributes that are read back) or short (messages, logs).
+#include <charconv>
+#include <iterator>
+#include <sstream>
+#include <string>
+
+namespace bispec {
+
+// The shortest text that reads back as the same double (std::to_chars).
+inline std::string exact_number(double value) {
+  char buffer[64];
+  const auto result = std::to_chars(std::begin(buffer), std::end(buffer), value);
+  return std::string(buffer, result.ptr);
+}
+
+// At most `digits` significant digits, like printf's %g.
+inline std::string short_number(double value, int digits = 10) {
+  std::ostringstream out;
+  out.precision(digits);
+  out << value;
+  return out.str();
+}
+
+}  // namespace bispec
