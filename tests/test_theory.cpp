@@ -313,8 +313,10 @@ TEST(TheoryOptions, ActionsFlagsAndConfig) {
   EXPECT_EQ(*p.nk, 8);
   EXPECT_EQ(p.cosmology.h, 0.68);
   EXPECT_EQ(*p.cosmology.sigma8, 0.8);
-  EXPECT_EQ(p.fnl, 100.0);
+  EXPECT_EQ(*p.fnl, 100.0);
   EXPECT_EQ(p.transfer, "eh98");
+  EXPECT_EQ(p.primordial, PrimordialTemplate::local);
+  EXPECT_FALSE(p.one_loop);
   EXPECT_NO_THROW(p.validate());
 
   const std::string ini = temporary_path("theory_ini");
@@ -342,9 +344,40 @@ TEST(TheoryOptions, ActionsFlagsAndConfig) {
   EXPECT_EQ(one_loop.where(), "--one-loop");
   EXPECT_NE(std::string(one_loop.what()).find("not implemented yet"), std::string::npos);
   EXPECT_EQ(theory_parse_error({"bispectrum", "--z", "0", "--output", "b.txt"}).where(), "--triangles");
-  EXPECT_EQ(
-      theory_parse_error({"bispectrum", "--triangles", "t.txt", "--z", "0", "--output", "b.h5"}).where(),
-      "b.h5");
+  // The one-loop bispectrum is issue 7; the one-loop power spectrum is here.
+  EXPECT_NE(std::string(one_loop.what()).find("issue 7"), std::string::npos);
+  const TheoryParams loop =
+      parse_theory_args({"power", "--z", "0", "--kmin", "0.01", "--kmax", "0.3", "--nk", "4", "--one-loop",
+                         "--loop-resolution", "2", "--output", "p.txt"});
+  EXPECT_TRUE(loop.one_loop);
+  EXPECT_EQ(loop.loop_resolution, 2);
+  EXPECT_FALSE(loop.fnl.has_value());  // the default is decided by run_theory (0, or the --from file's)
+  EXPECT_NO_THROW(loop.validate());
+  EXPECT_EQ(theory_parse_error({"power", "--z", "0", "--kmin", "1e-6", "--kmax", "0.3", "--nk", "4",
+                                "--one-loop", "--output", "p.txt"})
+                .where(),
+            "--kmin");
+  EXPECT_EQ(theory_parse_error({"power", "--z", "0", "--kmin", "0.01", "--kmax", "0.3", "--nk", "4",
+                                "--loop-resolution", "0", "--output", "p.txt"})
+                .where(),
+            "--loop-resolution");
+  EXPECT_EQ(theory_parse_error({"bispectrum", "--triangles", "t.txt", "--z", "0", "--template", "folded",
+                                "--output", "b.txt"})
+                .where(),
+            "--template");
+  EXPECT_EQ(parse_theory_args({"bispectrum", "--triangles", "t.txt", "--z", "0", "--template", "equilateral",
+                               "--output", "b.txt"})
+                .primordial,
+            PrimordialTemplate::equilateral);
+  // HDF5 output is accepted (SPEC §11 T.h5), and --loop-resolution is a power option only.
+  EXPECT_NO_THROW(
+      parse_theory_args({"bispectrum", "--triangles", "t.txt", "--z", "0", "--output", "b.h5"}).validate());
+  EXPECT_TRUE(parse_theory_args({"bispectrum", "--triangles", "t.txt", "--z", "0", "--output", "b.h5"})
+                  .hdf5_output());
+  EXPECT_EQ(theory_parse_error({"bispectrum", "--triangles", "t.txt", "--z", "0", "--loop-resolution", "2",
+                                "--output", "b.txt"})
+                .where(),
+            "--loop-resolution");
 }
 
 }  // namespace

@@ -36,11 +36,12 @@ const OptionTable<TheoryParams> kTheoryCommonOptions = {
 };
 
 const OptionTable<TheoryParams> kTheoryOutputOptions = {
-    {"fnl", "F", "local fNL of the initial conditions (default 0)",
+    {"fnl", "F", "fNL of the initial conditions (default 0; bispectrum --from: the file's fnl)",
      [](TheoryParams& p, const std::string& v) { p.fnl = parse_double(v); }},
-    {"one-loop", nullptr, "one-loop terms (not implemented yet: an error)",
-     [](TheoryParams& p, const std::string& v) { p.one_loop = parse_bool(v); }},
-    {"output", "T.txt", "text table; required", [](TheoryParams& p, const std::string& v) { p.output = v; }},
+    {"template", "local|equilateral|orthogonal", "shape of B0, also in P12 (default local)",
+     [](TheoryParams& p, const std::string& v) { p.primordial = parse_primordial_template(v); }},
+    {"output", "T.txt|T.h5", "text table, or HDF5 (one dataset per column) if it ends in .h5; required",
+     [](TheoryParams& p, const std::string& v) { p.output = v; }},
     {"overwrite", nullptr, "replace an existing output",
      [](TheoryParams& p, const std::string& v) { p.overwrite = parse_bool(v); }},
 };
@@ -52,13 +53,19 @@ const OptionTable<TheoryParams> kTheoryPowerOptions = {
      [](TheoryParams& p, const std::string& v) { p.kmax = parse_double(v); }},
     {"nk", "N", "number of log-spaced k from kmin to kmax, both included; required",
      [](TheoryParams& p, const std::string& v) { p.nk = parse_int(v); }},
+    {"one-loop", nullptr, "add the one-loop columns P22 P13 P12 P_1loop (1e-5 <= k <= 10 h/Mpc)",
+     [](TheoryParams& p, const std::string& v) { p.one_loop = parse_bool(v); }},
+    {"loop-resolution", "R", "multiply the one-loop quadrature panels by R (default 1; for checks)",
+     [](TheoryParams& p, const std::string& v) { p.loop_resolution = parse_int(v); }},
 };
 
 const OptionTable<TheoryParams> kTheoryBispectrumOptions = {
     {"triangles", "TRI.txt", "whitespace table of k1 k2 k3 (h/Mpc)",
      [](TheoryParams& p, const std::string& v) { p.triangles = v; }},
-    {"from", "MEAS.h5", "evaluate at the effective triangles of a `bispec measure` file",
+    {"from", "FILE.h5", "evaluate at the effective triangles of a `bispec measure` or `combine` file",
      [](TheoryParams& p, const std::string& v) { p.from = v; }},
+    {"one-loop", nullptr, "the one-loop bispectrum (not implemented yet, issue 7: an error)",
+     [](TheoryParams& p, const std::string& v) { p.one_loop = parse_bool(v); }},
 };
 
 const OptionTable<TheoryParams>& theory_options(TheoryAction action) {

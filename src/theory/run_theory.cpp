@@ -3,11 +3,12 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
-#include <limits>
 #include <memory>
+#include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -15,10 +16,12 @@
 #include "bispec/core/collective.hpp"
 #include "bispec/core/error.hpp"
 #include "bispec/io/atomic_output.hpp"
-#include "bispec/io/measurement_writer.hpp"
+#include "bispec/io/hdf5_handle.hpp"
 #include "bispec/theory/linear_power.hpp"
+#include "bispec/theory/one_loop_power.hpp"
 #include "bispec/theory/transfer.hpp"
 #include "bispec/theory/tree_level.hpp"
+#include "bispec/theory/triangle_sources.hpp"
 #include "bispec/version.hpp"
 
 namespace bispec {
@@ -46,10 +49,11 @@ LinearPower make_power(const TheoryParams& params) {
                      std::make_shared<EisensteinHuNoWiggleTransfer>(params.cosmology));
 }
 
+using Header = std::vector<std::pair<std::string, std::string>>;
+
 // `name: value` lines describing the model at z, shared by the summary and the table headers.
-std::vector<std::pair<std::string, std::string>> describe_model(const LinearPower& power, double z) {
-  std::vector<std::pair<std::string, std::string>> items = {{"z", short_number(z)},
-                                                            {"transfer", power.transfer().name()}};
+Header describe_model(const LinearPower& power, double z) {
+  Header items = {{"z", short_number(z)}, {"transfer", power.transfer().name()}};
   for (auto& item : power.params().describe()) items.push_back(std::move(item));
   const Background& bg = power.background();
   items.emplace_back("D", short_number(bg.growth_factor(z)));
@@ -60,21 +64,91 @@ std::vector<std::pair<std::string, std::string>> describe_model(const LinearPowe
   return items;
 }
 
-// Writes a '#'-headed table through a temporary file that is renamed into place when complete.
-void write_table(const TheoryParams& params, const std::vector<std::pair<std::string, std::string>>& header,
-                 const std::string& columns, const std::vector<std::string>& rows) {
+// One output table: the header items, and the columns in order (bin indices are integers).
+struct Column {
+  std::string name;
+  std::vector<double> values;
+  bool integer = false;
+};
+struct Table {
+  std::string group;  // "power" or "bispectrum": the HDF5 group, and the text banner
+  std::string level;  // "tree level" or "one loop"
+  Header header;
+  std::vector<Column> columns;
+};
+
+// Header items that stay strings in HDF5 even if they happen to look like numbers.
+bool is_text_item(const std::string& name) {
+  static const std::set<std::string> text = {"transfer",  "template", "from", "from_kind",
+                                             "triangles", "units",    "note", "level"};
+  return text.count(name) != 0;
+}
+
+void write_text_table(const TheoryParams& params, const Table& table, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw Error(params.output, std::string("cannot write: ") + std::strerror(errno));
+  out << "# bispec " << version_string << " theory " << to_string(params.action) << " (" << table.level
+      << ")\n";
+  for (const auto& [name, value] : table.header) out << "# " << name << ": " << value << "\n";
+  out << "# columns:";
+  for (const Column& c : table.columns) out << " " << c.name;
+  out << "\n";
+  const std::size_t rows = table.columns.front().values.size();
+  std::string line;
+  for (std::size_t r = 0; r < rows; ++r) {
+    line.clear();
+    for (const Column& c : table.columns) {
+      if (!line.empty()) line += ' ';
+      line += c.integer ? std::to_string(static_cast<long long>(c.values[r])) : number(c.values[r]);
+    }
+    out << line << "\n";
+  }
+  out.flush();
+  if (!out) throw Error(params.output, std::string("cannot write: ") + std::strerror(errno));
+}
+
+// SPEC §11 `T.h5`: root attributes (z, fnl, transfer, the cosmology and the derived D, f, σ8, k_nl,
+// '-' in names spelled '_'), and a group with one 1-D dataset per column.
+void write_hdf5_table(const TheoryParams& params, const Table& table, const std::string& path) {
+  h5::silence_error_printing();
+  h5::Id file = h5::create_file(path);
+  const hid_t root = file.get();
+  h5::write_attribute(root, "version", version_string, params.output);
+  h5::write_attribute(root, "action", to_string(params.action), params.output);
+  h5::write_attribute(root, "level", table.level, params.output);
+  for (const auto& [item, value] : table.header) {
+    std::string name = item;
+    for (char& c : name)
+      if (c == '-') c = '_';
+    char* end = nullptr;
+    const double numeric = std::strtod(value.c_str(), &end);
+    if (!is_text_item(item) && !value.empty() && end != nullptr && *end == '\0')
+      h5::write_attribute(root, name, numeric, params.output);
+    else
+      h5::write_attribute(root, name, value, params.output);
+  }
+  for (const Column& c : table.columns) {
+    const std::string name = table.group + "/" + c.name;
+    const std::vector<hsize_t> dims = {static_cast<hsize_t>(c.values.size())};
+    if (c.integer) {
+      std::vector<long long> values(c.values.begin(), c.values.end());
+      h5::write_dataset(root, name, values.data(), dims, H5T_STD_I64LE, params.output);
+    } else {
+      h5::write_dataset(root, name, c.values.data(), dims, H5T_IEEE_F64LE, params.output);
+    }
+  }
+  h5::close_file(file, params.output);
+}
+
+// Writes the table, text or HDF5 by the output's name, through a temporary file renamed into place
+// when complete (SPEC §6).
+void write_table(const TheoryParams& params, const Table& table) {
   ensure_can_write(params.output, params.overwrite);
   TemporaryOutput temporary(params.output);
-  {
-    std::ofstream out(temporary.path());
-    if (!out) throw Error(params.output, std::string("cannot write: ") + std::strerror(errno));
-    out << "# bispec " << version_string << " theory " << to_string(params.action) << " (tree level)\n";
-    for (const auto& [name, value] : header) out << "# " << name << ": " << value << "\n";
-    out << "# columns: " << columns << "\n";
-    for (const std::string& row : rows) out << row << "\n";
-    out.flush();
-    if (!out) throw Error(params.output, std::string("cannot write: ") + std::strerror(errno));
-  }
+  if (params.hdf5_output())
+    write_hdf5_table(params, table, temporary.path());
+  else
+    write_text_table(params, table, temporary.path());
   temporary.commit();
 }
 
@@ -86,116 +160,164 @@ void run_summary(const TheoryParams& params) {
   std::fflush(stdout);
 }
 
-void run_power(const TheoryParams& params) {
-  const LinearPower power = make_power(params);
-  const double z = *params.z;
-  std::vector<std::string> rows;
+std::vector<double> log_spaced_k(const TheoryParams& params) {
   const int nk = *params.nk;
   const double ln_min = std::log(*params.kmin), ln_max = std::log(*params.kmax);
-  for (int i = 0; i < nk; ++i) {
+  std::vector<double> k(static_cast<std::size_t>(nk));
+  for (int i = 0; i < nk; ++i)
     // Both ends exactly as given: the last point is kmax itself, not exp(log(kmax)).
-    const double k = i == 0        ? *params.kmin
-                     : i == nk - 1 ? *params.kmax
-                                   : std::exp(ln_min + (ln_max - ln_min) * i / (nk - 1));
-    rows.push_back(number(k) + " " + number(power.linear(k, z)) + " " + number(power.no_wiggle(k, z)));
-  }
-  auto header = describe_model(power, z);
-  header.emplace_back("units", "k in h/Mpc, P in (Mpc/h)^3");
-  write_table(params, header, "k P_lin P_nowiggle", rows);
+    k[static_cast<std::size_t>(i)] = i == 0        ? *params.kmin
+                                     : i == nk - 1 ? *params.kmax
+                                                   : std::exp(ln_min + (ln_max - ln_min) * i / (nk - 1));
+  return k;
 }
 
-// The k1 k2 k3 rows of a --triangles file: three numbers per line, '#' comments.
-std::vector<TriangleSides> read_triangles(const std::string& path) {
-  if (std::filesystem::is_directory(path)) throw Error(path, "is a directory, not a triangle table");
-  std::ifstream in(path);
-  if (!in) throw Error(path, std::string("cannot read triangle table: ") + std::strerror(errno));
-  std::vector<TriangleSides> triangles;
-  std::string line;
-  for (int number_of_line = 1; std::getline(in, line); ++number_of_line) {
-    const auto hash = line.find('#');
-    if (hash != std::string::npos) line.erase(hash);
-    std::istringstream fields(line);
-    std::vector<double> values;
-    std::string field;
-    const std::string where = path + ":" + std::to_string(number_of_line);
-    while (fields >> field) {
-      char* end = nullptr;
-      const double value = std::strtod(field.c_str(), &end);
-      if (end == field.c_str() || *end != '\0' || !std::isfinite(value))
-        throw Error(where, "'" + field + "' is not a number");
-      values.push_back(value);
+// Collective: rank r evaluates the one-loop terms at k[i] for i ≡ r (mod ranks) (the cost grows with
+// k, so interleaving balances it); the results are summed onto rank 0, where every other entry is 0.
+std::vector<OneLoopPowerTerms> one_loop_terms(const TheoryParams& params, const std::vector<double>& k,
+                                              MPI_Comm comm) {
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &ranks);
+  constexpr int kTerms = 4;
+  std::vector<double> local(k.size() * kTerms, 0.0), total(k.size() * kTerms, 0.0);
+  collective_try(comm, [&] {
+    const LinearPower power = make_power(params);
+    const OneLoopPowerModel model(power, *params.z, params.fnl.value_or(0.0), params.primordial, k.back(),
+                                  params.loop_resolution);
+    for (std::size_t i = static_cast<std::size_t>(rank); i < k.size(); i += static_cast<std::size_t>(ranks)) {
+      const OneLoopPowerTerms terms = model.evaluate(k[i]);
+      local[kTerms * i] = terms.P_lin;
+      local[kTerms * i + 1] = terms.P22;
+      local[kTerms * i + 2] = terms.P13;
+      local[kTerms * i + 3] = terms.P12;
     }
-    if (values.empty()) continue;
-    if (values.size() != 3)
-      throw Error(where, "expected 3 columns (k1 k2 k3), got " + std::to_string(values.size()));
-    const TriangleSides t = {values[0], values[1], values[2]};
-    try {
-      cos_theta12(t);
-    } catch (const Error& e) {
-      throw Error(where, e.what());
-    }
-    triangles.push_back(t);
+  });
+  MPI_Reduce(local.data(), total.data(), static_cast<int>(total.size()), MPI_DOUBLE, MPI_SUM, 0, comm);
+  std::vector<OneLoopPowerTerms> terms(k.size());
+  for (std::size_t i = 0; i < k.size(); ++i) {
+    terms[i].P_lin = total[kTerms * i];
+    terms[i].P22 = total[kTerms * i + 1];
+    terms[i].P13 = total[kTerms * i + 2];
+    terms[i].P12 = total[kTerms * i + 3];
+    terms[i].P_1loop = terms[i].P_lin + terms[i].P22 + terms[i].P13 + terms[i].P12;  // SPEC §11
   }
-  if (triangles.empty()) throw Error(path, "holds no triangles");
-  return triangles;
+  return terms;
 }
 
-std::string theory_columns(const TreeLevelBispectrum& b) {
-  return number(b.B0) + " " + number(b.B112) + " " + number(b.B_tree) + " " + number(b.B_sc01);
+// Collective (the one-loop terms are spread over the ranks); rank 0 writes.
+void run_power(const TheoryParams& params, MPI_Comm comm) {
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  const std::vector<double> k = log_spaced_k(params);
+  std::vector<OneLoopPowerTerms> loop;
+  if (params.one_loop) loop = one_loop_terms(params, k, comm);
+  collective_try(comm, [&] {
+    if (rank != 0) return;
+    const LinearPower power = make_power(params);
+    const double z = *params.z;
+    Table table{"power", params.one_loop ? "one loop" : "tree level", describe_model(power, z), {}};
+    // fnl and template enter P12 only, but are recorded for every table (SPEC §11 output attributes).
+    table.header.emplace_back("fnl", short_number(params.fnl.value_or(0.0)));
+    table.header.emplace_back("template", to_string(params.primordial));
+    table.columns = {{"k", k}, {"P_lin", {}}, {"P_nowiggle", {}}};
+    for (const double ki : k) {
+      table.columns[1].values.push_back(power.linear(ki, z));
+      table.columns[2].values.push_back(power.no_wiggle(ki, z));
+    }
+    if (params.one_loop) {
+      table.columns.push_back({"P22", {}});
+      table.columns.push_back({"P13", {}});
+      table.columns.push_back({"P12", {}});
+      table.columns.push_back({"P_1loop", {}});
+      for (const OneLoopPowerTerms& t : loop) {
+        table.columns[3].values.push_back(t.P22);
+        table.columns[4].values.push_back(t.P13);
+        table.columns[5].values.push_back(t.P12);
+        table.columns[6].values.push_back(t.P_1loop);
+      }
+      table.header.emplace_back("loop_resolution", std::to_string(params.loop_resolution));
+      table.header.emplace_back("note", "P_1loop = P_lin + P22 + P13 + P12; SPT with P_lin (wiggles) at z");
+    }
+    table.header.emplace_back("units", "k in h/Mpc, P in (Mpc/h)^3");
+    write_table(params, table);
+  });
+}
+
+// The columns B0 B112 B_tree B_sc01 B_tree_nowiggle of one triangle (NaN without a triangle).
+void add_prediction(std::vector<Column>& columns, std::size_t first, const TreeLevelBispectrum& b) {
+  const double values[5] = {b.B0, b.B112, b.B_tree, b.B_sc01, b.B_tree_nowiggle};
+  for (std::size_t j = 0; j < 5; ++j) columns[first + j].values.push_back(values[j]);
+}
+
+std::vector<Column> prediction_columns() {
+  return {{"B0", {}}, {"B112", {}}, {"B_tree", {}}, {"B_sc01", {}}, {"B_tree_nowiggle", {}}};
 }
 
 void run_bispectrum(const TheoryParams& params) {
-  std::vector<std::string> rows;
-  std::vector<std::pair<std::string, std::string>> header;
-  std::string columns;
+  Table table{"bispectrum", "tree level", {}, {}};
   if (!params.from.empty()) {
-    const Measurement m = read_measurement_hdf5(params.from);
-    const double z = params.z ? *params.z : m.redshift;
+    const EffectiveTriangles file = read_effective_triangles(params.from);
+    const double z = params.z ? *params.z : file.redshift;
+    const double fnl = params.fnl ? *params.fnl : file.fnl.value_or(0.0);
     const LinearPower power = make_power(params);
-    const TreeLevelModel model(power, z, params.fnl);
-    const BispectrumTable& b = m.bispectrum;
-    const std::string nan_columns = number(std::nan("")) + " " + number(std::nan("")) + " " +
-                                    number(std::nan("")) + " " + number(std::nan(""));
-    for (std::size_t r = 0; r < b.size(); ++r) {
-      const TriangleSides t = {b.k1_eff[r], b.k2_eff[r], b.k3_eff[r]};
-      std::string row = std::to_string(b.i1[r]) + " " + std::to_string(b.i2[r]) + " " +
-                        std::to_string(b.i3[r]) + " " + number(t.k1) + " " + number(t.k2) + " " +
-                        number(t.k3) + " ";
+    const TreeLevelModel model(power, z, fnl, params.primordial);
+    table.columns = {{"i1", {}, true}, {"i2", {}, true}, {"i3", {}, true},
+                     {"k1", {}},       {"k2", {}},       {"k3", {}}};
+    for (Column& c : prediction_columns()) table.columns.push_back(std::move(c));
+    TreeLevelBispectrum no_triangle;
+    no_triangle.B0 = no_triangle.B112 = no_triangle.B_tree = no_triangle.B_sc01 =
+        no_triangle.B_tree_nowiggle = std::nan("");
+    for (std::size_t r = 0; r < file.size(); ++r) {
+      const TriangleSides t = {file.k1_eff[r], file.k2_eff[r], file.k3_eff[r]};
+      const double row_start[6] = {static_cast<double>(file.i1[r]),
+                                   static_cast<double>(file.i2[r]),
+                                   static_cast<double>(file.i3[r]),
+                                   t.k1,
+                                   t.k2,
+                                   t.k3};
+      for (std::size_t j = 0; j < 6; ++j) table.columns[j].values.push_back(row_start[j]);
       // A shell triple without fundamental triangles has no effective triangle: no prediction.
       const bool has_triangle = t.k1 > 0 && t.k2 > 0 && t.k3 > 0 && std::isfinite(t.k1 + t.k2 + t.k3);
-      if (has_triangle) {
-        try {
-          row += theory_columns(model.evaluate(t));
-        } catch (const Error& e) {
-          throw Error(params.from, "bispectrum row " + std::to_string(r) + ": " + e.what());
-        }
-      } else {
-        row += nan_columns;
+      try {
+        add_prediction(table.columns, 6, has_triangle ? model.evaluate(t) : no_triangle);
+      } catch (const Error& e) {
+        throw Error(params.from, "bispectrum row " + std::to_string(r) + ": " + e.what());
       }
-      rows.push_back(std::move(row));
     }
-    header = describe_model(power, z);
-    header.emplace_back("fnl", short_number(params.fnl));
-    header.emplace_back("from", params.from);
-    if (m.fnl) header.emplace_back("measurement_fnl", short_number(*m.fnl));
-    header.emplace_back("measurement_redshift", short_number(m.redshift));
-    header.emplace_back("note", "k1 k2 k3 are the effective sides k1_eff k2_eff k3_eff of each row");
-    columns = "i1 i2 i3 k1 k2 k3 B0 B112 B_tree B_sc01";
+    table.header = describe_model(power, z);
+    table.header.emplace_back("fnl", short_number(fnl));
+    table.header.emplace_back("template", to_string(params.primordial));
+    table.header.emplace_back("from", params.from);
+    table.header.emplace_back("from_kind", file.kind);
+    if (file.n_realizations)
+      table.header.emplace_back("n_realizations", std::to_string(*file.n_realizations));
+    if (file.fnl) table.header.emplace_back("measurement_fnl", short_number(*file.fnl));
+    table.header.emplace_back("measurement_redshift", short_number(file.redshift));
+    table.header.emplace_back("note", "k1 k2 k3 are the effective sides k1_eff k2_eff k3_eff of each row");
   } else {
-    const std::vector<TriangleSides> triangles = read_triangles(params.triangles);
+    const std::vector<TriangleSides> triangles = read_triangle_table(params.triangles);
     const double z = *params.z;
+    const double fnl = params.fnl.value_or(0.0);
     const LinearPower power = make_power(params);
-    const TreeLevelModel model(power, z, params.fnl);
-    for (const TriangleSides& t : triangles)
-      rows.push_back(number(t.k1) + " " + number(t.k2) + " " + number(t.k3) + " " +
-                     theory_columns(model.evaluate(t)));
-    header = describe_model(power, z);
-    header.emplace_back("fnl", short_number(params.fnl));
-    header.emplace_back("triangles", params.triangles);
-    columns = "k1 k2 k3 B0 B112 B_tree B_sc01";
+    const TreeLevelModel model(power, z, fnl, params.primordial);
+    table.columns = {{"k1", {}}, {"k2", {}}, {"k3", {}}};
+    for (Column& c : prediction_columns()) table.columns.push_back(std::move(c));
+    for (const TriangleSides& t : triangles) {
+      table.columns[0].values.push_back(t.k1);
+      table.columns[1].values.push_back(t.k2);
+      table.columns[2].values.push_back(t.k3);
+      add_prediction(table.columns, 3, model.evaluate(t));
+    }
+    table.header = describe_model(power, z);
+    table.header.emplace_back("fnl", short_number(fnl));
+    table.header.emplace_back("template", to_string(params.primordial));
+    table.header.emplace_back("triangles", params.triangles);
   }
-  header.emplace_back("units", "k in h/Mpc, B in (Mpc/h)^6; B_sc01 is for Gaussian initial conditions");
-  write_table(params, header, columns, rows);
+  table.header.emplace_back("units",
+                            "k in h/Mpc, B in (Mpc/h)^6; B_sc01 is for Gaussian initial conditions; "
+                            "B_tree_nowiggle = B0 + B112 with the no-wiggle linear spectrum");
+  write_table(params, table);
 }
 
 }  // namespace
@@ -203,20 +325,17 @@ void run_bispectrum(const TheoryParams& params) {
 void run_theory(const TheoryParams& params, MPI_Comm comm) {
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
-  // Rank 0 does the (sub-second) work; collective_try turns its failure into everyone's.
+  if (params.action == TheoryAction::power) {
+    run_power(params, comm);
+    return;
+  }
+  // Rank 0 does the (sub-second) tree-level work; collective_try turns its failure into everyone's.
   collective_try(comm, [&] {
     if (rank != 0) return;
-    switch (params.action) {
-      case TheoryAction::summary:
-        run_summary(params);
-        break;
-      case TheoryAction::power:
-        run_power(params);
-        break;
-      case TheoryAction::bispectrum:
-        run_bispectrum(params);
-        break;
-    }
+    if (params.action == TheoryAction::summary)
+      run_summary(params);
+    else
+      run_bispectrum(params);
   });
 }
 

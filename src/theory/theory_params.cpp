@@ -36,9 +36,17 @@ bool same_file(const std::string& a, const std::string& b) {
 
 }  // namespace
 
+bool TheoryParams::hdf5_output() const {
+  const std::string extension = std::filesystem::path(output).extension().string();
+  return extension == ".h5" || extension == ".hdf5";
+}
+
 void TheoryParams::validate() const {
-  if (one_loop)
-    throw Error("--one-loop", "not implemented yet: `bispec theory` gives tree level only (issue 5)");
+  if (one_loop && action == TheoryAction::bispectrum)
+    throw Error("--one-loop",
+                "the one-loop bispectrum is not implemented yet (issue 7); `theory power --one-loop` works");
+  if (fnl && !std::isfinite(*fnl)) throw Error("--fnl", "must be finite");
+  if (loop_resolution < 1 || loop_resolution > 64) throw Error("--loop-resolution", "must be in [1, 64]");
   if (z && !(std::isfinite(*z) && *z > -1)) throw Error("--z", "must be > -1");
   if (!z && from.empty()) throw Error("--z", "is required (the redshift of the prediction)");
   cosmology.validate();
@@ -50,6 +58,10 @@ void TheoryParams::validate() const {
     if (!(*kmin > 0)) throw Error("--kmin", "must be > 0");
     if (!(*kmax > *kmin)) throw Error("--kmax", "must be > --kmin");
     if (*nk < 2) throw Error("--nk", "must be >= 2");
+    // The one-loop integrals start at q = 1e-6 h/Mpc (one_loop_power.hpp); beyond k ~ 10 h/Mpc one-loop
+    // PT has no meaning and the (q, p) quadrature grows with k.
+    if (one_loop && *kmin < 1e-5) throw Error("--kmin", "must be >= 1e-5 h/Mpc with --one-loop");
+    if (one_loop && *kmax > 10) throw Error("--kmax", "must be <= 10 h/Mpc with --one-loop");
   }
   if (action == TheoryAction::bispectrum) {
     if (triangles.empty() == from.empty())
@@ -58,8 +70,6 @@ void TheoryParams::validate() const {
   if (action != TheoryAction::summary) {
     if (output.empty()) throw Error("--output", "is required");
     const std::filesystem::path path(output);
-    if (path.extension() == ".h5" || path.extension() == ".hdf5")
-      throw Error(output, "HDF5 output is not implemented yet; use a text file name (e.g. T.txt)");
     for (const std::string& input : {from, triangles, transfer})
       if (!input.empty() && same_file(output, input))
         throw Error(output, "is also an input of this run; choose another --output");

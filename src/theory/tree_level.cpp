@@ -55,25 +55,28 @@ double kernel_f2_sc01(double k1, double k2, double mu, const Sc01Coefficients& c
          2.0 / 7.0 * mu * mu * c1.c * c2.c;
 }
 
-TreeLevelModel::TreeLevelModel(const LinearPower& power, double z, double fnl)
-    : power_(power), z_(z), fnl_(fnl) {
+TreeLevelModel::TreeLevelModel(const LinearPower& power, double z, double fnl, PrimordialTemplate shape)
+    : power_(power), z_(z), fnl_(fnl), shape_(shape) {
   const Background& background = power.background();
   // SPEC §11: σ8(z) = σ8 D(z)/D(0).
   sigma8_z_ = power.sigma8(0.0) * background.growth_factor(z) / background.growth_factor(0.0);
   k_nl_ = power.nonlinear_scale(z);
 }
 
-double TreeLevelModel::primordial(const TriangleSides& t) const {
+double TreeLevelModel::primordial(const TriangleSides& t, bool no_wiggle) const {
   if (fnl_ == 0) return 0.0;
   const double P1 = power_.primordial_power(t.k1), P2 = power_.primordial_power(t.k2),
                P3 = power_.primordial_power(t.k3);
-  const double B_phi = 2.0 * fnl_ * (P1 * P2 + P1 * P3 + P2 * P3);  // paper eq. Blc
-  return power_.poisson_factor(t.k1, z_) * power_.poisson_factor(t.k2, z_) * power_.poisson_factor(t.k3, z_) *
-         B_phi;  // paper eq. B0
+  const double B_phi = curvature_bispectrum(shape_, fnl_, P1, P2, P3);  // paper eq. Blc for local
+  const auto M = [&](double k) {
+    return no_wiggle ? power_.poisson_factor_no_wiggle(k, z_) : power_.poisson_factor(k, z_);
+  };
+  return M(t.k1) * M(t.k2) * M(t.k3) * B_phi;  // paper eq. B0
 }
 
-double TreeLevelModel::gravitational(const TriangleSides& t) const {
-  const double P1 = power_.linear(t.k1, z_), P2 = power_.linear(t.k2, z_), P3 = power_.linear(t.k3, z_);
+double TreeLevelModel::gravitational(const TriangleSides& t, bool no_wiggle) const {
+  const auto P = [&](double k) { return no_wiggle ? power_.no_wiggle(k, z_) : power_.linear(k, z_); };
+  const double P1 = P(t.k1), P2 = P(t.k2), P3 = P(t.k3);
   // paper eq. B112I, the three pairs (12), (13), (23).
   return 2.0 * (kernel_f2(t.k1, t.k2, cos_between(t.k1, t.k2, t.k3)) * P1 * P2 +
                 kernel_f2(t.k1, t.k3, cos_between(t.k1, t.k3, t.k2)) * P1 * P3 +
@@ -98,6 +101,7 @@ TreeLevelBispectrum TreeLevelModel::evaluate(const TriangleSides& t) const {
   b.B112 = gravitational(t);
   b.B_tree = b.B0 + b.B112;
   b.B_sc01 = sc01(t);
+  b.B_tree_nowiggle = primordial(t, true) + gravitational(t, true);
   return b;
 }
 

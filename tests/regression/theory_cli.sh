@@ -1,25 +1,17 @@
 #!/usr/bin/env bash
-# End-to-end `bispec theory` (SPEC §11, issue 5 tree level): summary, power and bispectrum (from a
-# triangle table and from a measurement file) as a plain process and at 2 ranks, checking the
-# `name: value` lines, the column headers, row and column counts, log spacing, σ8 of the default
-# cosmology; and that bad invocations fail with one `bispec:` line and leave the directory unchanged.
+# End-to-end `bispec theory` (SPEC §11, issue 5): summary, power (tree level and --one-loop) and
+# bispectrum (from a triangle table and from a measurement file, text and HDF5 output, primordial
+# templates) as a plain process and at 2 ranks, checking the `name: value` lines, the column headers,
+# row and column counts, log spacing, σ8 of the default cosmology, P_1loop = P_lin + P22 + P13 + P12,
+# the same one-loop table at 1 and 2 ranks, its run time; and that bad invocations fail with one
+# `bispec:` line and leave the directory unchanged.
 # Usage: bash theory_cli.sh BISPEC MPIEXEC "MPIEXEC FLAGS"
 set -u
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 # shellcheck source=../support/regression_harness.bash
 source "$here/../support/regression_harness.bash" "$@"
 
-fail() { echo "FAIL $*"; failures=$((failures + 1)); }
-pass() { echo "PASS $*"; }
 
-# run LAUNCH ARGS...: `bispec ARGS...` as a plain process or at LAUNCH ranks; stdout/stderr to logs.
-run() {
-  local launch=$1
-  shift
-  local -a launcher=()
-  [ "$launch" = plain ] || launcher=("$mpiexec" "${mpiexec_flags[@]}" -np "$launch")
-  timeout 60 "${launcher[@]}" "$bispec" "$@" > "$work/logs/stdout" 2> "$work/logs/stderr"
-}
 
 data_rows() { grep -v '^#' "$1" | grep -c .; }
 # Prints the distinct field counts of the data rows (one number if the table is rectangular).
@@ -71,15 +63,43 @@ for launch in plain 2; do
     fail "[$launch] power: exit status $?"; cat "$work/logs/stderr"
   fi
 
+  # one-loop power: columns, P_1loop = sum, P13 < 0 < P22, P12 linear in fNL, under 5 s for nk = 50
+  rm -f p1.txt p1h.txt
+  start=$(date +%s.%N)
+  if run "$launch" theory power --z 0 --kmin 0.01 --kmax 0.3 --nk 50 --one-loop --fnl 100 --output p1.txt &&
+     end=$(date +%s.%N) &&
+     run "$launch" theory power --z 0 --kmin 0.01 --kmax 0.3 --nk 50 --one-loop --fnl 50 --output p1h.txt; then
+    seconds=$(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.2f", b - a }')
+    if ! grep -qx '# columns: k P_lin P_nowiggle P22 P13 P12 P_1loop' p1.txt; then
+      fail "[$launch] power --one-loop: column header"
+    elif [ "$(data_rows p1.txt)" -ne 50 ] || [ "$(field_counts p1.txt)" != "7 " ]; then
+      fail "[$launch] power --one-loop: $(data_rows p1.txt) rows, field counts $(field_counts p1.txt), expected 50 x 7"
+    elif ! grep -v '^#' p1.txt | awk '{ s = $2 + $4 + $5 + $6; if ((s - $7) ^ 2 > (1e-8 * $7) ^ 2 || !($4 > 0 && $5 < 0)) bad = 1 } END { exit bad }'; then
+      fail "[$launch] power --one-loop: P_1loop != P_lin + P22 + P13 + P12, or the signs of P22, P13"
+    elif ! paste <(grep -v '^#' p1.txt) <(grep -v '^#' p1h.txt) | awk '{ if (($6 / $13 - 2) ^ 2 > 1e-14 || $4 != $11) bad = 1 } END { exit bad }'; then
+      fail "[$launch] power --one-loop: P12 not linear in fNL, or P22 depends on fNL"
+    elif ! awk -v s="$seconds" 'BEGIN { exit !(s < 5) }'; then
+      fail "[$launch] power --one-loop: took $seconds s for nk = 50, limit 5 s"
+    else
+      pass "[$launch] power --one-loop ($seconds s for nk = 50)"
+    fi
+  else
+    fail "[$launch] power --one-loop: exit status $?"; cat "$work/logs/stderr"
+  fi
+  cp p1.txt "p1_$launch.txt"
+
   # bispectrum from a triangle table
   rm -f b.txt
   if run "$launch" theory bispectrum --triangles tri.txt --z 0 --fnl 100 --output b.txt; then
-    if ! grep -qx '# columns: k1 k2 k3 B0 B112 B_tree B_sc01' b.txt; then
+    if ! grep -qx '# columns: k1 k2 k3 B0 B112 B_tree B_sc01 B_tree_nowiggle' b.txt; then
       fail "[$launch] bispectrum --triangles: column header"
-    elif [ "$(data_rows b.txt)" -ne 4 ] || [ "$(field_counts b.txt)" != "7 " ]; then
-      fail "[$launch] bispectrum --triangles: $(data_rows b.txt) rows, field counts $(field_counts b.txt), expected 4 x 7"
+    elif [ "$(data_rows b.txt)" -ne 4 ] || [ "$(field_counts b.txt)" != "8 " ]; then
+      fail "[$launch] bispectrum --triangles: $(data_rows b.txt) rows, field counts $(field_counts b.txt), expected 4 x 8"
     elif ! grep -v '^#' b.txt | awk '{ if (!($4 > 0 && $5 > 0) || ($6 - $4 - $5) ^ 2 > (1e-8 * $6) ^ 2) bad = 1 } END { exit bad }'; then
       fail "[$launch] bispectrum --triangles: B0 > 0 and B_tree = B0 + B112 do not hold"
+    elif ! grep -v '^#' b.txt | awk '{ r = $8 / $6; if (!(r > 0.8 && r < 1.2) || r == 1) bad = 1 } END { exit bad }'; then
+      # B ∝ P², and the acoustic wiggles move P by up to ~5% near k = 0.05 h/Mpc.
+      fail "[$launch] bispectrum --triangles: B_tree_nowiggle not within 20% of (and different from) B_tree"
     else
       pass "[$launch] bispectrum --triangles"
     fi
@@ -91,14 +111,16 @@ for launch in plain 2; do
   rm -f bf.txt
   if run "$launch" theory bispectrum --from meas.h5 --output bf.txt; then
     got_i123=$(grep -v '^#' bf.txt | awk 'NF { print $1, $2, $3 }')
-    if ! grep -qx '# columns: i1 i2 i3 k1 k2 k3 B0 B112 B_tree B_sc01' bf.txt; then
+    if ! grep -qx '# columns: i1 i2 i3 k1 k2 k3 B0 B112 B_tree B_sc01 B_tree_nowiggle' bf.txt; then
       fail "[$launch] bispectrum --from: column header"
-    elif [ "$(data_rows bf.txt)" -ne "$measured_rows" ] || [ "$(field_counts bf.txt)" != "10 " ]; then
-      fail "[$launch] bispectrum --from: $(data_rows bf.txt) rows, field counts $(field_counts bf.txt), expected $measured_rows x 10"
+    elif [ "$(data_rows bf.txt)" -ne "$measured_rows" ] || [ "$(field_counts bf.txt)" != "11 " ]; then
+      fail "[$launch] bispectrum --from: $(data_rows bf.txt) rows, field counts $(field_counts bf.txt), expected $measured_rows x 11"
     elif [ "$got_i123" != "$measured_i123" ]; then
       fail "[$launch] bispectrum --from: i1 i2 i3 differ from the measurement's"
     elif ! grep -qx '# z: 0' bf.txt; then
       fail "[$launch] bispectrum --from: z not taken from the measurement"
+    elif ! grep -qx '# from_kind: measurement' bf.txt; then
+      fail "[$launch] bispectrum --from: kind of file not recorded"
     else
       pass "[$launch] bispectrum --from ($measured_rows rows)"
     fi
@@ -106,6 +128,67 @@ for launch in plain 2; do
     fail "[$launch] bispectrum --from: exit status $?"; cat "$work/logs/stderr"
   fi
 done
+
+# The one-loop table is the same computed by 1 and 2 ranks (each k is evaluated by one rank alone).
+if cmp -s <(grep -v '^#' p1_plain.txt) <(grep -v '^#' p1_2.txt); then
+  pass "power --one-loop: same table at 1 and 2 ranks"
+else
+  fail "power --one-loop: the tables at 1 and 2 ranks differ"
+fi
+
+# HDF5 output (SPEC §11 T.h5): an HDF5 file (signature \x89HDF) for *.h5, text otherwise.
+rm -f b.h5 p.h5
+if run 2 theory bispectrum --triangles tri.txt --z 0 --fnl 100 --output b.h5 &&
+   run plain theory power --z 0 --kmin 0.01 --kmax 0.3 --nk 5 --one-loop --output p.h5; then
+  if [ "$(head -c 4 b.h5 | od -An -c | tr -d ' ')" = "211HDF" ] && [ "$(head -c 4 p.h5 | od -An -c | tr -d ' ')" = "211HDF" ]; then
+    pass "bispectrum and power --output *.h5 write HDF5"
+  else
+    fail "--output *.h5 did not write an HDF5 file"
+  fi
+else
+  fail "--output *.h5: exit status $?"; cat "$work/logs/stderr"
+fi
+
+# --template: equilateral B0 equals local B0 on the equilateral rows, and is smaller on the squeezed one.
+rm -f be.txt
+if run plain theory bispectrum --triangles tri.txt --z 0 --fnl 100 --template equilateral --output be.txt; then
+  if paste <(grep -v '^#' b.txt) <(grep -v '^#' be.txt) |
+     awk 'NR == 1 || NR == 4 { if (($4 / $12 - 1) ^ 2 > 1e-16) bad = 1 } NR == 2 { if (!($12 < 0.5 * $4)) bad = 1 } END { exit bad }'; then
+    pass "bispectrum --template equilateral"
+  else
+    fail "bispectrum --template equilateral: B0 not as expected against local"
+  fi
+else
+  fail "bispectrum --template equilateral: exit status $?"; cat "$work/logs/stderr"
+fi
+
+# --from the output of `bispec combine` (SPEC §9), when the program has it: z and fnl from the file.
+if "$bispec" combine --help > /dev/null 2>&1; then
+  made=yes
+  for seed in 1 2; do
+    for f in 0 100; do
+      "$bispec" measure --input snap.hdf5 --ngrid 32 --fnl "$f" --seed "$seed" --output "m_${seed}_$f.h5" --quiet \
+        > "$work/logs/measure" 2>&1 || made=no
+    done
+  done
+  rm -f bc.txt
+  if [ "$made" = yes ] && "$bispec" combine --output combined.h5 m_1_0.h5 m_1_100.h5 m_2_0.h5 m_2_100.h5 \
+       > "$work/logs/combine" 2>&1; then
+    if ! run plain theory bispectrum --from combined.h5 --output bc.txt; then
+      fail "bispectrum --from a combined file: exit status $?"; cat "$work/logs/stderr"
+    elif ! grep -qx '# from_kind: combined' bc.txt || ! grep -qx '# fnl: 100' bc.txt || ! grep -qx '# z: 0' bc.txt; then
+      fail "bispectrum --from a combined file: kind, fnl or z not taken from the file"
+    elif [ "$(field_counts bc.txt)" != "11 " ] || ! grep -v '^#' bc.txt | awk '$7 > 0 { n++ } END { exit !(n > 0) }'; then
+      fail "bispectrum --from a combined file: expected 11 columns and B0 > 0"
+    else
+      pass "bispectrum --from a combined file ($(data_rows bc.txt) rows)"
+    fi
+  else
+    echo "SKIP bispectrum --from a combined file: could not make one"; cat "$work/logs/combine" 2> /dev/null
+  fi
+else
+  echo "SKIP bispectrum --from a combined file: this bispec has no combine"
+fi
 
 # --transfer FILE: a flat T = 1 table must give P_lin above the EH98 no-wiggle P at k = 1 h/Mpc, and
 # the file name in the header.
@@ -124,9 +207,13 @@ fi
 
 # Errors: non-zero exit within 20 s, one `bispec:` line naming NEEDLE, the directory unchanged.
 printf 'previous table, must survive\n' > existing.txt
+printf 'previous HDF5 file, must survive\n' > existing.h5
 printf '0.1 0.1 0.1\n0.1 0.1 0.5\n' > open.txt
 for launch in plain 2; do
-  check_command "$launch" "one loop" "not implemented yet" theory power --z 0 --kmin 0.01 --kmax 1 --nk 4 --one-loop --output new.txt
+  check_command "$launch" "one-loop bispectrum" "issue 7" theory bispectrum --triangles tri.txt --z 0 --one-loop --output new.txt
+  check_command "$launch" "one loop below its k range" "--kmin" theory power --z 0 --kmin 1e-6 --kmax 1 --nk 4 --one-loop --output new.txt
+  check_command "$launch" "unknown template" "folded" theory bispectrum --triangles tri.txt --z 0 --template folded --output new.txt
+  check_command "$launch" "existing HDF5 output" "existing.h5" theory power --z 0 --kmin 0.01 --kmax 1 --nk 4 --one-loop --output existing.h5
   check_command "$launch" "unknown option" "--bogus" theory power --z 0 --kmin 0.01 --kmax 1 --nk 4 --bogus 1 --output new.txt
   check_command "$launch" "option of another action" "--kmin" theory summary --z 0 --kmin 0.01
   check_command "$launch" "unknown action" "spectrum" theory spectrum --z 0

@@ -1,6 +1,7 @@
 #pragma once
-// `bispec theory summary|power|bispectrum` (SPEC §11): tree-level predictions, computed and written
-// on rank 0 (they take well under a second), with errors raised on every rank together.
+// `bispec theory summary|power|bispectrum` (SPEC §11). Tree-level predictions are computed and written
+// on rank 0 (they take well under a second); the one-loop power spectrum is spread over the ranks by k
+// and gathered on rank 0. Errors are raised on every rank together.
 #include <mpi.h>
 
 #include "bispec/theory/theory_params.hpp"
@@ -8,7 +9,8 @@
 namespace bispec {
 
 // Collective. `params` must have passed validate() on every rank. summary prints `name: value` lines
-// on rank 0's stdout; power and bispectrum write params.output through a temporary file and a rename.
+// on rank 0's stdout; power and bispectrum write params.output (text, or HDF5 for *.h5) through a
+// temporary file and a rename.
 void run_theory(const TheoryParams& params, MPI_Comm comm);
 
 }  // namespace bispec

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "bispec/theory/cosmology.hpp"
+#include "bispec/theory/primordial_templates.hpp"
 
 namespace bispec {
 
@@ -18,22 +19,26 @@ struct TheoryParams {
   std::optional<double> z;  // required, except with --from (default: the measurement's redshift)
   CosmologyParams cosmology;
   std::string transfer = "eh98";  // eh98 | eh98-nowiggle | FILE (CAMB transfer table)
-  double fnl = 0;
-  bool one_loop = false;  // refused until the one-loop terms exist
+  // Default 0; with --from, the file's `fnl` attribute when it has one.
+  std::optional<double> fnl;
+  PrimordialTemplate primordial = PrimordialTemplate::local;  // --template: the shape of B0
+  bool one_loop = false;    // power: P22 P13 P12 (one_loop_power.hpp); bispectrum: refused (issue 7)
+  int loop_resolution = 1;  // quadrature panels multiplier of the one-loop integrals
 
   // power
   std::optional<double> kmin, kmax;
   std::optional<int> nk;
-  // bispectrum: exactly one of these
+  // bispectrum: exactly one of these (--from: a measurement, SPEC §7, or combined, SPEC §9, file)
   std::string triangles, from;
 
-  std::string output;
+  std::string output;  // T.h5 or T.hdf5: HDF5, one dataset per column; anything else: a text table
   bool overwrite = false;
   std::string config_file;
 
   // Ranges, required options, and the output file rules of SPEC §6 (an existing output needs
   // --overwrite; the output may not be one of the inputs). Throws bispec::Error naming the flag or file.
   void validate() const;
+  bool hdf5_output() const;
 };
 
 }  // namespace bispec

@@ -3,6 +3,7 @@
 // Scoccimarro & Couchman (2001, MNRAS 325, 1312; "SC01") fitting formula for Gaussian initial
 // conditions. Triangles are given by their sides; k in h/Mpc, B in (Mpc/h)⁶.
 #include "bispec/theory/linear_power.hpp"
+#include "bispec/theory/primordial_templates.hpp"
 
 namespace bispec {
 
@@ -36,17 +37,23 @@ struct TreeLevelBispectrum {
   double B112 = 0;    // gravitational, paper eq. B112I
   double B_tree = 0;  // B0 + B112
   double B_sc01 = 0;  // SC01, Gaussian initial conditions (no B0 term)
+  // B0 + B112 with the no-wiggle linear spectrum (M and P from EH98's no-wiggle T): the smooth
+  // reference the paper's figures divide by.
+  double B_tree_nowiggle = 0;
 };
 
 // Everything that depends on z only once (D, σ8(z), k_nl), for evaluating many triangles.
 class TreeLevelModel {
  public:
-  TreeLevelModel(const LinearPower& power, double z, double fnl);
+  // `shape` chooses B_Φ in B0 (primordial_templates.hpp); local is the paper's.
+  TreeLevelModel(const LinearPower& power, double z, double fnl,
+                 PrimordialTemplate shape = PrimordialTemplate::local);
 
-  // B0 = M1 M2 M3 · 2 fNL [P_φ1 P_φ2 + 2 perm.] (paper eqs. B0, Blc; SPEC §8).
-  double primordial(const TriangleSides& t) const;
-  // B112^I = 2 F2(k1,k2) P(k1) P(k2) + 2 perm. with the linear P (paper eq. B112I).
-  double gravitational(const TriangleSides& t) const;
+  // B0 = M1 M2 M3 B_Φ (paper eq. B0), for local B_Φ = 2 fNL [P_φ1 P_φ2 + 2 perm.] (eq. Blc; SPEC §8).
+  // With `no_wiggle`, M from the no-wiggle transfer function.
+  double primordial(const TriangleSides& t, bool no_wiggle = false) const;
+  // B112^I = 2 F2(k1,k2) P(k1) P(k2) + 2 perm. with the linear P (paper eq. B112I), or P_nowiggle.
+  double gravitational(const TriangleSides& t, bool no_wiggle = false) const;
   // 2 F2_eff(k1,k2) P(k1) P(k2) + 2 perm. with F2_eff of SC01 and the linear P with wiggles (SPEC §11).
   double sc01(const TriangleSides& t) const;
   TreeLevelBispectrum evaluate(const TriangleSides& t) const;
@@ -58,6 +65,7 @@ class TreeLevelModel {
  private:
   const LinearPower& power_;
   double z_, fnl_, sigma8_z_, k_nl_;
+  PrimordialTemplate shape_;
 };
 
 }  // namespace bispec

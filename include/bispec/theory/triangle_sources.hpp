@@ -1,0 +1,29 @@
+#pragma once
+// Where `bispec theory bispectrum` takes its triangles from (SPEC §11): a whitespace table of sides
+// (--triangles) or the effective triangles of a measurement (SPEC §7) or combined (SPEC §9) file (--from).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bispec/theory/tree_level.hpp"
+
+namespace bispec {
+
+// Three numbers k1 k2 k3 per line, '#' comments, blank lines skipped. Errors name PATH:LINE.
+std::vector<TriangleSides> read_triangle_table(const std::string& path);
+
+// The rows of a `bispec measure` or `bispec combine` HDF5 file, read with the raw HDF5 helpers. The
+// kind is "combined" if the root has the attribute `n_realizations` (SPEC §9), else "measurement".
+struct EffectiveTriangles {
+  std::string kind;
+  std::vector<long long> i1, i2, i3;           // bin indices
+  std::vector<double> k1_eff, k2_eff, k3_eff;  // effective sides, h/Mpc (0 or NaN: no triangle)
+  double redshift = 0;                         // root attribute `redshift`
+  std::optional<double> fnl;                   // root attribute `fnl`, when present
+  std::optional<long long> n_realizations;     // combined files only
+  std::size_t size() const { return i1.size(); }
+};
+// Throws bispec::Error naming the file for anything missing or inconsistent.
+EffectiveTriangles read_effective_triangles(const std::string& path);
+
+}  // namespace bispec

@@ -1,0 +1,42 @@
+#include "bispec/theory/primordial_templates.hpp"
+
+#include <cmath>
+
+#include "bispec/core/error.hpp"
+
+namespace bispec {
+
+const char* to_string(PrimordialTemplate shape) {
+  switch (shape) {
+    case PrimordialTemplate::local:
+      return "local";
+    case PrimordialTemplate::equilateral:
+      return "equilateral";
+    case PrimordialTemplate::orthogonal:
+      return "orthogonal";
+  }
+  return "?";
+}
+
+PrimordialTemplate parse_primordial_template(const std::string& name) {
+  for (const PrimordialTemplate shape :
+       {PrimordialTemplate::local, PrimordialTemplate::equilateral, PrimordialTemplate::orthogonal})
+    if (name == to_string(shape)) return shape;
+  throw Error("--template",
+              "unknown primordial template '" + name + "'; known: local, equilateral, orthogonal");
+}
+
+double curvature_bispectrum(PrimordialTemplate shape, double fnl, double P1, double P2, double P3) {
+  const double pairs = P1 * P2 + P1 * P3 + P2 * P3;
+  if (shape == PrimordialTemplate::local) return 2.0 * fnl * pairs;  // paper eq. Blc
+  const double c1 = std::cbrt(P1), c2 = std::cbrt(P2), c3 = std::cbrt(P3);
+  // (P1 P2 P3)^{2/3} and the six P_a^{1/3} P_b^{2/3} P_c, (a, b, c) the permutations of (1, 2, 3).
+  const double product = c1 * c1 * c2 * c2 * c3 * c3;
+  const double mixed = c1 * c2 * c2 * P3 + c1 * c3 * c3 * P2 + c2 * c1 * c1 * P3 + c2 * c3 * c3 * P1 +
+                       c3 * c1 * c1 * P2 + c3 * c2 * c2 * P1;
+  if (shape == PrimordialTemplate::equilateral)  // Creminelli et al. (2006)
+    return 6.0 * fnl * (-pairs - 2.0 * product + mixed);
+  return 6.0 * fnl * (-3.0 * pairs - 8.0 * product + 3.0 * mixed);  // Senatore et al. (2010)
+}
+
+}  // namespace bispec
