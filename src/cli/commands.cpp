@@ -6,10 +6,14 @@
 #include <filesystem>
 #include <thread>
 
+#include "bispec/cli/ics_options.hpp"
+#include "bispec/cli/combine_options.hpp"
 #include "bispec/cli/options.hpp"
+#include "bispec/combine/run_combine.hpp"
 #include "bispec/core/collective.hpp"
 #include "bispec/core/error.hpp"
 #include "bispec/example/demo_snapshot.hpp"
+#include "bispec/ics/run_ics.hpp"
 #include "bispec/pipeline/measure.hpp"
 #include "bispec/theory/run_theory.hpp"
 #include "bispec/version.hpp"
@@ -89,12 +93,20 @@ std::string theory_usage() {
   std::string text =
       "Usage: [mpirun -np R] bispec theory ACTION [options]\n"
       "\n"
-      "Tree-level perturbation theory for the paper's cosmology (SPEC §8, §10, §11): linear P with EH98\n"
-      "(or a CAMB transfer file), B0 (local fNL), B112 (gravity), and the SC01 fitting formula. Actions:\n"
+      "Perturbation theory for the paper's cosmology (SPEC §8, §10, §11): linear P with EH98 (or a CAMB\n"
+      "transfer file), the one-loop power spectrum P22 + P13 + P12 (paper eq. Pexp), the tree-level\n"
+      "bispectrum B0 (primordial: local, equilateral or orthogonal template) + B112 (gravity), and the\n"
+      "SC01 fitting formula. Actions:\n"
       "\n"
       "  summary      print D, f, sigma8 (at z), k_nl and the cosmology as `name: value` lines\n"
-      "  power        table `k P_lin P_nowiggle` at nk log-spaced k\n"
-      "  bispectrum   table `k1 k2 k3 B0 B112 B_tree B_sc01` (with --from: `i1 i2 i3` first)\n";
+      "  power        table `k P_lin P_nowiggle` at nk log-spaced k; with --one-loop also\n"
+      "               `P22 P13 P12 P_1loop` (P_1loop = P_lin + P22 + P13 + P12), the k shared among ranks\n"
+      "  bispectrum   table `k1 k2 k3 B0 B112 B_tree B_sc01 B_tree_nowiggle` (with --from: `i1 i2 i3`\n"
+      "               first, at the effective triangles of a `measure` or `combine` file, whose redshift\n"
+      "               and fnl are the defaults of --z and --fnl); the one-loop bispectrum is issue 7\n"
+      "\n"
+      "--output T.h5 (or .hdf5) writes HDF5: one dataset per column in group `power` or `bispectrum`, the\n"
+      "model (z, fnl, transfer, cosmology, D, f, sigma8, k_nl) as root attributes; any other name, text.\n";
   for (const TheoryAction action : {TheoryAction::summary, TheoryAction::power, TheoryAction::bispectrum})
     text += std::string("\nbispec theory ") + to_string(action) + " options:\n" + theory_options_help(action);
   return text;
@@ -114,6 +126,58 @@ int theory_command(const Args& args, MPI_Comm comm) {
   return 0;
 }
 
+std::string ics_usage() {
+  return "Usage: [mpirun -np R] bispec ics --particles NP --seed S --output STEM [options]\n"
+         "\n"
+         "Local-fNL initial conditions (SPEC §8-§10): a Gaussian potential phi from a counter-based stream\n"
+         "(the same field at any rank count), Phi = phi + fNL (phi^2 - <phi^2>), delta_L = M(k,z) Phi with\n"
+         "EH98 (or a CAMB transfer file), and Zel'dovich or 2LPT displacements of an NP^3 lattice, written\n"
+         "in parallel as a Gadget-4-layout HDF5 snapshot (Mpc/h, km/s as u = v/sqrt(a), 1e10 Msun/h).\n"
+         "Options (also INI keys for --config, section [ics]):\n"
+         "\n" +
+         ics_options_help();
+}
+
+int ics_command(const Args& args, MPI_Comm comm) {
+  if (asks_for_help(args)) {
+    print_on_root(comm, ics_usage());
+    return 0;
+  }
+  IcsParams params;
+  collective_try(comm, [&] {
+    params = parse_ics_args(args);
+    params.validate();
+  });
+  run_ics(params, comm);
+  return 0;
+}
+
+std::string combine_usage() {
+  return "Usage: [mpirun -np R] bispec combine --output OUT.h5 [options] FILE...\n"
+         "\n"
+         "Combines `bispec measure` results of a realization suite (SPEC §9): members are paired by seed\n"
+         "and split by fnl (0, +f, optionally -f); ratio, difference and even part are formed per\n"
+         "realization, then averaged, with the error on the mean. Writes OUT.h5 and, beside it, the\n"
+         "shape-set tables OUT.equilateral.txt, OUT.isosceles.txt, OUT.squeezed.txt, OUT.generic1.txt, ...\n"
+         "Options:\n"
+         "\n" +
+         combine_options_help();
+}
+
+int combine_command(const Args& args, MPI_Comm comm) {
+  if (asks_for_help(args)) {
+    print_on_root(comm, combine_usage());
+    return 0;
+  }
+  CombineParams params;
+  collective_try(comm, [&] {
+    params = parse_combine_args(args);
+    params.validate();
+  });
+  run_combine(params, comm);
+  return 0;
+}
+
 struct Subcommand {
   const char* name;
   const char* summary;
@@ -126,6 +190,8 @@ const Subcommand kSubcommands[] = {
     {"measure", "P(k) and B(k1,k2,k3) of a snapshot or mesh", measure_usage, measure_command},
     {"example", "write the built-in demonstration snapshot", example_usage, example_command},
     {"theory", "tree-level predictions: summary, power, bispectrum", theory_usage, theory_command},
+    {"combine", "mean and error of a G / NG realization suite", combine_usage, combine_command},
+    {"ics", "local-fNL initial conditions as a Gadget-4 HDF5 snapshot", ics_usage, ics_command},
 };
 
 const Subcommand& find_subcommand(const std::string& name) {

@@ -1,0 +1,74 @@
+#pragma once
+// A realization suite combined (SPEC §9, paper §4): members of `bispec measure` paired by seed and
+// split by fNL, the per-realization combinations averaged, with the error on the mean.
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bispec/estimate/measurement.hpp"
+
+namespace bispec {
+
+// Mean over the R realizations and the error on the mean, sample standard deviation (R − 1 in the
+// denominator) / √R; NaN when R = 1.
+struct MeanAndError {
+  std::vector<double> mean, err;
+  std::size_t size() const { return mean.size(); }
+};
+
+struct CombinedBispectrum {
+  // Row columns, as in every member (SPEC §7).
+  std::vector<int> i1, i2, i3;
+  std::vector<double> k1, k2, k3, k1_eff, k2_eff, k3_eff, cos12_eff;
+  std::vector<std::int64_t> ntri;
+  // B_G = B_0, B_NG = B_+, Q_G = Q_0, ratio = B_+/B_0, diff = B_+ − B_0,
+  // even = (B_+ + B_− − 2 B_0)/2 (empty unless the suite has −f members).
+  MeanAndError B_G, B_NG, Q_G, ratio, diff, even;
+  std::size_t size() const { return i1.size(); }
+};
+
+struct CombinedPower {
+  std::vector<double> k_lo, k_hi, k_center, k_eff;
+  std::vector<std::int64_t> n_modes;
+  MeanAndError P_G, P_NG, ratio, diff, even;  // as for B, from P
+  std::size_t size() const { return k_center.size(); }
+};
+
+struct CombinedMeasurement {
+  int n_realizations = 0;
+  double fnl = 0;  // the +f of the suite
+  double redshift = 0;
+  std::vector<long long> seeds;  // sorted
+  bool has_minus = false;        // −f members present, so `even` is filled
+  // Shared by every member.
+  double box_size = 0;
+  int ngrid = 0;
+  double dk = 0, kmin = 0, kmax = 0;  // as in SPEC §7: dk in units of k_f, kmin and kmax in h/Mpc
+  std::string mas;
+  bool interlacing = false;
+  std::string version;  // of the program that combined them
+  // The member files ordered by seed, then G, +f, −f.
+  std::vector<std::string> inputs;
+
+  CombinedBispectrum bispectrum;
+  CombinedPower power;
+};
+
+// Pairs the members (file name, measurement) by seed and splits them by fNL: 0 is Gaussian, +f the
+// non-Gaussian partner, −f the optional "minus" partner (all seeds or none). The result does not
+// depend on the order of `members`. Throws Error naming the offending file for a member without fnl
+// or seed, more than one nonzero |fNL|, a duplicate (seed, fnl), a seed lacking a member, and members
+// whose binning, triangle rows, grid, box, redshift, mass assignment or interlacing differ.
+CombinedMeasurement combine_members(const std::vector<std::pair<std::string, Measurement>>& members);
+
+// Root only. Same file rules as write_measurement_hdf5: an existing file is refused unless
+// `overwrite`; written under a temporary name and renamed.
+void write_combined_hdf5(const CombinedMeasurement& c, const std::string& path, bool overwrite);
+// The same, into an already-named temporary file (the caller renames it).
+void write_combined_hdf5_contents(const CombinedMeasurement& c, const std::string& file_path,
+                                  const std::string& report_path);
+// Reads a file written by write_combined_hdf5; Error naming the file for anything missing.
+CombinedMeasurement read_combined_hdf5(const std::string& path);
+
+}  // namespace bispec

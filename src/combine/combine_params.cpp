@@ -1,0 +1,59 @@
+// Checks of `bispec combine` settings (SPEC §6, §9) before anything is read or written.
+#include <cmath>
+#include <filesystem>
+#include <system_error>
+
+#include "bispec/combine/run_combine.hpp"
+#include "bispec/combine/shape_sets.hpp"
+#include "bispec/core/error.hpp"
+#include "bispec/io/atomic_output.hpp"
+
+namespace bispec {
+
+namespace {
+
+// Two names of one file (./a.h5 and a.h5) are the same output.
+std::filesystem::path canonical_name(const std::string& path) {
+  std::error_code error;
+  const auto name = std::filesystem::weakly_canonical(path, error);
+  return error ? std::filesystem::path(path) : name;
+}
+
+const char* const kShapeSetNames[] = {"equilateral", "isosceles", "squeezed"};
+
+}  // namespace
+
+std::vector<std::pair<double, double>> CombineParams::generic_pairs() const {
+  return generic.empty() ? paper_generic_pairs() : generic;
+}
+
+std::vector<std::string> CombineParams::output_files() const {
+  std::vector<std::string> files = {output};
+  if (!tables) return files;
+  for (const char* name : kShapeSetNames) files.push_back(shape_set_path(output, name));
+  for (std::size_t g = 0; g < generic_pairs().size(); ++g)
+    files.push_back(shape_set_path(output, "generic" + std::to_string(g + 1)));
+  return files;
+}
+
+void CombineParams::validate() const {
+  if (output.empty()) throw Error("--output", "is required (the combined file OUT.h5)");
+  if (inputs.empty())
+    throw Error("combine", "no member files given; list the `bispec measure` outputs after the options");
+  for (const auto& [k1, k2] : generic)
+    if (!(k1 > 0 && k2 > 0 && std::isfinite(k1) && std::isfinite(k2)))
+      throw Error("--generic", "wavenumbers must be > 0 (h/Mpc)");
+  for (const std::string& input : inputs) {
+    if (!std::filesystem::exists(input)) throw Error(input, "no such file");
+    if (std::filesystem::is_directory(input)) throw Error(input, "is a directory, not a measurement file");
+  }
+  const std::vector<std::string> outputs = output_files();
+  for (const std::string& file : outputs) {
+    for (const std::string& input : inputs)
+      if (canonical_name(file) == canonical_name(input))
+        throw Error(file, "is also an input; choose another --output");
+    ensure_can_write(file, overwrite);
+  }
+}
+
+}  // namespace bispec

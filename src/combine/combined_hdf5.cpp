@@ -1,0 +1,191 @@
+// The combined file of `bispec combine` (SPEC §9) in HDF5, and reading it back.
+#include <sstream>
+
+#include "bispec/combine/combined.hpp"
+#include "bispec/core/error.hpp"
+#include "bispec/io/atomic_output.hpp"
+#include "bispec/io/hdf5_handle.hpp"
+
+namespace bispec {
+
+namespace {
+
+// The h5:: helpers have no signed 64-bit array attribute; seeds may be any long long.
+void write_int64_attribute(hid_t object, const std::string& name, const std::vector<long long>& values,
+                           const std::string& file) {
+  const hsize_t n = values.size();
+  const h5::Id space(H5Screate_simple(1, &n, nullptr), H5Sclose);
+  if (!space) throw Error(file, "cannot create an HDF5 dataspace");
+  const h5::Id attribute(
+      H5Acreate2(object, name.c_str(), H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  if (!attribute || (n > 0 && H5Awrite(attribute.get(), H5T_NATIVE_LLONG, values.data()) < 0))
+    throw Error(file, "cannot write attribute " + name);
+}
+
+template <class T>
+void write_column(hid_t group, const std::string& name, const std::vector<T>& column, hid_t file_type,
+                  const std::string& path) {
+  h5::write_dataset(group, name, column.data(), {static_cast<hsize_t>(column.size())}, file_type, path);
+}
+
+void write_stat(hid_t group, const std::string& name, const MeanAndError& stat, const std::string& path) {
+  write_column(group, name + "_mean", stat.mean, H5T_IEEE_F64LE, path);
+  write_column(group, name + "_err", stat.err, H5T_IEEE_F64LE, path);
+}
+
+MeanAndError read_stat(hid_t group, const std::string& name, const std::string& path) {
+  MeanAndError stat;
+  stat.mean = h5::read_dataset_1d<double>(group, name + "_mean", path);
+  stat.err = h5::read_dataset_1d<double>(group, name + "_err", path);
+  return stat;
+}
+
+std::string join_lines(const std::vector<std::string>& lines) {
+  std::string text;
+  for (const std::string& line : lines) text += (text.empty() ? "" : "\n") + line;
+  return text;
+}
+
+std::vector<std::string> split_lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+void write_contents(hid_t file, const CombinedMeasurement& c, const std::string& path) {
+  h5::write_attribute(file, "n_realizations", c.n_realizations, path);
+  h5::write_attribute(file, "fnl", c.fnl, path);
+  h5::write_attribute(file, "redshift", c.redshift, path);
+  write_int64_attribute(file, "seeds", c.seeds, path);
+  h5::write_attribute(file, "box_size", c.box_size, path);
+  h5::write_attribute(file, "ngrid", c.ngrid, path);
+  h5::write_attribute(file, "dk", c.dk, path);
+  h5::write_attribute(file, "kmin", c.kmin, path);
+  h5::write_attribute(file, "kmax", c.kmax, path);
+  h5::write_attribute(file, "mas", c.mas, path);
+  h5::write_attribute(file, "interlacing", c.interlacing ? 1 : 0, path);
+  h5::write_attribute(file, "version", c.version, path);
+  h5::write_attribute(file, "inputs", join_lines(c.inputs), path);
+
+  const CombinedBispectrum& t = c.bispectrum;
+  const h5::Id bispectrum = h5::create_group(file, "bispectrum", path);
+  const hid_t b = bispectrum.get();
+  write_column(b, "i1", t.i1, H5T_STD_I32LE, path);
+  write_column(b, "i2", t.i2, H5T_STD_I32LE, path);
+  write_column(b, "i3", t.i3, H5T_STD_I32LE, path);
+  write_column(b, "k1", t.k1, H5T_IEEE_F64LE, path);
+  write_column(b, "k2", t.k2, H5T_IEEE_F64LE, path);
+  write_column(b, "k3", t.k3, H5T_IEEE_F64LE, path);
+  write_column(b, "k1_eff", t.k1_eff, H5T_IEEE_F64LE, path);
+  write_column(b, "k2_eff", t.k2_eff, H5T_IEEE_F64LE, path);
+  write_column(b, "k3_eff", t.k3_eff, H5T_IEEE_F64LE, path);
+  write_column(b, "cos12_eff", t.cos12_eff, H5T_IEEE_F64LE, path);
+  write_column(b, "ntri", t.ntri, H5T_STD_I64LE, path);
+  write_stat(b, "B_G", t.B_G, path);
+  write_stat(b, "B_NG", t.B_NG, path);
+  write_stat(b, "Q_G", t.Q_G, path);
+  write_stat(b, "ratio", t.ratio, path);
+  write_stat(b, "diff", t.diff, path);
+  if (c.has_minus) write_stat(b, "even", t.even, path);
+
+  const CombinedPower& q = c.power;
+  const h5::Id power = h5::create_group(file, "power", path);
+  const hid_t p = power.get();
+  write_column(p, "k_lo", q.k_lo, H5T_IEEE_F64LE, path);
+  write_column(p, "k_hi", q.k_hi, H5T_IEEE_F64LE, path);
+  write_column(p, "k_center", q.k_center, H5T_IEEE_F64LE, path);
+  write_column(p, "k_eff", q.k_eff, H5T_IEEE_F64LE, path);
+  write_column(p, "n_modes", q.n_modes, H5T_STD_I64LE, path);
+  write_stat(p, "P_G", q.P_G, path);
+  write_stat(p, "P_NG", q.P_NG, path);
+  write_stat(p, "ratio", q.ratio, path);
+  write_stat(p, "diff", q.diff, path);
+  if (c.has_minus) write_stat(p, "even", q.even, path);
+}
+
+}  // namespace
+
+void write_combined_hdf5_contents(const CombinedMeasurement& c, const std::string& file_path,
+                                  const std::string& report_path) {
+  h5::Id file = h5::create_file(file_path);
+  write_contents(file.get(), c, report_path);
+  h5::close_file(file, report_path);
+}
+
+void write_combined_hdf5(const CombinedMeasurement& c, const std::string& path, bool overwrite) {
+  ensure_can_write(path, overwrite);
+  TemporaryOutput output(path);
+  write_combined_hdf5_contents(c, output.path(), path);
+  output.commit();
+}
+
+CombinedMeasurement read_combined_hdf5(const std::string& path) {
+  const h5::Id file = h5::open_file(path);
+  const hid_t root = file.get();
+  CombinedMeasurement c;
+  c.n_realizations = static_cast<int>(h5::read_attribute_integer(root, "n_realizations", "", path));
+  c.fnl = h5::read_attribute_double(root, "fnl", "", path);
+  c.redshift = h5::read_attribute_double(root, "redshift", "", path);
+  c.seeds = h5::read_attribute_integers(root, "seeds", "", path);
+  c.box_size = h5::read_attribute_double(root, "box_size", "", path);
+  c.ngrid = static_cast<int>(h5::read_attribute_integer(root, "ngrid", "", path));
+  c.dk = h5::read_attribute_double(root, "dk", "", path);
+  c.kmin = h5::read_attribute_double(root, "kmin", "", path);
+  c.kmax = h5::read_attribute_double(root, "kmax", "", path);
+  c.mas = h5::read_attribute_string(root, "mas", "", path);
+  c.interlacing = h5::read_attribute_integer(root, "interlacing", "", path) != 0;
+  c.version = h5::read_attribute_string(root, "version", "", path);
+  c.inputs = split_lines(h5::read_attribute_string(root, "inputs", "", path));
+  if (static_cast<int>(c.seeds.size()) != c.n_realizations)
+    throw Error(path, "attribute seeds has " + std::to_string(c.seeds.size()) +
+                          " values, but n_realizations is " + std::to_string(c.n_realizations));
+
+  const h5::Id bispectrum = h5::open_group(root, "bispectrum", path);
+  const hid_t b = bispectrum.get();
+  c.has_minus = h5::link_exists(b, "even_mean");
+  CombinedBispectrum& t = c.bispectrum;
+  t.i1 = h5::read_dataset_1d<int>(b, "i1", path);
+  t.i2 = h5::read_dataset_1d<int>(b, "i2", path);
+  t.i3 = h5::read_dataset_1d<int>(b, "i3", path);
+  t.k1 = h5::read_dataset_1d<double>(b, "k1", path);
+  t.k2 = h5::read_dataset_1d<double>(b, "k2", path);
+  t.k3 = h5::read_dataset_1d<double>(b, "k3", path);
+  t.k1_eff = h5::read_dataset_1d<double>(b, "k1_eff", path);
+  t.k2_eff = h5::read_dataset_1d<double>(b, "k2_eff", path);
+  t.k3_eff = h5::read_dataset_1d<double>(b, "k3_eff", path);
+  t.cos12_eff = h5::read_dataset_1d<double>(b, "cos12_eff", path);
+  t.ntri = h5::read_dataset_1d<std::int64_t>(b, "ntri", path);
+  t.B_G = read_stat(b, "B_G", path);
+  t.B_NG = read_stat(b, "B_NG", path);
+  t.Q_G = read_stat(b, "Q_G", path);
+  t.ratio = read_stat(b, "ratio", path);
+  t.diff = read_stat(b, "diff", path);
+  if (c.has_minus) t.even = read_stat(b, "even", path);
+
+  const h5::Id power = h5::open_group(root, "power", path);
+  const hid_t p = power.get();
+  CombinedPower& q = c.power;
+  q.k_lo = h5::read_dataset_1d<double>(p, "k_lo", path);
+  q.k_hi = h5::read_dataset_1d<double>(p, "k_hi", path);
+  q.k_center = h5::read_dataset_1d<double>(p, "k_center", path);
+  q.k_eff = h5::read_dataset_1d<double>(p, "k_eff", path);
+  q.n_modes = h5::read_dataset_1d<std::int64_t>(p, "n_modes", path);
+  q.P_G = read_stat(p, "P_G", path);
+  q.P_NG = read_stat(p, "P_NG", path);
+  q.ratio = read_stat(p, "ratio", path);
+  q.diff = read_stat(p, "diff", path);
+  if (c.has_minus) q.even = read_stat(p, "even", path);
+
+  const std::size_t rows = t.i1.size();
+  for (const std::size_t n : {t.i2.size(), t.i3.size(), t.k1.size(), t.k3_eff.size(), t.ntri.size(),
+                              t.B_G.mean.size(), t.B_G.err.size(), t.diff.err.size()})
+    if (n != rows) throw Error(path, "bispectrum columns have different lengths");
+  const std::size_t bins = q.k_center.size();
+  for (const std::size_t n :
+       {q.k_lo.size(), q.k_hi.size(), q.k_eff.size(), q.n_modes.size(), q.P_G.mean.size(), q.diff.err.size()})
+    if (n != bins) throw Error(path, "power columns have different lengths");
+  return c;
+}
+
+}  // namespace bispec
