@@ -5,27 +5,23 @@
 #include <cmath>
 
 #include "bispec/shells/shell_fields.hpp"
-#include "bispec/triangles/triangle_sums.hpp"
+#include "bispec/triangles/shell_groups.hpp"
 
 namespace bispec {
 
 namespace {
 template <class T>
 std::vector<double> mode_sums_in(const SlabField<double>& delta, const Binning& binning, const ShellModes& shells,
-                                 const std::vector<Triangle>& triangles, MPI_Comm comm) {
+                                 const std::vector<Triangle>& triangles, int group_size, MPI_Comm comm) {
   const SlabLayout& layout = delta.layout();
   SlabField<T> plan_buffer(layout);
   const SlabFft<T> fft(plan_buffer, comm, FFTW_ESTIMATE);
-  std::vector<SlabField<T>> fields;
-  fields.reserve(static_cast<std::size_t>(binning.n_bispec));
-  std::vector<const T*> pointers;
-  for (int b = 0; b < binning.n_bispec; ++b) {
-    fields.emplace_back(layout);
-    make_shell_field(fields.back(), fft, shells, b, ShellWeight::Delta, &delta);
-    pointers.push_back(fields.back().real());
-  }
-  const std::size_t length = static_cast<std::size_t>(layout.local_n0 * layout.n * layout.nz_padded());
-  std::vector<double> sums = triangle_sums(pointers, pointers, pointers, length, triangles);
+  ShellFieldCache<T> cache(layout, fft, shells, &delta);
+  const int nb = binning.n_bispec;
+  const std::vector<GroupPass> passes = group_passes(triangles, nb, group_size > 0 ? group_size : nb);
+  std::vector<double> sums = grouped_triangle_sums(cache, passes, triangles, nb, {ShellWeight::Delta},
+                                                   {{ShellWeight::Delta, ShellWeight::Delta, ShellWeight::Delta}})
+                                 .front();
   MPI_Allreduce(MPI_IN_PLACE, sums.data(), static_cast<int>(sums.size()), MPI_DOUBLE, MPI_SUM, comm);
   const double n3 = std::pow(static_cast<double>(layout.n), 3);
   for (double& s : sums) s /= n3;
@@ -35,9 +31,10 @@ std::vector<double> mode_sums_in(const SlabField<double>& delta, const Binning& 
 
 std::vector<double> bispectrum_mode_sums(const SlabField<double>& delta, const Binning& binning,
                                          const ShellModes& shells, const std::vector<Triangle>& triangles,
-                                         Precision precision, MPI_Comm comm) {
-  if (precision == Precision::Double) return mode_sums_in<double>(delta, binning, shells, triangles, comm);
-  return mode_sums_in<float>(delta, binning, shells, triangles, comm);
+                                         Precision precision, MPI_Comm comm, int group_size) {
+  if (precision == Precision::Double)
+    return mode_sums_in<double>(delta, binning, shells, triangles, group_size, comm);
+  return mode_sums_in<float>(delta, binning, shells, triangles, group_size, comm);
 }
 
 BispectrumTable assemble_bispectrum(const std::vector<Triangle>& triangles, const Binning& binning,

@@ -6,30 +6,11 @@
 
 #include "bispec/core/error.hpp"
 #include "bispec/shells/shell_fields.hpp"
-#include "bispec/triangles/triangle_sums.hpp"
+#include "bispec/triangles/shell_groups.hpp"
 
 namespace bispec {
 
 namespace {
-using Fields = std::vector<SlabField<double>>;
-
-Fields make_fields(const SlabLayout& layout, const SlabFft<double>& fft, const ShellModes& shells, int n_bins,
-                   ShellWeight weight) {
-  Fields fields;
-  fields.reserve(static_cast<std::size_t>(n_bins));
-  for (int b = 0; b < n_bins; ++b) {
-    fields.emplace_back(layout);
-    make_shell_field(fields.back(), fft, shells, b, weight, nullptr);
-  }
-  return fields;
-}
-
-std::vector<const double*> pointers(const Fields& fields) {
-  std::vector<const double*> p;
-  for (const auto& f : fields) p.push_back(f.real());
-  return p;
-}
-
 void reduce(std::vector<double>& v, MPI_Comm comm) {
   MPI_Allreduce(MPI_IN_PLACE, v.data(), static_cast<int>(v.size()), MPI_DOUBLE, MPI_SUM, comm);
 }
@@ -37,32 +18,32 @@ void reduce(std::vector<double>& v, MPI_Comm comm) {
 
 TriangleGeometry compute_triangle_geometry(const SlabLayout& layout, const Binning& binning,
                                            const ShellModes& shells, const std::vector<Triangle>& triangles,
-                                           MPI_Comm comm) {
+                                           MPI_Comm comm, int group_size) {
   const int nb = binning.n_bispec;
   SlabField<double> plan_buffer(layout);
   const SlabFft<double> fft(plan_buffer, comm, FFTW_ESTIMATE);
-  const std::size_t length = static_cast<std::size_t>(layout.local_n0 * layout.n * layout.nz_padded());
   const double n3 = std::pow(static_cast<double>(layout.n), 3);
+  const std::vector<GroupPass> passes = group_passes(triangles, nb, group_size > 0 ? group_size : nb);
+  ShellFieldCache<double> cache(layout, fft, shells, nullptr);
+  using W = ShellWeight;
 
-  // Pass 1: I = Σ e^{ikx}, W = Σ |n| e^{ikx}, R = Σ |n|^{-1} e^{ikx} per bin.
-  std::vector<double> count, q1, q2, q3, q1_over_q2, q2_over_q1, q3sq_over_q1q2;
-  {
-    Fields unit = make_fields(layout, fft, shells, nb, ShellWeight::Unit);
-    Fields knorm = make_fields(layout, fft, shells, nb, ShellWeight::K);
-    Fields inverse = make_fields(layout, fft, shells, nb, ShellWeight::InverseK);
-    const auto I = pointers(unit), W = pointers(knorm), R = pointers(inverse);
-    count = triangle_sums(I, I, I, length, triangles);
-    q1 = triangle_sums(W, I, I, length, triangles);
-    q2 = triangle_sums(I, W, I, length, triangles);
-    q3 = triangle_sums(I, I, W, length, triangles);
-    q1_over_q2 = triangle_sums(W, R, I, length, triangles);
-    q2_over_q1 = triangle_sums(R, W, I, length, triangles);
-    // Pass 2 needs only R and S = Σ |n|^2 e^{ikx}: free I and W first.
-    unit.clear();
-    knorm.clear();
-    Fields ksq = make_fields(layout, fft, shells, nb, ShellWeight::KSquared);
-    q3sq_over_q1q2 = triangle_sums(R, R, pointers(ksq), length, triangles);
-  }
+  // Stage 1: I = Σ e^{ikx}, W = Σ |n| e^{ikx}, R = Σ |n|^{-1} e^{ikx} per bin.
+  std::vector<std::vector<double>> first =
+      grouped_triangle_sums(cache, passes, triangles, nb, {W::Unit, W::K, W::InverseK},
+                            {{W::Unit, W::Unit, W::Unit},
+                             {W::K, W::Unit, W::Unit},
+                             {W::Unit, W::K, W::Unit},
+                             {W::Unit, W::Unit, W::K},
+                             {W::K, W::InverseK, W::Unit},
+                             {W::InverseK, W::K, W::Unit}});
+  // Stage 2 needs R and S = Σ |n|^2 e^{ikx}: require() frees I and W first, and keeps the R fields
+  // of the last pass (all of them without groups).
+  std::vector<double> q3sq_over_q1q2 =
+      grouped_triangle_sums(cache, passes, triangles, nb, {W::InverseK, W::KSquared},
+                            {{W::InverseK, W::InverseK, W::KSquared}})
+          .front();
+  std::vector<double>&count = first[0], &q1 = first[1], &q2 = first[2], &q3 = first[3], &q1_over_q2 = first[4],
+                       &q2_over_q1 = first[5];
   for (auto* v : {&count, &q1, &q2, &q3, &q1_over_q2, &q2_over_q1, &q3sq_over_q1q2}) reduce(*v, comm);
 
   TriangleGeometry g;

@@ -22,6 +22,7 @@
 #include "bispec/pipeline/density_field.hpp"
 #include "bispec/pipeline/memory_estimate.hpp"
 #include "bispec/shells/shell_modes.hpp"
+#include "bispec/triangles/shell_groups.hpp"
 #include "bispec/version.hpp"
 
 namespace bispec {
@@ -67,7 +68,9 @@ struct Source {
   double n_effective = 0;
 };
 
-Measurement new_measurement(const MeasureParams& params, int n_ranks) {
+Measurement new_measurement(const MeasureParams& params, MPI_Comm comm) {
+  int n_ranks = 1;
+  MPI_Comm_size(comm, &n_ranks);
   Measurement m;
   m.input = params.input;
   m.n_ranks = n_ranks;
@@ -83,8 +86,15 @@ void log_banner(const Log& log, const MeasureParams& params, int threads, MPI_Co
   banner << "bispec " << version_string << " measure: " << n_ranks << " rank(s), " << threads
          << " thread(s) each, shell fields in " << to_string(params.precision) << " precision";
   log.info(banner.str());
-  // The SPEC §12 memory budget is parsed and recorded, but this version does not act on it yet.
-  if (params.memory_budget_gb > 0) log.info("note: --memory-budget is not enforced yet");
+}
+
+// Threads and the banner; returns the start time.
+double start_run(const Log& log, const MeasureParams& params, MPI_Comm comm) {
+  const double t_start = MPI_Wtime();
+  const int threads = resolve_threads(params.threads, comm);
+  set_threads(threads);
+  log_banner(log, params, threads, comm);
+  return t_start;
 }
 
 // The particle half of the read stage's bookkeeping, shared by files and particles in memory.
@@ -106,17 +116,12 @@ Measurement estimate(Source source, Measurement m, const MeasureParams& params, 
 
 Measurement run_measure(const MeasureParams& params, MPI_Comm comm) {
   const Log log(comm, params.quiet);
-  int n_ranks = 1;
-  MPI_Comm_size(comm, &n_ranks);
-  const double t_start = MPI_Wtime();
-  const int threads = resolve_threads(params.threads, comm);
-  set_threads(threads);
-  log_banner(log, params, threads, comm);
+  const double t_start = start_run(log, params, comm);
 
   const InputFormat format = resolve_format(params, comm);
   Source source;
   source.is_mesh = format == InputFormat::MeshHdf5;
-  Measurement m = new_measurement(params, n_ranks);
+  Measurement m = new_measurement(params, comm);
   source.ngrid = params.ngrid;
   {
     StageTimer timer(log, comm, "read");
@@ -154,17 +159,12 @@ Measurement run_measure(const MeasureParams& params, MPI_Comm comm) {
 
 Measurement measure_particles(ParticleInput particles, const MeasureParams& params, MPI_Comm comm) {
   const Log log(comm, params.quiet);
-  int n_ranks = 1;
-  MPI_Comm_size(comm, &n_ranks);
-  const double t_start = MPI_Wtime();
-  const int threads = resolve_threads(params.threads, comm);
-  set_threads(threads);
-  log_banner(log, params, threads, comm);
+  const double t_start = start_run(log, params, comm);
   if (params.ngrid == 0) throw Error("--ngrid", "required for particle input");
   Source source;
   source.ngrid = params.ngrid;
   source.particles = std::move(particles);
-  Measurement m = new_measurement(params, n_ranks);
+  Measurement m = new_measurement(params, comm);
   take_particle_info(source, m);
   if (params.box > 0) source.box = params.box;
   return estimate(std::move(source), std::move(m), params, log, t_start, comm);
@@ -200,6 +200,7 @@ Measurement estimate(Source source, Measurement m, const MeasureParams& params, 
   const std::vector<Triangle> triangles = make_triangles(binning, params.open_triangles);
   const std::string cache_dir = resolve_cache_dir(params.cache_dir);
   const std::string cache_file = cache_dir.empty() ? "" : geometry_cache_file(cache_dir, binning, triangles);
+  ShellGroupPlan groups;
   {
     // Predicted peak per rank (the largest slab and share), before the large allocations.
     const std::size_t mine = is_mesh ? 0 : particles.particles.size();
@@ -218,6 +219,19 @@ Measurement estimate(Source source, Measurement m, const MeasureParams& params, 
              format_memory(memory.assignment) + ", triangle counts " +
              (cached ? std::string("cached") : format_memory(memory.triangle_counts)) + ", bispectrum " +
              format_memory(memory.bispectrum) + ")");
+    groups = plan_shell_groups(widest, binning.n_bispec, params.precision, memory, params.memory_budget_gb * 1e9);
+    // The cost of groups: shell FFTs redone for every pass that does not hold them yet. The counts
+    // build 3 fields per shell, then 2 (one of them kept from the first stage without groups).
+    const auto describe = [&](const char* stage, int size, double bytes, bool counts) {
+      const auto passes = group_passes(triangles, binning.n_bispec, size);
+      const std::size_t ffts = counts ? shell_builds(passes, 3) + shell_builds(passes, 2) : shell_builds(passes, 1);
+      log.info(std::string("memory budget ") + format_memory(params.memory_budget_gb * 1e9) + ": " + stage +
+               " in shell groups of " + std::to_string(size) + " (" + std::to_string(passes.size()) + " passes, " +
+               std::to_string(ffts) + " shell FFTs instead of " + std::to_string((counts ? 4 : 1) * binning.n_bispec) +
+               "), " + format_memory(bytes) + " per rank");
+    };
+    if (groups.counts > 0) describe("triangle counts", groups.counts, groups.counts_bytes, true);
+    if (groups.bispectrum > 0) describe("bispectrum", groups.bispectrum, groups.bispectrum_bytes, false);
   }
 
   // Density contrast in Fourier space.
@@ -238,17 +252,19 @@ Measurement estimate(Source source, Measurement m, const MeasureParams& params, 
   std::optional<TriangleGeometry> cached;
   if (!cache_file.empty()) cached = load_geometry(cache_file, binning, triangles, log, comm);
   const TriangleGeometry geometry =
-      cached ? *cached : compute_triangle_geometry(layout, binning, shells, triangles, comm);
+      cached ? *cached : compute_triangle_geometry(layout, binning, shells, triangles, comm, groups.counts);
   if (!cached && !cache_file.empty() && rank == 0) store_geometry(cache_file, binning, triangles, geometry, log);
   geometry_timer.done(std::to_string(triangles.size()) + " triangle bins, " +
                       (cached ? "from the cache " + cache_file
-                              : std::to_string(4 * binning.n_bispec) + " unit-shell FFTs" +
+                              : (groups.counts > 0 ? "in shell groups of " + std::to_string(groups.counts)
+                                                   : std::to_string(4 * binning.n_bispec) + " unit-shell FFTs") +
                                     (cache_file.empty() ? "" : ", cached in " + cache_file)));
 
   StageTimer bispectrum_timer(log, comm, "bispectrum");
   const std::vector<double> sums =
-      bispectrum_mode_sums(delta, binning, shells, triangles, params.precision, comm);
-  bispectrum_timer.done(std::to_string(binning.n_bispec) + " shell FFTs");
+      bispectrum_mode_sums(delta, binning, shells, triangles, params.precision, comm, groups.bispectrum);
+  bispectrum_timer.done(groups.bispectrum > 0 ? "in shell groups of " + std::to_string(groups.bispectrum)
+                                              : std::to_string(binning.n_bispec) + " shell FFTs");
 
   m.box_size = box;
   m.ngrid = ngrid;

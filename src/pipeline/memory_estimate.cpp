@@ -1,6 +1,10 @@
 #include "bispec/pipeline/memory_estimate.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "bispec/core/error.hpp"
 
 namespace bispec {
 
@@ -18,6 +22,48 @@ MemoryEstimate estimate_memory(const SlabLayout& slab, int n_bispec_shells, std:
   e.triangle_counts = counts_cached ? 0.0 : (3.0 * n_bispec_shells + 2.0) * field;
   e.bispectrum = field + shell_value * mesh_values * (n_bispec_shells + 1.0);
   return e;
+}
+
+namespace {
+
+std::string gigabytes(double bytes) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f GB", bytes / 1e9);
+  return text;
+}
+
+// Group size for one stage; `peak` receives the stage's peak with it.
+int group_size(double budget, double fixed, double per_bin, int n_bins, const char* stage, double& peak) {
+  peak = fixed + per_bin * n_bins;
+  if (budget <= 0 || peak <= budget || n_bins <= 3) return 0;
+  const int g = static_cast<int>(std::floor((budget - fixed) / (3.0 * per_bin)));
+  if (g < 1)
+    throw Error("--memory-budget", gigabytes(budget) + " per rank is too small for the " + stage + ": at least " +
+                                       gigabytes(fixed + 3.0 * per_bin) + " (3 shells at once), or use more ranks");
+  if (3 * g >= n_bins) return 0;
+  peak = fixed + per_bin * 3.0 * g;
+  return g;
+}
+
+}  // namespace
+
+ShellGroupPlan plan_shell_groups(const SlabLayout& slab, int n_bispec_shells, Precision precision,
+                                 const MemoryEstimate& estimate, double budget_bytes) {
+  const double mesh_values = static_cast<double>(slab.real_alloc());
+  const double field = 8.0 * mesh_values;
+  const double shell_value = precision == Precision::Single ? 4.0 : 8.0;
+  if (budget_bytes > 0 && estimate.assignment > budget_bytes)
+    throw Error("--memory-budget", gigabytes(budget_bytes) + " per rank is below the assignment stage's " +
+                                       gigabytes(estimate.assignment) + " (particles and mesh); use more ranks");
+  ShellGroupPlan plan;
+  // As estimate_memory: the counts hold 3 double fields per shell beside the mesh and a plan buffer;
+  // the bispectrum 1 field per shell beside the mesh and a plan buffer in the shells' precision.
+  if (estimate.triangle_counts > 0)
+    plan.counts = group_size(budget_bytes, 2.0 * field, 3.0 * field, n_bispec_shells, "triangle counts",
+                             plan.counts_bytes);
+  plan.bispectrum = group_size(budget_bytes, field + shell_value * mesh_values, shell_value * mesh_values,
+                               n_bispec_shells, "bispectrum", plan.bispectrum_bytes);
+  return plan;
 }
 
 }  // namespace bispec

@@ -17,9 +17,10 @@ namespace bispec {
 
 // Σ_{q1∈i,q2∈j,q3∈l, q1+q2+q3=0} δ_q1 δ_q2 δ_q3 for every triangle (no normalisation by N_tri or
 // V), with shell fields stored in `precision`. Collective; the sums are complete on every rank.
+// `group_size` > 0 holds at most 3 groups of that many shells at once (triangles/shell_groups.hpp).
 std::vector<double> bispectrum_mode_sums(const SlabField<double>& delta, const Binning& binning,
                                          const ShellModes& shells, const std::vector<Triangle>& triangles,
-                                         Precision precision, MPI_Comm comm);
+                                         Precision precision, MPI_Comm comm, int group_size = 0);
 
 struct ShotNoise {
   bool poisson = false;

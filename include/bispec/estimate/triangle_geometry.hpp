@@ -21,9 +21,10 @@ struct TriangleGeometry {
   std::vector<double> cos12_eff;
 };
 
-// Collective. Holds 3 double shell fields per bispectrum bin at its peak.
+// Collective. Holds 3 double shell fields per bispectrum bin at its peak; with `group_size` > 0, 3 per
+// bin of at most 3 groups of that many bins (triangles/shell_groups.hpp).
 TriangleGeometry compute_triangle_geometry(const SlabLayout& layout, const Binning& binning,
                                            const ShellModes& shells, const std::vector<Triangle>& triangles,
-                                           MPI_Comm comm);
+                                           MPI_Comm comm, int group_size = 0);
 
 }  // namespace bispec

@@ -21,4 +21,16 @@ struct MemoryEstimate {
 MemoryEstimate estimate_memory(const SlabLayout& slab, int n_bispec_shells, std::size_t local_particles,
                                bool with_masses, bool interlace, Precision precision, bool counts_cached);
 
+// SPEC §12 --memory-budget: the shell group sizes (triangles/shell_groups.hpp) that keep each shell
+// stage under `budget_bytes` per rank; 0 means all shells at once (they fit, or no budget). A stage
+// holding fixed + n × per_bin bytes keeps 3 groups of g bins when all n do not fit, g as large as fits.
+// A budget below one pass of 3 single-shell groups (or below the assignment stage) is an Error naming
+// --memory-budget with the smallest budget that works.
+struct ShellGroupPlan {
+  int counts = 0, bispectrum = 0;
+  double counts_bytes = 0, bispectrum_bytes = 0;  // the stages' peaks with these groups
+};
+ShellGroupPlan plan_shell_groups(const SlabLayout& slab, int n_bispec_shells, Precision precision,
+                                 const MemoryEstimate& estimate, double budget_bytes);
+
 }  // namespace bispec

@@ -1,0 +1,74 @@
+#pragma once
+// Triangle sums with the shells in groups, for when the fields of every shell do not fit in memory
+// (SPEC §12 --memory-budget, issue 6). Shells are split into groups of at most `group_size` bins;
+// for every triple of groups a ≤ b ≤ c that holds triangles, the fields of the three groups are held
+// at once and the triangles (i ∈ a, j ∈ b, l ∈ c) summed. Each group's fields are rebuilt (one inverse
+// FFT per field) for every pass that needs them and does not hold them yet, so memory goes down to
+// 3 groups while the FFT count goes up; with one group (the default) every field is built once.
+#include <cstddef>
+#include <map>
+#include <utility>
+#include <vector>
+
+#include "bispec/fft/slab_fft.hpp"
+#include "bispec/shells/binning.hpp"
+#include "bispec/shells/shell_fields.hpp"
+#include "bispec/shells/shell_modes.hpp"
+
+namespace bispec {
+
+struct GroupPass {
+  std::vector<int> bins;              // the union of the pass's groups, ascending
+  std::vector<std::size_t> triangles; // indices into the triangle list
+};
+
+// Passes in the order a ≤ b ≤ c (consecutive passes share groups a and b). group_size >= n_bins
+// gives one pass holding every bin and triangle. Triangles must be sorted (i ≤ j ≤ l).
+std::vector<GroupPass> group_passes(const std::vector<Triangle>& triangles, int n_bins, int group_size);
+
+// How many shell fields a list of passes builds, for `fields_per_bin` fields of each bin, when each
+// pass keeps what it shares with the one before.
+std::size_t shell_builds(const std::vector<GroupPass>& passes, int fields_per_bin);
+
+// Shell fields (weight, bin) held for the current pass.
+template <class T>
+class ShellFieldCache {
+ public:
+  ShellFieldCache(const SlabLayout& layout, const SlabFft<T>& fft, const ShellModes& shells,
+                  const SlabField<double>* delta)
+      : layout_(layout), fft_(fft), shells_(shells), delta_(delta) {}
+
+  // Afterwards exactly the fields `weights` × `bins` are held: others are freed first, missing ones
+  // built.
+  void require(const std::vector<ShellWeight>& weights, const std::vector<int>& bins);
+  // Per bin, the real-space values of field `weight` (nullptr where it is not held).
+  std::vector<const T*> pointers(ShellWeight weight, int n_bins) const;
+  std::size_t builds() const { return builds_; }
+  const SlabLayout& layout() const { return layout_; }
+
+ private:
+  const SlabLayout& layout_;
+  const SlabFft<T>& fft_;
+  const ShellModes& shells_;
+  const SlabField<double>* delta_;
+  std::map<std::pair<int, int>, SlabField<T>> fields_;  // (weight, bin)
+  std::size_t builds_ = 0;
+};
+
+// One product per leg: Σ_x A(x) B(x) C(x) with A, B, C the fields of the given weights.
+struct LegWeights {
+  ShellWeight a, b, c;
+};
+
+// Collective-free: the local (this rank's) sums of every product in `products` for every triangle,
+// pass by pass, result[p][t]. `weights` lists every weight the products use.
+template <class T>
+std::vector<std::vector<double>> grouped_triangle_sums(ShellFieldCache<T>& cache, const std::vector<GroupPass>& passes,
+                                                       const std::vector<Triangle>& triangles, int n_bins,
+                                                       const std::vector<ShellWeight>& weights,
+                                                       const std::vector<LegWeights>& products);
+
+extern template class ShellFieldCache<float>;
+extern template class ShellFieldCache<double>;
+
+}  // namespace bispec

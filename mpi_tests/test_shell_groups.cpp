@@ -1,0 +1,73 @@
+// Shell groups (SPEC §12 --memory-budget, triangles/shell_groups.hpp): the passes cover every
+// triangle once with at most 3 groups of bins held, and the grouped counts, effective triangles and
+// bispectrum sums equal the all-at-once ones exactly (each triangle's sum is accumulated the same way
+// whatever else is held), at 1, 2 and 3 ranks.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "bispec/estimate/bispectrum.hpp"
+#include "bispec/estimate/triangle_geometry.hpp"
+#include "bispec/fft/slab_fft.hpp"
+#include "bispec/ics/initial_field.hpp"
+#include "bispec/shells/binning.hpp"
+#include "bispec/triangles/shell_groups.hpp"
+#include "bispec/theory/linear_power.hpp"
+
+namespace bispec {
+namespace {
+
+TEST(ShellGroups, PassesCoverEveryTriangleOnceWithAtMostThreeGroups) {
+  const Binning binning = make_binning(96, 1000.0, 3, 0, 0, false);
+  const std::vector<Triangle> triangles = make_triangles(binning, true);
+  for (const int size : {1, 2, 3, 4, binning.n_bispec}) {
+    const std::vector<GroupPass> passes = group_passes(triangles, binning.n_bispec, size);
+    std::vector<int> seen(triangles.size(), 0);
+    for (const GroupPass& pass : passes) {
+      EXPECT_LE(pass.bins.size(), static_cast<std::size_t>(3 * size));
+      const std::set<int> bins(pass.bins.begin(), pass.bins.end());
+      for (const std::size_t t : pass.triangles) {
+        ++seen[t];
+        EXPECT_TRUE(bins.count(triangles[t].i) && bins.count(triangles[t].j) && bins.count(triangles[t].l));
+      }
+    }
+    for (const int s : seen) EXPECT_EQ(s, 1);
+    if (size >= binning.n_bispec) {
+      EXPECT_EQ(passes.size(), 1u);
+      EXPECT_EQ(shell_builds(passes, 1), static_cast<std::size_t>(binning.n_bispec));
+    } else {
+      EXPECT_GT(shell_builds(passes, 1), static_cast<std::size_t>(binning.n_bispec));
+    }
+  }
+}
+
+TEST(ShellGroups, GroupedSumsEqualTheAllAtOnceSums) {
+  const int n = 48;
+  const double box = 1000.0;
+  const SlabLayout layout = make_slab_layout(n, MPI_COMM_WORLD);
+  const Binning binning = make_binning(n, box, 2, 0, 0, false);
+  const std::vector<Triangle> triangles = make_triangles(binning, true);
+  const ShellModes shells = collect_shell_modes(layout, binning);
+  const LinearPower power{CosmologyParams{}};
+  SlabField<double> delta = primordial_potential_modes(layout, box, 3, 500.0, power, MPI_COMM_WORLD);
+  apply_poisson_factor(delta, box, power, 0.0);
+
+  const TriangleGeometry all = compute_triangle_geometry(layout, binning, shells, triangles, MPI_COMM_WORLD);
+  const TriangleGeometry grouped = compute_triangle_geometry(layout, binning, shells, triangles, MPI_COMM_WORLD, 2);
+  EXPECT_EQ(all.ntri, grouped.ntri);
+  EXPECT_EQ(all.k1_eff, grouped.k1_eff);
+  EXPECT_EQ(all.k3_eff, grouped.k3_eff);
+  EXPECT_EQ(all.cos12_eff, grouped.cos12_eff);
+  for (const Precision precision : {Precision::Single, Precision::Double}) {
+    const std::vector<double> once =
+        bispectrum_mode_sums(delta, binning, shells, triangles, precision, MPI_COMM_WORLD);
+    for (const int size : {1, 3}) {
+      const std::vector<double> in_groups =
+          bispectrum_mode_sums(delta, binning, shells, triangles, precision, MPI_COMM_WORLD, size);
+      EXPECT_EQ(once, in_groups) << "group size " << size;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace bispec

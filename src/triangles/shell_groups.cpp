@@ -1,0 +1,98 @@
+#include "bispec/triangles/shell_groups.hpp"
+
+#include <algorithm>
+#include <set>
+#include <tuple>
+
+#include "bispec/triangles/triangle_sums.hpp"
+
+namespace bispec {
+
+std::vector<GroupPass> group_passes(const std::vector<Triangle>& triangles, int n_bins, int group_size) {
+  const int size = std::max(1, std::min(group_size, n_bins));
+  const auto group_of = [size](int bin) { return bin / size; };
+  // Triangles by their group triple, in the nested order a ≤ b ≤ c.
+  std::map<std::tuple<int, int, int>, std::vector<std::size_t>> by_triple;
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+    by_triple[{group_of(triangles[t].i), group_of(triangles[t].j), group_of(triangles[t].l)}].push_back(t);
+  std::vector<GroupPass> passes;
+  for (const auto& [triple, members] : by_triple) {
+    const auto [a, b, c] = triple;
+    std::set<int> bins;
+    for (const int g : {a, b, c})
+      for (int bin = g * size; bin < std::min(n_bins, (g + 1) * size); ++bin) bins.insert(bin);
+    passes.push_back({std::vector<int>(bins.begin(), bins.end()), members});
+  }
+  return passes;
+}
+
+std::size_t shell_builds(const std::vector<GroupPass>& passes, int fields_per_bin) {
+  std::size_t builds = 0;
+  std::vector<int> held;
+  for (const GroupPass& pass : passes) {
+    for (const int bin : pass.bins)
+      if (!std::binary_search(held.begin(), held.end(), bin)) ++builds;
+    held = pass.bins;
+  }
+  return builds * static_cast<std::size_t>(fields_per_bin);
+}
+
+template <class T>
+void ShellFieldCache<T>::require(const std::vector<ShellWeight>& weights, const std::vector<int>& bins) {
+  const auto wanted = [&](const std::pair<int, int>& key) {
+    return std::find(weights.begin(), weights.end(), static_cast<ShellWeight>(key.first)) != weights.end() &&
+           std::find(bins.begin(), bins.end(), key.second) != bins.end();
+  };
+  for (auto it = fields_.begin(); it != fields_.end();) it = wanted(it->first) ? std::next(it) : fields_.erase(it);
+  for (const ShellWeight weight : weights)
+    for (const int bin : bins) {
+      const std::pair<int, int> key(static_cast<int>(weight), bin);
+      if (fields_.count(key)) continue;
+      auto [it, inserted] = fields_.emplace(key, SlabField<T>(layout_));
+      make_shell_field(it->second, fft_, shells_, bin, weight, delta_);
+      ++builds_;
+    }
+}
+
+template <class T>
+std::vector<const T*> ShellFieldCache<T>::pointers(ShellWeight weight, int n_bins) const {
+  std::vector<const T*> out(static_cast<std::size_t>(n_bins), nullptr);
+  for (const auto& [key, field] : fields_)
+    if (key.first == static_cast<int>(weight)) out[static_cast<std::size_t>(key.second)] = field.real();
+  return out;
+}
+
+template <class T>
+std::vector<std::vector<double>> grouped_triangle_sums(ShellFieldCache<T>& cache, const std::vector<GroupPass>& passes,
+                                                       const std::vector<Triangle>& triangles, int n_bins,
+                                                       const std::vector<ShellWeight>& weights,
+                                                       const std::vector<LegWeights>& products) {
+  std::vector<std::vector<double>> result(products.size(), std::vector<double>(triangles.size(), 0.0));
+  if (passes.empty()) return result;
+  const SlabLayout& l = cache.layout();
+  const std::size_t length = static_cast<std::size_t>(l.local_n0 * l.n * l.nz_padded());
+  for (const GroupPass& pass : passes) {
+    cache.require(weights, pass.bins);
+    std::vector<Triangle> subset;
+    subset.reserve(pass.triangles.size());
+    for (const std::size_t t : pass.triangles) subset.push_back(triangles[t]);
+    for (std::size_t p = 0; p < products.size(); ++p) {
+      const auto a = cache.pointers(products[p].a, n_bins), b = cache.pointers(products[p].b, n_bins);
+      const auto c = cache.pointers(products[p].c, n_bins);
+      const std::vector<double> sums = triangle_sums(a, b, c, length, subset);
+      for (std::size_t s = 0; s < subset.size(); ++s) result[p][pass.triangles[s]] = sums[s];
+    }
+  }
+  return result;
+}
+
+template class ShellFieldCache<float>;
+template class ShellFieldCache<double>;
+template std::vector<std::vector<double>> grouped_triangle_sums<float>(
+    ShellFieldCache<float>&, const std::vector<GroupPass>&, const std::vector<Triangle>&, int,
+    const std::vector<ShellWeight>&, const std::vector<LegWeights>&);
+template std::vector<std::vector<double>> grouped_triangle_sums<double>(
+    ShellFieldCache<double>&, const std::vector<GroupPass>&, const std::vector<Triangle>&, int,
+    const std::vector<ShellWeight>&, const std::vector<LegWeights>&);
+
+}  // namespace bispec
