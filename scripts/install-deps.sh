@@ -4,7 +4,8 @@
 set -euo pipefail
 packages=(build-essential cmake pkg-config openmpi-bin libopenmpi-dev
           libfftw3-dev libfftw3-mpi-dev libhdf5-openmpi-dev libeigen3-dev
-          libgtest-dev libbenchmark-dev)
+          libgtest-dev libbenchmark-dev hdf5-tools
+          python3 python3-matplotlib python3-h5py)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

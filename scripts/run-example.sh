@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# The README's first command: builds bispec if needed, writes the built-in example snapshot (a
-# Zel'dovich-displaced 64^3 lattice in a 1000 Mpc/h box) and measures P(k) and B for every closed
-# triangle on a 128^3 CIC mesh with 2 MPI ranks. Results land in out/example/.
+# The README's first command: the paper's study on a laptop. Builds bispec if needed, then runs
+# `bispec suite` on its built-in default on 2 MPI ranks: 8 realizations x fNL = 0, +100, -100 of
+# local-fNL initial conditions (128^3 particles, 1600 Mpc/h, 2LPT), each measured at z = 0, 1, 2 on a
+# 128^3 mesh, combined per redshift with tree-level theory beside it, and plotted in the paper's
+# figure layout. Results land in out/suite/ (see out/suite/README.txt); a killed run resumes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-root=$(pwd)
 if [ ! -x build/bin/bispec ]; then
   bash scripts/install-deps.sh
   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
@@ -14,17 +15,26 @@ mpi_flags=()
 if [ "$(id -u)" -eq 0 ]; then mpi_flags+=(--allow-run-as-root); fi
 ranks=${BISPEC_EXAMPLE_RANKS:-2}
 if [ "$ranks" -gt "$(nproc)" ]; then mpi_flags+=(--oversubscribe); fi
-out="$root/out/example"
-mkdir -p "$out"
+out=${BISPEC_EXAMPLE_DIR:-out/suite}
 
-mpirun "${mpi_flags[@]}" -np "$ranks" build/bin/bispec example --output "$out/demo_snapshot" --overwrite
-mpirun "${mpi_flags[@]}" -np "$ranks" build/bin/bispec measure \
-  --input "$out/demo_snapshot.hdf5" --ngrid 128 --mas cic --interlace \
-  --output "$out/bispectrum.h5" --text "$out/bispectrum.txt" --overwrite
+mpirun "${mpi_flags[@]}" -np "$ranks" build/bin/bispec suite --output-dir "$out" "$@"
+
+# Debian's python3 has python3-matplotlib and python3-h5py; a python3 earlier on PATH (pyenv, conda)
+# may not see them.
+python=""
+for candidate in ${PYTHON:-} python3 /usr/bin/python3; do
+  if "$candidate" -c 'import h5py, matplotlib' 2>/dev/null; then python=$candidate; break; fi
+done
+if [ -n "$python" ]; then
+  "$python" scripts/plot_suite.py "$out" --bispec build/bin/bispec
+else
+  echo "plots skipped: python3-matplotlib and python3-h5py are not installed (bash scripts/install-deps.sh)"
+fi
 
 echo
-echo "Equilateral triangles (k in h/Mpc, B in (Mpc/h)^6):"
-awk '/^# columns:/ {section++; next} /^#/ || NF == 0 {next}
-     section == 1 && $1 == $2 && $2 == $3 {printf "  k1_eff = %.4f   B = %12.5e   Q = %7.4f   N_tri = %d\n", $7, $12, $14, $11}' \
-  "$out/bispectrum.txt" | head -12
-echo "Full results: $out/bispectrum.h5 (and bispectrum.txt)"
+echo "Equilateral triangles at z = 0, mean of 8 realizations (B in (Mpc/h)^6):"
+awk '/^# columns:/ { for (i = 3; i <= NF; ++i) col[$i] = i - 2; next } /^#/ || NF == 0 { next }
+     { printf "  k = %.4f h/Mpc   B_G = %11.4e +- %9.2e   B(+100)/B(0) = %.4f +- %.4f\n",
+       $col["k1_eff"], $col["B_G_mean"], $col["B_G_err"], $col["ratio_mean"], $col["ratio_err"] }' \
+  "$out/combined/z0.equilateral.txt" | head -10
+echo "Everything: $out (README.txt says what each file is); plots in $out/plots/"

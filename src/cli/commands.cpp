@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "bispec/cli/ics_options.hpp"
+#include "bispec/cli/suite_options.hpp"
 #include "bispec/cli/combine_options.hpp"
 #include "bispec/cli/options.hpp"
 #include "bispec/combine/run_combine.hpp"
@@ -14,6 +15,7 @@
 #include "bispec/core/error.hpp"
 #include "bispec/example/demo_snapshot.hpp"
 #include "bispec/ics/run_ics.hpp"
+#include "bispec/suite/run_suite.hpp"
 #include "bispec/pipeline/measure.hpp"
 #include "bispec/theory/run_theory.hpp"
 #include "bispec/version.hpp"
@@ -178,6 +180,33 @@ int combine_command(const Args& args, MPI_Comm comm) {
   return 0;
 }
 
+std::string suite_usage() {
+  return "Usage: [mpirun -np R] bispec suite [--config suite.ini] [options]\n"
+         "\n"
+         "The paper's study (SPEC §9): realizations x fNL (0, +F, -F) x redshifts of local-fNL initial\n"
+         "conditions (bispec ics), each measured in memory (bispec measure), then combined per redshift\n"
+         "(bispec combine) with tree-level theory beside it. Without --config it runs the built-in default:\n"
+         "8 realizations x fNL 0, +-100 x z = 0, 1, 2 of 128^3 particles in 1600 Mpc/h on a 128^3 mesh.\n"
+         "Finished members are skipped, so a killed job resumes; --member-index I runs one member (array\n"
+         "jobs) and --combine-only the last step. Options (also INI keys for --config, section [suite]):\n"
+         "\n" +
+         suite_options_help();
+}
+
+int suite_command(const Args& args, MPI_Comm comm) {
+  if (asks_for_help(args)) {
+    print_on_root(comm, suite_usage());
+    return 0;
+  }
+  SuiteParams params;
+  collective_try(comm, [&] {
+    params = parse_suite_args(args);
+    params.validate();
+  });
+  run_suite(params, comm);
+  return 0;
+}
+
 struct Subcommand {
   const char* name;
   const char* summary;
@@ -185,13 +214,14 @@ struct Subcommand {
   int (*run)(const Args& args, MPI_Comm comm);
 };
 
-// Later subcommands (ics, suite, combine; SPEC §8-§9) are added here.
+// In the order of `bispec --help`: the measurement, then the study around it.
 const Subcommand kSubcommands[] = {
     {"measure", "P(k) and B(k1,k2,k3) of a snapshot or mesh", measure_usage, measure_command},
-    {"example", "write the built-in demonstration snapshot", example_usage, example_command},
-    {"theory", "tree-level predictions: summary, power, bispectrum", theory_usage, theory_command},
-    {"combine", "mean and error of a G / NG realization suite", combine_usage, combine_command},
     {"ics", "local-fNL initial conditions as a Gadget-4 HDF5 snapshot", ics_usage, ics_command},
+    {"suite", "realizations x fNL x redshifts: ICs, measurements, combination", suite_usage, suite_command},
+    {"combine", "mean and error of a G / NG realization suite", combine_usage, combine_command},
+    {"theory", "predictions: linear and one-loop P, tree-level B, SC01", theory_usage, theory_command},
+    {"example", "write the built-in demonstration snapshot", example_usage, example_command},
 };
 
 const Subcommand& find_subcommand(const std::string& name) {

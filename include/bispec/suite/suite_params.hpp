@@ -1,0 +1,79 @@
+#pragma once
+// Settings of `bispec suite` (SPEC §9, §10; issue 4): realizations × fNL values × redshifts of
+// local-fNL initial conditions, each measured with `bispec measure`, then combined.
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bispec/core/measure_params.hpp"
+#include "bispec/theory/cosmology.hpp"
+
+namespace bispec {
+
+// One (realization, fNL) pair: one initial field, measured at every redshift of the suite.
+struct SuiteMember {
+  int index = 0;        // 0-based, realization-major, fNL order 0, +f, −f
+  int realization = 1;  // 1-based
+  long long seed = 0;
+  double fnl = 0;
+  std::string name;     // "r3_fnl+100": the member's folder under members/
+};
+
+struct SuiteParams {
+  std::string output_dir = "out/suite";
+  int realizations = 8;
+  long long first_seed = 1;          // realization r has seed first_seed + r − 1
+  double fnl = 100;                  // members at 0, +fnl (and −fnl)
+  bool minus_fnl = true;
+  std::vector<double> redshifts = {0, 1, 2};
+  int particles = 128;               // per side (SPEC §10 has 1024 for the paper)
+  double box = 1600;                 // Mpc/h
+  int ngrid = 128;
+  int lpt = 2;
+  std::string transfer = "eh98";
+  double redshift_initial = 99;      // recorded in the snapshots' Header
+  MassAssignment mas = MassAssignment::CIC;
+  bool interlace = true;
+  double dk = 3;
+  double kmax = 0;                   // h/Mpc; 0: the measure default (largest edge <= N k_f / 3)
+  bool keep_snapshots = false;       // also write each member's snapshot at every z
+  bool mesh_out = false;             // also write each member's linear δ_L(x, z) mesh
+  int threads = 0;
+  std::string cache_dir;             // triangle counts; empty: OUTPUT_DIR/cache
+  CosmologyParams cosmology;
+
+  // What this call does (not part of the suite's identity).
+  std::optional<std::pair<int, double>> member;  // --member R,F
+  std::optional<int> member_index;               // --member-index I
+  bool list_members = false;
+  bool combine_only = false;
+  bool quiet = false;
+  std::string config_file;
+
+  std::vector<double> fnl_values() const;  // 0, +f[, −f]
+  std::vector<SuiteMember> members() const;
+  // The members this call runs: the selected one, or all.
+  std::vector<SuiteMember> selected_members() const;
+  // The settings that define the suite's results, as `key = value` lines of an INI [suite] section
+  // (written to OUTPUT_DIR/suite.ini; a rerun into the same folder must match them).
+  std::string settings_ini() const;
+  // The measure settings of one member at redshift index zi (output: its file in the results tree).
+  MeasureParams measure_params(const SuiteMember& member, std::size_t zi) const;
+
+  // Paths of the results tree (SPEC §9; see README.txt written into OUTPUT_DIR).
+  std::string member_dir(const SuiteMember& member) const;
+  std::string measurement_file(const SuiteMember& member, double z) const;
+  std::string snapshot_stem(const SuiteMember& member, double z) const;
+  std::string linear_mesh_file(const SuiteMember& member, double z) const;
+  std::string combined_file(double z) const;  // OUTPUT_DIR/combined/z{z}.h5
+  std::string resolved_cache_dir() const;
+
+  // Ranges and consistency; throws bispec::Error naming the option.
+  void validate() const;
+};
+
+// "0", "1", "0.5": redshifts in file names (%g).
+std::string redshift_label(double z);
+
+}  // namespace bispec

@@ -1,0 +1,98 @@
+// Option table of `bispec suite` (SPEC §9, §10; issue 4).
+#include "bispec/cli/suite_options.hpp"
+
+#include "option_table.hpp"
+
+namespace bispec {
+
+namespace {
+
+using namespace cli;
+
+std::vector<std::string> split_commas(const std::string& text) {
+  std::vector<std::string> items;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    items.push_back(trim(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
+    if (items.back().empty()) throw Error("empty entry in list '" + text + "'");
+    if (comma == std::string::npos) return items;
+    start = comma + 1;
+  }
+}
+
+const OptionTable<SuiteParams>& suite_options() {
+  static const OptionTable<SuiteParams> table = joined<SuiteParams>(
+      {
+          {"output-dir", "DIR", "results tree (default out/suite)",
+           [](SuiteParams& p, const std::string& v) { p.output_dir = v; }},
+          {"realizations", "R", "realizations, each with its own seed (default 8)",
+           [](SuiteParams& p, const std::string& v) { p.realizations = parse_int(v); }},
+          {"first-seed", "S", "seed of realization 1; realization r uses S + r - 1 (default 1)",
+           [](SuiteParams& p, const std::string& v) { p.first_seed = parse_long(v); }},
+          {"fnl", "F", "members at fNL = 0, +F and -F (default 100)",
+           [](SuiteParams& p, const std::string& v) { p.fnl = parse_double(v); }},
+          {"minus-fnl", "yes|no", "include the -F members (needed for the even combination; default yes)",
+           [](SuiteParams& p, const std::string& v) { p.minus_fnl = parse_bool(v); }},
+          {"redshifts", "Z1,Z2,...", "redshifts measured (default 0,1,2)",
+           [](SuiteParams& p, const std::string& v) {
+             p.redshifts.clear();
+             for (const std::string& item : split_commas(v)) p.redshifts.push_back(parse_double(item));
+           }},
+          {"particles", "NP", "particles per side of each realization (default 128)",
+           [](SuiteParams& p, const std::string& v) { p.particles = parse_int(v); }},
+          {"box", "L", "box side in Mpc/h (default 1600)",
+           [](SuiteParams& p, const std::string& v) { p.box = parse_double(v); }},
+          {"ngrid", "N", "FFT cells per side of the measurement (default 128)",
+           [](SuiteParams& p, const std::string& v) { p.ngrid = parse_int(v); }},
+          {"lpt", "1|2", "Zel'dovich (1) or 2LPT (2, default) displacements",
+           [](SuiteParams& p, const std::string& v) { p.lpt = parse_int(v); }},
+          {"transfer", "eh98|eh98-nowiggle|FILE", "transfer function (default eh98)",
+           [](SuiteParams& p, const std::string& v) { p.transfer = v; }},
+          {"redshift-initial", "ZI", "starting redshift recorded in the snapshots (default 99)",
+           [](SuiteParams& p, const std::string& v) { p.redshift_initial = parse_double(v); }},
+          {"mas", "ngp|cic|tsc|pcs", "mass assignment of the measurement (default cic)",
+           [](SuiteParams& p, const std::string& v) { p.mas = parse_mass_assignment(v); }},
+          {"interlace", "yes|no", "interlaced assignment (default yes)",
+           [](SuiteParams& p, const std::string& v) { p.interlace = parse_bool(v); }},
+          {"dk", "X", "bin width in units of k_f (default 3)",
+           [](SuiteParams& p, const std::string& v) { p.dk = parse_double(v); }},
+          {"kmax", "K", "largest bispectrum k in h/Mpc (default: largest edge <= N k_f / 3)",
+           [](SuiteParams& p, const std::string& v) { p.kmax = parse_double(v); }},
+          {"keep-snapshots", "yes|no", "also write every member's snapshot at every z (default no)",
+           [](SuiteParams& p, const std::string& v) { p.keep_snapshots = parse_bool(v); }},
+          {"mesh-out", "yes|no", "also write every member's linear delta_L(x, z) mesh (default no)",
+           [](SuiteParams& p, const std::string& v) { p.mesh_out = parse_bool(v); }},
+          {"threads", "T", "threads per rank (default 0: the cores the rank may use)",
+           [](SuiteParams& p, const std::string& v) { p.threads = parse_int(v); }},
+          {"cache-dir", "DIR", "triangle-count cache (default DIR/cache of the results tree)",
+           [](SuiteParams& p, const std::string& v) { p.cache_dir = v; }},
+          {"member", "R,F", "run only realization R at fNL F (for array jobs)",
+           [](SuiteParams& p, const std::string& v) {
+             const std::vector<std::string> items = split_commas(v);
+             if (items.size() != 2) throw Error("'" + v + "' is not R,F (realization, fNL)");
+             p.member = std::make_pair(parse_int(items[0]), parse_double(items[1]));
+           }},
+          {"member-index", "I", "run only member I (0-based; see --list-members), e.g. $SLURM_ARRAY_TASK_ID",
+           [](SuiteParams& p, const std::string& v) { p.member_index = parse_int(v); }},
+          {"list-members", nullptr, "print the members (index, realization, seed, fNL) and stop",
+           [](SuiteParams& p, const std::string& v) { p.list_members = parse_bool(v); }},
+          {"combine-only", nullptr, "only combine finished members (after an array job)",
+           [](SuiteParams& p, const std::string& v) { p.combine_only = parse_bool(v); }},
+          {"quiet", nullptr, "no progress output", [](SuiteParams& p, const std::string& v) { p.quiet = parse_bool(v); }},
+      },
+      joined<SuiteParams>(cosmology_options<SuiteParams>(),
+                          {{"config", "FILE.ini", "read options from an INI file ([suite] section) first",
+                            [](SuiteParams& p, const std::string& v) { p.config_file = v; }}}));
+  return table;
+}
+
+}  // namespace
+
+SuiteParams parse_suite_args(const std::vector<std::string>& args) {
+  return parse_options(suite_options(), "suite", args);
+}
+
+std::string suite_options_help() { return options_help(suite_options()); }
+
+}  // namespace bispec

@@ -1,0 +1,312 @@
+#include "bispec/suite/run_suite.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "bispec/combine/run_combine.hpp"
+#include "bispec/core/collective.hpp"
+#include "bispec/core/error.hpp"
+#include "bispec/core/log.hpp"
+#include "bispec/core/threads.hpp"
+#include "bispec/ics/initial_field.hpp"
+#include "bispec/ics/run_ics.hpp"
+#include "bispec/io/atomic_output.hpp"
+#include "bispec/io/hdf5_handle.hpp"
+#include "bispec/io/measurement_writer.hpp"
+#include "bispec/io/mesh_hdf5.hpp"
+#include "bispec/pipeline/measure.hpp"
+#include "bispec/theory/run_theory.hpp"
+#include "bispec/version.hpp"
+
+namespace bispec {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string seconds(double s) {
+  char text[32];
+  if (s < 100)
+    std::snprintf(text, sizeof text, "%.1f s", s);
+  else
+    std::snprintf(text, sizeof text, "%.0f min %02.0f s", std::floor(s / 60), std::fmod(s, 60));
+  return text;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream out;
+  out << in.rdbuf();
+  return out.str();
+}
+
+void write_text_atomically(const std::string& path, const std::string& text) {
+  TemporaryOutput output(path);
+  {
+    std::ofstream out(output.path());
+    out << text;
+    if (!out) throw Error(path, "cannot be written");
+  }
+  output.commit();
+}
+
+// Root only: the folders, README.txt, and suite.ini — which must match a suite already in the folder,
+// so that a rerun resumes the same suite and never mixes two.
+void prepare_results_tree(const SuiteParams& params) {
+  const std::string settings = params.settings_ini();
+  const std::string ini = params.output_dir + "/suite.ini";
+  if (fs::exists(ini)) {
+    if (read_text(ini) != settings)
+      throw Error(ini, "holds a different suite (its settings differ from these); use another --output-dir "
+                       "or remove the folder");
+  }
+  std::error_code ec;
+  for (const char* sub : {"members", "combined", "cache"}) {
+    fs::create_directories(params.output_dir + "/" + sub, ec);
+    if (ec) throw Error(params.output_dir + "/" + sub, "cannot be created: " + ec.message());
+  }
+  if (!fs::exists(ini)) write_text_atomically(ini, settings);
+  write_text_atomically(params.output_dir + "/README.txt", results_tree_readme(params));
+}
+
+// Root decides, every rank learns: is this member's measurement at z finished (a readable file)?
+bool finished(const std::string& file) {
+  if (!h5::file_exists(file)) return false;
+  try {
+    (void)read_measurement_hdf5(file);
+    return true;
+  } catch (const Error&) {
+    return false;  // damaged (e.g. a disk error): measured again
+  }
+}
+
+std::vector<char> finished_flags(const SuiteParams& params, const SuiteMember& m, MPI_Comm comm) {
+  std::vector<char> done(params.redshifts.size(), 0);
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  if (rank == 0)
+    for (std::size_t zi = 0; zi < done.size(); ++zi) done[zi] = finished(params.measurement_file(m, params.redshifts[zi]));
+  MPI_Bcast(done.data(), static_cast<int>(done.size()), MPI_CHAR, 0, comm);
+  return done;
+}
+
+IcsParams ics_params_of(const SuiteParams& params, const SuiteMember& m) {
+  IcsParams ics;
+  ics.particles = params.particles;
+  ics.box = params.box;
+  ics.seed = m.seed;
+  ics.fnl = m.fnl;
+  ics.redshift_initial = params.redshift_initial;
+  ics.lpt = params.lpt;
+  ics.transfer = params.transfer;
+  ics.cosmology = params.cosmology;
+  return ics;
+}
+
+// Measures the member at every unfinished redshift. Returns the redshifts measured.
+int run_member(const SuiteParams& params, const SuiteMember& m, const std::vector<char>& done,
+               const LinearPower& power, MPI_Comm comm) {
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  collective_try(comm, [&] {
+    if (rank != 0) return;
+    std::error_code ec;
+    fs::create_directories(params.member_dir(m), ec);
+    if (ec) throw Error(params.member_dir(m), "cannot be created: " + ec.message());
+  });
+  MemberField field = make_member_field(params.particles, params.box, static_cast<std::uint64_t>(m.seed), m.fnl,
+                                        params.lpt, power, comm);
+  const Background& background = power.background();
+  int measured = 0;
+  for (std::size_t zi = 0; zi < params.redshifts.size(); ++zi) {
+    if (done[zi]) continue;
+    const double z = params.redshifts[zi];
+    if (params.mesh_out) {
+      SlabField<double> delta = real_space_copy(*field.delta0, comm);
+      const double growth = background.growth_factor(z) / background.growth_factor(0.0);
+      for (std::size_t i = 0; i < delta.size(); ++i) delta.real()[i] *= growth;
+      MeshWriteSpec mesh;
+      mesh.box = params.box;
+      mesh.redshift = z;
+      mesh.fnl = m.fnl;
+      mesh.seed = m.seed;
+      mesh.overwrite = true;
+      write_mesh_slab(params.linear_mesh_file(m, z), mesh, delta, comm);
+    }
+    const LatticeParticles particles =
+        displace_lattice(field.displacement, params.box, lpt_growth(params.cosmology, z, 0.0));
+    if (params.keep_snapshots) {
+      IcsParams ics = ics_params_of(params, m);
+      ics.redshift = z;
+      write_gadget_hdf5_parallel(params.snapshot_stem(m, z), snapshot_spec(ics, z, power.sigma8(0.0)),
+                                 particles.pos, particles.vel, particles.first, comm);
+    }
+    measure_particles(lattice_input(particles, params.box, z, m.fnl, m.seed, params.member_dir(m)),
+                      params.measure_params(m, zi), comm);
+    ++measured;
+  }
+  return measured;
+}
+
+std::vector<std::string> missing_members(const SuiteParams& params, double z, MPI_Comm comm) {
+  std::vector<std::string> missing;
+  for (const SuiteMember& m : params.members()) {
+    std::vector<char> done = finished_flags(params, m, comm);
+    for (std::size_t zi = 0; zi < params.redshifts.size(); ++zi)
+      if (params.redshifts[zi] == z && !done[zi]) missing.push_back(m.name);
+  }
+  return missing;
+}
+
+void combine_all(const SuiteParams& params, const Log& log, MPI_Comm comm) {
+  // Every redshift is checked before any combined file is written.
+  for (const double z : params.redshifts) {
+    const std::vector<std::string> missing = missing_members(params, z, comm);
+    if (!missing.empty()) {
+      std::string list;
+      for (std::size_t i = 0; i < missing.size() && i < 5; ++i) list += (i ? ", " : "") + missing[i];
+      if (missing.size() > 5) list += ", ...";
+      throw Error(params.combined_file(z), "cannot be made: " + std::to_string(missing.size()) +
+                                               " member(s) not measured at z = " + redshift_label(z) + " (" + list +
+                                               "); run them first (bispec suite --member-index I)");
+    }
+  }
+  for (const double z : params.redshifts) {
+    StageTimer timer(log, comm, "combine z=" + redshift_label(z));
+    CombineParams combine;
+    for (const SuiteMember& m : params.members()) combine.inputs.push_back(params.measurement_file(m, z));
+    combine.output = params.combined_file(z);
+    combine.overwrite = true;  // the combination of finished members is always made anew
+    combine.quiet = true;
+    run_combine(combine, comm);
+
+    TheoryParams theory;
+    theory.action = TheoryAction::bispectrum;
+    theory.from = combine.output;
+    theory.cosmology = params.cosmology;
+    theory.transfer = params.transfer;
+    theory.output = params.output_dir + "/combined/z" + redshift_label(z) + ".theory.txt";
+    theory.overwrite = true;
+    run_theory(theory, comm);
+
+    // One-loop P with the suite's fNL (P12) from k_f to k_Ny, for the power figure.
+    TheoryParams power = theory;
+    power.action = TheoryAction::power;
+    power.from.clear();
+    power.z = z;
+    power.fnl = params.fnl;
+    power.one_loop = true;
+    power.kmin = 2 * M_PI / params.box;
+    power.kmax = M_PI * params.ngrid / params.box;
+    power.nk = 60;
+    power.output = params.output_dir + "/combined/z" + redshift_label(z) + ".power_theory.txt";
+    run_theory(power, comm);
+    timer.done(combine.output + ", theory tables");
+  }
+}
+
+}  // namespace
+
+std::string results_tree_readme(const SuiteParams& params) {
+  std::ostringstream out;
+  out << "Results of `bispec suite` (bispec " << version_string << "; SPEC §9).\n\n"
+      << "suite.ini                    the settings of this suite; a rerun into this folder must match them\n"
+      << "                             (finished members are skipped, so a killed job resumes)\n"
+      << "cache/                       triangle counts and effective triangles, computed once per grid/binning\n"
+      << "members/rR_fnlF/zZ.h5        `bispec measure` result (SPEC §7) of realization R (seed first-seed+R-1)\n"
+      << "                             at fNL = F and redshift Z; attributes fnl and seed say the same\n";
+  if (params.keep_snapshots)
+    out << "members/rR_fnlF/snapshot_zZ.hdf5  the member's particles at Z (Gadget-4 HDF5 layout, Mpc/h)\n";
+  if (params.mesh_out) out << "members/rR_fnlF/linear_zZ.h5 the member's linear delta_L(x, Z) on the particle grid\n";
+  out << "combined/zZ.h5               members combined (`bispec combine`, SPEC §9): means and errors on the\n"
+      << "                             mean of B_G, B_NG, Q_G, ratio, diff, even, and the same for P\n"
+      << "combined/zZ.<set>.txt        the shape sets: equilateral, isosceles, squeezed, generic1, generic2\n"
+      << "combined/zZ.theory.txt       `bispec theory bispectrum --from combined/zZ.h5`: B0, B112, B_tree, SC01\n"
+      << "                             at each row's effective triangle\n"
+      << "combined/zZ.power_theory.txt `bispec theory power --one-loop --fnl F`: P_lin, P22, P13, P12, P_1loop\n"
+      << "plots/                       figures from `python3 scripts/plot_suite.py " << params.output_dir << "`\n";
+  return out.str();
+}
+
+void run_suite(const SuiteParams& params, MPI_Comm comm) {
+  const Log log(comm, params.quiet);
+  int rank = 0, n_ranks = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &n_ranks);
+  const std::vector<SuiteMember> all = params.members();
+  if (params.list_members) {
+    if (rank == 0) {
+      std::printf("# index realization seed fnl folder\n");
+      for (const SuiteMember& m : all)
+        std::printf("%d %d %lld %g %s\n", m.index, m.realization, m.seed, m.fnl, m.name.c_str());
+      std::printf("members: %zu\n", all.size());
+      std::fflush(stdout);
+    }
+    return;
+  }
+  const double t_start = MPI_Wtime();
+  set_threads(resolve_threads(params.threads, comm));
+  collective_try(comm, [&] {
+    if (rank != 0) return;
+    const std::string ini = params.output_dir + "/suite.ini";
+    if (params.combine_only && !fs::exists(ini))
+      throw Error(ini, "not found: --combine-only needs a suite started in --output-dir " + params.output_dir);
+    prepare_results_tree(params);
+  });
+  const std::vector<SuiteMember> selected = params.selected_members();
+  {
+    std::ostringstream banner;
+    banner << "bispec " << version_string << " suite: " << params.realizations << " realization(s) x fNL 0, "
+           << params.fnl;
+    if (params.minus_fnl) banner << ", " << -params.fnl;
+    banner << " x " << params.redshifts.size() << " redshift(s); " << params.particles << "^3 particles in "
+           << params.box << " Mpc/h, " << params.ngrid << "^3 mesh; " << n_ranks << " rank(s); results in "
+           << params.output_dir;
+    log.info(banner.str());
+    if (selected.size() < all.size())
+      log.info("this call: member " + std::to_string(selected.front().index) + " (" + selected.front().name + ")");
+  }
+
+  if (!params.combine_only) {
+    std::unique_ptr<LinearPower> power;
+    collective_try(comm, [&] { power = ics_linear_power(params.cosmology, params.transfer); });
+    int n_done = 0, n_run = 0;
+    double busy = 0;
+    for (const SuiteMember& m : selected) {
+      const std::vector<char> done = finished_flags(params, m, comm);
+      int remaining = 0;
+      for (const char d : done) remaining += d ? 0 : 1;
+      ++n_done;
+      const std::string tag = "[" + std::to_string(n_done) + "/" + std::to_string(selected.size()) + "] " + m.name;
+      if (remaining == 0) {
+        log.info(tag + ": finished earlier, skipped");
+        continue;
+      }
+      const double t0 = MPI_Wtime();
+      const int measured = run_member(params, m, done, *power, comm);
+      const double took = MPI_Wtime() - t0;
+      busy += took;
+      ++n_run;
+      // The members left cost about what the ones run so far did.
+      int left = 0;
+      for (std::size_t i = static_cast<std::size_t>(n_done); i < selected.size(); ++i) ++left;
+      std::ostringstream line;
+      line << tag << " (seed " << m.seed << ", fNL " << m.fnl << "): " << measured << " redshift(s) in "
+           << seconds(took) << "; elapsed " << seconds(MPI_Wtime() - t_start);
+      if (left > 0) line << ", about " << seconds(busy / n_run * left) << " left";
+      log.info(line.str());
+    }
+  }
+  if (params.member || params.member_index) {
+    log.info("member done; combine with `bispec suite --config ... --combine-only` once every member is");
+    return;
+  }
+  combine_all(params, log, comm);
+  log.info("suite done in " + seconds(MPI_Wtime() - t_start) + "; combined files in " + params.output_dir +
+           "/combined (plots: python3 scripts/plot_suite.py " + params.output_dir + ")");
+}
+
+}  // namespace bispec

@@ -1,0 +1,157 @@
+#include "bispec/suite/suite_params.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "bispec/core/error.hpp"
+#include "bispec/core/format.hpp"
+
+namespace bispec {
+
+namespace {
+
+std::string fnl_label(double fnl) {
+  if (fnl == 0) return "fnl0";
+  char text[64];
+  std::snprintf(text, sizeof text, "fnl%+g", fnl);
+  return text;
+}
+
+}  // namespace
+
+std::string redshift_label(double z) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%g", z);
+  return text;
+}
+
+std::vector<double> SuiteParams::fnl_values() const {
+  std::vector<double> values = {0.0, fnl};
+  if (minus_fnl) values.push_back(-fnl);
+  return values;
+}
+
+std::vector<SuiteMember> SuiteParams::members() const {
+  std::vector<SuiteMember> out;
+  const std::vector<double> values = fnl_values();
+  for (int r = 1; r <= realizations; ++r)
+    for (const double f : values) {
+      SuiteMember m;
+      m.index = static_cast<int>(out.size());
+      m.realization = r;
+      m.seed = first_seed + r - 1;
+      m.fnl = f;
+      m.name = "r" + std::to_string(r) + "_" + fnl_label(f);
+      out.push_back(m);
+    }
+  return out;
+}
+
+std::vector<SuiteMember> SuiteParams::selected_members() const {
+  const std::vector<SuiteMember> all = members();
+  if (member_index) {
+    if (*member_index < 0 || *member_index >= static_cast<int>(all.size()))
+      throw Error("--member-index", "must be in 0.." + std::to_string(all.size() - 1) + " (this suite has " +
+                                        std::to_string(all.size()) + " members), got " +
+                                        std::to_string(*member_index));
+    return {all[static_cast<std::size_t>(*member_index)]};
+  }
+  if (member) {
+    for (const SuiteMember& m : all)
+      if (m.realization == member->first && m.fnl == member->second) return {m};
+    throw Error("--member", "no member r = " + std::to_string(member->first) + ", fNL = " + exact_number(member->second) +
+                                " in this suite (realizations 1.." + std::to_string(realizations) + ", fNL 0, " +
+                                exact_number(fnl) + (minus_fnl ? ", " + exact_number(-fnl) : std::string()) + ")");
+  }
+  return all;
+}
+
+std::string SuiteParams::settings_ini() const {
+  std::ostringstream out;
+  std::string zs;
+  for (const double z : redshifts) zs += (zs.empty() ? "" : ",") + exact_number(z);
+  out << "[suite]\n"
+      << "realizations = " << realizations << "\n"
+      << "first-seed = " << first_seed << "\n"
+      << "fnl = " << exact_number(fnl) << "\n"
+      << "minus-fnl = " << (minus_fnl ? "yes" : "no") << "\n"
+      << "redshifts = " << zs << "\n"
+      << "particles = " << particles << "\n"
+      << "box = " << exact_number(box) << "\n"
+      << "ngrid = " << ngrid << "\n"
+      << "lpt = " << lpt << "\n"
+      << "transfer = " << transfer << "\n"
+      << "redshift-initial = " << exact_number(redshift_initial) << "\n"
+      << "mas = " << to_string(mas) << "\n"
+      << "interlace = " << (interlace ? "yes" : "no") << "\n"
+      << "dk = " << exact_number(dk) << "\n"
+      << "kmax = " << exact_number(kmax) << "\n";
+  for (const auto& [key, value] : cosmology.describe())
+    if (key != "omega-lambda" && key != "k0_mpc") out << (key == "sigma8-target" ? "sigma8" : key) << " = " << value << "\n";
+  return out.str();
+}
+
+MeasureParams SuiteParams::measure_params(const SuiteMember& m, std::size_t zi) const {
+  MeasureParams p;
+  p.input = member_dir(m) + " (bispec ics in memory, z = " + redshift_label(redshifts[zi]) + ")";
+  p.ngrid = ngrid;
+  p.mas = mas;
+  p.interlace = interlace;
+  p.dk = dk;
+  p.kmax = kmax;
+  p.fnl = m.fnl;
+  p.seed = m.seed;
+  p.output = measurement_file(m, redshifts[zi]);
+  p.overwrite = true;  // only members without a finished file are measured
+  p.quiet = true;
+  p.threads = threads;
+  p.cache_dir = resolved_cache_dir();
+  return p;
+}
+
+std::string SuiteParams::member_dir(const SuiteMember& m) const { return output_dir + "/members/" + m.name; }
+
+std::string SuiteParams::measurement_file(const SuiteMember& m, double z) const {
+  return member_dir(m) + "/z" + redshift_label(z) + ".h5";
+}
+
+std::string SuiteParams::snapshot_stem(const SuiteMember& m, double z) const {
+  return member_dir(m) + "/snapshot_z" + redshift_label(z);
+}
+
+std::string SuiteParams::linear_mesh_file(const SuiteMember& m, double z) const {
+  return member_dir(m) + "/linear_z" + redshift_label(z) + ".h5";
+}
+
+std::string SuiteParams::combined_file(double z) const {
+  return output_dir + "/combined/z" + redshift_label(z) + ".h5";
+}
+
+std::string SuiteParams::resolved_cache_dir() const { return cache_dir.empty() ? output_dir + "/cache" : cache_dir; }
+
+void SuiteParams::validate() const {
+  if (output_dir.empty()) throw Error("--output-dir", "must not be empty");
+  if (realizations < 1) throw Error("--realizations", "must be >= 1");
+  if (first_seed < 0) throw Error("--first-seed", "must be >= 0");
+  if (!(fnl != 0) || !std::isfinite(fnl)) throw Error("--fnl", "must be a finite non-zero value (members use 0, +fnl, -fnl)");
+  if (redshifts.empty()) throw Error("--redshifts", "needs at least one redshift");
+  for (std::size_t i = 0; i < redshifts.size(); ++i) {
+    if (!(redshifts[i] > -1) || !std::isfinite(redshifts[i])) throw Error("--redshifts", "must be > -1");
+    for (std::size_t j = 0; j < i; ++j)
+      if (redshift_label(redshifts[i]) == redshift_label(redshifts[j]))
+        throw Error("--redshifts", "lists z = " + redshift_label(redshifts[i]) + " twice");
+  }
+  if (particles < 4 || particles % 2 != 0) throw Error("--particles", "must be an even number >= 4");
+  if (ngrid < 4 || ngrid % 2 != 0) throw Error("--ngrid", "must be an even number >= 4");
+  if (!(box > 0)) throw Error("--box", "must be > 0");
+  if (lpt != 1 && lpt != 2) throw Error("--lpt", "must be 1 (Zel'dovich) or 2 (2LPT)");
+  if (!(dk > 0)) throw Error("--dk", "must be > 0");
+  if (kmax < 0) throw Error("--kmax", "must be >= 0 (0: the default)");
+  if (member && member_index) throw Error("--member", "give --member or --member-index, not both");
+  if (combine_only && (member || member_index)) throw Error("--combine-only", "combines every member: no --member");
+  cosmology.validate();
+  if (member || member_index) (void)selected_members();  // range errors now
+}
+
+}  // namespace bispec

@@ -1,0 +1,113 @@
+// `bispec suite` and `bispec ics` settings (SPEC §9): member numbering and names, the results tree's
+// paths, the suite.ini a rerun is compared with, and option parsing.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "bispec/cli/ics_options.hpp"
+#include "bispec/cli/suite_options.hpp"
+#include "bispec/core/error.hpp"
+#include "error_of.hpp"
+#include "temp_dir_test.hpp"
+
+namespace bispec {
+namespace {
+
+using testing::error_of;
+
+TEST(SuiteParams, MembersAreRealizationMajorWithFnlOrderZeroPlusMinus) {
+  SuiteParams p;
+  p.realizations = 2;
+  p.first_seed = 10;
+  p.fnl = 50;
+  const std::vector<SuiteMember> m = p.members();
+  ASSERT_EQ(m.size(), 6u);
+  EXPECT_EQ(m[0].name, "r1_fnl0");
+  EXPECT_EQ(m[1].name, "r1_fnl+50");
+  EXPECT_EQ(m[2].name, "r1_fnl-50");
+  EXPECT_EQ(m[3].name, "r2_fnl0");
+  EXPECT_EQ(m[4].seed, 11);
+  EXPECT_EQ(m[5].index, 5);
+  p.minus_fnl = false;
+  EXPECT_EQ(p.members().size(), 4u);
+}
+
+TEST(SuiteParams, SelectsOneMemberByIndexOrByRealizationAndFnl) {
+  SuiteParams p;
+  p.member_index = 4;
+  EXPECT_EQ(p.selected_members().at(0).name, "r2_fnl+100");
+  p.member_index.reset();
+  p.member = std::make_pair(3, -100.0);
+  EXPECT_EQ(p.selected_members().at(0).index, 8);
+  p.member = std::make_pair(9, 0.0);
+  EXPECT_EQ(error_of([&] { p.selected_members(); }).where(), "--member");
+  p.member.reset();
+  p.member_index = 24;
+  EXPECT_EQ(error_of([&] { p.validate(); }).where(), "--member-index");
+}
+
+TEST(SuiteParams, ResultsTreePaths) {
+  SuiteParams p;
+  p.output_dir = "res";
+  const SuiteMember m = p.members().at(2);
+  EXPECT_EQ(p.measurement_file(m, 0.5), "res/members/r1_fnl-100/z0.5.h5");
+  EXPECT_EQ(p.combined_file(2), "res/combined/z2.h5");
+  EXPECT_EQ(p.resolved_cache_dir(), "res/cache");
+  const MeasureParams mp = p.measure_params(m, 1);
+  EXPECT_EQ(mp.output, "res/members/r1_fnl-100/z1.h5");
+  EXPECT_EQ(*mp.fnl, -100);
+  EXPECT_EQ(*mp.seed, 1);
+  EXPECT_EQ(mp.ngrid, 128);
+  EXPECT_TRUE(mp.interlace);
+}
+
+class SuiteIni : public testing::TempDirTest {
+ protected:
+  SuiteIni() : TempDirTest("bispec_suite_ini") {}
+};
+
+TEST_F(SuiteIni, SettingsFileParsesBackToTheSameSuite) {
+  SuiteParams p;
+  p.realizations = 3;
+  p.redshifts = {0, 0.5};
+  p.mas = MassAssignment::TSC;
+  p.cosmology.sigma8 = 0.8;
+  const std::string ini = path("suite.ini");
+  std::ofstream(ini) << p.settings_ini();
+  const SuiteParams back = parse_suite_args({"--config", ini});
+  EXPECT_EQ(back.settings_ini(), p.settings_ini());
+  EXPECT_EQ(back.realizations, 3);
+  EXPECT_EQ(back.redshifts, (std::vector<double>{0, 0.5}));
+}
+
+TEST(SuiteOptions, ListsAndMembersParse) {
+  const SuiteParams p = parse_suite_args({"--redshifts", "0, 1,3", "--member", "2,+100", "--minus-fnl", "no"});
+  EXPECT_EQ(p.redshifts, (std::vector<double>{0, 1, 3}));
+  ASSERT_TRUE(p.member);
+  EXPECT_EQ(p.member->first, 2);
+  EXPECT_EQ(p.member->second, 100);
+  EXPECT_FALSE(p.minus_fnl);
+  EXPECT_EQ(error_of([] { parse_suite_args({"--redshifts", "0,,1"}); }).where(), "--redshifts");
+  EXPECT_EQ(error_of([] { parse_suite_args({"--member", "2"}); }).where(), "--member");
+  SuiteParams twice;
+  twice.redshifts = {1, 1.0};
+  EXPECT_EQ(error_of([&] { twice.validate(); }).where(), "--redshifts");
+}
+
+TEST(IcsOptions, ParseAndValidate) {
+  const IcsParams p = parse_ics_args({"--particles", "32", "--seed", "4", "--fnl", "-100", "--output", "s",
+                                      "--nfiles", "2", "--omega-m", "0.3"});
+  EXPECT_EQ(p.particles, 32);
+  EXPECT_EQ(*p.seed, 4);
+  EXPECT_EQ(p.fnl, -100);
+  EXPECT_EQ(p.cosmology.omega_m, 0.3);
+  EXPECT_EQ(p.target_redshift(), 99);  // default: the initial redshift
+  EXPECT_EQ(p.snapshot_files(), (std::vector<std::string>{"s.0.hdf5", "s.1.hdf5"}));
+  IcsParams bad = p;
+  bad.lpt = 3;
+  EXPECT_EQ(error_of([&] { bad.validate(); }).where(), "--lpt");
+  EXPECT_EQ(error_of([] { parse_ics_args({"--particle", "32"}); }).where(), "--particle");
+}
+
+}  // namespace
+}  // namespace bispec
