@@ -1,11 +1,21 @@
 #!/bin/bash
 # One bispectrum measurement of one snapshot with bispec (SPEC §6).
 # Submit: sbatch jobscripts/measure.slurm /path/to/snap_005 results/snap_005_bk.h5
+# (from the repository root, so that the default BISPEC is found; or set BISPEC).
 #
 # Sizing: the shell fields dominate memory. Peak per rank is about
 #   N^2 (N+2) / ranks * (24 n_bins + 16) bytes
 # with n_bins ~ N/(3 dk) bispectrum shells (27 at N = 256, dk = 3): ~11 GB in total at N = 256,
 # ~180 GB at N = 512 (56 shells). Spread it over enough nodes. Ranks must not exceed N (slabs along x).
+#
+# Environment (all optional; `sbatch --export=ALL,NGRID=256 ...` or set them before sbatch):
+#   BISPEC     the program                  (default: build/bin/bispec of the submit directory)
+#   MPIRUN     how to start the ranks        (default: srun; e.g. "mpirun -np 64")
+#   NGRID      FFT mesh per side             (default: 512)
+#   MAS        mass assignment               (default: pcs)
+#   INTERLACE  yes or no                     (default: yes)
+#   DK         shell width in units of k_f   (default: 3, as in the paper)
+#   FNL, SEED  label the output when the snapshot header lacks them (e.g. a Gadget-4 output)
 #SBATCH --job-name=bispec-measure
 #SBATCH --nodes=2
 #SBATCH --ntasks-per-node=32
@@ -17,14 +27,23 @@
 set -euo pipefail
 input=${1:?usage: sbatch measure.slurm SNAPSHOT OUTPUT.h5}
 output=${2:?usage: sbatch measure.slurm SNAPSHOT OUTPUT.h5}
-bispec=${BISPEC:-$SLURM_SUBMIT_DIR/build/bin/bispec}
+bispec=${BISPEC:-${SLURM_SUBMIT_DIR:-.}/build/bin/bispec}
+# MPIRUN may hold several words ("mpirun -np 4"): split it into an array.
+read -r -a mpirun <<< "${MPIRUN:-srun}"
 
 # module load openmpi fftw hdf5   # site-specific: the MPI, FFTW-MPI and parallel HDF5 bispec was built with
 
-srun "$bispec" measure \
+interlace=()
+case "${INTERLACE:-yes}" in yes | true | 1) interlace=(--interlace) ;; esac
+labels=()
+[ -n "${FNL:-}" ] && labels+=(--fnl "$FNL")
+[ -n "${SEED:-}" ] && labels+=(--seed "$SEED")
+
+"${mpirun[@]}" "$bispec" measure \
   --input "$input" \
   --ngrid "${NGRID:-512}" \
-  --mas "${MAS:-pcs}" --interlace \
-  --dk 3 \
+  --mas "${MAS:-pcs}" "${interlace[@]}" \
+  --dk "${DK:-3}" \
+  "${labels[@]}" \
   --output "$output" \
   --text "${output%.h5}.txt"
