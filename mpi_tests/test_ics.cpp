@@ -16,6 +16,8 @@
 #include "bispec/ics/initial_field.hpp"
 #include "bispec/ics/lpt.hpp"
 #include "bispec/ics/run_ics.hpp"
+#include "bispec/pipeline/density_field.hpp"
+#include "bispec/pipeline/measure.hpp"
 #include "bispec/shells/shell_fields.hpp"
 #include "bispec/triangles/triangle_sums.hpp"
 #include "mpi_test_support.hpp"
@@ -244,6 +246,59 @@ TEST(Ics, LptDisplacementsOfTwoPlaneWavesMatchTheirClosedForms) {
       }
   MPI_Allreduce(MPI_IN_PLACE, &worst, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
   EXPECT_LT(worst, 1e-12);
+}
+
+// Issue 4: a snapshot's low-k P follows the P of its own linear field. The same modes are compared,
+// so cosmic variance cancels: at z = 99 (displacements of 0.1 Mpc/h) only the lattice's response to
+// CIC assignment remains (< 1%); at z = 1 LPT's damping of the propagator (exp(−k²σ_v²/2)) and mode
+// coupling add a few per cent.
+TEST(Ics, SnapshotPowerFollowsItsOwnLinearField) {
+  const int np = 48;
+  const double box = 1200.0;
+  const MemberField member = make_member_field(np, box, 77, 100.0, 2, default_power(), MPI_COMM_WORLD);
+  const Binning binning = make_binning(np, box, 3, 0, 0, false);
+  const Background& background = default_power().background();
+  for (const auto& [z, tolerance] : {std::pair<double, double>{99.0, 0.01}, {1.0, 0.06}}) {
+    const LatticeParticles particles =
+        displace_lattice(member.displacement, box, lpt_growth(CosmologyParams{}, z, 0.0));
+    MeasureParams params;
+    params.ngrid = np;
+    params.interlace = true;
+    params.cache_dir = "none";
+    params.quiet = true;
+    const Measurement m =
+        measure_particles(lattice_input(particles, box, z, 100.0, 77, "test"), params, MPI_COMM_WORLD);
+    EXPECT_EQ(m.shot_noise, 0.0);  // lattice ICs: no Poisson shot noise (SPEC §5)
+
+    SlabField<double> linear(member.layout);
+    const double growth = background.growth_factor(z) / background.growth_factor(0.0);
+    for (std::size_t i = 0; i < linear.size(); ++i) linear.real()[i] = growth * member.delta0->real()[i];
+    const PowerSpectrumTable p = measure_power_spectrum(linear, binning, 0.0, MPI_COMM_WORLD);
+    ASSERT_EQ(p.size(), m.power.size());
+    for (std::size_t b = 0; b < 4; ++b)
+      EXPECT_NEAR(m.power.P[b] / p.P[b], 1.0, tolerance) << "z = " << z << ", k = " << p.k_eff[b];
+
+    // P alone would not see a displacement of the wrong sign (δ → −δ): the snapshot's modes must
+    // also correlate with the linear field's, r = Re Σ δ_s δ_L* / √(Σ|δ_s|² Σ|δ_L|²) over k < k_Ny/2.
+    const SlabField<double> snapshot = density_modes_from_particles(
+        lattice_input(particles, box, z, 100.0, 77, "test").particles, member.layout, box, params,
+        Log(MPI_COMM_WORLD, true), MPI_COMM_WORLD);
+    double sums[3] = {0, 0, 0};
+    const SlabLayout& l = member.layout;
+    for (std::ptrdiff_t x = 0; x < l.local_n0; ++x)
+      for (std::ptrdiff_t y = 0; y < np; ++y)
+        for (std::ptrdiff_t kz = 0; kz < l.nz_complex(); ++kz) {
+          const std::ptrdiff_t nx = signed_mode(l.local_0_start + x, np), ny = signed_mode(y, np);
+          if (4 * (nx * nx + ny * ny + kz * kz) >= np * np / 4) continue;
+          const std::size_t at = l.complex_index(x, y, kz);
+          const std::complex<double> a = snapshot.modes()[at], b = linear.modes()[at];
+          sums[0] += (a * std::conj(b)).real();
+          sums[1] += std::norm(a);
+          sums[2] += std::norm(b);
+        }
+    MPI_Allreduce(MPI_IN_PLACE, sums, 3, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+    EXPECT_GT(sums[0] / std::sqrt(sums[1] * sums[2]), z > 10 ? 0.99 : 0.95) << "z = " << z;
+  }
 }
 
 TEST(Ics, GrowthFactorsFollowTheBackground) {
