@@ -267,7 +267,7 @@ TEST(Ics, SnapshotPowerFollowsItsOwnLinearField) {
     params.cache_dir = "none";
     params.quiet = true;
     const Measurement m =
-        measure_particles(lattice_input(particles, box, z, 100.0, 77, "test"), params, MPI_COMM_WORLD);
+        measure_particles(lattice_input(particles.pos, particles.n_total, box, z, 100.0, 77, "test"), params, MPI_COMM_WORLD);
     EXPECT_EQ(m.shot_noise, 0.0);  // lattice ICs: no Poisson shot noise (SPEC §5)
 
     SlabField<double> linear(member.layout);
@@ -281,7 +281,7 @@ TEST(Ics, SnapshotPowerFollowsItsOwnLinearField) {
     // P alone would not see a displacement of the wrong sign (δ → −δ): the snapshot's modes must
     // also correlate with the linear field's, r = Re Σ δ_s δ_L* / √(Σ|δ_s|² Σ|δ_L|²) over k < k_Ny/2.
     const SlabField<double> snapshot = density_modes_from_particles(
-        lattice_input(particles, box, z, 100.0, 77, "test").particles, member.layout, box, params,
+        lattice_input(particles.pos, particles.n_total, box, z, 100.0, 77, "test").particles, member.layout, box, params,
         Log(MPI_COMM_WORLD, true), MPI_COMM_WORLD);
     double sums[3] = {0, 0, 0};
     const SlabLayout& l = member.layout;

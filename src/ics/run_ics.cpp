@@ -77,18 +77,18 @@ GadgetHdf5WriteSpec snapshot_spec(const IcsParams& params, double z, double sigm
   return spec;
 }
 
-ParticleInput lattice_input(const LatticeParticles& particles, double box, double z, double fnl, long long seed,
-                            const std::string& label) {
+ParticleInput lattice_input(std::vector<double> pos, std::uint64_t n_total, double box, double z, double fnl,
+                            long long seed, const std::string& label) {
   ParticleInput input;
   input.info.path = label;
   input.info.box = box;
   input.info.redshift = z;
-  input.info.n_total = particles.n_total;
-  input.info.n_effective = static_cast<double>(particles.n_total);
+  input.info.n_total = n_total;
+  input.info.n_effective = static_cast<double>(n_total);
   input.info.lattice_ics = true;
   input.info.fnl = fnl;
   input.info.seed = seed;
-  input.particles.pos = particles.pos;
+  input.particles.pos = std::move(pos);
   return input;
 }
 
@@ -154,7 +154,9 @@ void run_ics(const IcsParams& params, MPI_Comm comm) {
       params.output, snapshot_spec(params, z, sigma8), particles.pos, particles.vel, particles.first, comm);
   write_timer.done(std::to_string(files.size()) + " file(s): " + files.front() + (files.size() > 1 ? " ..." : ""));
   std::ostringstream done;
-  done << "done in " << MPI_Wtime() - t_start << " s; peak memory per rank " << peak_memory_bytes() / 1e9 << " GB";
+  double peak = peak_memory_bytes(), peak_max = 0;
+  MPI_Reduce(&peak, &peak_max, 1, MPI_DOUBLE, MPI_MAX, 0, comm);
+  done << "done in " << MPI_Wtime() - t_start << " s; peak memory per rank " << peak_max / 1e9 << " GB";
   log.info(done.str());
 }
 

@@ -136,7 +136,7 @@ int run_member(const SuiteParams& params, const SuiteMember& m, const std::vecto
       mesh.overwrite = true;
       write_mesh_slab(params.linear_mesh_file(m, z), mesh, delta, comm);
     }
-    const LatticeParticles particles =
+    LatticeParticles particles =
         displace_lattice(field.displacement, params.box, lpt_growth(params.cosmology, z, 0.0));
     if (params.keep_snapshots) {
       IcsParams ics = ics_params_of(params, m);
@@ -144,35 +144,30 @@ int run_member(const SuiteParams& params, const SuiteMember& m, const std::vecto
       write_gadget_hdf5_parallel(params.snapshot_stem(m, z), snapshot_spec(ics, z, power.sigma8(0.0)),
                                  particles.pos, particles.vel, particles.first, comm);
     }
-    measure_particles(lattice_input(particles, params.box, z, m.fnl, m.seed, params.member_dir(m)),
+    measure_particles(lattice_input(std::move(particles.pos), particles.n_total, params.box, z, m.fnl, m.seed, params.member_dir(m)),
                       params.measure_params(m, zi), comm);
     ++measured;
   }
   return measured;
 }
 
-std::vector<std::string> missing_members(const SuiteParams& params, double z, MPI_Comm comm) {
-  std::vector<std::string> missing;
-  for (const SuiteMember& m : params.members()) {
-    std::vector<char> done = finished_flags(params, m, comm);
-    for (std::size_t zi = 0; zi < params.redshifts.size(); ++zi)
-      if (params.redshifts[zi] == z && !done[zi]) missing.push_back(m.name);
-  }
-  return missing;
-}
-
 void combine_all(const SuiteParams& params, const Log& log, MPI_Comm comm) {
-  // Every redshift is checked before any combined file is written.
-  for (const double z : params.redshifts) {
-    const std::vector<std::string> missing = missing_members(params, z, comm);
-    if (!missing.empty()) {
-      std::string list;
-      for (std::size_t i = 0; i < missing.size() && i < 5; ++i) list += (i ? ", " : "") + missing[i];
-      if (missing.size() > 5) list += ", ...";
-      throw Error(params.combined_file(z), "cannot be made: " + std::to_string(missing.size()) +
-                                               " member(s) not measured at z = " + redshift_label(z) + " (" + list +
-                                               "); run them first (bispec suite --member-index I)");
-    }
+  // Every member and redshift is checked before any combined file is written.
+  const std::vector<SuiteMember> members = params.members();
+  std::vector<std::vector<char>> done;
+  for (const SuiteMember& m : members) done.push_back(finished_flags(params, m, comm));
+  for (std::size_t zi = 0; zi < params.redshifts.size(); ++zi) {
+    std::vector<std::string> missing;
+    for (std::size_t i = 0; i < members.size(); ++i)
+      if (!done[i][zi]) missing.push_back(members[i].name);
+    if (missing.empty()) continue;
+    std::string list;
+    for (std::size_t i = 0; i < missing.size() && i < 5; ++i) list += (i ? ", " : "") + missing[i];
+    if (missing.size() > 5) list += ", ...";
+    const double z = params.redshifts[zi];
+    throw Error(params.combined_file(z), "cannot be made: " + std::to_string(missing.size()) +
+                                             " member(s) not measured at z = " + redshift_label(z) + " (" + list +
+                                             "); run them first (bispec suite --member-index I)");
   }
   for (const double z : params.redshifts) {
     StageTimer timer(log, comm, "combine z=" + redshift_label(z));
@@ -182,6 +177,10 @@ void combine_all(const SuiteParams& params, const Log& log, MPI_Comm comm) {
     combine.overwrite = true;  // the combination of finished members is always made anew
     combine.quiet = true;
     run_combine(combine, comm);
+    const auto validated = [comm](const TheoryParams& theory) {
+      collective_try(comm, [&] { theory.validate(); });
+      return theory;
+    };
 
     TheoryParams theory;
     theory.action = TheoryAction::bispectrum;
@@ -190,7 +189,7 @@ void combine_all(const SuiteParams& params, const Log& log, MPI_Comm comm) {
     theory.transfer = params.transfer;
     theory.output = params.output_dir + "/combined/z" + redshift_label(z) + ".theory.txt";
     theory.overwrite = true;
-    run_theory(theory, comm);
+    run_theory(validated(theory), comm);
 
     // One-loop P with the suite's fNL (P12) from k_f to k_Ny, for the power figure.
     TheoryParams power = theory;
@@ -203,7 +202,7 @@ void combine_all(const SuiteParams& params, const Log& log, MPI_Comm comm) {
     power.kmax = M_PI * params.ngrid / params.box;
     power.nk = 60;
     power.output = params.output_dir + "/combined/z" + redshift_label(z) + ".power_theory.txt";
-    run_theory(power, comm);
+    run_theory(validated(power), comm);
     timer.done(combine.output + ", theory tables");
   }
 }
@@ -291,8 +290,7 @@ void run_suite(const SuiteParams& params, MPI_Comm comm) {
       busy += took;
       ++n_run;
       // The members left cost about what the ones run so far did.
-      int left = 0;
-      for (std::size_t i = static_cast<std::size_t>(n_done); i < selected.size(); ++i) ++left;
+      const int left = static_cast<int>(selected.size()) - n_done;
       std::ostringstream line;
       line << tag << " (seed " << m.seed << ", fNL " << m.fnl << "): " << measured << " redshift(s) in "
            << seconds(took) << "; elapsed " << seconds(MPI_Wtime() - t_start);

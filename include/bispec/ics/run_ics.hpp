@@ -33,9 +33,10 @@ MemberField make_member_field(int particles, double box, std::uint64_t seed, dou
 // every ics setting as Bispec* attributes.
 GadgetHdf5WriteSpec snapshot_spec(const IcsParams& params, double z, double sigma8);
 
-// The particles as `measure_particles` takes them (SnapshotInfo says: lattice ICs, fnl, seed).
-ParticleInput lattice_input(const LatticeParticles& particles, double box, double z, double fnl, long long seed,
-                            const std::string& label);
+// Lattice particles (`pos` of a LatticeParticles, n_total of the whole lattice) as `measure_particles`
+// takes them (SnapshotInfo says: lattice ICs, fnl, seed).
+ParticleInput lattice_input(std::vector<double> pos, std::uint64_t n_total, double box, double z, double fnl,
+                            long long seed, const std::string& label);
 
 // Writes the snapshot (and --mesh-out) of `params`. Collective; errors on every rank.
 void run_ics(const IcsParams& params, MPI_Comm comm);
