@@ -238,11 +238,7 @@ CombinedMeasurement combine_members(const std::vector<Member>& members) {
   // Counts and effective triangles depend only on grid and binning (SPEC §5): the reference's.
   const BispectrumTable& rb = ref.bispectrum;
   CombinedBispectrum& b = c.bispectrum;
-  b.i1 = rb.i1, b.i2 = rb.i2, b.i3 = rb.i3;
-  b.k1 = rb.k1, b.k2 = rb.k2, b.k3 = rb.k3;
-  b.k1_eff = rb.k1_eff, b.k2_eff = rb.k2_eff, b.k3_eff = rb.k3_eff;
-  b.cos12_eff = rb.cos12_eff;
-  b.ntri = rb.ntri;
+  static_cast<TriangleRows&>(b) = rb;
   const auto B = [](const Measurement& m) -> const std::vector<double>& { return m.bispectrum.B; };
   const auto Q = [](const Measurement& m) -> const std::vector<double>& { return m.bispectrum.Q; };
   if (b.size() > 0) {

@@ -5,6 +5,7 @@
 #include "bispec/core/error.hpp"
 #include "bispec/io/atomic_output.hpp"
 #include "bispec/io/hdf5_handle.hpp"
+#include "bispec/io/triangle_rows_hdf5.hpp"
 
 namespace bispec {
 
@@ -20,12 +21,6 @@ void write_int64_attribute(hid_t object, const std::string& name, const std::vec
       H5Acreate2(object, name.c_str(), H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
   if (!attribute || (n > 0 && H5Awrite(attribute.get(), H5T_NATIVE_LLONG, values.data()) < 0))
     throw Error(file, "cannot write attribute " + name);
-}
-
-template <class T>
-void write_column(hid_t group, const std::string& name, const std::vector<T>& column, hid_t file_type,
-                  const std::string& path) {
-  h5::write_dataset(group, name, column.data(), {static_cast<hsize_t>(column.size())}, file_type, path);
 }
 
 void write_stat(hid_t group, const std::string& name, const MeanAndError& stat, const std::string& path) {
@@ -71,17 +66,7 @@ void write_contents(hid_t file, const CombinedMeasurement& c, const std::string&
   const CombinedBispectrum& t = c.bispectrum;
   const h5::Id bispectrum = h5::create_group(file, "bispectrum", path);
   const hid_t b = bispectrum.get();
-  write_column(b, "i1", t.i1, H5T_STD_I32LE, path);
-  write_column(b, "i2", t.i2, H5T_STD_I32LE, path);
-  write_column(b, "i3", t.i3, H5T_STD_I32LE, path);
-  write_column(b, "k1", t.k1, H5T_IEEE_F64LE, path);
-  write_column(b, "k2", t.k2, H5T_IEEE_F64LE, path);
-  write_column(b, "k3", t.k3, H5T_IEEE_F64LE, path);
-  write_column(b, "k1_eff", t.k1_eff, H5T_IEEE_F64LE, path);
-  write_column(b, "k2_eff", t.k2_eff, H5T_IEEE_F64LE, path);
-  write_column(b, "k3_eff", t.k3_eff, H5T_IEEE_F64LE, path);
-  write_column(b, "cos12_eff", t.cos12_eff, H5T_IEEE_F64LE, path);
-  write_column(b, "ntri", t.ntri, H5T_STD_I64LE, path);
+  write_triangle_rows(b, t, path);
   write_stat(b, "B_G", t.B_G, path);
   write_stat(b, "B_NG", t.B_NG, path);
   write_stat(b, "Q_G", t.Q_G, path);
@@ -145,17 +130,7 @@ CombinedMeasurement read_combined_hdf5(const std::string& path) {
   const hid_t b = bispectrum.get();
   c.has_minus = h5::link_exists(b, "even_mean");
   CombinedBispectrum& t = c.bispectrum;
-  t.i1 = h5::read_dataset_1d<int>(b, "i1", path);
-  t.i2 = h5::read_dataset_1d<int>(b, "i2", path);
-  t.i3 = h5::read_dataset_1d<int>(b, "i3", path);
-  t.k1 = h5::read_dataset_1d<double>(b, "k1", path);
-  t.k2 = h5::read_dataset_1d<double>(b, "k2", path);
-  t.k3 = h5::read_dataset_1d<double>(b, "k3", path);
-  t.k1_eff = h5::read_dataset_1d<double>(b, "k1_eff", path);
-  t.k2_eff = h5::read_dataset_1d<double>(b, "k2_eff", path);
-  t.k3_eff = h5::read_dataset_1d<double>(b, "k3_eff", path);
-  t.cos12_eff = h5::read_dataset_1d<double>(b, "cos12_eff", path);
-  t.ntri = h5::read_dataset_1d<std::int64_t>(b, "ntri", path);
+  static_cast<TriangleRows&>(t) = read_triangle_rows(b, path);
   t.B_G = read_stat(b, "B_G", path);
   t.B_NG = read_stat(b, "B_NG", path);
   t.Q_G = read_stat(b, "Q_G", path);

@@ -7,6 +7,7 @@
 #include "bispec/core/error.hpp"
 #include "bispec/io/atomic_output.hpp"
 #include "bispec/io/hdf5_handle.hpp"
+#include "bispec/io/triangle_rows_hdf5.hpp"
 
 namespace bispec {
 
@@ -48,12 +49,6 @@ void check_tables(const Measurement& m, const std::string& path) {
   check_rows(b.var_gauss, "var_gauss", nb, path);
 }
 
-template <class T>
-void write_column(hid_t group, const char* name, const std::vector<T>& column, hid_t file_type,
-                  const std::string& path) {
-  h5::write_dataset(group, name, column.data(), {static_cast<hsize_t>(column.size())}, file_type, path);
-}
-
 void write_hdf5_contents(hid_t file, const Measurement& m, const std::string& path) {
   h5::write_attribute(file, "box_size", m.box_size, path);
   h5::write_attribute(file, "ngrid", m.ngrid, path);
@@ -87,17 +82,7 @@ void write_hdf5_contents(hid_t file, const Measurement& m, const std::string& pa
   const BispectrumTable& t = m.bispectrum;
   const h5::Id bispectrum = h5::create_group(file, "bispectrum", path);
   const hid_t b = bispectrum.get();
-  write_column(b, "i1", t.i1, H5T_STD_I32LE, path);
-  write_column(b, "i2", t.i2, H5T_STD_I32LE, path);
-  write_column(b, "i3", t.i3, H5T_STD_I32LE, path);
-  write_column(b, "k1", t.k1, H5T_IEEE_F64LE, path);
-  write_column(b, "k2", t.k2, H5T_IEEE_F64LE, path);
-  write_column(b, "k3", t.k3, H5T_IEEE_F64LE, path);
-  write_column(b, "k1_eff", t.k1_eff, H5T_IEEE_F64LE, path);
-  write_column(b, "k2_eff", t.k2_eff, H5T_IEEE_F64LE, path);
-  write_column(b, "k3_eff", t.k3_eff, H5T_IEEE_F64LE, path);
-  write_column(b, "cos12_eff", t.cos12_eff, H5T_IEEE_F64LE, path);
-  write_column(b, "ntri", t.ntri, H5T_STD_I64LE, path);
+  write_triangle_rows(b, t, path);
   write_column(b, "B", t.B, H5T_IEEE_F64LE, path);
   write_column(b, "B_shot", t.B_shot, H5T_IEEE_F64LE, path);
   write_column(b, "Q", t.Q, H5T_IEEE_F64LE, path);
@@ -211,17 +196,7 @@ Measurement read_measurement_hdf5(const std::string& path) {
   BispectrumTable& t = m.bispectrum;
   const h5::Id bispectrum = h5::open_group(root, "bispectrum", path);
   const hid_t b = bispectrum.get();
-  t.i1 = h5::read_dataset_1d<int>(b, "i1", path);
-  t.i2 = h5::read_dataset_1d<int>(b, "i2", path);
-  t.i3 = h5::read_dataset_1d<int>(b, "i3", path);
-  t.k1 = h5::read_dataset_1d<double>(b, "k1", path);
-  t.k2 = h5::read_dataset_1d<double>(b, "k2", path);
-  t.k3 = h5::read_dataset_1d<double>(b, "k3", path);
-  t.k1_eff = h5::read_dataset_1d<double>(b, "k1_eff", path);
-  t.k2_eff = h5::read_dataset_1d<double>(b, "k2_eff", path);
-  t.k3_eff = h5::read_dataset_1d<double>(b, "k3_eff", path);
-  t.cos12_eff = h5::read_dataset_1d<double>(b, "cos12_eff", path);
-  t.ntri = h5::read_dataset_1d<std::int64_t>(b, "ntri", path);
+  static_cast<TriangleRows&>(t) = read_triangle_rows(b, path);
   t.B = h5::read_dataset_1d<double>(b, "B", path);
   t.B_shot = h5::read_dataset_1d<double>(b, "B_shot", path);
   t.Q = h5::read_dataset_1d<double>(b, "Q", path);

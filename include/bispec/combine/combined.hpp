@@ -17,15 +17,10 @@ struct MeanAndError {
   std::size_t size() const { return mean.size(); }
 };
 
-struct CombinedBispectrum {
-  // Row columns, as in every member (SPEC §7).
-  std::vector<int> i1, i2, i3;
-  std::vector<double> k1, k2, k3, k1_eff, k2_eff, k3_eff, cos12_eff;
-  std::vector<std::int64_t> ntri;
+struct CombinedBispectrum : TriangleRows {  // the row columns, as in every member (SPEC §7)
   // B_G = B_0, B_NG = B_+, Q_G = Q_0, ratio = B_+/B_0, diff = B_+ − B_0,
   // even = (B_+ + B_− − 2 B_0)/2 (empty unless the suite has −f members).
   MeanAndError B_G, B_NG, Q_G, ratio, diff, even;
-  std::size_t size() const { return i1.size(); }
 };
 
 struct CombinedPower {

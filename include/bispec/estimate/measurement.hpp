@@ -15,12 +15,17 @@ struct PowerSpectrumTable {
   std::size_t size() const { return P.size(); }
 };
 
-struct BispectrumTable {
+// What identifies a triangle row, in measurements and combined files alike (SPEC §7, §9).
+struct TriangleRows {
   std::vector<int> i1, i2, i3;
   std::vector<double> k1, k2, k3;              // bin centres, h/Mpc
   std::vector<double> k1_eff, k2_eff, k3_eff;  // effective triangle, h/Mpc
   std::vector<double> cos12_eff;
   std::vector<std::int64_t> ntri;              // ordered fundamental triangles
+  std::size_t size() const { return i1.size(); }
+};
+
+struct BispectrumTable : TriangleRows {
   std::vector<double> B, B_shot, Q, P1, P2, P3, var_gauss;
   std::size_t size() const { return B.size(); }
 };
