@@ -437,7 +437,17 @@ def draw_bispectrum_figure(name, zlist, selections, generic, args):
                     if "B_sc01" in th:
                         line(ax[0], x, th["B_sc01"] / den, "g-.", dashes=(8, 3), label="SC01")
                     if "G_1loop" in th:
-                        zd.notes.append("one-loop Q needs the one-loop P expansion (Sefusatti 2009): not drawn")
+                        # Gaussian one-loop Q with the expanded denominator (Sefusatti 2009; docs/theory.md):
+                        # Q = (B112 + B_loop,G)/S - B112 S'/S^2, S' from P22 + P13 at each side.
+                        d1, d2, d3 = (None if interpolate_power(zd, "P22", k) is None else
+                                      interpolate_power(zd, "P22", k) + interpolate_power(zd, "P13", k)
+                                      for k in (k1, k2, k3))
+                        if d1 is None:
+                            zd.notes.append("one-loop Q needs P22, P13 in the power theory table: not drawn")
+                        else:
+                            dden = p1 * d2 + d1 * p2 + p1 * d3 + d1 * p3 + p2 * d3 + d2 * p3
+                            line(ax[0], x, th["G_1loop"] / den - th["B112"] * dden / den ** 2, "k-",
+                                 label="one loop")
             ax[0].set_ylabel("Q_G")
         else:
             y, e = b["B_G_mean"][rows], column(b, "B_G_err", rows)
@@ -476,14 +486,15 @@ def draw_bispectrum_figure(name, zlist, selections, generic, args):
             ax[r].axhline(1.0 if key == "ratio" else 0.0, color="0.7", lw=0.6, zorder=0)
             if not th or "odd_tree" not in th:
                 continue
+            # One loop: B(+f) - B(0) = odd + even (B112II is even in fNL), B(0) = G_1loop.
             if key == "ratio":
                 line(ax[r], x, 1 + th["odd_tree"] / th["B112"], "k--")
                 if "odd_1loop" in th:
-                    line(ax[r], x, 1 + th["odd_1loop"] / th["G_1loop"], "k-")
+                    line(ax[r], x, 1 + (th["odd_1loop"] + th["even_1loop"]) / th["G_1loop"], "k-")
             elif key == "diff":
                 line(ax[r], x, th["odd_tree"], "k--")
                 if "odd_1loop" in th:
-                    line(ax[r], x, th["odd_1loop"], "k-")
+                    line(ax[r], x, th["odd_1loop"] + th["even_1loop"], "k-")
             else:
                 line(ax[r], x, th["even_tree"], "k--")
                 if "even_1loop" in th:

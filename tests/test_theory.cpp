@@ -339,13 +339,12 @@ TEST(TheoryOptions, ActionsFlagsAndConfig) {
                 {"power", "--z", "0", "--kmin", "1", "--kmax", "0.5", "--nk", "4", "--output", "p.txt"})
                 .where(),
             "--kmax");
+  // The one-loop bispectrum of a triangle table needs the infrared cutoff of B112^II (no box to take
+  // it from).
   const Error one_loop = theory_parse_error(
       {"bispectrum", "--triangles", "t.txt", "--z", "0", "--one-loop", "--output", "b.txt"});
-  EXPECT_EQ(one_loop.where(), "--one-loop");
-  EXPECT_NE(std::string(one_loop.what()).find("not implemented yet"), std::string::npos);
+  EXPECT_EQ(one_loop.where(), "--kir");
   EXPECT_EQ(theory_parse_error({"bispectrum", "--z", "0", "--output", "b.txt"}).where(), "--triangles");
-  // The one-loop bispectrum is issue 7; the one-loop power spectrum is here.
-  EXPECT_NE(std::string(one_loop.what()).find("issue 7"), std::string::npos);
   const TheoryParams loop =
       parse_theory_args({"power", "--z", "0", "--kmin", "0.01", "--kmax", "0.3", "--nk", "4", "--one-loop",
                          "--loop-resolution", "2", "--output", "p.txt"});
@@ -369,15 +368,15 @@ TEST(TheoryOptions, ActionsFlagsAndConfig) {
                                "--output", "b.txt"})
                 .primordial,
             PrimordialTemplate::equilateral);
-  // HDF5 output is accepted (SPEC §11 T.h5), and --loop-resolution is a power option only.
+  // HDF5 output is accepted (SPEC §11 T.h5); --kir belongs to the one-loop bispectrum only.
   EXPECT_NO_THROW(
       parse_theory_args({"bispectrum", "--triangles", "t.txt", "--z", "0", "--output", "b.h5"}).validate());
   EXPECT_TRUE(parse_theory_args({"bispectrum", "--triangles", "t.txt", "--z", "0", "--output", "b.h5"})
                   .hdf5_output());
-  EXPECT_EQ(theory_parse_error({"bispectrum", "--triangles", "t.txt", "--z", "0", "--loop-resolution", "2",
+  EXPECT_EQ(theory_parse_error({"bispectrum", "--triangles", "t.txt", "--z", "0", "--kir", "0.004",
                                 "--output", "b.txt"})
                 .where(),
-            "--loop-resolution");
+            "--kir");
 }
 
 }  // namespace

@@ -64,8 +64,12 @@ const OptionTable<TheoryParams> kTheoryBispectrumOptions = {
      [](TheoryParams& p, const std::string& v) { p.triangles = v; }},
     {"from", "FILE.h5", "evaluate at the effective triangles of a `bispec measure` or `combine` file",
      [](TheoryParams& p, const std::string& v) { p.from = v; }},
-    {"one-loop", nullptr, "the one-loop bispectrum (not implemented yet, issue 7: an error)",
+    {"one-loop", nullptr, "add the one-loop columns B222 ... B113II B_1loop Q_tree Q_1loop (local template)",
      [](TheoryParams& p, const std::string& v) { p.one_loop = parse_bool(v); }},
+    {"kir", "K", "infrared cutoff of B112II in h/Mpc (default with --from: 2 pi / box_size)",
+     [](TheoryParams& p, const std::string& v) { p.kir = parse_double(v); }},
+    {"loop-resolution", "R", "multiply the one-loop quadrature panels by R (default 1; for checks)",
+     [](TheoryParams& p, const std::string& v) { p.loop_resolution = parse_int(v); }},
 };
 
 const OptionTable<TheoryParams>& theory_options(TheoryAction action) {

@@ -1,5 +1,6 @@
 #include "bispec/theory/run_theory.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -18,6 +19,7 @@
 #include "bispec/io/atomic_output.hpp"
 #include "bispec/io/hdf5_handle.hpp"
 #include "bispec/theory/linear_power.hpp"
+#include "bispec/theory/one_loop_bispectrum.hpp"
 #include "bispec/theory/one_loop_power.hpp"
 #include "bispec/theory/transfer.hpp"
 #include "bispec/theory/tree_level.hpp"
@@ -254,70 +256,188 @@ std::vector<Column> prediction_columns() {
   return {{"B0", {}}, {"B112", {}}, {"B_tree", {}}, {"B_sc01", {}}, {"B_tree_nowiggle", {}}};
 }
 
-void run_bispectrum(const TheoryParams& params) {
-  Table table{"bispectrum", "tree level", {}, {}};
-  if (!params.from.empty()) {
-    const EffectiveTriangles file = read_effective_triangles(params.from);
-    const double z = params.z ? *params.z : file.redshift;
-    const double fnl = params.fnl ? *params.fnl : file.fnl.value_or(0.0);
+// The one-loop columns (SPEC §11) after the tree-level ones, in this order.
+constexpr int kLoopColumns = 12;
+const char* const kLoopColumnNames[kLoopColumns] = {"B222",   "B123I",   "B123II", "B114",
+                                                    "B112II", "B122I",   "B122II", "B113I",
+                                                    "B113II", "B_1loop", "Q_tree", "Q_1loop"};
+
+void loop_values(const OneLoopBispectrumResult& r, double* out) {
+  const OneLoopBispectrumTerms& l = r.loop;
+  const double values[kLoopColumns] = {l.B222,   l.B123I, l.B123II, l.B114,    l.B112II, l.B122I,
+                                       l.B122II, l.B113I, l.B113II, r.B_1loop, r.Q_tree, r.Q_1loop};
+  for (int j = 0; j < kLoopColumns; ++j) out[j] = values[j];
+}
+
+bool has_triangle(const TriangleSides& t) {
+  return t.k1 > 0 && t.k2 > 0 && t.k3 > 0 && std::isfinite(t.k1 + t.k2 + t.k3);
+}
+
+// Collective: the one-loop columns of every triangle, rank r evaluating the rows i ≡ r (mod ranks)
+// and rank 0 gathering them (NaN for rows without a triangle). Rank 0 prints a progress line on
+// stderr about every 10 s. `where` names the input in errors.
+std::vector<double> one_loop_bispectrum_rows(const TheoryParams& params,
+                                             const std::vector<TriangleSides>& tri, double z, double fnl,
+                                             double k_ir, const std::string& where, MPI_Comm comm) {
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &ranks);
+  const std::size_t n = tri.size();
+  std::vector<double> local(n * kLoopColumns, 0.0), total(n * kLoopColumns, 0.0);
+  collective_try(comm, [&] {
+    double k_max = 0;
+    for (const TriangleSides& t : tri)
+      if (has_triangle(t)) k_max = std::max({k_max, t.k1, t.k2, t.k3});
+    if (k_max == 0) return;
     const LinearPower power = make_power(params);
-    const TreeLevelModel model(power, z, fnl, params.primordial);
-    table.columns = {{"i1", {}, true}, {"i2", {}, true}, {"i3", {}, true},
-                     {"k1", {}},       {"k2", {}},       {"k3", {}}};
-    for (Column& c : prediction_columns()) table.columns.push_back(std::move(c));
-    TreeLevelBispectrum no_triangle;
-    no_triangle.B0 = no_triangle.B112 = no_triangle.B_tree = no_triangle.B_sc01 =
-        no_triangle.B_tree_nowiggle = std::nan("");
-    for (std::size_t r = 0; r < file.size(); ++r) {
-      const TriangleSides t = {file.k1_eff[r], file.k2_eff[r], file.k3_eff[r]};
-      const double row_start[6] = {static_cast<double>(file.i1[r]),
-                                   static_cast<double>(file.i2[r]),
-                                   static_cast<double>(file.i3[r]),
-                                   t.k1,
-                                   t.k2,
-                                   t.k3};
-      for (std::size_t j = 0; j < 6; ++j) table.columns[j].values.push_back(row_start[j]);
-      // A shell triple without fundamental triangles has no effective triangle: no prediction.
-      const bool has_triangle = t.k1 > 0 && t.k2 > 0 && t.k3 > 0 && std::isfinite(t.k1 + t.k2 + t.k3);
-      try {
-        add_prediction(table.columns, 6, has_triangle ? model.evaluate(t) : no_triangle);
-      } catch (const Error& e) {
-        throw Error(params.from, "bispectrum row " + std::to_string(r) + ": " + e.what());
+    const OneLoopBispectrumModel model(power, z, fnl, k_max, k_ir, params.loop_resolution);
+    const double start = MPI_Wtime();
+    double last_report = start;
+    std::size_t done = 0;
+    const std::size_t mine =
+        (n + static_cast<std::size_t>(ranks - rank) - 1) / static_cast<std::size_t>(ranks);
+    for (std::size_t i = static_cast<std::size_t>(rank); i < n; i += static_cast<std::size_t>(ranks)) {
+      double* out = &local[kLoopColumns * i];
+      if (!has_triangle(tri[i])) {
+        for (int j = 0; j < kLoopColumns; ++j) out[j] = std::nan("");
+      } else {
+        try {
+          loop_values(model.evaluate(tri[i]), out);
+        } catch (const Error& e) {
+          throw Error(where, "triangle " + std::to_string(i) + ": " + e.what());
+        }
+      }
+      ++done;
+      const double now = MPI_Wtime();
+      if (rank == 0 && (now - last_report > 10 || done == mine)) {
+        last_report = now;
+        std::fprintf(stderr, "theory bispectrum: one loop, %zu/%zu triangles on rank 0 (%d ranks), %.1f s\n",
+                     done, mine, ranks, now - start);
       }
     }
-    table.header = describe_model(power, z);
-    table.header.emplace_back("fnl", short_number(fnl));
-    table.header.emplace_back("template", to_string(params.primordial));
-    table.header.emplace_back("from", params.from);
-    table.header.emplace_back("from_kind", file.kind);
-    if (file.n_realizations)
-      table.header.emplace_back("n_realizations", std::to_string(*file.n_realizations));
-    if (file.fnl) table.header.emplace_back("measurement_fnl", short_number(*file.fnl));
-    table.header.emplace_back("measurement_redshift", short_number(file.redshift));
-    table.header.emplace_back("note", "k1 k2 k3 are the effective sides k1_eff k2_eff k3_eff of each row");
-  } else {
-    const std::vector<TriangleSides> triangles = read_triangle_table(params.triangles);
-    const double z = *params.z;
-    const double fnl = params.fnl.value_or(0.0);
+  });
+  MPI_Reduce(local.data(), total.data(), static_cast<int>(total.size()), MPI_DOUBLE, MPI_SUM, 0, comm);
+  return total;
+}
+
+void add_loop_columns(Table& table, const std::vector<double>& rows) {
+  const std::size_t first = table.columns.size();
+  for (const char* name : kLoopColumnNames) table.columns.push_back({name, {}});
+  const std::size_t n = rows.size() / kLoopColumns;
+  for (std::size_t i = 0; i < n; ++i)
+    for (int j = 0; j < kLoopColumns; ++j)
+      table.columns[first + j].values.push_back(rows[kLoopColumns * i + j]);
+}
+
+void add_loop_header(const TheoryParams& params, Table& table, double k_ir, const std::string& k_ir_source) {
+  table.level = "one loop";
+  table.header.emplace_back("kir", short_number(k_ir));
+  table.header.emplace_back("kir_source", k_ir_source);
+  table.header.emplace_back("loop_resolution", std::to_string(params.loop_resolution));
+  table.header.emplace_back("note_1loop",
+                            "B_1loop = B_tree + B222 + B123I + B123II + B114 + B112II + B122I + B122II + "
+                            "B113I + B113II (paper eq. Bexp); Q_tree = B_tree/S, S = P1P2 + P1P3 + P2P3 "
+                            "(P_lin); Q_1loop = (B_tree + loop)/S - B_tree S'/S^2, S' the one-loop change "
+                            "of S with P22 + P13 + P12; B112II has internal P_phi cut below kir");
+}
+
+// Collective: every rank reads the triangles; the one-loop columns are shared out, rank 0 writes.
+void run_bispectrum(const TheoryParams& params, MPI_Comm comm) {
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  Table table{"bispectrum", "tree level", {}, {}};
+  std::vector<TriangleSides> tri;
+  double z = 0, fnl = 0, k_ir = 0;
+  std::string k_ir_source;
+  EffectiveTriangles file;
+  collective_try(comm, [&] {
+    if (!params.from.empty()) {
+      file = read_effective_triangles(params.from);
+      z = params.z ? *params.z : file.redshift;
+      fnl = params.fnl ? *params.fnl : file.fnl.value_or(0.0);
+      for (std::size_t r = 0; r < file.size(); ++r)
+        tri.push_back({file.k1_eff[r], file.k2_eff[r], file.k3_eff[r]});
+    } else {
+      tri = read_triangle_table(params.triangles);
+      z = *params.z;
+      fnl = params.fnl.value_or(0.0);
+    }
+    if (!params.one_loop) return;
+    if (params.kir) {
+      k_ir = *params.kir;
+      k_ir_source = "--kir";
+    } else if (file.box_size) {
+      k_ir = 2 * 3.141592653589793 / *file.box_size;  // k_f of the measured box (SPEC §1)
+      k_ir_source = "k_f = 2 pi / box_size of --from";
+    } else {
+      throw Error("--kir", params.from.empty() ? "is required with --one-loop --triangles"
+                                               : params.from + " has no box_size attribute: give --kir");
+    }
+  });
+  std::vector<double> loop;
+  if (params.one_loop)
+    loop = one_loop_bispectrum_rows(params, tri, z, fnl, k_ir,
+                                    params.from.empty() ? params.triangles : params.from, comm);
+  collective_try(comm, [&] {
+    if (rank != 0) return;
     const LinearPower power = make_power(params);
     const TreeLevelModel model(power, z, fnl, params.primordial);
-    table.columns = {{"k1", {}}, {"k2", {}}, {"k3", {}}};
-    for (Column& c : prediction_columns()) table.columns.push_back(std::move(c));
-    for (const TriangleSides& t : triangles) {
-      table.columns[0].values.push_back(t.k1);
-      table.columns[1].values.push_back(t.k2);
-      table.columns[2].values.push_back(t.k3);
-      add_prediction(table.columns, 3, model.evaluate(t));
+    if (!params.from.empty()) {
+      table.columns = {{"i1", {}, true}, {"i2", {}, true}, {"i3", {}, true},
+                       {"k1", {}},       {"k2", {}},       {"k3", {}}};
+      for (Column& c : prediction_columns()) table.columns.push_back(std::move(c));
+      TreeLevelBispectrum no_triangle;
+      no_triangle.B0 = no_triangle.B112 = no_triangle.B_tree = no_triangle.B_sc01 =
+          no_triangle.B_tree_nowiggle = std::nan("");
+      for (std::size_t r = 0; r < file.size(); ++r) {
+        const TriangleSides& t = tri[r];
+        const double row_start[6] = {static_cast<double>(file.i1[r]),
+                                     static_cast<double>(file.i2[r]),
+                                     static_cast<double>(file.i3[r]),
+                                     t.k1,
+                                     t.k2,
+                                     t.k3};
+        for (std::size_t j = 0; j < 6; ++j) table.columns[j].values.push_back(row_start[j]);
+        // A shell triple without fundamental triangles has no effective triangle: no prediction.
+        try {
+          add_prediction(table.columns, 6, has_triangle(t) ? model.evaluate(t) : no_triangle);
+        } catch (const Error& e) {
+          throw Error(params.from, "bispectrum row " + std::to_string(r) + ": " + e.what());
+        }
+      }
+      table.header = describe_model(power, z);
+      table.header.emplace_back("fnl", short_number(fnl));
+      table.header.emplace_back("template", to_string(params.primordial));
+      table.header.emplace_back("from", params.from);
+      table.header.emplace_back("from_kind", file.kind);
+      if (file.n_realizations)
+        table.header.emplace_back("n_realizations", std::to_string(*file.n_realizations));
+      if (file.fnl) table.header.emplace_back("measurement_fnl", short_number(*file.fnl));
+      table.header.emplace_back("measurement_redshift", short_number(file.redshift));
+      table.header.emplace_back("note", "k1 k2 k3 are the effective sides k1_eff k2_eff k3_eff of each row");
+    } else {
+      table.columns = {{"k1", {}}, {"k2", {}}, {"k3", {}}};
+      for (Column& c : prediction_columns()) table.columns.push_back(std::move(c));
+      for (const TriangleSides& t : tri) {
+        table.columns[0].values.push_back(t.k1);
+        table.columns[1].values.push_back(t.k2);
+        table.columns[2].values.push_back(t.k3);
+        add_prediction(table.columns, 3, model.evaluate(t));
+      }
+      table.header = describe_model(power, z);
+      table.header.emplace_back("fnl", short_number(fnl));
+      table.header.emplace_back("template", to_string(params.primordial));
+      table.header.emplace_back("triangles", params.triangles);
     }
-    table.header = describe_model(power, z);
-    table.header.emplace_back("fnl", short_number(fnl));
-    table.header.emplace_back("template", to_string(params.primordial));
-    table.header.emplace_back("triangles", params.triangles);
-  }
-  table.header.emplace_back("units",
-                            "k in h/Mpc, B in (Mpc/h)^6; B_sc01 is for Gaussian initial conditions; "
-                            "B_tree_nowiggle = B0 + B112 with the no-wiggle linear spectrum");
-  write_table(params, table);
+    table.header.emplace_back("units",
+                              "k in h/Mpc, B in (Mpc/h)^6; B_sc01 is for Gaussian initial conditions; "
+                              "B_tree_nowiggle = B0 + B112 with the no-wiggle linear spectrum");
+    if (params.one_loop) {
+      add_loop_columns(table, loop);
+      add_loop_header(params, table, k_ir, k_ir_source);
+    }
+    write_table(params, table);
+  });
 }
 
 }  // namespace
@@ -329,13 +449,14 @@ void run_theory(const TheoryParams& params, MPI_Comm comm) {
     run_power(params, comm);
     return;
   }
+  if (params.action == TheoryAction::bispectrum) {
+    run_bispectrum(params, comm);
+    return;
+  }
   // Rank 0 does the (sub-second) tree-level work; collective_try turns its failure into everyone's.
   collective_try(comm, [&] {
     if (rank != 0) return;
-    if (params.action == TheoryAction::summary)
-      run_summary(params);
-    else
-      run_bispectrum(params);
+    run_summary(params);
   });
 }
 

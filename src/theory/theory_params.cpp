@@ -42,9 +42,15 @@ bool TheoryParams::hdf5_output() const {
 }
 
 void TheoryParams::validate() const {
-  if (one_loop && action == TheoryAction::bispectrum)
-    throw Error("--one-loop",
-                "the one-loop bispectrum is not implemented yet (issue 7); `theory power --one-loop` works");
+  if (kir && !one_loop) throw Error("--kir", "needs --one-loop");
+  if (kir && !(std::isfinite(*kir) && *kir >= 1e-5 && *kir <= 1))
+    throw Error("--kir", "must be in [1e-5, 1] h/Mpc");
+  if (one_loop && action == TheoryAction::bispectrum) {
+    if (primordial != PrimordialTemplate::local)
+      throw Error("--one-loop",
+                  "the one-loop bispectrum needs --template local (its trispectrum, paper eq. Tlc)");
+    if (!kir && from.empty()) throw Error("--kir", "is required with --one-loop --triangles");
+  }
   if (fnl && !std::isfinite(*fnl)) throw Error("--fnl", "must be finite");
   if (loop_resolution < 1 || loop_resolution > 64) throw Error("--loop-resolution", "must be in [1, 64]");
   if (z && !(std::isfinite(*z) && *z > -1)) throw Error("--z", "must be > -1");

@@ -58,6 +58,7 @@ EffectiveTriangles read_effective_triangles(const std::string& path) {
   t.kind = h5::has_attribute(root, "n_realizations") ? "combined" : "measurement";
   if (t.kind == "combined") t.n_realizations = h5::read_attribute_integer(root, "n_realizations", "", path);
   t.redshift = h5::read_attribute_double(root, "redshift", "", path);
+  if (h5::has_attribute(root, "box_size")) t.box_size = h5::read_attribute_double(root, "box_size", "", path);
   if (h5::has_attribute(root, "fnl")) t.fnl = h5::read_attribute_double(root, "fnl", "", path);
   if (!h5::is_group(root, "bispectrum"))
     throw Error(path, "no group bispectrum: not a `bispec measure` or `bispec combine` file");

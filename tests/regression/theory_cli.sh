@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# End-to-end `bispec theory` (SPEC §11, issue 5): summary, power (tree level and --one-loop) and
+# End-to-end `bispec theory` (SPEC §11, issues 5 and 7): summary, power (tree level and --one-loop) and
 # bispectrum (from a triangle table and from a measurement file, text and HDF5 output, primordial
-# templates) as a plain process and at 2 ranks, checking the `name: value` lines, the column headers,
+# templates, --one-loop with its columns, B_1loop = B_tree + the nine terms, the default --kir from the
+# box, the same table at 1 and 2 ranks) as a plain process and at 2 ranks, checking the `name: value` lines, the column headers,
 # row and column counts, log spacing, σ8 of the default cosmology, P_1loop = P_lin + P22 + P13 + P12,
 # the same one-loop table at 1 and 2 ranks, its run time; and that bad invocations fail with one
 # `bispec:` line and leave the directory unchanged.
@@ -107,6 +108,44 @@ for launch in plain 2; do
     fail "[$launch] bispectrum --triangles: exit status $?"; cat "$work/logs/stderr"
   fi
 
+  # one-loop bispectrum from a triangle table: columns, B_1loop = B_tree + the nine terms, fNL terms
+  rm -f bl.txt
+  start=$(date +%s.%N)
+  if run "$launch" theory bispectrum --triangles tri.txt --z 0 --fnl 100 --one-loop --kir 0.004 --output bl.txt; then
+    seconds=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
+    if ! grep -qx '# columns: k1 k2 k3 B0 B112 B_tree B_sc01 B_tree_nowiggle B222 B123I B123II B114 B112II B122I B122II B113I B113II B_1loop Q_tree Q_1loop' bl.txt; then
+      fail "[$launch] bispectrum --one-loop: column header"
+    elif [ "$(data_rows bl.txt)" -ne 4 ] || [ "$(field_counts bl.txt)" != "20 " ]; then
+      fail "[$launch] bispectrum --one-loop: $(data_rows bl.txt) rows, field counts $(field_counts bl.txt), expected 4 x 20"
+    elif ! grep -v '^#' bl.txt | awk '{ s = $6; for (i = 9; i <= 17; ++i) s += $i; if ((s - $18) ^ 2 > (1e-8 * $18) ^ 2) bad = 1
+             if (!($9 > 0 && $11 < 0 && $12 < 0 && $13 > 0)) bad = 1 } END { exit bad }'; then
+      fail "[$launch] bispectrum --one-loop: B_1loop != B_tree + the nine terms, or signs of B222, B123II, B114, B112II"
+    elif ! grep -qx '# kir: 0.004' bl.txt || ! head -1 bl.txt | grep -q '(one loop)'; then
+      fail "[$launch] bispectrum --one-loop: kir or level not recorded"
+    else
+      pass "[$launch] bispectrum --one-loop ($seconds s for 4 triangles)"
+    fi
+  else
+    fail "[$launch] bispectrum --one-loop: exit status $?"; cat "$work/logs/stderr"
+  fi
+  cp bl.txt "bl_$launch.txt"
+
+  # one-loop bispectrum at the effective triangles of a measurement: --kir defaults to 2 pi / box (200)
+  rm -f bfl.h5
+  if run "$launch" theory bispectrum --from meas.h5 --one-loop --output bfl.txt --overwrite; then
+    if ! grep -qx '# kir: 0.031415927' bfl.txt; then
+      fail "[$launch] bispectrum --from --one-loop: kir is not 2 pi / box_size"
+    elif [ "$(data_rows bfl.txt)" -ne "$measured_rows" ] || [ "$(field_counts bfl.txt)" != "23 " ]; then
+      fail "[$launch] bispectrum --from --one-loop: $(data_rows bfl.txt) rows, field counts $(field_counts bfl.txt), expected $measured_rows x 23"
+    elif ! grep -q 'one loop, .* triangles on rank 0' "$work/logs/stderr"; then
+      fail "[$launch] bispectrum --from --one-loop: no progress line on stderr"
+    else
+      pass "[$launch] bispectrum --from --one-loop ($measured_rows rows)"
+    fi
+  else
+    fail "[$launch] bispectrum --from --one-loop: exit status $?"; cat "$work/logs/stderr"
+  fi
+
   # bispectrum at the effective triangles of a measurement
   rm -f bf.txt
   if run "$launch" theory bispectrum --from meas.h5 --output bf.txt; then
@@ -134,6 +173,13 @@ if cmp -s <(grep -v '^#' p1_plain.txt) <(grep -v '^#' p1_2.txt); then
   pass "power --one-loop: same table at 1 and 2 ranks"
 else
   fail "power --one-loop: the tables at 1 and 2 ranks differ"
+fi
+
+# The one-loop bispectrum is the same computed by 1 and 2 ranks (each triangle by one rank alone).
+if cmp -s <(grep -v '^#' bl_plain.txt) <(grep -v '^#' bl_2.txt); then
+  pass "bispectrum --one-loop: same table at 1 and 2 ranks"
+else
+  fail "bispectrum --one-loop: the tables at 1 and 2 ranks differ"
 fi
 
 # HDF5 output (SPEC §11 T.h5): an HDF5 file (signature \x89HDF) for *.h5, text otherwise.
@@ -209,8 +255,12 @@ fi
 printf 'previous table, must survive\n' > existing.txt
 printf 'previous HDF5 file, must survive\n' > existing.h5
 printf '0.1 0.1 0.1\n0.1 0.1 0.5\n' > open.txt
+printf '20 20 20\n' > big.txt
 for launch in plain 2; do
-  check_command "$launch" "one-loop bispectrum" "issue 7" theory bispectrum --triangles tri.txt --z 0 --one-loop --output new.txt
+  check_command "$launch" "one-loop bispectrum without --kir" "--kir" theory bispectrum --triangles tri.txt --z 0 --one-loop --output new.txt
+  check_command "$launch" "--kir without --one-loop" "--kir" theory bispectrum --triangles tri.txt --z 0 --kir 0.004 --output new.txt
+  check_command "$launch" "one loop with a non-local template" "--one-loop" theory bispectrum --triangles tri.txt --z 0 --one-loop --kir 0.004 --template equilateral --output new.txt
+  check_command "$launch" "one loop beyond its k range" "outside" theory bispectrum --triangles big.txt --z 0 --one-loop --kir 0.004 --output new.txt
   check_command "$launch" "one loop below its k range" "--kmin" theory power --z 0 --kmin 1e-6 --kmax 1 --nk 4 --one-loop --output new.txt
   check_command "$launch" "unknown template" "folded" theory bispectrum --triangles tri.txt --z 0 --template folded --output new.txt
   check_command "$launch" "existing HDF5 output" "existing.h5" theory power --z 0 --kmin 0.01 --kmax 1 --nk 4 --one-loop --output existing.h5

@@ -22,7 +22,9 @@ struct TheoryParams {
   // Default 0; with --from, the file's `fnl` attribute when it has one.
   std::optional<double> fnl;
   PrimordialTemplate primordial = PrimordialTemplate::local;  // --template: the shape of B0
-  bool one_loop = false;    // power: P22 P13 P12 (one_loop_power.hpp); bispectrum: refused (issue 7)
+  bool one_loop = false;  // power: P22 P13 P12 (one_loop_power.hpp); bispectrum: one_loop_bispectrum.hpp
+  // bispectrum --one-loop: the infrared cutoff of B112^II (h/Mpc); default 2π/box_size of --from.
+  std::optional<double> kir;
   int loop_resolution = 1;  // quadrature panels multiplier of the one-loop integrals
 
   // power

@@ -21,6 +21,7 @@ struct EffectiveTriangles {
   double redshift = 0;                         // root attribute `redshift`
   std::optional<double> fnl;                   // root attribute `fnl`, when present
   std::optional<long long> n_realizations;     // combined files only
+  std::optional<double> box_size;              // root attribute `box_size` (Mpc/h), when present
   std::size_t size() const { return i1.size(); }
 };
 // Throws bispec::Error naming the file for anything missing or inconsistent.
