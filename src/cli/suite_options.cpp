@@ -63,6 +63,8 @@ const OptionTable<SuiteParams>& suite_options() {
            [](SuiteParams& p, const std::string& v) { p.keep_snapshots = parse_bool(v); }},
           {"mesh-out", "yes|no", "also write every member's linear delta_L(x, z) mesh (default no)",
            [](SuiteParams& p, const std::string& v) { p.mesh_out = parse_bool(v); }},
+          {"one-loop", "yes|no", "one-loop bispectrum in the theory tables (default yes; ~60 ms per triangle)",
+           [](SuiteParams& p, const std::string& v) { p.one_loop = parse_bool(v); }},
           {"threads", "T", "threads per rank (default 0: the cores the rank may use)",
            [](SuiteParams& p, const std::string& v) { p.threads = parse_int(v); }},
           {"cache-dir", "DIR", "triangle-count cache (default DIR/cache of the results tree)",

@@ -187,6 +187,7 @@ void combine_all(const SuiteParams& params, const Log& log, MPI_Comm comm) {
     theory.from = combine.output;
     theory.cosmology = params.cosmology;
     theory.transfer = params.transfer;
+    theory.one_loop = params.one_loop;  // the infrared cutoff of B112II defaults to the box's k_f
     theory.output = params.output_dir + "/combined/z" + redshift_label(z) + ".theory.txt";
     theory.overwrite = true;
     run_theory(validated(theory), comm);
@@ -195,6 +196,7 @@ void combine_all(const SuiteParams& params, const Log& log, MPI_Comm comm) {
     TheoryParams power = theory;
     power.action = TheoryAction::power;
     power.from.clear();
+    power.kir.reset();
     power.z = z;
     power.fnl = params.fnl;
     power.one_loop = true;
@@ -223,8 +225,8 @@ std::string results_tree_readme(const SuiteParams& params) {
   out << "combined/zZ.h5               members combined (`bispec combine`, SPEC §9): means and errors on the\n"
       << "                             mean of B_G, B_NG, Q_G, ratio, diff, even, and the same for P\n"
       << "combined/zZ.<set>.txt        the shape sets: equilateral, isosceles, squeezed, generic1, generic2\n"
-      << "combined/zZ.theory.txt       `bispec theory bispectrum --from combined/zZ.h5`: B0, B112, B_tree, SC01\n"
-      << "                             at each row's effective triangle\n"
+      << "combined/zZ.theory.txt       `bispec theory bispectrum --from combined/zZ.h5 [--one-loop]`: B0, B112,\n"
+      << "                             B_tree, SC01 (and the nine one-loop terms) at each row's effective triangle\n"
       << "combined/zZ.power_theory.txt `bispec theory power --one-loop --fnl F`: P_lin, P22, P13, P12, P_1loop\n"
       << "plots/                       figures from `python3 scripts/plot_suite.py " << params.output_dir << "`\n";
   return out.str();

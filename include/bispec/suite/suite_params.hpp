@@ -39,6 +39,7 @@ struct SuiteParams {
   double kmax = 0;                   // h/Mpc; 0: the measure default (largest edge <= N k_f / 3)
   bool keep_snapshots = false;       // also write each member's snapshot at every z
   bool mesh_out = false;             // also write each member's linear δ_L(x, z) mesh
+  bool one_loop = true;              // one-loop B (nine terms) in the theory tables beside the combined files
   int threads = 0;
   std::string cache_dir;             // triangle counts; empty: OUTPUT_DIR/cache
   CosmologyParams cosmology;
