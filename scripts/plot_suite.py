@@ -599,10 +599,12 @@ def parse_pair(text):
 
 def compute_theory(zd, bispec, directory, quiet):
     """Runs `bispec theory` for a redshift whose tables are missing or have another fNL."""
-    os.makedirs(directory, exist_ok=True)
-    log = os.path.join(directory, f"z{zd.tag}.theory.log")
     needs_b = zd.theory_b is None or header_float(zd.theory_b[0], "fnl") not in (None, zd.fnl)
     needs_p = zd.theory_p is None or header_float(zd.theory_p[0], "fnl") not in (None, zd.fnl)
+    if not (needs_b or needs_p):
+        return
+    os.makedirs(directory, exist_ok=True)
+    log = os.path.join(directory, f"z{zd.tag}.theory.log")
     with open(log, "w") as out:
         if needs_b:
             target = os.path.join(directory, f"z{zd.tag}.theory.txt")
