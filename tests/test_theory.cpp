@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -146,6 +147,45 @@ TEST(Transfer, TableIsNormalisedAndInterpolated) {
   EXPECT_THROW(TabulatedTransfer{two}, Error);
   std::remove(two.c_str());
   std::remove(camb.c_str());
+}
+
+// A P(k) table made from the default model gives back its T and A_φ (SPEC §8: P = M² P_φ), and so
+// its σ8; a table that is not positive, or does not start on the plateau, is refused.
+TEST(Transfer, PowerTableGivesBackTheModelItWasMadeFrom) {
+  const CosmologyParams params;
+  const LinearPower model(params);
+  const std::string path = temporary_path("power_table");
+  {
+    std::ofstream out(path);
+    out << "# k/h P(k, z = 0)\n";
+    for (double lnk = std::log(1e-4); lnk < std::log(20.0); lnk += 0.05) {
+      const double k = std::exp(lnk);
+      out.precision(12);
+      out << k << " " << model.linear(k, 0.0) << "\n";
+    }
+  }
+  PowerTableModel table = read_power_table(path, params);
+  // Normalised at the first row, k = 1e-4 h/Mpc, where EH98's T is 0.99989: A_φ and T are off by that
+  // much, their product (and so P and σ8) is not.
+  EXPECT_NEAR(table.A_phi / params.A_phi, 1.0, 5e-4);
+  for (double k = 1.3e-4; k < 15; k *= 1.7) EXPECT_NEAR((*table.transfer)(k) / model.transfer()(k), 1.0, 3e-4);
+  CosmologyParams from_table = params;
+  from_table.A_phi = table.A_phi;
+  const LinearPower rebuilt(from_table, std::move(table.transfer),
+                            std::make_shared<EisensteinHuNoWiggleTransfer>(params));
+  EXPECT_NEAR(rebuilt.sigma8(0.0) / model.sigma8(0.0), 1.0, 2e-5);
+  EXPECT_NEAR(rebuilt.linear(0.1, 1.0) / model.linear(0.1, 1.0), 1.0, 3e-4);
+  {
+    std::ofstream bad(path);
+    bad << "1e-4 100\n2e-4 0\n3e-4 100\n4e-4 100\n";
+  }
+  EXPECT_THROW(read_power_table(path, params), Error);
+  {
+    std::ofstream bad(path);
+    bad << "1e-4 100 3\n";
+  }
+  EXPECT_THROW(read_power_table(path, params), Error);
+  std::remove(path.c_str());
 }
 
 TEST(LinearPower, PrimordialAndPoissonFactors) {

@@ -15,6 +15,8 @@ using namespace cli;
 const OptionTable<TheoryParams> kTheoryCommonOptions = {
     {"z", "Z", "redshift (required; with --from the default is the measurement's redshift)",
      [](TheoryParams& p, const std::string& v) { p.z = parse_double(v); }},
+    {"power-table", "PK.txt", "linear P(k) at z = 0 (k/h P) instead of --transfer: T and A_phi from it",
+     [](TheoryParams& p, const std::string& v) { p.power_table = v; }},
     {"transfer", "eh98|eh98-nowiggle|FILE", "transfer function, or a CAMB transfer file (default eh98)",
      [](TheoryParams& p, const std::string& v) { p.transfer = v; }},
     {"h", "H", "H0 / (100 km/s/Mpc) (default 0.7)",

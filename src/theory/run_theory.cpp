@@ -46,6 +46,14 @@ std::string short_number(double value) {
 // The spectrum with wiggles from --transfer; the no-wiggle one is always EH98's (SPEC §11 uses it for
 // SC01's slope and for k_nl), and equals the first with --transfer eh98-nowiggle.
 LinearPower make_power(const TheoryParams& params) {
+  if (!params.power_table.empty()) {
+    // The table fixes T and A_φ (SPEC §8 P = M² P_φ); the no-wiggle shape keeps the table's A_φ.
+    PowerTableModel table = read_power_table(params.power_table, params.cosmology);
+    CosmologyParams cosmology = params.cosmology;
+    cosmology.A_phi = table.A_phi;
+    return LinearPower(cosmology, std::move(table.transfer),
+                       std::make_shared<EisensteinHuNoWiggleTransfer>(cosmology));
+  }
   std::shared_ptr<const TransferFunction> transfer = make_transfer(params.transfer, params.cosmology);
   return LinearPower(params.cosmology, std::move(transfer),
                      std::make_shared<EisensteinHuNoWiggleTransfer>(params.cosmology));

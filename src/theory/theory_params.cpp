@@ -69,6 +69,10 @@ void TheoryParams::validate() const {
     if (one_loop && *kmin < 1e-5) throw Error("--kmin", "must be >= 1e-5 h/Mpc with --one-loop");
     if (one_loop && *kmax > 10) throw Error("--kmax", "must be <= 10 h/Mpc with --one-loop");
   }
+  if (!power_table.empty() && transfer != "eh98")
+    throw Error("--power-table", "replaces --transfer: give one of them");
+  if (!power_table.empty() && cosmology.sigma8)
+    throw Error("--power-table", "fixes the amplitude: --sigma8 cannot be given with it");
   if (action == TheoryAction::bispectrum) {
     if (triangles.empty() == from.empty())
       throw Error("--triangles", "give exactly one of --triangles TRI.txt and --from MEAS.h5");
@@ -76,7 +80,7 @@ void TheoryParams::validate() const {
   if (action != TheoryAction::summary) {
     if (output.empty()) throw Error("--output", "is required");
     const std::filesystem::path path(output);
-    for (const std::string& input : {from, triangles, transfer})
+    for (const std::string& input : {from, triangles, transfer, power_table})
       if (!input.empty() && same_file(output, input))
         throw Error(output, "is also an input of this run; choose another --output");
     const auto folder = path.parent_path();

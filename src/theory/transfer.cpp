@@ -110,12 +110,17 @@ double EisensteinHuNoWiggleTransfer::operator()(double k_hmpc) const {
   return L0 / (L0 + C0 * q * q);
 }
 
-TabulatedTransfer::TabulatedTransfer(const std::string& path) : path_(path) {
-  if (std::filesystem::is_directory(path)) throw Error(path, "is a directory, not a transfer file");
+namespace {
+
+// Rows of a whitespace table with '#' comments; every row has the first row's column count, which
+// must be allowed by `columns_ok` (its message names what is expected). Errors name PATH:LINE.
+std::vector<std::vector<double>> read_rows(const std::string& path, const char* what,
+                                           bool (*columns_ok)(std::size_t), const char* expected) {
+  if (std::filesystem::is_directory(path)) throw Error(path, std::string("is a directory, not a ") + what);
   std::ifstream in(path);
-  if (!in) throw Error(path, std::string("cannot read transfer file: ") + std::strerror(errno));
+  if (!in) throw Error(path, std::string("cannot read ") + what + ": " + std::strerror(errno));
+  std::vector<std::vector<double>> rows;
   std::string line;
-  std::size_t columns = 0;
   for (int number = 1; std::getline(in, line); ++number) {
     const auto hash = line.find('#');
     if (hash != std::string::npos) line.erase(hash);
@@ -126,27 +131,52 @@ TabulatedTransfer::TabulatedTransfer(const std::string& path) : path_(path) {
       char* end = nullptr;
       const double value = std::strtod(field.c_str(), &end);
       if (end == field.c_str() || *end != '\0' || !std::isfinite(value))
-        throw Error(path + ":" + std::to_string(number), "'" + field + "' is not a number");
+        throw Error(path + ":" + std::to_string(number), "'" + field + "' is not a finite number");
       row.push_back(value);
     }
     if (row.empty()) continue;
-    if (columns == 0) {
-      columns = row.size();
-      if (columns != 2 && columns < 7)
-        throw Error(
-            path + ":" + std::to_string(number),
-            "expected 2 columns (k/h T) or the CAMB layout (7 or more, total matter in the 7th), got " +
-                std::to_string(columns));
-    } else if (row.size() != columns) {
+    if (rows.empty() && !columns_ok(row.size()))
       throw Error(path + ":" + std::to_string(number),
-                  "has " + std::to_string(row.size()) + " columns, the first row " + std::to_string(columns));
-    }
-    const double k = row[0], T = row[columns == 2 ? 1 : 6];
-    if (!(k > 0) || !(T > 0)) throw Error(path + ":" + std::to_string(number), "k and T must be > 0");
-    if (!ln_k_.empty() && !(std::log(k) > ln_k_.back()))
+                  std::string("expected ") + expected + ", got " + std::to_string(row.size()) + " columns");
+    if (!rows.empty() && row.size() != rows.front().size())
+      throw Error(path + ":" + std::to_string(number), "has " + std::to_string(row.size()) +
+                                                           " columns, the first row " +
+                                                           std::to_string(rows.front().size()));
+    const double k = row[0];
+    if (!(k > 0)) throw Error(path + ":" + std::to_string(number), "k must be > 0");
+    if (!rows.empty() && !(k > rows.back()[0]))
       throw Error(path + ":" + std::to_string(number), "k must increase from row to row");
-    ln_k_.push_back(std::log(k));
-    ln_T_.push_back(std::log(T));
+    rows.push_back(std::move(row));
+  }
+  if (in.bad()) throw Error(path, std::string("cannot read ") + what + ": " + std::strerror(errno));
+  return rows;
+}
+
+}  // namespace
+
+TabulatedTransfer::TabulatedTransfer(const std::string& path) : path_(path) {
+  const auto rows = read_rows(
+      path, "transfer file", [](std::size_t n) { return n == 2 || n >= 7; },
+      "2 columns (k/h T) or the CAMB layout (7 or more, total matter in the 7th)");
+  std::vector<double> k, T;
+  for (const auto& row : rows) {
+    k.push_back(row[0]);
+    T.push_back(row[row.size() == 2 ? 1 : 6]);
+  }
+  fit(k, T);
+}
+
+TabulatedTransfer::TabulatedTransfer(std::string name, const std::vector<double>& k, const std::vector<double>& T)
+    : path_(std::move(name)) {
+  fit(k, T);
+}
+
+void TabulatedTransfer::fit(const std::vector<double>& k, const std::vector<double>& T) {
+  const std::string& path = path_;
+  for (std::size_t i = 0; i < k.size(); ++i) {
+    if (!(T[i] > 0)) throw Error(path, "T must be > 0 (row " + std::to_string(i + 1) + ")");
+    ln_k_.push_back(std::log(k[i]));
+    ln_T_.push_back(std::log(T[i]));
   }
   if (ln_k_.size() < 4) throw Error(path, "needs at least 4 rows of k T");
   // T(k → 0) = 1 (SPEC §8) needs a first row on the plateau, far below k_eq ~ 0.01 h/Mpc.
@@ -192,6 +222,28 @@ double TabulatedTransfer::operator()(double k_hmpc) const {
                    ((a * a * a - a) * second_derivative_[lo] + (b * b * b - b) * second_derivative_[hi]) *
                        width * width / 6.0;
   return std::exp(y);
+}
+
+PowerTableModel read_power_table(const std::string& path, const CosmologyParams& cosmology) {
+  const auto rows =
+      read_rows(path, "power-spectrum table", [](std::size_t n) { return n == 2; }, "2 columns (k/h P)");
+  // P = M² P_φ with M = (2/3) k² T D(0)/(Ωm H0²) and P_φ = 2π² A_φ (k/k0)^{ns−1}/k³ (SPEC §8): the
+  // table's T √A_φ = √(P / (M₁² P_φ₁)) for T = 1, A_φ = 1.
+  const double growth = Background(cosmology).growth_factor(0.0);
+  constexpr double two_pi_sq = 2.0 * 3.141592653589793 * 3.141592653589793;
+  std::vector<double> k, scaled_T;
+  for (const auto& row : rows) {
+    if (!(row[1] > 0)) throw Error(path, "P must be > 0 (at k = " + std::to_string(row[0]) + ")");
+    const double m1 = 2.0 / 3.0 * row[0] * row[0] * growth / (cosmology.omega_m * kHubbleOverC * kHubbleOverC);
+    const double p_phi1 = two_pi_sq * std::pow(row[0] / cosmology.k0_hmpc(), cosmology.ns - 1.0) /
+                          (row[0] * row[0] * row[0]);
+    k.push_back(row[0]);
+    scaled_T.push_back(std::sqrt(row[1] / (m1 * m1 * p_phi1)));
+  }
+  PowerTableModel model;
+  if (!scaled_T.empty()) model.A_phi = scaled_T.front() * scaled_T.front();
+  model.transfer = std::make_unique<TabulatedTransfer>(path, k, scaled_T);  // normalised by its first row
+  return model;
 }
 
 std::unique_ptr<TransferFunction> make_transfer(const std::string& name, const CosmologyParams& params) {

@@ -19,6 +19,7 @@ struct TheoryParams {
   std::optional<double> z;  // required, except with --from (default: the measurement's redshift)
   CosmologyParams cosmology;
   std::string transfer = "eh98";  // eh98 | eh98-nowiggle | FILE (CAMB transfer table)
+  std::string power_table;        // a linear P(k) table at z = 0 instead: T and A_phi from it
   // Default 0; with --from, the file's `fnl` attribute when it has one.
   std::optional<double> fnl;
   PrimordialTemplate primordial = PrimordialTemplate::local;  // --template: the shape of B0

@@ -50,13 +50,28 @@ class EisensteinHuNoWiggleTransfer final : public TransferFunction {
 class TabulatedTransfer final : public TransferFunction {
  public:
   explicit TabulatedTransfer(const std::string& path);
+  // The same from rows already read (k increasing, T > 0, the first k <= 1e-3 h/Mpc); `name` labels it
+  // and names the source in errors.
+  TabulatedTransfer(std::string name, const std::vector<double>& k, const std::vector<double>& T);
   double operator()(double k_hmpc) const override;
   std::string name() const override { return path_; }
 
  private:
+  void fit(const std::vector<double>& k, const std::vector<double>& T);
+
   std::string path_;
   std::vector<double> ln_k_, ln_T_, second_derivative_;
 };
+
+// A linear P(k) table at z = 0 (whitespace `k/h P` in h/Mpc and (Mpc/h)³, '#' comments) read as the
+// paper's model P = M² P_φ (SPEC §8): T(k) = √(P / (M₁² P_φ₁)) with M₁, P_φ₁ the factors for T = 1 and
+// A_φ = 1, normalised at the first row (k <= 1e-3 h/Mpc) so that T(k → 0) = 1, and A_φ the square of
+// that normalisation. `cosmology` gives h, Ωm, ns and k0 (its A_phi is ignored).
+struct PowerTableModel {
+  std::unique_ptr<TransferFunction> transfer;
+  double A_phi = 0;
+};
+PowerTableModel read_power_table(const std::string& path, const CosmologyParams& cosmology);
 
 // "eh98", "eh98-nowiggle", or else the path of a CAMB transfer file (an unreadable path's error
 // lists the two built-in names).
