@@ -12,30 +12,16 @@ using namespace cli;
 
 // `bispec theory` (SPEC §11): options shared by every action, then each action's own, so that an
 // option an action does not use is an unknown option there.
-const OptionTable<TheoryParams> kTheoryCommonOptions = {
+const OptionTable<TheoryParams> kTheoryCommonOptions = joined<TheoryParams>({
     {"z", "Z", "redshift (required; with --from the default is the measurement's redshift)",
      [](TheoryParams& p, const std::string& v) { p.z = parse_double(v); }},
     {"power-table", "PK.txt", "linear P(k) at z = 0 (k/h P) instead of --transfer: T and A_phi from it",
      [](TheoryParams& p, const std::string& v) { p.power_table = v; }},
     {"transfer", "eh98|eh98-nowiggle|FILE", "transfer function, or a CAMB transfer file (default eh98)",
      [](TheoryParams& p, const std::string& v) { p.transfer = v; }},
-    {"h", "H", "H0 / (100 km/s/Mpc) (default 0.7)",
-     [](TheoryParams& p, const std::string& v) { p.cosmology.h = parse_double(v); }},
-    {"omega-m", "OM", "matter density today, flat LCDM (default 0.279)",
-     [](TheoryParams& p, const std::string& v) { p.cosmology.omega_m = parse_double(v); }},
-    {"omega-b", "OB", "baryon density today (default 0.0462)",
-     [](TheoryParams& p, const std::string& v) { p.cosmology.omega_b = parse_double(v); }},
-    {"ns", "NS", "primordial spectral index (default 0.96)",
-     [](TheoryParams& p, const std::string& v) { p.cosmology.ns = parse_double(v); }},
-    {"A-phi", "A", "Delta^2_phi at k0 = 0.02/Mpc (default 7.96e-10)",
-     [](TheoryParams& p, const std::string& v) { p.cosmology.A_phi = parse_double(v); }},
-    {"sigma8", "S8", "normalise to this sigma8(z=0) instead of --A-phi",
-     [](TheoryParams& p, const std::string& v) { p.cosmology.sigma8 = parse_double(v); }},
-    {"T-cmb", "K", "CMB temperature for EH98 (default 2.7255)",
-     [](TheoryParams& p, const std::string& v) { p.cosmology.T_cmb = parse_double(v); }},
     {"config", "FILE.ini", "read options from an INI file ([theory] section) first; flags override it",
      [](TheoryParams& p, const std::string& v) { p.config_file = v; }},
-};
+}, cosmology_options<TheoryParams>());
 
 const OptionTable<TheoryParams> kTheoryOutputOptions = {
     {"fnl", "F", "fNL of the initial conditions (default 0; bispectrum --from: the file's fnl)",
