@@ -1,9 +1,8 @@
 #include "bispec/estimate/bispectrum.hpp"
 
-#include <fftw3.h>
-
 #include <cmath>
 
+#include "bispec/fft/fft_wisdom.hpp"
 #include "bispec/shells/shell_fields.hpp"
 #include "bispec/triangles/shell_groups.hpp"
 
@@ -15,7 +14,8 @@ std::vector<double> mode_sums_in(const SlabField<double>& delta, const Binning& 
                                  const std::vector<Triangle>& triangles, int group_size, MPI_Comm comm) {
   const SlabLayout& layout = delta.layout();
   SlabField<T> plan_buffer(layout);
-  const SlabFft<T> fft(plan_buffer, comm, FFTW_ESTIMATE);
+  // Planned before any field exists: FFTW_MEASURE (large grids) overwrites the plan buffer.
+  const SlabFft<T> fft = make_shell_fft(plan_buffer, comm);
   ShellFieldCache<T> cache(layout, fft, shells, &delta);
   const int nb = binning.n_bispec;
   const std::vector<GroupPass> passes = group_passes(triangles, nb, group_size > 0 ? group_size : nb);

@@ -50,10 +50,17 @@ struct Fftw<float> {
 }  // namespace
 
 template <class T>
-SlabFft<T>::SlabFft(SlabField<T>& example, MPI_Comm comm, unsigned fftw_flags) : layout_(example.layout()) {
-  auto f = Fftw<T>::r2c(layout_, example.real(), comm, fftw_flags);
-  auto b = Fftw<T>::c2r(layout_, example.real(), comm, fftw_flags);
-  if (!f || !b) throw Error("fft", "FFTW could not plan the transform");
+SlabFft<T>::SlabFft(SlabField<T>& example, MPI_Comm comm, unsigned fftw_flags, FftDirections directions)
+    : layout_(example.layout()) {
+  using plan = typename Fftw<T>::plan;
+  const bool both = directions == FftDirections::Both;
+  const plan f = both ? Fftw<T>::r2c(layout_, example.real(), comm, fftw_flags) : nullptr;
+  const plan b = Fftw<T>::c2r(layout_, example.real(), comm, fftw_flags);
+  if ((both && !f) || !b) {
+    if (f) Fftw<T>::destroy(f);
+    if (b) Fftw<T>::destroy(b);
+    throw Error("fft", "FFTW could not plan the transform");
+  }
   forward_plan_ = reinterpret_cast<void*>(f);
   inverse_plan_ = reinterpret_cast<void*>(b);
 }
@@ -73,6 +80,7 @@ SlabFft<T>::~SlabFft() {
 
 template <class T>
 void SlabFft<T>::forward(SlabField<T>& field) const {
+  if (!forward_plan_) throw Error("fft", "this transform was planned for inverse transforms only");
   Fftw<T>::exec_r2c(reinterpret_cast<typename Fftw<T>::plan>(forward_plan_), field.real());
 }
 

@@ -12,6 +12,7 @@
 #include "bispec/estimate/bispectrum.hpp"
 #include "bispec/estimate/power_spectrum.hpp"
 #include "bispec/estimate/triangle_geometry.hpp"
+#include "bispec/fft/fft_wisdom.hpp"
 #include "bispec/io/atomic_output.hpp"
 #include "bispec/io/geometry_cache.hpp"
 #include "bispec/io/input_format.hpp"
@@ -199,6 +200,7 @@ Measurement estimate(Source source, Measurement m, const MeasureParams& params, 
 
   const std::vector<Triangle> triangles = make_triangles(binning, params.open_triangles);
   const std::string cache_dir = resolve_cache_dir(params.cache_dir);
+  set_fft_wisdom_dir(cache_dir, params.quiet);  // measured FFTW plans kept beside the triangle counts
   const std::string cache_file = cache_dir.empty() ? "" : geometry_cache_file(cache_dir, binning, triangles);
   ShellGroupPlan groups;
   {

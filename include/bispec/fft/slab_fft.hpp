@@ -12,18 +12,23 @@
 
 namespace bispec {
 
+// Which transforms a SlabFft plans: shell fields only need the inverse, and with FFTW_MEASURE a plan
+// costs seconds at 256^3.
+enum class FftDirections { Both, InverseOnly };
+
 template <class T>
 class SlabFft {
  public:
-  // Plans both directions on `example`'s buffer (its contents are destroyed if flags measure).
-  SlabFft(SlabField<T>& example, MPI_Comm comm, unsigned fftw_flags);
+  // Plans on `example`'s buffer (its contents are destroyed if flags measure).
+  SlabFft(SlabField<T>& example, MPI_Comm comm, unsigned fftw_flags,
+          FftDirections directions = FftDirections::Both);
   ~SlabFft();
   SlabFft(const SlabFft&) = delete;
   SlabFft& operator=(const SlabFft&) = delete;
   SlabFft(SlabFft&& other) noexcept;
   SlabFft& operator=(SlabFft&&) = delete;
 
-  void forward(SlabField<T>& field) const;  // real -> modes, in place
+  void forward(SlabField<T>& field) const;  // real -> modes, in place (throws if not planned)
   void inverse(SlabField<T>& field) const;  // modes -> real, in place
 
  private:

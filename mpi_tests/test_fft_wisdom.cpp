@@ -1,0 +1,166 @@
+// Measured shell-FFT plans with FFTW wisdom on disk (issue 6): the wisdom is written on the first
+// plan and read on the next, plans made from it give the same transform, and a damaged wisdom file
+// is ignored with a note and replaced.
+#include <fftw3.h>
+#include <gtest/gtest.h>
+#include <mpi.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "bispec/core/error.hpp"
+#include "bispec/fft/fft_wisdom.hpp"
+#include "mpi_test_support.hpp"
+#include "test_fields.hpp"
+
+namespace bispec {
+namespace {
+
+constexpr int kN = 16;
+
+template <class T>
+void forget_wisdom() {
+  if constexpr (std::is_same_v<T, float>) fftwf_forget_wisdom();
+  else fftw_forget_wisdom();
+}
+
+template <class T>
+int import_wisdom_file(const std::string& file) {
+  if constexpr (std::is_same_v<T, float>) return fftwf_import_wisdom_from_filename(file.c_str());
+  else return fftw_import_wisdom_from_filename(file.c_str());
+}
+
+// Hermitian modes of a smooth random field, from an ESTIMATE forward transform.
+template <class T>
+SlabField<T> example_modes(const SlabLayout& l) {
+  SlabField<T> f(l);
+  f.fill_zero();
+  for (std::ptrdiff_t xl = 0; xl < l.local_n0; ++xl)
+    for (int y = 0; y < kN; ++y)
+      for (int z = 0; z < kN; ++z)
+        f.real()[(xl * kN + y) * l.nz_padded() + z] = static_cast<T>(
+            testing::quadratic_field_value(3, kN, static_cast<int>(l.local_0_start + xl), y, z, 0.3));
+  SlabFft<T> fft(f, MPI_COMM_WORLD, FFTW_ESTIMATE);
+  fft.forward(f);
+  return f;
+}
+
+// The real values (padding left out) of the inverse transform of `modes` with `fft`.
+template <class T>
+std::vector<T> inverse_of(const SlabFft<T>& fft, const SlabField<T>& modes) {
+  const SlabLayout& l = modes.layout();
+  SlabField<T> f(l);
+  std::memcpy(f.real(), modes.real(), modes.size() * sizeof(T));
+  fft.inverse(f);
+  std::vector<T> out;
+  for (std::ptrdiff_t row = 0; row < l.local_n0 * kN; ++row)
+    for (int z = 0; z < kN; ++z) out.push_back(f.real()[row * l.nz_padded() + z]);
+  return out;
+}
+
+template <class T>
+void expect_close(const std::vector<T>& a, const std::vector<T>& b, double tolerance) {
+  ASSERT_EQ(a.size(), b.size());
+  double scale = 0;
+  for (const T v : b) scale = std::max(scale, std::abs(static_cast<double>(v)));
+  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_NEAR(a[i], b[i], tolerance * scale) << "element " << i;
+}
+
+bool exists_on_root(const std::string& file) {
+  int exists = testing::rank_of(MPI_COMM_WORLD) == 0 ? static_cast<int>(::access(file.c_str(), R_OK) == 0) : 0;
+  MPI_Bcast(&exists, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  return exists != 0;
+}
+
+// Restores the default planning (no wisdom files) and removes the folder, also on failure.
+struct WisdomFolder {
+  std::string dir = testing::shared_temp_dir("bispec_wisdom", MPI_COMM_WORLD);
+  ~WisdomFolder() {
+    set_fft_planning(FftPlanning());
+    MPI_Barrier(MPI_COMM_WORLD);
+    if (testing::rank_of(MPI_COMM_WORLD) == 0 && !dir.empty()) std::filesystem::remove_all(dir);
+  }
+};
+
+template <class T>
+void round_trip(const char* precision, double tolerance) {
+  WisdomFolder folder;
+  ASSERT_FALSE(folder.dir.empty());
+  FftPlanning planning;
+  planning.wisdom_dir = folder.dir + "/cache/nested";  // created on demand
+  planning.measure_from = 0;                           // measure even this small grid
+  planning.quiet = true;
+  set_fft_planning(planning);
+  const SlabLayout layout = make_slab_layout(kN, MPI_COMM_WORLD);
+  const SlabField<T> modes = example_modes<T>(layout);
+  SlabField<T> scratch(layout);
+  const std::vector<T> reference = inverse_of(SlabFft<T>(scratch, MPI_COMM_WORLD, FFTW_ESTIMATE), modes);
+
+  forget_wisdom<T>();
+  const std::vector<T> measured = inverse_of(make_shell_fft<T>(scratch, MPI_COMM_WORLD), modes);
+  const std::string file = fft_wisdom_file(planning.wisdom_dir, precision, testing::size_of(MPI_COMM_WORLD));
+  ASSERT_TRUE(exists_on_root(file)) << file;
+  expect_close(measured, reference, tolerance);
+
+  // Planned again from the file alone: the same plan, so the very same values.
+  forget_wisdom<T>();
+  const std::vector<T> from_wisdom = inverse_of(make_shell_fft<T>(scratch, MPI_COMM_WORLD), modes);
+  EXPECT_EQ(from_wisdom, measured);
+  forget_wisdom<T>();
+}
+
+TEST(FftWisdom, PlansFromStoredWisdomGiveTheSameResultsDouble) { round_trip<double>("double", 1e-12); }
+TEST(FftWisdom, PlansFromStoredWisdomGiveTheSameResultsFloat) { round_trip<float>("float", 1e-5); }
+
+TEST(FftWisdom, DamagedWisdomFileIsIgnoredWithANoteAndReplaced) {
+  WisdomFolder folder;
+  ASSERT_FALSE(folder.dir.empty());
+  const bool root = testing::rank_of(MPI_COMM_WORLD) == 0;
+  FftPlanning planning;
+  planning.wisdom_dir = folder.dir;
+  planning.measure_from = 0;
+  set_fft_planning(planning);
+  const std::string file = fft_wisdom_file(folder.dir, "double", testing::size_of(MPI_COMM_WORLD));
+  if (root) std::ofstream(file) << "(fftw-3.3.10 fftw_wisdom #x0 not wisdom at all\n";
+  MPI_Barrier(MPI_COMM_WORLD);
+
+  const SlabLayout layout = make_slab_layout(kN, MPI_COMM_WORLD);
+  const SlabField<double> modes = example_modes<double>(layout);
+  SlabField<double> scratch(layout);
+  const std::vector<double> reference =
+      inverse_of(SlabFft<double>(scratch, MPI_COMM_WORLD, FFTW_ESTIMATE), modes);
+  forget_wisdom<double>();
+  if (root) ::testing::internal::CaptureStdout();
+  const SlabFft<double> fft = make_shell_fft<double>(scratch, MPI_COMM_WORLD);
+  if (root) {
+    const std::string printed = ::testing::internal::GetCapturedStdout();
+    EXPECT_NE(printed.find("note: ignoring the FFTW wisdom file " + file), std::string::npos) << printed;
+  }
+  expect_close(inverse_of(fft, modes), reference, 1e-12);
+  // The damaged file was replaced by readable wisdom.
+  forget_wisdom<double>();
+  int readable = root ? import_wisdom_file<double>(file) : 1;
+  MPI_Bcast(&readable, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  EXPECT_TRUE(readable);
+  forget_wisdom<double>();
+}
+
+TEST(FftWisdom, WithoutAWisdomFolderShellTransformsAreEstimatedAndInverseOnly) {
+  set_fft_planning(FftPlanning());
+  const SlabLayout layout = make_slab_layout(kN, MPI_COMM_WORLD);
+  const SlabField<double> modes = example_modes<double>(layout);
+  SlabField<double> scratch(layout);
+  const std::vector<double> reference =
+      inverse_of(SlabFft<double>(scratch, MPI_COMM_WORLD, FFTW_ESTIMATE), modes);
+  SlabFft<double> fft = make_shell_fft<double>(scratch, MPI_COMM_WORLD);
+  EXPECT_EQ(inverse_of(fft, modes), reference);  // the same (estimated) plan
+  EXPECT_THROW(fft.forward(scratch), Error);
+}
+
+}  // namespace
+}  // namespace bispec

@@ -1,0 +1,138 @@
+#include "bispec/fft/fft_wisdom.hpp"
+
+#include <fftw3-mpi.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <sstream>
+
+#include "bispec/core/error.hpp"
+#include "bispec/core/log.hpp"
+#include "bispec/io/atomic_output.hpp"
+
+namespace bispec {
+
+namespace {
+
+FftPlanning& planning_state() {
+  static FftPlanning state;
+  return state;
+}
+
+// FFTW's wisdom functions of one precision.
+template <class T>
+struct Wisdom;
+template <>
+struct Wisdom<double> {
+  static constexpr const char* name = "double";
+  static int import_file(const char* f) { return fftw_import_wisdom_from_filename(f); }
+  static int export_file(const char* f) { return fftw_export_wisdom_to_filename(f); }
+  static char* to_string() { return fftw_export_wisdom_to_string(); }
+  static void forget() { fftw_forget_wisdom(); }
+  static void broadcast(MPI_Comm comm) { fftw_mpi_broadcast_wisdom(comm); }
+  static void gather(MPI_Comm comm) { fftw_mpi_gather_wisdom(comm); }
+};
+template <>
+struct Wisdom<float> {
+  static constexpr const char* name = "float";
+  static int import_file(const char* f) { return fftwf_import_wisdom_from_filename(f); }
+  static int export_file(const char* f) { return fftwf_export_wisdom_to_filename(f); }
+  static char* to_string() { return fftwf_export_wisdom_to_string(); }
+  static void forget() { fftwf_forget_wisdom(); }
+  static void broadcast(MPI_Comm comm) { fftwf_mpi_broadcast_wisdom(comm); }
+  static void gather(MPI_Comm comm) { fftwf_mpi_gather_wisdom(comm); }
+};
+
+template <class T>
+std::string wisdom_text() {
+  const std::unique_ptr<char, decltype(&std::free)> text(Wisdom<T>::to_string(), &std::free);
+  return text ? std::string(text.get()) : std::string();
+}
+
+bool make_directories(const std::string& path) {
+  std::string partial;
+  std::stringstream parts(path);
+  std::string piece;
+  if (!path.empty() && path[0] == '/') partial = "/";
+  while (std::getline(parts, piece, '/')) {
+    if (piece.empty()) continue;
+    partial += piece + "/";
+    if (mkdir(partial.c_str(), 0755) != 0 && errno != EEXIST) return false;
+  }
+  return true;
+}
+
+// Root only: the wisdom of `file` joins the process's; a file FFTW cannot read is reported and left
+// to be replaced after planning.
+template <class T>
+void import_wisdom(const std::string& file, const Log& log) {
+  if (::access(file.c_str(), F_OK) != 0) return;
+  if (Wisdom<T>::import_file(file.c_str())) return;
+  // FFTW may have taken part of a damaged file: start from no wisdom rather than from a fragment.
+  Wisdom<T>::forget();
+  log.info("note: ignoring the FFTW wisdom file " + file + " (FFTW cannot read it); planning afresh");
+}
+
+// Root only: writes the process's wisdom to `file` under a temporary name and renames it. Failures
+// are notes: the plans are made already.
+template <class T>
+void export_wisdom(const std::string& file, const Log& log) {
+  try {
+    const std::string dir = file.substr(0, file.find_last_of('/'));
+    if (!make_directories(dir)) throw Error(dir, "cannot create the cache folder");
+    TemporaryOutput out(file);
+    if (!Wisdom<T>::export_file(out.path().c_str())) throw Error(out.path(), "FFTW cannot write its wisdom");
+    out.commit();
+  } catch (const Error& e) {
+    log.info("note: could not write the FFTW wisdom: " + e.message());
+  }
+}
+
+}  // namespace
+
+void set_fft_planning(const FftPlanning& planning) { planning_state() = planning; }
+const FftPlanning& fft_planning() { return planning_state(); }
+
+void set_fft_wisdom_dir(const std::string& dir, bool quiet) {
+  FftPlanning p;
+  p.wisdom_dir = dir;
+  p.quiet = quiet;
+  set_fft_planning(p);
+}
+
+std::string fft_wisdom_file(const std::string& dir, const std::string& precision, int ranks) {
+  // Wisdom of MPI plans holds the rank count in its problems; one file per count keeps each small.
+  return dir + "/fftw_wisdom_" + precision + "_ranks" + std::to_string(ranks) + ".txt";
+}
+
+template <class T>
+SlabFft<T> make_shell_fft(SlabField<T>& scratch, MPI_Comm comm) {
+  const FftPlanning& planning = fft_planning();
+  if (planning.wisdom_dir.empty() || scratch.layout().n < planning.measure_from)
+    return SlabFft<T>(scratch, comm, FFTW_ESTIMATE, FftDirections::InverseOnly);
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &ranks);
+  const Log log(comm, planning.quiet);
+  const std::string file = fft_wisdom_file(planning.wisdom_dir, Wisdom<T>::name, ranks);
+  std::string before;
+  if (rank == 0) {
+    import_wisdom<T>(file, log);
+    before = wisdom_text<T>();
+  }
+  Wisdom<T>::broadcast(comm);
+  SlabFft<T> fft(scratch, comm, FFTW_MEASURE, FftDirections::InverseOnly);
+  Wisdom<T>::gather(comm);
+  // Written only when planning learnt something: later runs on this grid read, never write.
+  if (rank == 0 && wisdom_text<T>() != before) export_wisdom<T>(file, log);
+  return fft;
+}
+
+template SlabFft<float> make_shell_fft<float>(SlabField<float>&, MPI_Comm);
+template SlabFft<double> make_shell_fft<double>(SlabField<double>&, MPI_Comm);
+
+}  // namespace bispec
