@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <sstream>
 
@@ -53,19 +54,6 @@ std::string wisdom_text() {
   return text ? std::string(text.get()) : std::string();
 }
 
-bool make_directories(const std::string& path) {
-  std::string partial;
-  std::stringstream parts(path);
-  std::string piece;
-  if (!path.empty() && path[0] == '/') partial = "/";
-  while (std::getline(parts, piece, '/')) {
-    if (piece.empty()) continue;
-    partial += piece + "/";
-    if (mkdir(partial.c_str(), 0755) != 0 && errno != EEXIST) return false;
-  }
-  return true;
-}
-
 // Root only: the wisdom of `file` joins the process's; a file FFTW cannot read is reported and left
 // to be replaced after planning.
 template <class T>
@@ -83,7 +71,9 @@ template <class T>
 void export_wisdom(const std::string& file, const Log& log) {
   try {
     const std::string dir = file.substr(0, file.find_last_of('/'));
-    if (!make_directories(dir)) throw Error(dir, "cannot create the cache folder");
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw Error(dir, "cannot create the cache folder: " + ec.message());
     TemporaryOutput out(file);
     if (!Wisdom<T>::export_file(out.path().c_str())) throw Error(out.path(), "FFTW cannot write its wisdom");
     out.commit();

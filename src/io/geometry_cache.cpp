@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <sstream>
 
 #include "bispec/core/error.hpp"
@@ -32,19 +33,6 @@ std::uint64_t fnv1a(const std::string& text) {
   std::uint64_t h = 1469598103934665603ULL;
   for (unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
   return h;
-}
-
-bool make_directories(const std::string& path) {
-  std::string partial;
-  std::stringstream parts(path);
-  std::string piece;
-  if (!path.empty() && path[0] == '/') partial = "/";
-  while (std::getline(parts, piece, '/')) {
-    if (piece.empty()) continue;
-    partial += piece + "/";
-    if (mkdir(partial.c_str(), 0755) != 0 && errno != EEXIST) return false;
-  }
-  return true;
 }
 
 template <class T>
@@ -129,7 +117,9 @@ void store_geometry(const std::string& file, const Binning& binning, const std::
                     const TriangleGeometry& geometry, const Log& log) {
   try {
     const std::string dir = file.substr(0, file.find_last_of('/'));
-    if (!make_directories(dir)) throw Error(dir, "cannot create the cache folder");
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw Error(dir, "cannot create the cache folder: " + ec.message());
     TemporaryOutput out(file);
     {
       h5::Id f = h5::create_file(out.path());
