@@ -32,7 +32,6 @@ namespace {
 namespace fs = std::filesystem;
 using testing::gather_on_root;
 using testing::rank_of;
-using testing::shared_temp_dir;
 using testing::size_of;
 
 GadgetBinaryWriteSpec binary_spec(double box, int nfiles, int snap_format, bool big_endian, bool kpc) {
@@ -47,21 +46,9 @@ GadgetBinaryWriteSpec binary_spec(double box, int nfiles, int snap_format, bool 
   return spec;
 }
 
-class GadgetBinaryMpiTest : public ::testing::Test {
+class GadgetBinaryMpiTest : public testing::SharedTempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = shared_temp_dir("bispec_gbin_mpi", comm_);
-    ASSERT_FALSE(dir_.empty());
-  }
-  void TearDown() override {
-    MPI_Barrier(comm_);
-    if (root()) fs::remove_all(dir_);
-  }
-  std::string path(const std::string& name) const { return (fs::path(dir_) / name).string(); }
-  bool root() const { return rank_of(comm_) == 0; }
-
-  MPI_Comm comm_ = MPI_COMM_WORLD;
-  std::string dir_;
+  GadgetBinaryMpiTest() : SharedTempDirTest("bispec_gbin_mpi") {}
 };
 
 TEST_F(GadgetBinaryMpiTest, SharesAreBalancedAndTogetherTheWrittenParticles) {

@@ -24,27 +24,15 @@ namespace bispec {
 namespace {
 
 namespace fs = std::filesystem;
+
 using testing::gather_on_root;
 using testing::rank_of;
-using testing::shared_temp_dir;
 using testing::size_of;
 
-// A directory made by rank 0 and known to every rank; removed by rank 0 when done.
-class ParallelReadTest : public ::testing::Test {
+// Files in a folder every rank knows (testing::SharedTempDirTest).
+class ParallelReadTest : public testing::SharedTempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = shared_temp_dir("bispec_pread", comm_);
-    ASSERT_FALSE(dir_.empty());
-  }
-  void TearDown() override {
-    MPI_Barrier(comm_);
-    if (rank_of(comm_) == 0 && !dir_.empty()) fs::remove_all(dir_);
-  }
-  std::string path(const std::string& name) const { return (fs::path(dir_) / name).string(); }
-  bool root() const { return rank_of(comm_) == 0; }
-
-  MPI_Comm comm_ = MPI_COMM_WORLD;
-  std::string dir_;
+  ParallelReadTest() : SharedTempDirTest("bispec_pread") {}
 };
 
 // Positions every rank can compute without reading: particle i, axis d.

@@ -31,21 +31,11 @@ namespace {
 namespace fs = std::filesystem;
 using testing::gather_on_root;
 using testing::rank_of;
-using testing::shared_temp_dir;
 using testing::size_of;
 
-class ParallelWriterTest : public ::testing::Test {
+class ParallelWriterTest : public testing::SharedTempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = shared_temp_dir("bispec_pwrite", comm_);
-    ASSERT_FALSE(dir_.empty());
-  }
-  void TearDown() override {
-    MPI_Barrier(comm_);
-    if (root() && !dir_.empty()) fs::remove_all(dir_);
-  }
-  std::string path(const std::string& name) const { return (fs::path(dir_) / name).string(); }
-  bool root() const { return rank_of(comm_) == 0; }
+  ParallelWriterTest() : SharedTempDirTest("bispec_pwrite") {}
   // Checks made on rank 0 only: an exception there fails the test rather than leaving the other
   // ranks waiting at the next collective call.
   void on_root(const std::function<void()>& checks) const {
@@ -64,8 +54,6 @@ class ParallelWriterTest : public ::testing::Test {
     return names;
   }
 
-  MPI_Comm comm_ = MPI_COMM_WORLD;
-  std::string dir_;
 };
 
 // Particle i in [0, box), exactly representable neither in float nor as a short decimal.

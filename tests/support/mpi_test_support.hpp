@@ -4,7 +4,10 @@
 #include <mpi.h>
 #include <stdlib.h>
 
+#include <gtest/gtest.h>
+
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -47,5 +50,28 @@ inline std::vector<double> gather_on_root(const std::vector<double>& local, MPI_
   MPI_Gatherv(local.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0, comm);
   return all;
 }
+
+// A GoogleTest fixture owning a folder made by rank 0 (shared_temp_dir) and known to every rank,
+// removed by rank 0 after every rank is done with it.
+class SharedTempDirTest : public ::testing::Test {
+ protected:
+  explicit SharedTempDirTest(std::string prefix) : prefix_(std::move(prefix)) {}
+  void SetUp() override {
+    dir_ = shared_temp_dir(prefix_, comm_);
+    ASSERT_FALSE(dir_.empty());
+  }
+  void TearDown() override {
+    MPI_Barrier(comm_);
+    if (root() && !dir_.empty()) std::filesystem::remove_all(dir_);
+  }
+  std::string path(const std::string& name) const { return (std::filesystem::path(dir_) / name).string(); }
+  bool root() const { return rank_of(comm_) == 0; }
+
+  MPI_Comm comm_ = MPI_COMM_WORLD;
+  std::string dir_;
+
+ private:
+  std::string prefix_;
+};
 
 }  // namespace bispec::testing
