@@ -51,6 +51,20 @@ MemberField make_member_field(int particles, double box, std::uint64_t seed, dou
   return member;
 }
 
+void write_linear_mesh(const MemberField& member, double box, const LinearPower& power, double z, double fnl,
+                       long long seed, const std::string& path, bool overwrite, MPI_Comm comm) {
+  SlabField<double> delta = real_space_copy(*member.delta0, comm);
+  const double growth = power.background().growth_factor(z) / power.background().growth_factor(0.0);
+  for (std::size_t i = 0; i < delta.size(); ++i) delta.real()[i] *= growth;
+  MeshWriteSpec mesh;
+  mesh.box = box;
+  mesh.redshift = z;
+  mesh.fnl = fnl;
+  mesh.seed = seed;
+  mesh.overwrite = overwrite;
+  write_mesh_slab(path, mesh, delta, comm);
+}
+
 GadgetHdf5WriteSpec snapshot_spec(const IcsParams& params, double z, double sigma8) {
   GadgetHdf5WriteSpec spec;
   spec.box = params.box;
@@ -125,17 +139,8 @@ void run_ics(const IcsParams& params, MPI_Comm comm) {
 
   if (!params.mesh_out.empty()) {
     StageTimer mesh_timer(log, comm, "mesh-out");
-    // δ_L(x, z) = D(z)/D(0) δ_L(x, 0): the fNL term is in Φ already (SPEC §9).
-    SlabField<double> delta = real_space_copy(*member.delta0, comm);
-    const double growth = power->background().growth_factor(z) / power->background().growth_factor(0.0);
-    for (std::size_t i = 0; i < delta.size(); ++i) delta.real()[i] *= growth;
-    MeshWriteSpec mesh;
-    mesh.box = params.box;
-    mesh.redshift = z;
-    mesh.fnl = params.fnl;
-    mesh.seed = *params.seed;
-    mesh.overwrite = params.overwrite;
-    write_mesh_slab(params.mesh_out, mesh, delta, comm);
+    write_linear_mesh(member, params.box, *power, z, params.fnl, *params.seed, params.mesh_out, params.overwrite,
+                      comm);
     mesh_timer.done(params.mesh_out);
   }
 

@@ -11,12 +11,10 @@
 #include "bispec/core/error.hpp"
 #include "bispec/core/log.hpp"
 #include "bispec/core/threads.hpp"
-#include "bispec/ics/initial_field.hpp"
 #include "bispec/ics/run_ics.hpp"
 #include "bispec/io/atomic_output.hpp"
 #include "bispec/io/hdf5_handle.hpp"
 #include "bispec/io/measurement_writer.hpp"
-#include "bispec/io/mesh_hdf5.hpp"
 #include "bispec/pipeline/measure.hpp"
 #include "bispec/theory/run_theory.hpp"
 #include "bispec/version.hpp"
@@ -119,23 +117,12 @@ int run_member(const SuiteParams& params, const SuiteMember& m, const std::vecto
   });
   MemberField field = make_member_field(params.particles, params.box, static_cast<std::uint64_t>(m.seed), m.fnl,
                                         params.lpt, power, comm);
-  const Background& background = power.background();
   int measured = 0;
   for (std::size_t zi = 0; zi < params.redshifts.size(); ++zi) {
     if (done[zi]) continue;
     const double z = params.redshifts[zi];
-    if (params.mesh_out) {
-      SlabField<double> delta = real_space_copy(*field.delta0, comm);
-      const double growth = background.growth_factor(z) / background.growth_factor(0.0);
-      for (std::size_t i = 0; i < delta.size(); ++i) delta.real()[i] *= growth;
-      MeshWriteSpec mesh;
-      mesh.box = params.box;
-      mesh.redshift = z;
-      mesh.fnl = m.fnl;
-      mesh.seed = m.seed;
-      mesh.overwrite = true;
-      write_mesh_slab(params.linear_mesh_file(m, z), mesh, delta, comm);
-    }
+    if (params.mesh_out)
+      write_linear_mesh(field, params.box, power, z, m.fnl, m.seed, params.linear_mesh_file(m, z), true, comm);
     LatticeParticles particles =
         displace_lattice(field.displacement, params.box, lpt_growth(params.cosmology, z, 0.0));
     if (params.keep_snapshots) {

@@ -29,6 +29,11 @@ struct MemberField {
 MemberField make_member_field(int particles, double box, std::uint64_t seed, double fnl, int lpt,
                               const LinearPower& power, MPI_Comm comm);
 
+// Collective. Writes the member's linear δ_L(x, z) = D(z)/D(0) δ_L(x, 0) (the fNL term is in Φ
+// already, SPEC §9) to `path` as a mesh file labelled with box, z, fnl and seed.
+void write_linear_mesh(const MemberField& member, double box, const LinearPower& power, double z, double fnl,
+                       long long seed, const std::string& path, bool overwrite, MPI_Comm comm);
+
 // The Header of a snapshot of `params` at redshift z: lattice flag, fnl, seed, cosmology, mass, and
 // every ics setting as Bispec* attributes.
 GadgetHdf5WriteSpec snapshot_spec(const IcsParams& params, double z, double sigma8);
