@@ -10,6 +10,7 @@
 #include <memory>
 #include <random>
 
+#include "bispec/fft/pruned_shell_fft.hpp"
 #include "bispec/fft/slab_fft.hpp"
 #include "bispec/shells/binning.hpp"
 #include "bispec/triangles/triangle_sums.hpp"
@@ -121,6 +122,27 @@ BENCHMARK_TEMPLATE(BM_ShellInverseFft, float)
     ->Args({128, 0})->Args({128, 1})->Args({256, 0})->Args({256, 1})->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_ShellInverseFft, double)
     ->Args({128, 0})->Args({128, 1})->Args({256, 0})->Args({256, 1})->Unit(benchmark::kMillisecond);
+
+// The pruned shell transform (src/fft/pruned_shell_fft.cpp) for a shell of band n/3 (arg 1 = 3:
+// the largest shell of the default binning) or n/6 (arg 1 = 6), one non-zero mode; compare with
+// BM_ShellInverseFft of the same grid.
+template <class T>
+void BM_PrunedShellInverseFft(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const int band = n / static_cast<int>(state.range(1));
+  const bispec::SlabLayout layout = bispec::make_slab_layout(n, MPI_COMM_WORLD);
+  bispec::SlabField<T> field(layout);
+  const bispec::PrunedShellFft<T> fft(layout, MPI_COMM_WORLD, {band});  // planned (measured) here
+  for (auto _ : state) {
+    field.modes()[1] = T(1);
+    fft.inverse(field, band);
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK_TEMPLATE(BM_PrunedShellInverseFft, float)
+    ->Args({128, 3})->Args({128, 6})->Args({256, 3})->Args({256, 6})->Iterations(10)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_PrunedShellInverseFft, double)
+    ->Args({128, 3})->Args({128, 6})->Args({256, 3})->Args({256, 6})->Iterations(10)->Unit(benchmark::kMillisecond);
 
 // The same under mpirun with several ranks: a fixed iteration count, so that every rank runs the
 // collective transform equally often (run with --benchmark_filter=Fixed).

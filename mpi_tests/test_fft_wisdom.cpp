@@ -1,6 +1,6 @@
-// Measured shell-FFT plans with FFTW wisdom on disk (issue 6): the wisdom is written on the first
-// plan and read on the next, plans made from it give the same transform, and a damaged wisdom file
-// is ignored with a note and replaced.
+// Measured shell-FFT plans (the pruned shell transforms) with FFTW wisdom on disk (issue 6): the
+// wisdom is written on the first plan and read on the next, plans made from it give the same
+// transform, and a damaged wisdom file is ignored with a note and replaced.
 #include <fftw3.h>
 #include <gtest/gtest.h>
 #include <mpi.h>
@@ -15,6 +15,8 @@
 
 #include "bispec/core/error.hpp"
 #include "bispec/fft/fft_wisdom.hpp"
+#include "bispec/fft/pruned_shell_fft.hpp"
+#include "bispec/fft/slab_fft.hpp"
 #include "mpi_test_support.hpp"
 #include "test_fields.hpp"
 
@@ -50,6 +52,18 @@ SlabField<T> example_modes(const SlabLayout& l) {
   return f;
 }
 
+template <class T>
+std::vector<T> real_values(const SlabField<T>& f) {
+  const SlabLayout& l = f.layout();
+  std::vector<T> out;
+  for (std::ptrdiff_t row = 0; row < l.local_n0 * kN; ++row)
+    for (int z = 0; z < kN; ++z) out.push_back(f.real()[row * l.nz_padded() + z]);
+  return out;
+}
+
+// Every band of a shell transform: this grid's transforms are not pruned.
+constexpr int kFullBand = kN / 2 + 1;
+
 // The real values (padding left out) of the inverse transform of `modes` with `fft`.
 template <class T>
 std::vector<T> inverse_of(const SlabFft<T>& fft, const SlabField<T>& modes) {
@@ -57,10 +71,16 @@ std::vector<T> inverse_of(const SlabFft<T>& fft, const SlabField<T>& modes) {
   SlabField<T> f(l);
   std::memcpy(f.real(), modes.real(), modes.size() * sizeof(T));
   fft.inverse(f);
-  std::vector<T> out;
-  for (std::ptrdiff_t row = 0; row < l.local_n0 * kN; ++row)
-    for (int z = 0; z < kN; ++z) out.push_back(f.real()[row * l.nz_padded() + z]);
-  return out;
+  return real_values(f);
+}
+
+template <class T>
+std::vector<T> inverse_of(const PrunedShellFft<T>& fft, const SlabField<T>& modes) {
+  const SlabLayout& l = modes.layout();
+  SlabField<T> f(l);
+  std::memcpy(f.real(), modes.real(), modes.size() * sizeof(T));
+  fft.inverse(f, kFullBand);
+  return real_values(f);
 }
 
 template <class T>
@@ -102,14 +122,14 @@ void round_trip(const char* precision, double tolerance) {
   const std::vector<T> reference = inverse_of(SlabFft<T>(scratch, MPI_COMM_WORLD, FFTW_ESTIMATE), modes);
 
   forget_wisdom<T>();
-  const std::vector<T> measured = inverse_of(make_shell_fft<T>(scratch, MPI_COMM_WORLD), modes);
+  const std::vector<T> measured = inverse_of(PrunedShellFft<T>(layout, MPI_COMM_WORLD, {kFullBand, 2}), modes);
   const std::string file = fft_wisdom_file(planning.wisdom_dir, precision, testing::size_of(MPI_COMM_WORLD));
   ASSERT_TRUE(exists_on_root(file)) << file;
   expect_close(measured, reference, tolerance);
 
   // Planned again from the file alone: the same plan, so the very same values.
   forget_wisdom<T>();
-  const std::vector<T> from_wisdom = inverse_of(make_shell_fft<T>(scratch, MPI_COMM_WORLD), modes);
+  const std::vector<T> from_wisdom = inverse_of(PrunedShellFft<T>(layout, MPI_COMM_WORLD, {kFullBand, 2}), modes);
   EXPECT_EQ(from_wisdom, measured);
   forget_wisdom<T>();
 }
@@ -136,7 +156,7 @@ TEST(FftWisdom, DamagedWisdomFileIsIgnoredWithANoteAndReplaced) {
       inverse_of(SlabFft<double>(scratch, MPI_COMM_WORLD, FFTW_ESTIMATE), modes);
   forget_wisdom<double>();
   if (root) ::testing::internal::CaptureStdout();
-  const SlabFft<double> fft = make_shell_fft<double>(scratch, MPI_COMM_WORLD);
+  const PrunedShellFft<double> fft(layout, MPI_COMM_WORLD, {kFullBand});
   if (root) {
     const std::string printed = ::testing::internal::GetCapturedStdout();
     EXPECT_NE(printed.find("note: ignoring the FFTW wisdom file " + file), std::string::npos) << printed;
@@ -150,16 +170,19 @@ TEST(FftWisdom, DamagedWisdomFileIsIgnoredWithANoteAndReplaced) {
   forget_wisdom<double>();
 }
 
-TEST(FftWisdom, WithoutAWisdomFolderShellTransformsAreEstimatedAndInverseOnly) {
-  set_fft_planning(FftPlanning());
+TEST(FftWisdom, WithoutAWisdomFolderShellTransformsArePlannedWithoutFiles) {
+  WisdomFolder folder;
+  ASSERT_FALSE(folder.dir.empty());
+  FftPlanning planning;
+  planning.measure_from = 0;  // measured, but nowhere to keep the wisdom
+  set_fft_planning(planning);
   const SlabLayout layout = make_slab_layout(kN, MPI_COMM_WORLD);
   const SlabField<double> modes = example_modes<double>(layout);
   SlabField<double> scratch(layout);
   const std::vector<double> reference =
       inverse_of(SlabFft<double>(scratch, MPI_COMM_WORLD, FFTW_ESTIMATE), modes);
-  SlabFft<double> fft = make_shell_fft<double>(scratch, MPI_COMM_WORLD);
-  EXPECT_EQ(inverse_of(fft, modes), reference);  // the same (estimated) plan
-  EXPECT_THROW(fft.forward(scratch), Error);
+  expect_close(inverse_of(PrunedShellFft<double>(layout, MPI_COMM_WORLD, {kFullBand}), modes), reference, 1e-12);
+  EXPECT_FALSE(exists_on_root(fft_wisdom_file(folder.dir, "double", testing::size_of(MPI_COMM_WORLD))));
 }
 
 }  // namespace

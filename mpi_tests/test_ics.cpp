@@ -142,8 +142,7 @@ std::vector<double> bin_averaged_b0(const SlabLayout& layout, const Binning& bin
         weight_c.modes()[at] = m;
         weight_a.modes()[at] = k > 0 ? m * default_power().primordial_power(k) : 0.0;
       }
-  SlabField<double> plan_buffer(layout);
-  const SlabFft<double> fft(plan_buffer, MPI_COMM_WORLD, FFTW_ESTIMATE);
+  const PrunedShellFft<double> fft(layout, MPI_COMM_WORLD, shells.band);
   std::vector<SlabField<double>> a, c;
   for (int b = 0; b < binning.n_bispec; ++b) {
     a.emplace_back(layout);

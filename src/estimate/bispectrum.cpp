@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "bispec/fft/fft_wisdom.hpp"
 #include "bispec/shells/shell_fields.hpp"
 #include "bispec/triangles/shell_groups.hpp"
 
@@ -13,9 +12,7 @@ template <class T>
 std::vector<double> mode_sums_in(const SlabField<double>& delta, const Binning& binning, const ShellModes& shells,
                                  const std::vector<Triangle>& triangles, int group_size, MPI_Comm comm) {
   const SlabLayout& layout = delta.layout();
-  SlabField<T> plan_buffer(layout);
-  // Planned before any field exists: FFTW_MEASURE (large grids) overwrites the plan buffer.
-  const SlabFft<T> fft = make_shell_fft(plan_buffer, comm);
+  const PrunedShellFft<T> fft(layout, comm, shells.band);
   ShellFieldCache<T> cache(layout, fft, shells, &delta);
   const int nb = binning.n_bispec;
   const std::vector<GroupPass> passes = group_passes(triangles, nb, group_size > 0 ? group_size : nb);

@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include "bispec/core/error.hpp"
-#include "bispec/fft/fft_wisdom.hpp"
 #include "bispec/shells/shell_fields.hpp"
 #include "bispec/triangles/shell_groups.hpp"
 
@@ -19,9 +18,7 @@ TriangleGeometry compute_triangle_geometry(const SlabLayout& layout, const Binni
                                            const ShellModes& shells, const std::vector<Triangle>& triangles,
                                            MPI_Comm comm, int group_size) {
   const int nb = binning.n_bispec;
-  SlabField<double> plan_buffer(layout);
-  // Planned before any field exists: FFTW_MEASURE (large grids) overwrites the plan buffer.
-  const SlabFft<double> fft = make_shell_fft(plan_buffer, comm);
+  const PrunedShellFft<double> fft(layout, comm, shells.band);
   const double n3 = std::pow(static_cast<double>(layout.n), 3);
   const std::vector<GroupPass> passes = group_passes(triangles, nb, group_size > 0 ? group_size : nb);
   ShellFieldCache<double> cache(layout, fft, shells, nullptr);

@@ -100,10 +100,12 @@ std::string fft_wisdom_file(const std::string& dir, const std::string& precision
 }
 
 template <class T>
-SlabFft<T> make_shell_fft(SlabField<T>& scratch, MPI_Comm comm) {
+void with_fft_wisdom(MPI_Comm comm, const std::function<void()>& plan) {
   const FftPlanning& planning = fft_planning();
-  if (planning.wisdom_dir.empty() || scratch.layout().n < planning.measure_from)
-    return SlabFft<T>(scratch, comm, FFTW_ESTIMATE, FftDirections::InverseOnly);
+  if (planning.wisdom_dir.empty()) {
+    plan();
+    return;
+  }
   int rank = 0, ranks = 1;
   MPI_Comm_rank(comm, &rank);
   MPI_Comm_size(comm, &ranks);
@@ -115,14 +117,13 @@ SlabFft<T> make_shell_fft(SlabField<T>& scratch, MPI_Comm comm) {
     before = wisdom_text<T>();
   }
   Wisdom<T>::broadcast(comm);
-  SlabFft<T> fft(scratch, comm, FFTW_MEASURE, FftDirections::InverseOnly);
+  plan();
   Wisdom<T>::gather(comm);
   // Written only when planning learnt something: later runs on this grid read, never write.
   if (rank == 0 && wisdom_text<T>() != before) export_wisdom<T>(file, log);
-  return fft;
 }
 
-template SlabFft<float> make_shell_fft<float>(SlabField<float>&, MPI_Comm);
-template SlabFft<double> make_shell_fft<double>(SlabField<double>&, MPI_Comm);
+template void with_fft_wisdom<float>(MPI_Comm, const std::function<void()>&);
+template void with_fft_wisdom<double>(MPI_Comm, const std::function<void()>&);
 
 }  // namespace bispec

@@ -13,9 +13,8 @@ void zero_padding(SlabField<T>& field) {
 }
 
 template <class T>
-void make_shell_field(SlabField<T>& out, const SlabFft<T>& fft, const ShellModes& shells, int bin,
+void make_shell_field(SlabField<T>& out, const PrunedShellFft<T>& fft, const ShellModes& shells, int bin,
                       ShellWeight weight, const SlabField<double>* delta) {
-  out.fill_zero();
   std::complex<T>* modes = out.modes();
   const auto& index = shells.index[static_cast<std::size_t>(bin)];
   const auto& knorm = shells.knorm[static_cast<std::size_t>(bin)];
@@ -31,13 +30,13 @@ void make_shell_field(SlabField<T>& out, const SlabFft<T>& fft, const ShellModes
       case ShellWeight::KSquared: modes[at] = static_cast<T>(knorm[m] * knorm[m]); break;
     }
   }
-  fft.inverse(out);
+  fft.inverse(out, shells.band[static_cast<std::size_t>(bin)]);
   zero_padding(out);
 }
 
-template void make_shell_field<float>(SlabField<float>&, const SlabFft<float>&, const ShellModes&, int,
+template void make_shell_field<float>(SlabField<float>&, const PrunedShellFft<float>&, const ShellModes&, int,
                                       ShellWeight, const SlabField<double>*);
-template void make_shell_field<double>(SlabField<double>&, const SlabFft<double>&, const ShellModes&, int,
+template void make_shell_field<double>(SlabField<double>&, const PrunedShellFft<double>&, const ShellModes&, int,
                                        ShellWeight, const SlabField<double>*);
 template void zero_padding<float>(SlabField<float>&);
 template void zero_padding<double>(SlabField<double>&);

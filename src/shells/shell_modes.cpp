@@ -2,12 +2,15 @@
 
 #include <cmath>
 
+#include "bispec/fft/pruned_shell_fft.hpp"
+
 namespace bispec {
 
 ShellModes collect_shell_modes(const SlabLayout& layout, const Binning& binning) {
   ShellModes shells;
   shells.index.resize(static_cast<std::size_t>(binning.n_bispec));
   shells.knorm.resize(static_cast<std::size_t>(binning.n_bispec));
+  for (int b = 0; b < binning.n_bispec; ++b) shells.band.push_back(shell_band(binning.hi(b), layout.n));
   const std::ptrdiff_t n = layout.n;
   // Bispectrum bins end below N/3, so only |n_d| < N/3 can contribute: skip the rest early.
   const double reach = binning.hi(binning.n_bispec - 1);

@@ -5,7 +5,7 @@
 #include <complex>
 #include <vector>
 
-#include "bispec/fft/slab_fft.hpp"
+#include "bispec/fft/pruned_shell_fft.hpp"
 #include "bispec/grid/slab_field.hpp"
 #include "bispec/shells/shell_modes.hpp"
 
@@ -13,10 +13,11 @@ namespace bispec {
 
 enum class ShellWeight { Delta, Unit, K, InverseK, KSquared };
 
-// Fills `out` with shell `bin` of `delta` (ignored unless weight == Delta), transforms it to real
-// space with `fft` and zeroes the z padding, so triangle sums may run over the padded slab.
+// Fills `out` (all zero: a fresh field) with shell `bin` of `delta` (ignored unless weight ==
+// Delta), transforms it to real space with `fft` (planned for shells.band) and zeroes the z padding,
+// so triangle sums may run over the padded slab.
 template <class T>
-void make_shell_field(SlabField<T>& out, const SlabFft<T>& fft, const ShellModes& shells, int bin,
+void make_shell_field(SlabField<T>& out, const PrunedShellFft<T>& fft, const ShellModes& shells, int bin,
                       ShellWeight weight, const SlabField<double>* delta);
 
 // Sets the z padding of a real-space field to zero.

@@ -14,6 +14,8 @@ struct ShellModes {
   // Per bispectrum bin: indices into the complex (half-spectrum) storage, and |n| of each mode.
   std::vector<std::vector<std::size_t>> index;
   std::vector<std::vector<double>> knorm;  // |n| in units of k_f
+  // Per bin: every mode has |n_x|, |n_y|, n_z < band (for the pruned shell transform).
+  std::vector<int> band;
 };
 
 ShellModes collect_shell_modes(const SlabLayout& layout, const Binning& binning);

@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "bispec/fft/slab_fft.hpp"
+#include "bispec/fft/pruned_shell_fft.hpp"
 #include "bispec/shells/binning.hpp"
 #include "bispec/shells/shell_fields.hpp"
 #include "bispec/shells/shell_modes.hpp"
@@ -34,7 +34,7 @@ std::size_t shell_builds(const std::vector<GroupPass>& passes, int fields_per_bi
 template <class T>
 class ShellFieldCache {
  public:
-  ShellFieldCache(const SlabLayout& layout, const SlabFft<T>& fft, const ShellModes& shells,
+  ShellFieldCache(const SlabLayout& layout, const PrunedShellFft<T>& fft, const ShellModes& shells,
                   const SlabField<double>* delta)
       : layout_(layout), fft_(fft), shells_(shells), delta_(delta) {}
 
@@ -48,7 +48,7 @@ class ShellFieldCache {
 
  private:
   const SlabLayout& layout_;
-  const SlabFft<T>& fft_;
+  const PrunedShellFft<T>& fft_;
   const ShellModes& shells_;
   const SlabField<double>* delta_;
   std::map<std::pair<int, int>, SlabField<T>> fields_;  // (weight, bin)

@@ -1,0 +1,70 @@
+#pragma once
+// The inverse FFT of a band-limited shell field that skips the pencils known to be zero (issue 6,
+// docs/performance.md). A shell holds modes with |n| < hi only, so every component |n_c| < band,
+// band = ceil(hi). The 3-D c2r transform is done as three passes of 1-D transforms:
+//   1. along y, on this rank's x-planes with |nx| < band and for kz < band only;
+//   2. along x for kz < band: in place with one rank; with several, the (x, kz < band) rows go to
+//      y-slabs by an all-to-all, are transformed there and come back by a second one;
+//   3. c2r along z over every (x, y) row.
+// The result is SlabFft::inverse's (the same padded slab layout, unnormalised, SPEC §1) to round-off.
+// The 1-D plans are measured (FFTW_ESTIMATE plans the strided passes up to 6x slower) on scratch
+// memory when the transform is made, with the wisdom kept like the other shell transforms'.
+#include <mpi.h>
+
+#include <complex>
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "bispec/grid/slab_field.hpp"
+
+namespace bispec {
+
+template <class T>
+class PrunedShellFft {
+ public:
+  // Collective: plans the transforms of every band in `bands` (each in [1, n/2+1]; larger means no
+  // pruning). The y-slabs of the middle pass follow the x-slabs' distribution of `layout`.
+  PrunedShellFft(const SlabLayout& layout, MPI_Comm comm, const std::vector<int>& bands);
+  ~PrunedShellFft();
+  PrunedShellFft(const PrunedShellFft&) = delete;
+  PrunedShellFft& operator=(const PrunedShellFft&) = delete;
+
+  const SlabLayout& layout() const { return layout_; }
+
+  // Collective, in place: `field` holds modes with |n_x|, |n_y|, n_z < band only, band one of those
+  // planned. On return it holds Σ_k F_k e^{+ik·x} as SlabFft::inverse leaves it: padded real
+  // storage, the z padding unspecified.
+  void inverse(SlabField<T>& field, int band) const;
+
+ private:
+  struct Plans;
+  // FFTW-aligned storage: plans made on one buffer run on another only at the same alignment.
+  struct Buffer {
+    std::complex<T>* data = nullptr;
+    std::size_t size = 0;
+    Buffer() = default;
+    Buffer(const Buffer&) = delete;
+    Buffer& operator=(const Buffer&) = delete;
+    ~Buffer();
+    void reserve(std::size_t count);
+  };
+  void plan_band(int band, std::complex<T>* scratch, unsigned flags);
+
+  SlabLayout layout_;
+  MPI_Comm comm_;
+  int rank_ = 0, ranks_ = 1;
+  std::vector<std::ptrdiff_t> slab_start_, slab_count_;  // every rank's x-slab (= its y-slab)
+  std::map<int, std::unique_ptr<Plans>> plans_;           // by band
+  void* c2r_plan_ = nullptr;                              // along z over every local (x, y) row
+  mutable Buffer work_, send_, receive_;                  // middle-pass buffers (several ranks)
+};
+
+extern template class PrunedShellFft<float>;
+extern template class PrunedShellFft<double>;
+
+// The band of a shell whose modes satisfy |n| < hi (|n| in units of k_f): every component is below
+// it; clamped to [1, n/2 + 1].
+int shell_band(double hi, std::ptrdiff_t n);
+
+}  // namespace bispec

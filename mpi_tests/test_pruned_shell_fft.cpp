@@ -1,0 +1,96 @@
+// The pruned shell inverse FFT (issue 6) against FFTW-MPI's full 3-D c2r transform: band-limited
+// Hermitian modes of a random field, several bands in an interleaved order (plans are cached per
+// band), both precisions, grids whose slabs are uneven or empty at 3 ranks.
+#include <fftw3.h>
+#include <gtest/gtest.h>
+#include <mpi.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "bispec/fft/pruned_shell_fft.hpp"
+#include "bispec/fft/slab_fft.hpp"
+#include "mpi_test_support.hpp"
+#include "test_fields.hpp"
+
+namespace bispec {
+namespace {
+
+// Modes of a random field with every component |n_x|, |n_y|, n_z < band kept, the rest zeroed.
+template <class T>
+SlabField<T> band_limited_modes(const SlabLayout& l, int band) {
+  const int n = static_cast<int>(l.n);
+  SlabField<T> f(l);
+  for (std::ptrdiff_t xl = 0; xl < l.local_n0; ++xl)
+    for (int y = 0; y < n; ++y)
+      for (int z = 0; z < n; ++z)
+        f.real()[(xl * n + y) * l.nz_padded() + z] =
+            static_cast<T>(testing::quadratic_field_value(7, n, static_cast<int>(l.local_0_start + xl), y, z, 0.4));
+  SlabFft<T> fft(f, MPI_COMM_WORLD, FFTW_ESTIMATE);
+  fft.forward(f);
+  for (std::ptrdiff_t xl = 0; xl < l.local_n0; ++xl)
+    for (int y = 0; y < n; ++y)
+      for (int kz = 0; kz < l.nz_complex(); ++kz) {
+        const bool inside = std::abs(signed_mode(l.local_0_start + xl, n)) < band &&
+                            std::abs(signed_mode(y, n)) < band && kz < band;
+        if (!inside) f.modes()[l.complex_index(xl, y, kz)] = 0;
+      }
+  return f;
+}
+
+template <class T>
+double max_abs_difference(const SlabField<T>& a, const SlabField<T>& b, double& scale) {
+  const SlabLayout& l = a.layout();
+  double diff = 0, biggest = 0;
+  for (std::ptrdiff_t row = 0; row < l.local_n0 * l.n; ++row)
+    for (std::ptrdiff_t z = 0; z < l.n; ++z) {
+      const double va = a.real()[row * l.nz_padded() + z], vb = b.real()[row * l.nz_padded() + z];
+      diff = std::max(diff, std::abs(va - vb));
+      biggest = std::max(biggest, std::abs(vb));
+    }
+  MPI_Allreduce(MPI_IN_PLACE, &diff, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  MPI_Allreduce(MPI_IN_PLACE, &biggest, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  scale = biggest;
+  return diff;
+}
+
+template <class T>
+void check_against_fftw(int n, double tolerance) {
+  const SlabLayout l = make_slab_layout(n, MPI_COMM_WORLD);
+  SlabField<T> scratch(l);
+  const SlabFft<T> full(scratch, MPI_COMM_WORLD, FFTW_ESTIMATE, FftDirections::InverseOnly);
+  const std::vector<int> bands = {n / 3, 1, 2, n / 2 + 1, n / 3 + 1, 2, n / 2};
+  const PrunedShellFft<T> pruned(l, MPI_COMM_WORLD, bands);
+  for (const int band : bands) {
+    SlabField<T> expected = band_limited_modes<T>(l, band);
+    SlabField<T> got(l);
+    std::memcpy(got.real(), expected.real(), expected.size() * sizeof(T));
+    full.inverse(expected);
+    pruned.inverse(got, band);
+    double scale = 0;
+    const double diff = max_abs_difference(got, expected, scale);
+    EXPECT_GT(scale, 0.0) << "n " << n << " band " << band;
+    EXPECT_LE(diff, tolerance * scale) << "n " << n << " band " << band << " ranks "
+                                       << testing::size_of(MPI_COMM_WORLD);
+  }
+}
+
+TEST(PrunedShellFft, MatchesTheFullTransformInDouble) {
+  for (const int n : {16, 18, 4}) check_against_fftw<double>(n, 1e-13);
+}
+
+TEST(PrunedShellFft, MatchesTheFullTransformInFloat) {
+  for (const int n : {16, 18, 4}) check_against_fftw<float>(n, 2e-6);
+}
+
+TEST(PrunedShellFft, BandOfAShell) {
+  EXPECT_EQ(shell_band(4.5, 64), 5);   // |n| < 4.5: components up to 4
+  EXPECT_EQ(shell_band(6.0, 64), 6);   // |n| < 6: components up to 5
+  EXPECT_EQ(shell_band(40.0, 64), 33);  // clamped to n/2 + 1: no pruning
+  EXPECT_EQ(shell_band(0.2, 64), 1);
+}
+
+}  // namespace
+}  // namespace bispec

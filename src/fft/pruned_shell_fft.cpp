@@ -1,0 +1,286 @@
+#include "bispec/fft/pruned_shell_fft.hpp"
+
+#include <fftw3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <new>
+#include <type_traits>
+
+#include "bispec/core/error.hpp"
+#include "bispec/core/mpi_datatype.hpp"
+#include "bispec/fft/fft_wisdom.hpp"
+
+namespace bispec {
+
+namespace {
+template <class T>
+struct Fftw1d;
+template <>
+struct Fftw1d<double> {
+  using plan = fftw_plan;
+  using complex = fftw_complex;
+  using iodim = fftw_iodim64;
+  static plan guru(int rank, const iodim* dims, int howmany_rank, const iodim* howmany, std::complex<double>* data,
+                    unsigned flags) {
+    auto* p = reinterpret_cast<complex*>(data);
+    return fftw_plan_guru64_dft(rank, dims, howmany_rank, howmany, p, p, FFTW_BACKWARD, flags);
+  }
+  static plan c2r(int n, int howmany, std::complex<double>* data, unsigned flags) {
+    auto* in = reinterpret_cast<complex*>(data);
+    const int nzc = n / 2 + 1;
+    return fftw_plan_many_dft_c2r(1, &n, howmany, in, nullptr, 1, nzc, reinterpret_cast<double*>(data), nullptr, 1,
+                                  2 * nzc, flags);
+  }
+  static void exec(plan p, std::complex<double>* data) {
+    fftw_execute_dft(p, reinterpret_cast<complex*>(data), reinterpret_cast<complex*>(data));
+  }
+  static void exec_c2r(plan p, std::complex<double>* data) {
+    fftw_execute_dft_c2r(p, reinterpret_cast<complex*>(data), reinterpret_cast<double*>(data));
+  }
+  static void destroy(plan p) { fftw_destroy_plan(p); }
+  static MPI_Datatype mpi() { return MPI_DOUBLE; }
+};
+template <>
+struct Fftw1d<float> {
+  using plan = fftwf_plan;
+  using complex = fftwf_complex;
+  using iodim = fftwf_iodim64;
+  static plan guru(int rank, const iodim* dims, int howmany_rank, const iodim* howmany, std::complex<float>* data,
+                    unsigned flags) {
+    auto* p = reinterpret_cast<complex*>(data);
+    return fftwf_plan_guru64_dft(rank, dims, howmany_rank, howmany, p, p, FFTW_BACKWARD, flags);
+  }
+  static plan c2r(int n, int howmany, std::complex<float>* data, unsigned flags) {
+    auto* in = reinterpret_cast<complex*>(data);
+    const int nzc = n / 2 + 1;
+    return fftwf_plan_many_dft_c2r(1, &n, howmany, in, nullptr, 1, nzc, reinterpret_cast<float*>(data), nullptr, 1,
+                                   2 * nzc, flags);
+  }
+  static void exec(plan p, std::complex<float>* data) {
+    fftwf_execute_dft(p, reinterpret_cast<complex*>(data), reinterpret_cast<complex*>(data));
+  }
+  static void exec_c2r(plan p, std::complex<float>* data) {
+    fftwf_execute_dft_c2r(p, reinterpret_cast<complex*>(data), reinterpret_cast<float*>(data));
+  }
+  static void destroy(plan p) { fftwf_destroy_plan(p); }
+  static MPI_Datatype mpi() { return MPI_FLOAT; }
+};
+
+template <class T>
+using Plan = typename Fftw1d<T>::plan;
+
+template <class T>
+Plan<T> checked(Plan<T> p) {
+  if (!p) throw Error("fft", "FFTW could not plan a pruned shell transform");
+  return p;
+}
+}  // namespace
+
+int shell_band(double hi, std::ptrdiff_t n) {
+  const auto band = static_cast<std::ptrdiff_t>(std::ceil(hi));
+  return static_cast<int>(std::clamp<std::ptrdiff_t>(band, 1, n / 2 + 1));
+}
+
+// Per band: the non-zero rows (global x, the same set serves y) and the 1-D plans.
+template <class T>
+struct PrunedShellFft<T>::Plans {
+  std::vector<std::ptrdiff_t> rows;                         // |signed mode| < band, increasing
+  std::ptrdiff_t zc = 0;                                     // kz < zc
+  std::vector<std::pair<std::ptrdiff_t, Plan<T>>> along_y;  // (first local x-plane, plan) per run
+  Plan<T> along_x = nullptr;                                 // in place (one rank) or on work_
+  ~Plans() {
+    for (auto& run : along_y) Fftw1d<T>::destroy(run.second);
+    if (along_x) Fftw1d<T>::destroy(along_x);
+  }
+};
+
+template <class T>
+PrunedShellFft<T>::Buffer::~Buffer() {
+  if constexpr (std::is_same_v<T, float>) fftwf_free(data);
+  else fftw_free(data);
+}
+
+template <class T>
+void PrunedShellFft<T>::Buffer::reserve(std::size_t count) {
+  if (count <= size) return;
+  this->~Buffer();
+  void* fresh = nullptr;
+  if constexpr (std::is_same_v<T, float>) fresh = fftwf_alloc_complex(count);
+  else fresh = fftw_alloc_complex(count);
+  data = static_cast<std::complex<T>*>(fresh);
+  size = data ? count : 0;
+  if (!data) throw std::bad_alloc();
+}
+
+template <class T>
+PrunedShellFft<T>::PrunedShellFft(const SlabLayout& layout, MPI_Comm comm, const std::vector<int>& bands)
+    : layout_(layout), comm_(comm) {
+  MPI_Comm_rank(comm, &rank_);
+  MPI_Comm_size(comm, &ranks_);
+  long mine[2] = {static_cast<long>(layout.local_0_start), static_cast<long>(layout.local_n0)};
+  std::vector<long> all(2 * static_cast<std::size_t>(ranks_));
+  MPI_Allgather(mine, 2, MPI_LONG, all.data(), 2, MPI_LONG, comm);
+  for (int r = 0; r < ranks_; ++r) {
+    slab_start_.push_back(all[2 * static_cast<std::size_t>(r)]);
+    slab_count_.push_back(all[2 * static_cast<std::size_t>(r) + 1]);
+  }
+  int widest = 1;
+  for (const int band : bands) widest = std::max(widest, band);
+  const std::ptrdiff_t zc = std::min<std::ptrdiff_t>(widest, layout.nz_complex());
+  if (ranks_ > 1)
+    for (Buffer* b : {&work_, &send_, &receive_}) b->reserve(static_cast<std::size_t>(layout.n * layout.local_n0 * zc));
+  // Measured on scratch memory (measuring overwrites it), with the wisdom of the cache folder.
+  const unsigned flags = layout.n >= fft_planning().measure_from ? FFTW_MEASURE : FFTW_ESTIMATE;
+  SlabField<T> scratch(layout);
+  with_fft_wisdom<T>(comm, [&] {
+    for (const int band : bands) plan_band(band, scratch.modes(), flags);
+    if (layout.local_n0 > 0)
+      c2r_plan_ = reinterpret_cast<void*>(checked<T>(Fftw1d<T>::c2r(
+          static_cast<int>(layout.n), static_cast<int>(layout.local_n0 * layout.n), scratch.modes(), flags)));
+  });
+}
+
+template <class T>
+PrunedShellFft<T>::~PrunedShellFft() {
+  plans_.clear();
+  if (c2r_plan_) Fftw1d<T>::destroy(reinterpret_cast<Plan<T>>(c2r_plan_));
+}
+
+template <class T>
+void PrunedShellFft<T>::plan_band(int band, std::complex<T>* a, unsigned flags) {
+  band = std::clamp(band, 1, static_cast<int>(layout_.n / 2 + 1));
+  if (plans_.count(band)) return;
+  using iodim = typename Fftw1d<T>::iodim;
+  const std::ptrdiff_t n = layout_.n, nzc = layout_.nz_complex(), nxl = layout_.local_n0;
+  auto plans = std::make_unique<Plans>();
+  plans->zc = std::min<std::ptrdiff_t>(band, nzc);
+  for (std::ptrdiff_t x = 0; x < n; ++x)
+    if (std::abs(signed_mode(x, n)) < band) plans->rows.push_back(x);
+  // Pass 1: along y (stride nzc) for kz < zc, on each run of consecutive local planes in `rows`.
+  for (std::size_t r = 0; r < plans->rows.size();) {
+    std::size_t e = r;
+    while (e + 1 < plans->rows.size() && plans->rows[e + 1] == plans->rows[e] + 1) ++e;
+    const std::ptrdiff_t lo = std::max(plans->rows[r], layout_.local_0_start);
+    const std::ptrdiff_t hi = std::min(plans->rows[e] + 1, layout_.local_0_start + nxl);
+    if (hi > lo) {
+      const iodim dims[1] = {{n, nzc, nzc}};
+      const iodim many[2] = {{hi - lo, n * nzc, n * nzc}, {plans->zc, 1, 1}};
+      const std::ptrdiff_t first = lo - layout_.local_0_start;
+      plans->along_y.emplace_back(first, checked<T>(Fftw1d<T>::guru(1, dims, 2, many, a + first * n * nzc, flags)));
+    }
+    r = e + 1;
+  }
+  // Pass 2: along x.
+  if (ranks_ == 1) {
+    const iodim dims[1] = {{n, n * nzc, n * nzc}};
+    const iodim many[2] = {{n, nzc, nzc}, {plans->zc, 1, 1}};
+    plans->along_x = checked<T>(Fftw1d<T>::guru(1, dims, 2, many, a, flags));
+  } else if (nxl > 0) {
+    // work_ holds [x][local y][kz < zc].
+    const iodim dims[1] = {{n, nxl * plans->zc, nxl * plans->zc}};
+    const iodim many[2] = {{nxl, plans->zc, plans->zc}, {plans->zc, 1, 1}};
+    plans->along_x = checked<T>(Fftw1d<T>::guru(1, dims, 2, many, work_.data, flags));
+  }
+  plans_.emplace(band, std::move(plans));
+}
+
+template <class T>
+void PrunedShellFft<T>::inverse(SlabField<T>& field, int band) const {
+  band = std::clamp(band, 1, static_cast<int>(layout_.n / 2 + 1));
+  const auto found = plans_.find(band);
+  if (found == plans_.end()) throw Error("fft", "pruned shell transform used for a band it was not planned for");
+  const Plans& p = *found->second;
+  const std::ptrdiff_t n = layout_.n, nzc = layout_.nz_complex(), nxl = layout_.local_n0, zc = p.zc;
+  const std::ptrdiff_t x_start = layout_.local_0_start;
+  const std::size_t run = sizeof(std::complex<T>) * static_cast<std::size_t>(zc);
+  std::complex<T>* a = field.modes();
+  for (const auto& [first, plan] : p.along_y) Fftw1d<T>::exec(plan, a + first * n * nzc);
+
+  if (ranks_ == 1) {
+    Fftw1d<T>::exec(p.along_x, a);
+  } else {
+    const ContiguousType element(2, Fftw1d<T>::mpi());
+    const auto ranks = static_cast<std::size_t>(ranks_), me = static_cast<std::size_t>(rank_);
+    const auto in_slab = [&](std::ptrdiff_t x, std::size_t r) {
+      return x >= slab_start_[r] && x < slab_start_[r] + slab_count_[r];
+    };
+    std::vector<std::ptrdiff_t> rows_of(ranks, 0);  // rows in each rank's slab
+    for (const std::ptrdiff_t x : p.rows)
+      for (std::size_t r = 0; r < ranks; ++r) rows_of[r] += in_slab(x, r);
+    // All-to-alls leave out this rank's own block, which is copied directly.
+    const auto exchange = [&](const std::complex<T>* out, std::vector<int> out_n, const std::vector<int>& out_at,
+                              std::complex<T>* in, std::vector<int> in_n, const std::vector<int>& in_at) {
+      out_n[me] = in_n[me] = 0;
+      MPI_Alltoallv(out, out_n.data(), out_at.data(), element.get(), in, in_n.data(), in_at.data(), element.get(),
+                    comm_);
+    };
+    std::complex<T>* send = send_.data;
+    std::complex<T>* receive = receive_.data;
+    std::complex<T>* work = work_.data;
+    const std::size_t row = static_cast<std::size_t>(nxl * zc);  // one x of work_: [local y][kz < zc]
+
+    // All-to-all 1: this slab's rows x in `rows` to the y-slabs, as [x][y of the receiver][kz < zc].
+    std::vector<int> send_n(ranks), recv_n(ranks);
+    for (std::size_t d = 0; d < ranks; ++d) {
+      send_n[d] = static_cast<int>(rows_of[me] * slab_count_[d] * zc);
+      recv_n[d] = static_cast<int>(rows_of[d] * nxl * zc);
+    }
+    std::vector<int> send_at = displacements(send_n), recv_at = displacements(recv_n);
+    for (std::size_t d = 0; d < ranks; ++d) {
+      if (d == me) continue;
+      std::complex<T>* out = send + send_at[d];
+      for (const std::ptrdiff_t x : p.rows)
+        if (in_slab(x, me))
+          for (std::ptrdiff_t y = slab_start_[d]; y < slab_start_[d] + slab_count_[d]; ++y, out += zc)
+            std::memcpy(out, a + ((x - x_start) * n + y) * nzc, run);
+    }
+    exchange(send, send_n, send_at, receive, recv_n, recv_at);
+    if (nxl > 0) {
+      // work_ = [x][local y][kz < zc]: received rows, this rank's own rows, zero elsewhere.
+      std::vector<const std::complex<T>*> next(ranks);
+      for (std::size_t s = 0; s < ranks; ++s) next[s] = receive + recv_at[s];
+      std::size_t source = 0;
+      std::vector<bool> filled(static_cast<std::size_t>(n), false);
+      for (const std::ptrdiff_t x : p.rows) {
+        while (!in_slab(x, source)) ++source;
+        std::complex<T>* out = work + static_cast<std::size_t>(x) * row;
+        filled[static_cast<std::size_t>(x)] = true;
+        if (source == me) {
+          for (std::ptrdiff_t yl = 0; yl < nxl; ++yl)
+            std::memcpy(out + yl * zc, a + ((x - x_start) * n + x_start + yl) * nzc, run);
+        } else {
+          std::memcpy(out, next[source], sizeof(std::complex<T>) * row);
+          next[source] += row;
+        }
+      }
+      for (std::ptrdiff_t x = 0; x < n; ++x)
+        if (!filled[static_cast<std::size_t>(x)]) std::fill_n(work + static_cast<std::size_t>(x) * row, row, std::complex<T>(0));
+      Fftw1d<T>::exec(p.along_x, work);
+    }
+    // All-to-all 2: back to the x-slabs; work_'s rows x of a receiver's slab are one block.
+    for (std::size_t d = 0; d < ranks; ++d) {
+      send_n[d] = static_cast<int>(slab_count_[d] * nxl * zc);
+      send_at[d] = static_cast<int>(slab_start_[d] * nxl * zc);
+      recv_n[d] = static_cast<int>(nxl * slab_count_[d] * zc);
+    }
+    recv_at = displacements(recv_n);
+    exchange(work, send_n, send_at, receive, recv_n, recv_at);
+    // From source s: [local x][y of s's slab][kz < zc] (this rank's own from work_); kz >= zc stays
+    // zero as it came in.
+    for (std::size_t s = 0; s < ranks; ++s) {
+      const bool own = s == me;
+      const std::complex<T>* in = own ? work + static_cast<std::size_t>(x_start) * row : receive + recv_at[s];
+      for (std::ptrdiff_t xl = 0; xl < nxl; ++xl)
+        for (std::ptrdiff_t y = slab_start_[s]; y < slab_start_[s] + slab_count_[s]; ++y, in += zc)
+          std::memcpy(a + (xl * n + y) * nzc, in, run);
+    }
+  }
+  if (c2r_plan_) Fftw1d<T>::exec_c2r(reinterpret_cast<Plan<T>>(c2r_plan_), a);
+}
+
+template class PrunedShellFft<float>;
+template class PrunedShellFft<double>;
+
+}  // namespace bispec
