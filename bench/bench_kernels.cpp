@@ -132,7 +132,9 @@ void BM_PrunedShellInverseFft(benchmark::State& state) {
   const int band = n / static_cast<int>(state.range(1));
   const bispec::SlabLayout layout = bispec::make_slab_layout(n, MPI_COMM_WORLD);
   bispec::SlabField<T> field(layout);
+  const double t0 = MPI_Wtime();
   const bispec::PrunedShellFft<T> fft(layout, MPI_COMM_WORLD, {band});  // planned (measured) here
+  state.counters["plan_s"] = MPI_Wtime() - t0;
   for (auto _ : state) {
     field.modes()[1] = T(1);
     fft.inverse(field, band);

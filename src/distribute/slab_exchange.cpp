@@ -99,23 +99,29 @@ ParticleSet exchange_to_slab_owners(ParticleSet local, const std::vector<int>& o
     send_pos[3 * slot + 2] = xyz[2];
     if (send_mass) send_mass_buffer[slot] = local.mass[i];
   }
-  // The caller's copy is no longer needed; freeing it keeps the peak near two copies, not three.
+  // The caller's copy is no longer needed as such. Its memory, already faulted in, receives the
+  // exchanged particles when it is large enough (fresh pages cost as much as the exchange itself on
+  // some machines); otherwise it is freed first. Either way the peak stays near two copies.
+  ParticleSet received;
+  received.pos = std::move(local.pos);
+  received.mass = std::move(local.mass);
   local = ParticleSet();
   if (nranks == 1) {
-    ParticleSet sorted;
-    sorted.pos = std::move(send_pos);
-    sorted.mass = std::move(send_mass_buffer);
-    return sorted;
+    received.pos = std::move(send_pos);
+    received.mass = std::move(send_mass_buffer);
+    return received;
   }
-
-  ParticleSet received;
+  const auto fit = [](std::vector<double>& v, std::size_t size) {
+    if (v.capacity() < size) std::vector<double>().swap(v);
+    v.resize(size);
+  };
   const ContiguousType triplet(3, MPI_DOUBLE);
-  received.pos.resize(3 * static_cast<std::size_t>(recv_total));
+  fit(received.pos, 3 * static_cast<std::size_t>(recv_total));
   MPI_Alltoallv(send_pos.data(), send_n.data(), send_displs.data(), triplet.get(), received.pos.data(),
                 recv_n.data(), recv_displs.data(), triplet.get(), comm);
   std::vector<double>().swap(send_pos);
   if (send_mass) {
-    received.mass.resize(static_cast<std::size_t>(recv_total));
+    fit(received.mass, static_cast<std::size_t>(recv_total));
     MPI_Alltoallv(send_mass_buffer.data(), send_n.data(), send_displs.data(), MPI_DOUBLE,
                   received.mass.data(), recv_n.data(), recv_displs.data(), MPI_DOUBLE, comm);
   }

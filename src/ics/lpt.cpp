@@ -8,6 +8,7 @@
 #include <complex>
 
 #include "bispec/fft/slab_fft.hpp"
+#include "bispec/io/particles.hpp"
 
 namespace bispec {
 
@@ -136,7 +137,7 @@ LatticeParticles displace_lattice(const LptDisplacement& displacement, double bo
   out.first = static_cast<std::uint64_t>(l.local_0_start * n * n);
   out.n_total = static_cast<std::uint64_t>(n * n * n);
   const std::size_t local = static_cast<std::size_t>(l.local_n0 * n * n);
-  out.pos.reserve(3 * local);
+  out.pos.reserve(3 * with_exchange_slack(local));
   out.vel.reserve(3 * local);
   for (std::ptrdiff_t xl = 0; xl < l.local_n0; ++xl)
     for (std::ptrdiff_t y = 0; y < n; ++y)

@@ -31,6 +31,11 @@ struct ParticleSet {
   std::size_t size() const { return pos.size() / 3; }
 };
 
+// Capacity to reserve for `count` particles read on a rank: a few more, so that the exchange to the
+// slab owners can receive into this memory, already faulted in, when the rank's slabs hold somewhat
+// more than it read (reserved pages that are never touched cost nothing).
+inline std::size_t with_exchange_slack(std::size_t count) { return count + count / 16 + 4096; }
+
 struct ParticleReadOptions {
   LengthUnit length_unit = LengthUnit::Auto;  // SPEC §6
   double box_override = 0;                    // Mpc/h; > 0 replaces Header/BoxSize
