@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
 # Whole-run benchmark: writes a demo snapshot of NP^3 particles and measures it on an N^3 mesh at
-# each rank count twice, "cold" (triangle counts computed, in a fresh cache folder) and "warm" (read
-# from that cache), printing each stage's wall time from bispec's log and the peak memory per rank.
-# Usage: bench/run_measure.sh [N=128] [NP=128] [RANKS="1 2"]
+# each rank count, "cold" (triangle counts computed and FFTW plans measured, in a fresh cache folder)
+# and "warm" (both read from that cache), printing each stage's wall time from bispec's log and the
+# peak memory per rank. With REPEAT=k the warm run is repeated k times, the rank counts alternating,
+# and the minimum and median totals are printed (timings on a shared machine scatter).
+# Usage: [REPEAT=k] bench/run_measure.sh [N=128] [NP=128] [RANKS="1 2"]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 n=${1:-128}
 np=${2:-128}
 ranks=${3:-"1 2"}
+repeat=${REPEAT:-1}
 bin=${BISPEC_BIN:-build/bin/bispec}
 flags=()
 [ "$(id -u)" -eq 0 ] && flags+=(--allow-run-as-root)
@@ -15,11 +18,26 @@ flags+=(--oversubscribe)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 mpirun "${flags[@]}" -np 2 "$bin" example --particles "$np" --box 1000 --output "$work/snap" --quiet
+run() {  # run RANKS: one measurement, its log lines kept in $work/log
+  /usr/bin/time -f "wall %e s, max RSS of one rank %M kB" \
+    mpirun "${flags[@]}" -np "$1" "$bin" measure --input "$work/snap.hdf5" --ngrid "$n" \
+    --cache-dir "$work/cache_$1" --output "$work/out_$1.h5" --overwrite >"$work/log" 2>&1
+  grep -E '^\[stage\]|^done|wall' "$work/log"
+}
 for r in $ranks; do
   for cache in cold warm; do
     echo "== N=$n, ${np}^3 particles, $r rank(s), $cache"
-    /usr/bin/time -f "wall %e s, max RSS of one rank %M kB" \
-      mpirun "${flags[@]}" -np "$r" "$bin" measure --input "$work/snap.hdf5" --ngrid "$n" \
-      --cache-dir "$work/cache_$r" --output "$work/out_$r.h5" --overwrite 2>&1 | grep -E '^\[stage\]|^done|wall'
+    run "$r"
   done
 done
+if [ "$repeat" -gt 1 ]; then
+  for i in $(seq "$repeat"); do
+    for r in $ranks; do
+      run "$r" | sed -n 's/^done: .* in \([0-9.]*\) s;.*/\1/p' >>"$work/totals_$r"
+    done
+  done
+  for r in $ranks; do
+    sort -g "$work/totals_$r" | awk -v r="$r" -v k="$repeat" \
+      '{t[NR]=$1} END {printf "== %s rank(s), %d warm runs: min %.3f s, median %.3f s\n", r, k, t[1], t[int((NR+1)/2)]}'
+  done
+fi

@@ -113,7 +113,7 @@ void round_trip(const char* precision, double tolerance) {
   ASSERT_FALSE(folder.dir.empty());
   FftPlanning planning;
   planning.wisdom_dir = folder.dir + "/cache/nested";  // created on demand
-  planning.measure_from = 0;                           // measure even this small grid
+  planning.measure_from = planning.measure_c2r_from = 0;  // measure even this small grid
   planning.quiet = true;
   set_fft_planning(planning);
   const SlabLayout layout = make_slab_layout(kN, MPI_COMM_WORLD);
@@ -143,7 +143,7 @@ TEST(FftWisdom, DamagedWisdomFileIsIgnoredWithANoteAndReplaced) {
   const bool root = testing::rank_of(MPI_COMM_WORLD) == 0;
   FftPlanning planning;
   planning.wisdom_dir = folder.dir;
-  planning.measure_from = 0;
+  planning.measure_from = planning.measure_c2r_from = 0;
   set_fft_planning(planning);
   const std::string file = fft_wisdom_file(folder.dir, "double", testing::size_of(MPI_COMM_WORLD));
   if (root) std::ofstream(file) << "(fftw-3.3.10 fftw_wisdom #x0 not wisdom at all\n";
@@ -174,7 +174,7 @@ TEST(FftWisdom, WithoutAWisdomFolderShellTransformsArePlannedWithoutFiles) {
   WisdomFolder folder;
   ASSERT_FALSE(folder.dir.empty());
   FftPlanning planning;
-  planning.measure_from = 0;  // measured, but nowhere to keep the wisdom
+  planning.measure_from = planning.measure_c2r_from = 0;  // measured, nowhere to keep the wisdom
   set_fft_planning(planning);
   const SlabLayout layout = make_slab_layout(kN, MPI_COMM_WORLD);
   const SlabField<double> modes = example_modes<double>(layout);

@@ -130,15 +130,16 @@ PrunedShellFft<T>::PrunedShellFft(const SlabLayout& layout, MPI_Comm comm, const
   for (const int band : bands) widest = std::max(widest, band);
   const std::ptrdiff_t zc = std::min<std::ptrdiff_t>(widest, layout.nz_complex());
   if (ranks_ > 1)
-    for (Buffer* b : {&work_, &send_, &receive_}) b->reserve(static_cast<std::size_t>(layout.n * layout.local_n0 * zc));
+    for (Buffer* b : {&work_, &receive_}) b->reserve(static_cast<std::size_t>(layout.n * layout.local_n0 * zc));
   // Measured on scratch memory (measuring overwrites it), with the wisdom of the cache folder.
   const unsigned flags = layout.n >= fft_planning().measure_from ? FFTW_MEASURE : FFTW_ESTIMATE;
+  const unsigned c2r_flags = layout.n >= fft_planning().measure_c2r_from ? FFTW_MEASURE : FFTW_ESTIMATE;
   SlabField<T> scratch(layout);
   with_fft_wisdom<T>(comm, [&] {
     for (const int band : bands) plan_band(band, scratch.modes(), flags);
     if (layout.local_n0 > 0)
       c2r_plan_ = reinterpret_cast<void*>(checked<T>(Fftw1d<T>::c2r(
-          static_cast<int>(layout.n), static_cast<int>(layout.local_n0 * layout.n), scratch.modes(), flags)));
+          static_cast<int>(layout.n), static_cast<int>(layout.local_n0 * layout.n), scratch.modes(), c2r_flags)));
   });
 }
 
@@ -217,7 +218,8 @@ void PrunedShellFft<T>::inverse(SlabField<T>& field, int band) const {
       MPI_Alltoallv(out, out_n.data(), out_at.data(), element.get(), in, in_n.data(), in_at.data(), element.get(),
                     comm_);
     };
-    std::complex<T>* send = send_.data;
+    // The first all-to-all sends from work_: its contents are dead until the unpack refills it.
+    std::complex<T>* send = work_.data;
     std::complex<T>* receive = receive_.data;
     std::complex<T>* work = work_.data;
     const std::size_t row = static_cast<std::size_t>(nxl * zc);  // one x of work_: [local y][kz < zc]

@@ -56,8 +56,9 @@ ShellGroupPlan plan_shell_groups(const SlabLayout& slab, int n_bispec_shells, Pr
     throw Error("--memory-budget", gigabytes(budget_bytes) + " per rank is below the assignment stage's " +
                                        gigabytes(estimate.assignment) + " (particles and mesh); use more ranks");
   ShellGroupPlan plan;
-  // As estimate_memory: the counts hold 3 double fields per shell beside the mesh and a plan buffer;
-  // the bispectrum 1 field per shell beside the mesh and a plan buffer in the shells' precision.
+  // As estimate_memory: the counts hold 3 double fields per shell beside the mesh and the pruned
+  // FFT's buffers (one field); the bispectrum 1 field per shell beside the mesh and those buffers in
+  // the shells' precision.
   if (estimate.triangle_counts > 0)
     plan.counts = group_size(budget_bytes, 2.0 * field, 3.0 * field, n_bispec_shells, "triangle counts",
                              plan.counts_bytes);

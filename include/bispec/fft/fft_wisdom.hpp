@@ -17,7 +17,11 @@ namespace bispec {
 
 struct FftPlanning {
   std::string wisdom_dir;  // "" (the default): no wisdom files, plans measured afresh in every run
-  int measure_from = 64;   // smallest grid whose shell transforms are measured (below: FFTW_ESTIMATE)
+  // Smallest grids whose shell-transform plans are measured (FFTW_ESTIMATE below): the strided
+  // passes of each band, and the one c2r pass along z (docs/performance.md: ESTIMATE is as good for
+  // the first below 256^3, 3x slower for the second at 128^3 on one rank).
+  int measure_from = 256;
+  int measure_c2r_from = 64;
   bool quiet = false;      // no notes on stdout
 };
 

@@ -57,7 +57,8 @@ class PrunedShellFft {
   std::vector<std::ptrdiff_t> slab_start_, slab_count_;  // every rank's x-slab (= its y-slab)
   std::map<int, std::unique_ptr<Plans>> plans_;           // by band
   void* c2r_plan_ = nullptr;                              // along z over every local (x, y) row
-  mutable Buffer work_, send_, receive_;                  // middle-pass buffers (several ranks)
+  // Middle-pass buffers with several ranks, each n x local_n0 x min(band, n/2+1) complex values.
+  mutable Buffer work_, receive_;
 };
 
 extern template class PrunedShellFft<float>;

@@ -2,8 +2,10 @@
 // Peak memory per rank, predicted before the large allocations (issue 6 / SPEC §12), from what the
 // pipeline holds at once in each stage:
 //   assignment:      particles (and their exchange copies) + the density mesh (+ interlaced copy);
-//   triangle counts: 3 double unit-shell fields per bispectrum shell + the mesh + a plan buffer;
-//   bispectrum:      1 shell field per shell in the chosen precision + the mesh + a plan buffer.
+//   triangle counts: 3 double unit-shell fields per bispectrum shell + the mesh + one field for the
+//                    pruned shell FFT (its scratch while planning, then its two middle-pass buffers
+//                    of at most 2/3 of a field each at kmax = N/3 with several ranks);
+//   bispectrum:      1 shell field per shell in the chosen precision + the mesh + that one field.
 #include <cstddef>
 
 #include "bispec/core/measure_params.hpp"
