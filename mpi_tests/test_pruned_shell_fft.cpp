@@ -63,6 +63,9 @@ void check_against_fftw(int n, double tolerance) {
   const SlabFft<T> full(scratch, MPI_COMM_WORLD, FFTW_ESTIMATE, FftDirections::InverseOnly);
   const std::vector<int> bands = {n / 3, 1, 2, n / 2 + 1, n / 3 + 1, 2, n / 2};
   const PrunedShellFft<T> pruned(l, MPI_COMM_WORLD, bands);
+  // Planned for one band below n/2 only, odd, so that rounding it up (64^3) must widen the buffers.
+  const int single = (n / 3) | 1;
+  const PrunedShellFft<T> alone(l, MPI_COMM_WORLD, {single});
   for (const int band : bands) {
     SlabField<T> expected = band_limited_modes<T>(l, band);
     SlabField<T> got(l);
@@ -71,18 +74,25 @@ void check_against_fftw(int n, double tolerance) {
     pruned.inverse(got, band);
     double scale = 0;
     const double diff = max_abs_difference(got, expected, scale);
+    if (band == n / 3) {  // the same modes (band n/3 <= single) through the other transform
+      SlabField<T> again = band_limited_modes<T>(l, band);
+      alone.inverse(again, single);
+      double unused = 0;
+      EXPECT_LE(max_abs_difference(again, expected, unused), tolerance * scale) << "n " << n << " single band";
+    }
     EXPECT_GT(scale, 0.0) << "n " << n << " band " << band;
     EXPECT_LE(diff, tolerance * scale) << "n " << n << " band " << band << " ranks "
                                        << testing::size_of(MPI_COMM_WORLD);
   }
 }
 
+// 64^3 rounds bands up to even numbers (n/32): the odd ones exercise the rounding.
 TEST(PrunedShellFft, MatchesTheFullTransformInDouble) {
-  for (const int n : {16, 18, 4}) check_against_fftw<double>(n, 1e-13);
+  for (const int n : {16, 18, 4, 64}) check_against_fftw<double>(n, 1e-13);
 }
 
 TEST(PrunedShellFft, MatchesTheFullTransformInFloat) {
-  for (const int n : {16, 18, 4}) check_against_fftw<float>(n, 2e-6);
+  for (const int n : {16, 18, 4, 64}) check_against_fftw<float>(n, 2e-6);
 }
 
 TEST(PrunedShellFft, BandOfAShell) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <new>
+#include <string>
 #include <type_traits>
 
 #include "bispec/core/error.hpp"
@@ -127,7 +128,7 @@ PrunedShellFft<T>::PrunedShellFft(const SlabLayout& layout, MPI_Comm comm, const
     slab_count_.push_back(all[2 * static_cast<std::size_t>(r) + 1]);
   }
   int widest = 1;
-  for (const int band : bands) widest = std::max(widest, band);
+  for (const int band : bands) widest = std::max(widest, planned_band(band));
   const std::ptrdiff_t zc = std::min<std::ptrdiff_t>(widest, layout.nz_complex());
   if (ranks_ > 1)
     for (Buffer* b : {&work_, &receive_}) b->reserve(static_cast<std::size_t>(layout.n * layout.local_n0 * zc));
@@ -150,8 +151,16 @@ PrunedShellFft<T>::~PrunedShellFft() {
 }
 
 template <class T>
+int PrunedShellFft<T>::planned_band(int band) const {
+  // Rounded up to a multiple of n/32: at most about 11 different bands to plan up to kmax = N/3
+  // (measuring costs ~0.2 s per band at 256^3), at the price of a few more zero pencils.
+  const int step = static_cast<int>(std::max<std::ptrdiff_t>(1, layout_.n / 32));
+  return std::clamp((std::max(band, 1) + step - 1) / step * step, 1, static_cast<int>(layout_.n / 2 + 1));
+}
+
+template <class T>
 void PrunedShellFft<T>::plan_band(int band, std::complex<T>* a, unsigned flags) {
-  band = std::clamp(band, 1, static_cast<int>(layout_.n / 2 + 1));
+  band = planned_band(band);
   if (plans_.count(band)) return;
   using iodim = typename Fftw1d<T>::iodim;
   const std::ptrdiff_t n = layout_.n, nzc = layout_.nz_complex(), nxl = layout_.local_n0;
@@ -160,7 +169,6 @@ void PrunedShellFft<T>::plan_band(int band, std::complex<T>* a, unsigned flags) 
   for (std::ptrdiff_t x = 0; x < n; ++x)
     if (std::abs(signed_mode(x, n)) < band) plans->rows.push_back(x);
   // Pass 1: along y (stride nzc) for kz < zc, on each run of consecutive local planes in `rows`.
-  // Estimated: measuring gains little here (about 20% at 256^3) and would double the planning time.
   for (std::size_t r = 0; r < plans->rows.size();) {
     std::size_t e = r;
     while (e + 1 < plans->rows.size() && plans->rows[e + 1] == plans->rows[e] + 1) ++e;
@@ -170,7 +178,7 @@ void PrunedShellFft<T>::plan_band(int band, std::complex<T>* a, unsigned flags) 
       const iodim dims[1] = {{n, nzc, nzc}};
       const iodim many[2] = {{hi - lo, n * nzc, n * nzc}, {plans->zc, 1, 1}};
       const std::ptrdiff_t first = lo - layout_.local_0_start;
-      plans->along_y.emplace_back(first, checked<T>(Fftw1d<T>::guru(1, dims, 2, many, a + first * n * nzc, FFTW_ESTIMATE)));
+      plans->along_y.emplace_back(first, checked<T>(Fftw1d<T>::guru(1, dims, 2, many, a + first * n * nzc, flags)));
     }
     r = e + 1;
   }
@@ -190,7 +198,7 @@ void PrunedShellFft<T>::plan_band(int band, std::complex<T>* a, unsigned flags) 
 
 template <class T>
 void PrunedShellFft<T>::inverse(SlabField<T>& field, int band) const {
-  band = std::clamp(band, 1, static_cast<int>(layout_.n / 2 + 1));
+  band = planned_band(band);
   const auto found = plans_.find(band);
   if (found == plans_.end()) throw Error("fft", "pruned shell transform used for a band it was not planned for");
   const Plans& p = *found->second;
@@ -219,6 +227,8 @@ void PrunedShellFft<T>::inverse(SlabField<T>& field, int band) const {
                     comm_);
     };
     // The first all-to-all sends from work_: its contents are dead until the unpack refills it.
+    if (static_cast<std::size_t>(n * nxl * zc) > std::min(work_.size, receive_.size))
+      throw Error("fft", "pruned shell transform buffers too small for band " + std::to_string(band));
     std::complex<T>* send = work_.data;
     std::complex<T>* receive = receive_.data;
     std::complex<T>* work = work_.data;

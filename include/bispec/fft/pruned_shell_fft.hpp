@@ -49,6 +49,7 @@ class PrunedShellFft {
     ~Buffer();
     void reserve(std::size_t count);
   };
+  int planned_band(int band) const;
   void plan_band(int band, std::complex<T>* scratch, unsigned flags);
 
   SlabLayout layout_;
