@@ -8,9 +8,11 @@
 
 #include "bispec/cli/commands.hpp"
 #include "bispec/core/error.hpp"
+#include "bispec/core/memory_reuse.hpp"
 #include "bispec/fft/slab_fft.hpp"
 
 int main(int argc, char** argv) {
+  bispec::keep_freed_memory_for_reuse();  // before the first large allocation
   // FUNNELED: worker threads (--threads) compute, only the main thread calls MPI.
   int provided = 0;
   MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
