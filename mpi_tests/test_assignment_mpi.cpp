@@ -13,6 +13,7 @@
 
 #include "bispec/assign/mass_assignment.hpp"
 #include "bispec/core/error.hpp"
+#include "bispec/core/threads.hpp"
 #include "bispec/distribute/slab_exchange.hpp"
 #include "bispec/grid/slab_layout.hpp"
 
@@ -229,6 +230,35 @@ INSTANTIATE_TEST_SUITE_P(Grids, AssignmentMpi,
                                            Scenario{6, 12.0, true},   // 2,2,2: thinner than PCS's stencil
                                            Scenario{4, 8.0, false},   // 2,2,0: one rank owns nothing
                                            Scenario{4, 8.0, true}));
+
+// Threads deposit chunks of planes in two phases (even, then odd chunks): the mesh equals the
+// serial reference for every scheme, and a given thread count gives the very same mesh twice.
+TEST(AssignmentMpiThreads, ThreadedDepositEqualsTheSerialReference) {
+  const Scenario s{32, 64.0, true};  // 32 planes: up to 8 chunks of 4 (CIC) on one rank
+  const SlabLayout layout = make_slab_layout(s.n, MPI_COMM_WORLD);
+  const std::vector<int> owners = plane_owners(layout, MPI_COMM_WORLD);
+  const ParticleSet original = make_particles(s);
+  const std::vector<double> all_pos = gather_all(original.pos);
+  const std::vector<double> all_mass = gather_all(original.mass);
+  const ParticleSet moved = exchange_to_slab_owners(original, owners, s.box, MPI_COMM_WORLD);
+  SlabField<double> field(layout);
+  for (const int threads : {2, 3, 4}) {
+    set_threads(threads);
+    for (MassAssignment mas : kSchemes) {
+      assign_mass(moved, s.box, mas, 0.5, field, owners, MPI_COMM_WORLD);
+      const std::vector<double> mesh = gather_mesh(field);
+      assign_mass(moved, s.box, mas, 0.5, field, owners, MPI_COMM_WORLD);
+      EXPECT_EQ(gather_mesh(field), mesh) << to_string(mas) << ", " << threads << " threads";
+      const std::vector<double> reference =
+          reference_deposit(all_pos, all_mass, s.n, s.box, static_cast<int>(mas), 0.5);
+      double worst = 0;
+      for (std::size_t i = 0; i < std::min(mesh.size(), reference.size()); ++i)
+        worst = std::max(worst, std::fabs(mesh[i] - reference[i]));
+      EXPECT_LT(worst, 1e-12) << to_string(mas) << ", " << threads << " threads";
+    }
+  }
+  set_threads(1);
+}
 
 // The scenarios above are meant to hit these layouts at 3 ranks; FFTW decides, so check it does.
 TEST(AssignmentMpiLayouts, ThreeRanksGiveThinAndEmptySlabs) {

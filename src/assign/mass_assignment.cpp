@@ -1,6 +1,10 @@
 #include "bispec/assign/mass_assignment.hpp"
 
+#include <omp.h>
+
+#include <algorithm>
 #include <string>
+#include <vector>
 
 #include "bispec/assign/ghost_slab.hpp"
 #include "bispec/assign/mas_kernel.hpp"
@@ -20,9 +24,11 @@ inline std::ptrdiff_t wrap_once(std::ptrdiff_t i, std::ptrdiff_t n) {
   return i < 0 ? i + n : (i >= n ? i - n : i);
 }
 
-// The deposit loop, with the order a compile-time constant so the stencil loops unroll.
+// The deposit loop over particles [begin, end), with the MAS order a compile-time constant so the
+// stencil loops unroll.
 template <int P>
-DepositTally deposit(const ParticleSet& particles, double inv_h, double shift, GhostSlab& slab) {
+DepositTally deposit(const ParticleSet& particles, double inv_h, double shift, GhostSlab& slab,
+                     std::size_t begin, std::size_t end) {
   const SlabLayout& layout = slab.layout();
   const std::ptrdiff_t n = layout.n;
   const std::ptrdiff_t stride = slab.row_stride();
@@ -30,10 +36,9 @@ DepositTally deposit(const ParticleSet& particles, double inv_h, double shift, G
   const std::ptrdiff_t first_extended = slab.left() - layout.local_0_start;  // extended index of base plane 0
   const bool has_mass = !particles.mass.empty();
   const double* pos = particles.pos.data();
-  const std::size_t count = particles.size();
 
   DepositTally tally;
-  for (std::size_t i = 0; i < count; ++i) {
+  for (std::size_t i = begin; i < end; ++i) {
     // Each axis: base node (wrapped) plus a stencil evaluated at the in-cell offset, so the node
     // offsets stay small and wrapping needs one comparison.
     std::ptrdiff_t base[3];
@@ -79,6 +84,83 @@ DepositTally deposit(const ParticleSet& particles, double inv_h, double shift, G
   return tally;
 }
 
+// Threads (SPEC §12 --threads) split this rank's planes into chunks of consecutive base planes,
+// wide enough (P + 2 planes) that the stencils of chunks two apart never meet: the even chunks are
+// deposited in parallel, then the odd ones, so no two threads add to one node at once. The exchange
+// delivers the particles as a few runs sorted by base plane (one per source rank), so each chunk is
+// a few index ranges found by bisection; other input is deposited serially. Within a chunk the
+// particles keep their order, so a given thread count always gives the same mesh.
+template <int P>
+DepositTally deposit_parallel(const ParticleSet& particles, double inv_h, double shift, GhostSlab& slab) {
+  const SlabLayout& layout = slab.layout();
+  const std::size_t count = particles.size();
+  const int threads = omp_get_max_threads();
+  const std::ptrdiff_t chunks = std::min<std::ptrdiff_t>(2 * threads, layout.local_n0 / (P + 2)) / 2 * 2;
+  const auto serial = [&] { return deposit<P>(particles, inv_h, shift, slab, 0, count); };
+  if (threads < 2 || chunks < 2) return serial();
+  const double* pos = particles.pos.data();
+  // This rank's plane of particle i, or -1 if it has none (then the serial deposit reports it).
+  const auto plane = [&](std::size_t i) {
+    std::ptrdiff_t base = 0;
+    double offset = 0;
+    if (!split_grid_coordinate(pos[3 * i] * inv_h, layout.n, base, offset)) return std::ptrdiff_t(-1);
+    const std::ptrdiff_t local = base - layout.local_0_start;
+    return local >= 0 && local < layout.local_n0 ? local : std::ptrdiff_t(-1);
+  };
+  // Where the planes step down: the starts of the sorted runs.
+  std::vector<std::size_t> run_start = {0};
+  bool usable = true;
+#pragma omp parallel
+  {
+    std::vector<std::size_t> mine;
+    bool ok = true;
+#pragma omp for schedule(static) nowait
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::ptrdiff_t p = plane(i);
+      if (p < 0) ok = false;
+      else if (i > 0 && p < plane(i - 1)) mine.push_back(i);
+    }
+#pragma omp critical
+    {
+      run_start.insert(run_start.end(), mine.begin(), mine.end());
+      usable = usable && ok;
+    }
+  }
+  if (!usable || run_start.size() > 64) return serial();
+  std::sort(run_start.begin(), run_start.end());
+  run_start.push_back(count);
+  const std::ptrdiff_t width = (layout.local_n0 + chunks - 1) / chunks;
+  // ranges[c]: chunk c's index ranges, one per run.
+  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> ranges(static_cast<std::size_t>(chunks));
+  for (std::size_t r = 0; r + 1 < run_start.size(); ++r) {
+    std::size_t lo = run_start[r];
+    for (std::ptrdiff_t c = 0; c < chunks; ++c) {
+      // First particle of the run at or beyond chunk c + 1's first plane.
+      std::size_t a = lo, b = run_start[r + 1];
+      while (a < b) {
+        const std::size_t mid = a + (b - a) / 2;
+        if (plane(mid) < (c + 1) * width) a = mid + 1;
+        else b = mid;
+      }
+      if (a > lo) ranges[static_cast<std::size_t>(c)].emplace_back(lo, a);
+      lo = a;
+    }
+  }
+  std::vector<DepositTally> tallies(static_cast<std::size_t>(chunks));
+  for (std::ptrdiff_t parity = 0; parity < 2; ++parity) {
+#pragma omp parallel for schedule(dynamic, 1)
+    for (std::ptrdiff_t c = parity; c < chunks; c += 2)
+      for (const auto& [begin, end] : ranges[static_cast<std::size_t>(c)]) {
+        const DepositTally t = deposit<P>(particles, inv_h, shift, slab, begin, end);
+        tallies[static_cast<std::size_t>(c)].weight += t.weight;
+        tallies[static_cast<std::size_t>(c)].misplaced += t.misplaced;
+      }
+  }
+  DepositTally total;
+  for (const DepositTally& t : tallies) total.weight += t.weight, total.misplaced += t.misplaced;
+  return total;
+}
+
 }  // namespace
 
 double assign_mass(const ParticleSet& particles, double box, MassAssignment mas, double shift_cells,
@@ -103,16 +185,16 @@ double assign_mass(const ParticleSet& particles, double box, MassAssignment mas,
   else
     switch (mas) {
       case MassAssignment::NGP:
-        tally = deposit<1>(particles, inv_h, shift_cells, slab);
+        tally = deposit_parallel<1>(particles, inv_h, shift_cells, slab);
         break;
       case MassAssignment::CIC:
-        tally = deposit<2>(particles, inv_h, shift_cells, slab);
+        tally = deposit_parallel<2>(particles, inv_h, shift_cells, slab);
         break;
       case MassAssignment::TSC:
-        tally = deposit<3>(particles, inv_h, shift_cells, slab);
+        tally = deposit_parallel<3>(particles, inv_h, shift_cells, slab);
         break;
       case MassAssignment::PCS:
-        tally = deposit<4>(particles, inv_h, shift_cells, slab);
+        tally = deposit_parallel<4>(particles, inv_h, shift_cells, slab);
         break;
     }
 
