@@ -260,6 +260,31 @@ TEST(AssignmentMpiThreads, ThreadedDepositEqualsTheSerialReference) {
   set_threads(1);
 }
 
+// With threads the exchange packs each thread's segment into its own slots: the very same order as
+// with one thread (enough particles that threads are used).
+TEST(AssignmentMpiThreads, ThreadedExchangeGivesTheSerialOrder) {
+  const std::ptrdiff_t n = 24;
+  const double box = 50.0;
+  const SlabLayout layout = make_slab_layout(n, MPI_COMM_WORLD);
+  const std::vector<int> owners = plane_owners(layout, MPI_COMM_WORLD);
+  std::mt19937_64 rng(77 + static_cast<unsigned>(comm_rank()));
+  std::uniform_real_distribution<double> position(0.0, box), weight(0.5, 2.0);
+  ParticleSet set;
+  for (int i = 0; i < 70000; ++i) {
+    for (int d = 0; d < 3; ++d) set.pos.push_back(position(rng));
+    set.mass.push_back(weight(rng));
+  }
+  set_threads(1);
+  const ParticleSet serial = exchange_to_slab_owners(set, owners, box, MPI_COMM_WORLD);
+  for (const int threads : {2, 3}) {
+    set_threads(threads);
+    const ParticleSet threaded = exchange_to_slab_owners(set, owners, box, MPI_COMM_WORLD);
+    EXPECT_EQ(threaded.pos, serial.pos) << threads << " threads";
+    EXPECT_EQ(threaded.mass, serial.mass) << threads << " threads";
+  }
+  set_threads(1);
+}
+
 // The scenarios above are meant to hit these layouts at 3 ranks; FFTW decides, so check it does.
 TEST(AssignmentMpiLayouts, ThreeRanksGiveThinAndEmptySlabs) {
   if (comm_size() != 3) GTEST_SKIP() << "layouts checked at 3 ranks";

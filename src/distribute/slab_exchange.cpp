@@ -1,5 +1,7 @@
 #include "bispec/distribute/slab_exchange.hpp"
 
+#include <omp.h>
+
 #include <climits>
 #include <cmath>
 #include <string>
@@ -43,15 +45,28 @@ ParticleSet exchange_to_slab_owners(ParticleSet local, const std::vector<int>& o
   // Counting pass, per x-plane: the packing below groups particles by plane, not only by rank, so
   // that each rank receives its particles as a few plane-ordered runs and the deposit sweeps the
   // mesh instead of scattering over it (several times faster once the mesh outgrows the caches).
-  std::vector<std::size_t> plane_counts(static_cast<std::size_t>(n), 0);
+  // Threads (--threads) take contiguous segments of the particles and count their own planes; the
+  // packing below gives each (plane, thread) its own slots in segment order, so the result is the
+  // serial one whatever the thread count.
+  const int threads = count >= 65536 ? omp_get_max_threads() : 1;
+  const auto segment = [&](int t) { return count * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads); };
+  std::vector<std::vector<std::size_t>> thread_counts(static_cast<std::size_t>(threads),
+                                                      std::vector<std::size_t>(static_cast<std::size_t>(n), 0));
   long long unlocatable = 0;
-  for (std::size_t i = 0; i < count; ++i) {
-    const std::ptrdiff_t plane = base_plane(&local.pos[3 * i], inv_h, n);
-    if (plane < 0)
-      ++unlocatable;
-    else
-      ++plane_counts[static_cast<std::size_t>(plane)];
+#pragma omp parallel for num_threads(threads) schedule(static, 1) reduction(+ : unlocatable)
+  for (int t = 0; t < threads; ++t) {
+    std::vector<std::size_t>& mine = thread_counts[static_cast<std::size_t>(t)];
+    for (std::size_t i = segment(t); i < segment(t + 1); ++i) {
+      const std::ptrdiff_t plane = base_plane(&local.pos[3 * i], inv_h, n);
+      if (plane < 0)
+        ++unlocatable;
+      else
+        ++mine[static_cast<std::size_t>(plane)];
+    }
   }
+  std::vector<std::size_t> plane_counts(static_cast<std::size_t>(n), 0);
+  for (const auto& mine : thread_counts)
+    for (std::ptrdiff_t x = 0; x < n; ++x) plane_counts[static_cast<std::size_t>(x)] += mine[static_cast<std::size_t>(x)];
   std::vector<long long> send_counts(static_cast<std::size_t>(nranks), 0);
   for (std::ptrdiff_t x = 0; x < n; ++x)
     send_counts[static_cast<std::size_t>(owners[static_cast<std::size_t>(x)])] +=
@@ -89,15 +104,26 @@ ParticleSet exchange_to_slab_owners(ParticleSet local, const std::vector<int>& o
       next += plane_counts[static_cast<std::size_t>(x)];
     }
   }
+  // Thread t's first slot in plane x: the plane's first slot plus the earlier threads' counts.
+  for (auto& mine : thread_counts)
+    for (std::ptrdiff_t x = 0; x < n; ++x) {
+      const std::size_t c = mine[static_cast<std::size_t>(x)];
+      mine[static_cast<std::size_t>(x)] = plane_cursor[static_cast<std::size_t>(x)];
+      plane_cursor[static_cast<std::size_t>(x)] += c;
+    }
   std::vector<double> send_pos(3 * count);
   std::vector<double> send_mass_buffer(send_mass ? count : 0);
-  for (std::size_t i = 0; i < count; ++i) {
-    const double* xyz = &local.pos[3 * i];
-    const std::size_t slot = plane_cursor[static_cast<std::size_t>(base_plane(xyz, inv_h, n))]++;
-    send_pos[3 * slot] = xyz[0];
-    send_pos[3 * slot + 1] = xyz[1];
-    send_pos[3 * slot + 2] = xyz[2];
-    if (send_mass) send_mass_buffer[slot] = local.mass[i];
+#pragma omp parallel for num_threads(threads) schedule(static, 1)
+  for (int t = 0; t < threads; ++t) {
+    std::vector<std::size_t>& cursor = thread_counts[static_cast<std::size_t>(t)];
+    for (std::size_t i = segment(t); i < segment(t + 1); ++i) {
+      const double* xyz = &local.pos[3 * i];
+      const std::size_t slot = cursor[static_cast<std::size_t>(base_plane(xyz, inv_h, n))]++;
+      send_pos[3 * slot] = xyz[0];
+      send_pos[3 * slot + 1] = xyz[1];
+      send_pos[3 * slot + 2] = xyz[2];
+      if (send_mass) send_mass_buffer[slot] = local.mass[i];
+    }
   }
   // The caller's copy is no longer needed as such. Its memory, already faulted in, receives the
   // exchanged particles when it is large enough (fresh pages cost as much as the exchange itself on
