@@ -14,6 +14,7 @@
 #include "bispec/core/error.hpp"
 #include "bispec/core/log.hpp"
 #include "bispec/io/atomic_output.hpp"
+#include "fftw_api.hpp"
 
 namespace bispec {
 
@@ -26,31 +27,11 @@ FftPlanning& planning_state() {
 
 // FFTW's wisdom functions of one precision.
 template <class T>
-struct Wisdom;
-template <>
-struct Wisdom<double> {
-  static constexpr const char* name = "double";
-  static int import_file(const char* f) { return fftw_import_wisdom_from_filename(f); }
-  static int export_file(const char* f) { return fftw_export_wisdom_to_filename(f); }
-  static char* to_string() { return fftw_export_wisdom_to_string(); }
-  static void forget() { fftw_forget_wisdom(); }
-  static void broadcast(MPI_Comm comm) { fftw_mpi_broadcast_wisdom(comm); }
-  static void gather(MPI_Comm comm) { fftw_mpi_gather_wisdom(comm); }
-};
-template <>
-struct Wisdom<float> {
-  static constexpr const char* name = "float";
-  static int import_file(const char* f) { return fftwf_import_wisdom_from_filename(f); }
-  static int export_file(const char* f) { return fftwf_export_wisdom_to_filename(f); }
-  static char* to_string() { return fftwf_export_wisdom_to_string(); }
-  static void forget() { fftwf_forget_wisdom(); }
-  static void broadcast(MPI_Comm comm) { fftwf_mpi_broadcast_wisdom(comm); }
-  static void gather(MPI_Comm comm) { fftwf_mpi_gather_wisdom(comm); }
-};
+using Wisdom = detail::FftwApi<T>;
 
 template <class T>
 std::string wisdom_text() {
-  const std::unique_ptr<char, decltype(&std::free)> text(Wisdom<T>::to_string(), &std::free);
+  const std::unique_ptr<char, decltype(&std::free)> text(Wisdom<T>::wisdom_string(), &std::free);
   return text ? std::string(text.get()) : std::string();
 }
 

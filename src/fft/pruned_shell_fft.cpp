@@ -1,73 +1,21 @@
 #include "bispec/fft/pruned_shell_fft.hpp"
 
-#include <fftw3.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <new>
 #include <string>
-#include <type_traits>
 
 #include "bispec/core/error.hpp"
 #include "bispec/core/mpi_datatype.hpp"
 #include "bispec/fft/fft_wisdom.hpp"
+#include "fftw_api.hpp"
 
 namespace bispec {
 
 namespace {
 template <class T>
-struct Fftw1d;
-template <>
-struct Fftw1d<double> {
-  using plan = fftw_plan;
-  using complex = fftw_complex;
-  using iodim = fftw_iodim64;
-  static plan guru(int rank, const iodim* dims, int howmany_rank, const iodim* howmany, std::complex<double>* data,
-                    unsigned flags) {
-    auto* p = reinterpret_cast<complex*>(data);
-    return fftw_plan_guru64_dft(rank, dims, howmany_rank, howmany, p, p, FFTW_BACKWARD, flags);
-  }
-  static plan c2r(int n, int howmany, std::complex<double>* data, unsigned flags) {
-    auto* in = reinterpret_cast<complex*>(data);
-    const int nzc = n / 2 + 1;
-    return fftw_plan_many_dft_c2r(1, &n, howmany, in, nullptr, 1, nzc, reinterpret_cast<double*>(data), nullptr, 1,
-                                  2 * nzc, flags);
-  }
-  static void exec(plan p, std::complex<double>* data) {
-    fftw_execute_dft(p, reinterpret_cast<complex*>(data), reinterpret_cast<complex*>(data));
-  }
-  static void exec_c2r(plan p, std::complex<double>* data) {
-    fftw_execute_dft_c2r(p, reinterpret_cast<complex*>(data), reinterpret_cast<double*>(data));
-  }
-  static void destroy(plan p) { fftw_destroy_plan(p); }
-  static MPI_Datatype mpi() { return MPI_DOUBLE; }
-};
-template <>
-struct Fftw1d<float> {
-  using plan = fftwf_plan;
-  using complex = fftwf_complex;
-  using iodim = fftwf_iodim64;
-  static plan guru(int rank, const iodim* dims, int howmany_rank, const iodim* howmany, std::complex<float>* data,
-                    unsigned flags) {
-    auto* p = reinterpret_cast<complex*>(data);
-    return fftwf_plan_guru64_dft(rank, dims, howmany_rank, howmany, p, p, FFTW_BACKWARD, flags);
-  }
-  static plan c2r(int n, int howmany, std::complex<float>* data, unsigned flags) {
-    auto* in = reinterpret_cast<complex*>(data);
-    const int nzc = n / 2 + 1;
-    return fftwf_plan_many_dft_c2r(1, &n, howmany, in, nullptr, 1, nzc, reinterpret_cast<float*>(data), nullptr, 1,
-                                   2 * nzc, flags);
-  }
-  static void exec(plan p, std::complex<float>* data) {
-    fftwf_execute_dft(p, reinterpret_cast<complex*>(data), reinterpret_cast<complex*>(data));
-  }
-  static void exec_c2r(plan p, std::complex<float>* data) {
-    fftwf_execute_dft_c2r(p, reinterpret_cast<complex*>(data), reinterpret_cast<float*>(data));
-  }
-  static void destroy(plan p) { fftwf_destroy_plan(p); }
-  static MPI_Datatype mpi() { return MPI_FLOAT; }
-};
+using Fftw1d = detail::FftwApi<T>;
 
 template <class T>
 using Plan = typename Fftw1d<T>::plan;
@@ -99,18 +47,14 @@ struct PrunedShellFft<T>::Plans {
 
 template <class T>
 PrunedShellFft<T>::Buffer::~Buffer() {
-  if constexpr (std::is_same_v<T, float>) fftwf_free(data);
-  else fftw_free(data);
+  Fftw1d<T>::free(data);
 }
 
 template <class T>
 void PrunedShellFft<T>::Buffer::reserve(std::size_t count) {
   if (count <= size) return;
-  this->~Buffer();
-  void* fresh = nullptr;
-  if constexpr (std::is_same_v<T, float>) fresh = fftwf_alloc_complex(count);
-  else fresh = fftw_alloc_complex(count);
-  data = static_cast<std::complex<T>*>(fresh);
+  Fftw1d<T>::free(data);
+  data = Fftw1d<T>::alloc_complex(count);
   size = data ? count : 0;
   if (!data) throw std::bad_alloc();
 }
@@ -139,7 +83,7 @@ PrunedShellFft<T>::PrunedShellFft(const SlabLayout& layout, MPI_Comm comm, const
   with_fft_wisdom<T>(comm, [&] {
     for (const int band : bands) plan_band(band, scratch.modes(), flags);
     if (layout.local_n0 > 0)
-      c2r_plan_ = reinterpret_cast<void*>(checked<T>(Fftw1d<T>::c2r(
+      c2r_plan_ = reinterpret_cast<void*>(checked<T>(Fftw1d<T>::rows_c2r(
           static_cast<int>(layout.n), static_cast<int>(layout.local_n0 * layout.n), scratch.modes(), c2r_flags)));
   });
 }
@@ -178,7 +122,7 @@ void PrunedShellFft<T>::plan_band(int band, std::complex<T>* a, unsigned flags) 
       const iodim dims[1] = {{n, nzc, nzc}};
       const iodim many[2] = {{hi - lo, n * nzc, n * nzc}, {plans->zc, 1, 1}};
       const std::ptrdiff_t first = lo - layout_.local_0_start;
-      plans->along_y.emplace_back(first, checked<T>(Fftw1d<T>::guru(1, dims, 2, many, a + first * n * nzc, flags)));
+      plans->along_y.emplace_back(first, checked<T>(Fftw1d<T>::guru_backward(1, dims, 2, many, a + first * n * nzc, flags)));
     }
     r = e + 1;
   }
@@ -186,12 +130,12 @@ void PrunedShellFft<T>::plan_band(int band, std::complex<T>* a, unsigned flags) 
   if (ranks_ == 1) {
     const iodim dims[1] = {{n, n * nzc, n * nzc}};
     const iodim many[2] = {{n, nzc, nzc}, {plans->zc, 1, 1}};
-    plans->along_x = checked<T>(Fftw1d<T>::guru(1, dims, 2, many, a, flags));
+    plans->along_x = checked<T>(Fftw1d<T>::guru_backward(1, dims, 2, many, a, flags));
   } else if (nxl > 0) {
     // work_ holds [x][local y][kz < zc].
     const iodim dims[1] = {{n, nxl * plans->zc, nxl * plans->zc}};
     const iodim many[2] = {{nxl, plans->zc, plans->zc}, {plans->zc, 1, 1}};
-    plans->along_x = checked<T>(Fftw1d<T>::guru(1, dims, 2, many, work_.data, flags));
+    plans->along_x = checked<T>(Fftw1d<T>::guru_backward(1, dims, 2, many, work_.data, flags));
   }
   plans_.emplace(band, std::move(plans));
 }

@@ -5,48 +5,13 @@
 #include <cmath>
 
 #include "bispec/core/error.hpp"
+#include "fftw_api.hpp"
 
 namespace bispec {
 
 namespace {
 template <class T>
-struct Fftw;
-template <>
-struct Fftw<double> {
-  using plan = fftw_plan;
-  using complex = fftw_complex;
-  static plan r2c(const SlabLayout& l, double* data, MPI_Comm comm, unsigned flags) {
-    return fftw_mpi_plan_dft_r2c_3d(l.n, l.n, l.n, data, reinterpret_cast<complex*>(data), comm, flags);
-  }
-  static plan c2r(const SlabLayout& l, double* data, MPI_Comm comm, unsigned flags) {
-    return fftw_mpi_plan_dft_c2r_3d(l.n, l.n, l.n, reinterpret_cast<complex*>(data), data, comm, flags);
-  }
-  static void exec_r2c(plan p, double* data) {
-    fftw_mpi_execute_dft_r2c(p, data, reinterpret_cast<complex*>(data));
-  }
-  static void exec_c2r(plan p, double* data) {
-    fftw_mpi_execute_dft_c2r(p, reinterpret_cast<complex*>(data), data);
-  }
-  static void destroy(plan p) { fftw_destroy_plan(p); }
-};
-template <>
-struct Fftw<float> {
-  using plan = fftwf_plan;
-  using complex = fftwf_complex;
-  static plan r2c(const SlabLayout& l, float* data, MPI_Comm comm, unsigned flags) {
-    return fftwf_mpi_plan_dft_r2c_3d(l.n, l.n, l.n, data, reinterpret_cast<complex*>(data), comm, flags);
-  }
-  static plan c2r(const SlabLayout& l, float* data, MPI_Comm comm, unsigned flags) {
-    return fftwf_mpi_plan_dft_c2r_3d(l.n, l.n, l.n, reinterpret_cast<complex*>(data), data, comm, flags);
-  }
-  static void exec_r2c(plan p, float* data) {
-    fftwf_mpi_execute_dft_r2c(p, data, reinterpret_cast<complex*>(data));
-  }
-  static void exec_c2r(plan p, float* data) {
-    fftwf_mpi_execute_dft_c2r(p, reinterpret_cast<complex*>(data), data);
-  }
-  static void destroy(plan p) { fftwf_destroy_plan(p); }
-};
+using Fftw = detail::FftwApi<T>;
 }  // namespace
 
 template <class T>
@@ -54,8 +19,8 @@ SlabFft<T>::SlabFft(SlabField<T>& example, MPI_Comm comm, unsigned fftw_flags, F
     : layout_(example.layout()) {
   using plan = typename Fftw<T>::plan;
   const bool both = directions == FftDirections::Both;
-  const plan f = both ? Fftw<T>::r2c(layout_, example.real(), comm, fftw_flags) : nullptr;
-  const plan b = Fftw<T>::c2r(layout_, example.real(), comm, fftw_flags);
+  const plan f = both ? Fftw<T>::mpi_r2c(layout_.n, example.real(), comm, fftw_flags) : nullptr;
+  const plan b = Fftw<T>::mpi_c2r(layout_.n, example.real(), comm, fftw_flags);
   if ((both && !f) || !b) {
     if (f) Fftw<T>::destroy(f);
     if (b) Fftw<T>::destroy(b);
@@ -81,12 +46,12 @@ SlabFft<T>::~SlabFft() {
 template <class T>
 void SlabFft<T>::forward(SlabField<T>& field) const {
   if (!forward_plan_) throw Error("fft", "this transform was planned for inverse transforms only");
-  Fftw<T>::exec_r2c(reinterpret_cast<typename Fftw<T>::plan>(forward_plan_), field.real());
+  Fftw<T>::mpi_exec_r2c(reinterpret_cast<typename Fftw<T>::plan>(forward_plan_), field.real());
 }
 
 template <class T>
 void SlabFft<T>::inverse(SlabField<T>& field) const {
-  Fftw<T>::exec_c2r(reinterpret_cast<typename Fftw<T>::plan>(inverse_plan_), field.real());
+  Fftw<T>::mpi_exec_c2r(reinterpret_cast<typename Fftw<T>::plan>(inverse_plan_), field.real());
 }
 
 template class SlabFft<float>;
