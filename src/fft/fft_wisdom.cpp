@@ -7,7 +7,6 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <memory>
 #include <sstream>
 
@@ -51,10 +50,7 @@ void import_wisdom(const std::string& file, const Log& log) {
 template <class T>
 void export_wisdom(const std::string& file, const Log& log) {
   try {
-    const std::string dir = file.substr(0, file.find_last_of('/'));
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec) throw Error(dir, "cannot create the cache folder: " + ec.message());
+    create_cache_folder_for(file);
     TemporaryOutput out(file);
     if (!Wisdom<T>::export_file(out.path().c_str())) throw Error(out.path(), "FFTW cannot write its wisdom");
     out.commit();

@@ -5,6 +5,8 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <system_error>
 #include <utility>
 
 #include "bispec/core/error.hpp"
@@ -14,6 +16,13 @@ namespace bispec {
 void ensure_can_write(const std::string& path, bool overwrite) {
   if (!overwrite && ::access(path.c_str(), F_OK) == 0)
     throw Error(path, "output exists (pass --overwrite to replace it)");
+}
+
+void create_cache_folder_for(const std::string& file) {
+  const std::string dir = file.substr(0, file.find_last_of('/'));
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw Error(dir, "cannot create the cache folder: " + ec.message());
 }
 
 TemporaryOutput::TemporaryOutput(std::string final_path)

@@ -6,7 +6,6 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <sstream>
 
 #include "bispec/core/error.hpp"
@@ -116,10 +115,7 @@ std::optional<TriangleGeometry> load_geometry(const std::string& file, const Bin
 void store_geometry(const std::string& file, const Binning& binning, const std::vector<Triangle>& triangles,
                     const TriangleGeometry& geometry, const Log& log) {
   try {
-    const std::string dir = file.substr(0, file.find_last_of('/'));
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec) throw Error(dir, "cannot create the cache folder: " + ec.message());
+    create_cache_folder_for(file);
     TemporaryOutput out(file);
     {
       h5::Id f = h5::create_file(out.path());

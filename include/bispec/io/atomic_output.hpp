@@ -8,6 +8,9 @@ namespace bispec {
 // Throws Error(path, ...) if `path` exists and `overwrite` is false.
 void ensure_can_write(const std::string& path, bool overwrite);
 
+// Creates the cache folder holding `file` (with its parents); throws Error(folder, ...) if it cannot.
+void create_cache_folder_for(const std::string& file);
+
 // The temporary name `PATH.tmp.<pid>` of one output; the destructor removes it unless commit()
 // renamed it to PATH.
 class TemporaryOutput {
