@@ -231,12 +231,7 @@ LocalRead read_share(const SnapshotLayout& layout, const ParticleReadOptions& op
   const std::uint64_t share = slices.empty() ? 0 : slices.back().offset + slices.back().rows;
   LocalRead local;
   ParticleSet& particles = local.particles;
-  particles.pos.reserve(3 * with_exchange_slack(static_cast<std::size_t>(share)));
-  particles.pos.resize(3 * static_cast<std::size_t>(share));
-  if (per_particle_mass) {
-    particles.mass.reserve(with_exchange_slack(static_cast<std::size_t>(share)));
-    particles.mass.resize(static_cast<std::size_t>(share));
-  }
+  size_for_reading(particles, static_cast<std::size_t>(share), per_particle_mass);
 
   for (const detail::ShareSlice& slice : slices) {
     const std::string group = type_group(options.ptypes[slice.segment / n_pieces]);

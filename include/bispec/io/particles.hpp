@@ -36,6 +36,16 @@ struct ParticleSet {
 // more than it read (reserved pages that are never touched cost nothing).
 inline std::size_t with_exchange_slack(std::size_t count) { return count + count / 16 + 4096; }
 
+// A reader's storage for `count` particles (positions, and masses if `with_masses`), zero-filled,
+// with that spare capacity.
+inline void size_for_reading(ParticleSet& particles, std::size_t count, bool with_masses) {
+  particles.pos.reserve(3 * with_exchange_slack(count));
+  particles.pos.resize(3 * count);
+  if (!with_masses) return;
+  particles.mass.reserve(with_exchange_slack(count));
+  particles.mass.resize(count);
+}
+
 struct ParticleReadOptions {
   LengthUnit length_unit = LengthUnit::Auto;  // SPEC §6
   double box_override = 0;                    // Mpc/h; > 0 replaces Header/BoxSize
