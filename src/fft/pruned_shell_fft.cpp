@@ -36,6 +36,7 @@ int shell_band(double hi, std::ptrdiff_t n) {
 template <class T>
 struct PrunedShellFft<T>::Plans {
   std::vector<std::ptrdiff_t> rows;                         // |signed mode| < band, increasing
+  std::vector<std::ptrdiff_t> rows_of;                      // how many of them each rank's slab holds
   std::ptrdiff_t zc = 0;                                     // kz < zc
   std::vector<std::pair<std::ptrdiff_t, Plan<T>>> along_y;  // (first local x-plane, plan) per run
   Plan<T> along_x = nullptr;                                 // in place (one rank) or on work_
@@ -64,12 +65,13 @@ PrunedShellFft<T>::PrunedShellFft(const SlabLayout& layout, MPI_Comm comm, const
     : layout_(layout), comm_(comm) {
   MPI_Comm_rank(comm, &rank_);
   MPI_Comm_size(comm, &ranks_);
-  long mine[2] = {static_cast<long>(layout.local_0_start), static_cast<long>(layout.local_n0)};
-  std::vector<long> all(2 * static_cast<std::size_t>(ranks_));
-  MPI_Allgather(mine, 2, MPI_LONG, all.data(), 2, MPI_LONG, comm);
-  for (int r = 0; r < ranks_; ++r) {
-    slab_start_.push_back(all[2 * static_cast<std::size_t>(r)]);
-    slab_count_.push_back(all[2 * static_cast<std::size_t>(r) + 1]);
+  owner_ = plane_owners(layout, comm);
+  slab_start_.assign(static_cast<std::size_t>(ranks_), 0);
+  slab_count_.assign(static_cast<std::size_t>(ranks_), 0);
+  for (std::ptrdiff_t x = layout.n - 1; x >= 0; --x) {
+    const auto r = static_cast<std::size_t>(owner_[static_cast<std::size_t>(x)]);
+    ++slab_count_[r];
+    slab_start_[r] = x;
   }
   int widest = 1;
   for (const int band : bands) widest = std::max(widest, planned_band(band));
@@ -110,8 +112,12 @@ void PrunedShellFft<T>::plan_band(int band, std::complex<T>* a, unsigned flags) 
   const std::ptrdiff_t n = layout_.n, nzc = layout_.nz_complex(), nxl = layout_.local_n0;
   auto plans = std::make_unique<Plans>();
   plans->zc = std::min<std::ptrdiff_t>(band, nzc);
+  plans->rows_of.assign(static_cast<std::size_t>(ranks_), 0);
   for (std::ptrdiff_t x = 0; x < n; ++x)
-    if (std::abs(signed_mode(x, n)) < band) plans->rows.push_back(x);
+    if (std::abs(signed_mode(x, n)) < band) {
+      plans->rows.push_back(x);
+      ++plans->rows_of[static_cast<std::size_t>(owner_[static_cast<std::size_t>(x)])];
+    }
   // Pass 1: along y (stride nzc) for kz < zc, on each run of consecutive local planes in `rows`.
   for (std::size_t r = 0; r < plans->rows.size();) {
     std::size_t e = r;
@@ -157,12 +163,8 @@ void PrunedShellFft<T>::inverse(SlabField<T>& field, int band) const {
   } else {
     const ContiguousType element(2, Fftw1d<T>::mpi());
     const auto ranks = static_cast<std::size_t>(ranks_), me = static_cast<std::size_t>(rank_);
-    const auto in_slab = [&](std::ptrdiff_t x, std::size_t r) {
-      return x >= slab_start_[r] && x < slab_start_[r] + slab_count_[r];
-    };
-    std::vector<std::ptrdiff_t> rows_of(ranks, 0);  // rows in each rank's slab
-    for (const std::ptrdiff_t x : p.rows)
-      for (std::size_t r = 0; r < ranks; ++r) rows_of[r] += in_slab(x, r);
+    const auto owner = [&](std::ptrdiff_t x) { return static_cast<std::size_t>(owner_[static_cast<std::size_t>(x)]); };
+    const std::vector<std::ptrdiff_t>& rows_of = p.rows_of;
     // All-to-alls leave out this rank's own block, which is copied directly.
     const auto exchange = [&](const std::complex<T>* out, std::vector<int> out_n, const std::vector<int>& out_at,
                               std::complex<T>* in, std::vector<int> in_n, const std::vector<int>& in_at) {
@@ -170,15 +172,14 @@ void PrunedShellFft<T>::inverse(SlabField<T>& field, int band) const {
       MPI_Alltoallv(out, out_n.data(), out_at.data(), element.get(), in, in_n.data(), in_at.data(), element.get(),
                     comm_);
     };
-    // The first all-to-all sends from work_: its contents are dead until the unpack refills it.
     if (static_cast<std::size_t>(n * nxl * zc) > std::min(work_.size, receive_.size))
       throw Error("fft", "pruned shell transform buffers too small for band " + std::to_string(band));
-    std::complex<T>* send = work_.data;
     std::complex<T>* receive = receive_.data;
     std::complex<T>* work = work_.data;
     const std::size_t row = static_cast<std::size_t>(nxl * zc);  // one x of work_: [local y][kz < zc]
 
-    // All-to-all 1: this slab's rows x in `rows` to the y-slabs, as [x][y of the receiver][kz < zc].
+    // All-to-all 1: this slab's rows x in `rows` to the y-slabs, as [x][y of the receiver][kz < zc],
+    // sent from work_ (its contents are dead until the unpack below refills it).
     std::vector<int> send_n(ranks), recv_n(ranks);
     for (std::size_t d = 0; d < ranks; ++d) {
       send_n[d] = static_cast<int>(rows_of[me] * slab_count_[d] * zc);
@@ -187,21 +188,20 @@ void PrunedShellFft<T>::inverse(SlabField<T>& field, int band) const {
     std::vector<int> send_at = displacements(send_n), recv_at = displacements(recv_n);
     for (std::size_t d = 0; d < ranks; ++d) {
       if (d == me) continue;
-      std::complex<T>* out = send + send_at[d];
+      std::complex<T>* out = work + send_at[d];
       for (const std::ptrdiff_t x : p.rows)
-        if (in_slab(x, me))
+        if (owner(x) == me)
           for (std::ptrdiff_t y = slab_start_[d]; y < slab_start_[d] + slab_count_[d]; ++y, out += zc)
             std::memcpy(out, a + ((x - x_start) * n + y) * nzc, run);
     }
-    exchange(send, send_n, send_at, receive, recv_n, recv_at);
+    exchange(work, send_n, send_at, receive, recv_n, recv_at);
     if (nxl > 0) {
       // work_ = [x][local y][kz < zc]: received rows, this rank's own rows, zero elsewhere.
       std::vector<const std::complex<T>*> next(ranks);
       for (std::size_t s = 0; s < ranks; ++s) next[s] = receive + recv_at[s];
-      std::size_t source = 0;
       std::vector<bool> filled(static_cast<std::size_t>(n), false);
       for (const std::ptrdiff_t x : p.rows) {
-        while (!in_slab(x, source)) ++source;
+        const std::size_t source = owner(x);
         std::complex<T>* out = work + static_cast<std::size_t>(x) * row;
         filled[static_cast<std::size_t>(x)] = true;
         if (source == me) {

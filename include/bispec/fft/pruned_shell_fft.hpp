@@ -55,6 +55,7 @@ class PrunedShellFft {
   SlabLayout layout_;
   MPI_Comm comm_;
   int rank_ = 0, ranks_ = 1;
+  std::vector<int> owner_;                                // every x-plane's rank (plane_owners)
   std::vector<std::ptrdiff_t> slab_start_, slab_count_;  // every rank's x-slab (= its y-slab)
   std::map<int, std::unique_ptr<Plans>> plans_;           // by band
   void* c2r_plan_ = nullptr;                              // along z over every local (x, y) row
