@@ -17,6 +17,11 @@ namespace {
 struct DepositTally {
   double weight = 0;     // sum of the weights deposited here
   double misplaced = 0;  // particles whose stencil misses this rank's planes and ghosts, or unusable
+  DepositTally& operator+=(const DepositTally& other) {
+    weight += other.weight;
+    misplaced += other.misplaced;
+    return *this;
+  }
 };
 
 // The periodic image in [0, n) of a node index in [-n, 2n).
@@ -107,18 +112,22 @@ DepositTally deposit_parallel(const ParticleSet& particles, double inv_h, double
     const std::ptrdiff_t local = base - layout.local_0_start;
     return local >= 0 && local < layout.local_n0 ? local : std::ptrdiff_t(-1);
   };
-  // Where the planes step down: the starts of the sorted runs.
+  // Where the planes step down: the starts of the sorted runs. Each thread scans one segment,
+  // carrying the previous particle's plane.
   std::vector<std::size_t> run_start = {0};
   bool usable = true;
-#pragma omp parallel
-  {
+#pragma omp parallel for schedule(static, 1)
+  for (int t = 0; t < threads; ++t) {
+    const std::size_t begin = count * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
+    const std::size_t end = count * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads);
     std::vector<std::size_t> mine;
     bool ok = true;
-#pragma omp for schedule(static) nowait
-    for (std::size_t i = 0; i < count; ++i) {
+    std::ptrdiff_t previous = begin > 0 ? plane(begin - 1) : 0;
+    for (std::size_t i = begin; i < end; ++i) {
       const std::ptrdiff_t p = plane(i);
       if (p < 0) ok = false;
-      else if (i > 0 && p < plane(i - 1)) mine.push_back(i);
+      else if (p < previous) mine.push_back(i);
+      previous = p;
     }
 #pragma omp critical
     {
@@ -150,14 +159,11 @@ DepositTally deposit_parallel(const ParticleSet& particles, double inv_h, double
   for (std::ptrdiff_t parity = 0; parity < 2; ++parity) {
 #pragma omp parallel for schedule(dynamic, 1)
     for (std::ptrdiff_t c = parity; c < chunks; c += 2)
-      for (const auto& [begin, end] : ranges[static_cast<std::size_t>(c)]) {
-        const DepositTally t = deposit<P>(particles, inv_h, shift, slab, begin, end);
-        tallies[static_cast<std::size_t>(c)].weight += t.weight;
-        tallies[static_cast<std::size_t>(c)].misplaced += t.misplaced;
-      }
+      for (const auto& [begin, end] : ranges[static_cast<std::size_t>(c)])
+        tallies[static_cast<std::size_t>(c)] += deposit<P>(particles, inv_h, shift, slab, begin, end);
   }
   DepositTally total;
-  for (const DepositTally& t : tallies) total.weight += t.weight, total.misplaced += t.misplaced;
+  for (const DepositTally& t : tallies) total += t;
   return total;
 }
 
