@@ -64,11 +64,13 @@ std::vector<T> real_values(const SlabField<T>& f) {
 // Every band of a shell transform: this grid's transforms are not pruned.
 constexpr int kFullBand = kN / 2 + 1;
 
-// The real values (padding left out) of the inverse transform of `modes` with `fft`.
+// The real values (padding left out) of FFTW-MPI's full inverse transform of `modes`, estimated:
+// the reference every shell transform is compared with.
 template <class T>
-std::vector<T> inverse_of(const SlabFft<T>& fft, const SlabField<T>& modes) {
+std::vector<T> reference_inverse(const SlabField<T>& modes) {
   const SlabLayout& l = modes.layout();
   SlabField<T> f(l);
+  const SlabFft<T> fft(f, MPI_COMM_WORLD, FFTW_ESTIMATE, FftDirections::InverseOnly);
   std::memcpy(f.real(), modes.real(), modes.size() * sizeof(T));
   fft.inverse(f);
   return real_values(f);
@@ -118,8 +120,7 @@ void round_trip(const char* precision, double tolerance) {
   set_fft_planning(planning);
   const SlabLayout layout = make_slab_layout(kN, MPI_COMM_WORLD);
   const SlabField<T> modes = example_modes<T>(layout);
-  SlabField<T> scratch(layout);
-  const std::vector<T> reference = inverse_of(SlabFft<T>(scratch, MPI_COMM_WORLD, FFTW_ESTIMATE), modes);
+  const std::vector<T> reference = reference_inverse(modes);
 
   forget_wisdom<T>();
   const std::vector<T> measured = inverse_of(PrunedShellFft<T>(layout, MPI_COMM_WORLD, {kFullBand, 2}), modes);
@@ -151,9 +152,7 @@ TEST(FftWisdom, DamagedWisdomFileIsIgnoredWithANoteAndReplaced) {
 
   const SlabLayout layout = make_slab_layout(kN, MPI_COMM_WORLD);
   const SlabField<double> modes = example_modes<double>(layout);
-  SlabField<double> scratch(layout);
-  const std::vector<double> reference =
-      inverse_of(SlabFft<double>(scratch, MPI_COMM_WORLD, FFTW_ESTIMATE), modes);
+  const std::vector<double> reference = reference_inverse(modes);
   forget_wisdom<double>();
   if (root) ::testing::internal::CaptureStdout();
   const PrunedShellFft<double> fft(layout, MPI_COMM_WORLD, {kFullBand});
@@ -178,9 +177,7 @@ TEST(FftWisdom, WithoutAWisdomFolderShellTransformsArePlannedWithoutFiles) {
   set_fft_planning(planning);
   const SlabLayout layout = make_slab_layout(kN, MPI_COMM_WORLD);
   const SlabField<double> modes = example_modes<double>(layout);
-  SlabField<double> scratch(layout);
-  const std::vector<double> reference =
-      inverse_of(SlabFft<double>(scratch, MPI_COMM_WORLD, FFTW_ESTIMATE), modes);
+  const std::vector<double> reference = reference_inverse(modes);
   expect_close(inverse_of(PrunedShellFft<double>(layout, MPI_COMM_WORLD, {kFullBand}), modes), reference, 1e-12);
   EXPECT_FALSE(exists_on_root(fft_wisdom_file(folder.dir, "double", testing::size_of(MPI_COMM_WORLD))));
 }
