@@ -10,71 +10,40 @@
 #include <vector>
 
 #include "bispec/core/error.hpp"
+#include "bispec/theory/kernels.hpp"
 #include "bispec/theory/linear_power.hpp"
 #include "bispec/theory/one_loop_power.hpp"
 #include "bispec/theory/primordial_templates.hpp"
 #include "bispec/theory/transfer.hpp"
 #include "bispec/theory/tree_level.hpp"
+#include "spt_recursion.hpp"
 
 namespace bispec {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-using Vec = std::array<double, 3>;
-Vec add(const Vec& a, const Vec& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
-double dot(const Vec& a, const Vec& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-
-// The unsymmetrised SPT kernels F_n, G_n by the recursion of Jain & Bertschinger (1994) eqs. 10–11
-// (Bernardeau et al. 2002 eq. 43): α(a, b) = (a+b)·a / a², β(a, b) = |a+b|² a·b / (2 a² b²). A block
-// of vectors summing to zero has F = G = 0 for n ≥ 2, which also avoids the 0/0 of α, β there.
-struct Kernels {
-  double F, G;
-};
-Kernels recursion(const std::vector<Vec>& q) {
-  const std::size_t n = q.size();
-  if (n == 1) return {1.0, 1.0};
-  Vec total = {0, 0, 0};
-  for (const Vec& v : q) total = add(total, v);
-  if (dot(total, total) < 1e-24) return {0.0, 0.0};
-  double F = 0, G = 0;
-  for (std::size_t m = 1; m < n; ++m) {
-    const std::vector<Vec> left(q.begin(), q.begin() + static_cast<long>(m)),
-        right(q.begin() + static_cast<long>(m), q.end());
-    Vec k1 = {0, 0, 0}, k2 = {0, 0, 0};
-    for (const Vec& v : left) k1 = add(k1, v);
-    for (const Vec& v : right) k2 = add(k2, v);
-    const Kernels a = recursion(left), b = recursion(right);
-    if (a.G == 0 || (b.F == 0 && b.G == 0)) continue;
-    const Vec k12 = add(k1, k2);
-    const double alpha = dot(k12, k1) / dot(k1, k1);
-    const double beta = dot(k12, k12) * dot(k1, k2) / (2 * dot(k1, k1) * dot(k2, k2));
-    const double nn = static_cast<double>(n);
-    F += a.G / ((2 * nn + 3) * (nn - 1)) * ((2 * nn + 1) * alpha * b.F + 2 * beta * b.G);
-    G += a.G / ((2 * nn + 3) * (nn - 1)) * (3 * alpha * b.F + 2 * nn * beta * b.G);
-  }
-  return {F, G};
-}
+using testing::spt_recursion;
 
 // F3 symmetrised over the 6 orders of (a, b, c).
-double f3_symmetric(const Vec& a, const Vec& b, const Vec& c) {
-  const std::array<std::array<const Vec*, 3>, 6> orders = {
+double f3_symmetric(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const std::array<std::array<const Vec3*, 3>, 6> orders = {
       {{&a, &b, &c}, {&a, &c, &b}, {&b, &a, &c}, {&b, &c, &a}, {&c, &a, &b}, {&c, &b, &a}}};
   double sum = 0;
-  for (const auto& o : orders) sum += recursion({*o[0], *o[1], *o[2]}).F;
+  for (const auto& o : orders) sum += spt_recursion({*o[0], *o[1], *o[2]}).F;
   return sum / 6;
 }
 
 TEST(OneLoopPower, P13KernelMatchesTheF3Recursion) {
   // f(r) = 1512 r² ∫_{−1}^{1} dμ F3(k, q, −q) with |q| = r |k|; the angular integral by Simpson's rule.
   for (const double r : {0.01, 0.04, 0.06, 0.3, 0.9, 0.999, 1.0, 1.001, 1.5, 3.0, 9.0, 11.0, 60.0}) {
-    const Vec k = {0, 0, 1};
+    const Vec3 k = {0, 0, 1};
     const int n = 2000;
     double integral = 0;
     for (int i = 0; i <= n; ++i) {
       const double mu = -1 + 2.0 * i / n;
       const double s = std::sqrt(std::max(0.0, 1 - mu * mu));
-      const Vec q = {r * s, 0, r * mu}, minus_q = {-q[0], -q[1], -q[2]};
+      const Vec3 q = {r * s, 0, r * mu}, minus_q = {-q[0], -q[1], -q[2]};
       const double weight = (i == 0 || i == n) ? 1 : (i % 2 ? 4 : 2);
       integral += weight * f3_symmetric(k, q, minus_q);
     }
@@ -173,10 +142,10 @@ CrudeModeCoupling crude_mode_coupling(const DirectSpectrum& s, double k, double 
     double sum22 = 0, sum12 = 0;
     for (int j = 0; j < n_mu; ++j) {
       const double mu = -1 + (j + 0.5) * dmu;
-      const Vec kv = {0, 0, k}, qv = {q * std::sqrt(1 - mu * mu), 0, q * mu};
-      const Vec pv = {kv[0] - qv[0], kv[1] - qv[1], kv[2] - qv[2]};
+      const Vec3 kv = {0, 0, k}, qv = {q * std::sqrt(1 - mu * mu), 0, q * mu};
+      const Vec3 pv = {kv[0] - qv[0], kv[1] - qv[1], kv[2] - qv[2]};
       const double qq = dot(qv, qv), pp = dot(pv, pv), qp = dot(qv, pv);
-      const Vec sum = add(qv, pv);
+      const Vec3 sum = qv + pv;
       // Bernardeau et al. 2002 eq. 45: F2 = (5/7) α_s + (2/7) β.
       const double F2 = 5.0 / 7 * 0.5 * (dot(sum, qv) / qq + dot(sum, pv) / pp) +
                         2.0 / 7 * dot(sum, sum) * qp / (2 * qq * pp);

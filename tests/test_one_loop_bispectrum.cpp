@@ -19,6 +19,7 @@
 #include "bispec/theory/linear_power.hpp"
 #include "bispec/theory/one_loop_bispectrum.hpp"
 #include "bispec/theory/one_loop_power.hpp"
+#include "spt_recursion.hpp"
 
 namespace bispec {
 namespace {
@@ -29,36 +30,7 @@ constexpr double kKir = 2 * kPi / 1600;  // k_f of the paper's box (SPEC §10)
 // ---------------------------------------------------------------------------------------------
 // Kernels
 
-// Unsymmetrised F_n, G_n by the recursion of Jain & Bertschinger (1994) eqs. 10–11, written out
-// independently of kernels.cpp (vectors, no subsets).
-KernelPair recursion(const std::vector<Vec3>& q) {
-  const std::size_t n = q.size();
-  if (n == 1) return {1.0, 1.0};
-  Vec3 total = {0, 0, 0};
-  double scale = 0;
-  for (const Vec3& v : q) {
-    total = total + v;
-    scale += dot(v, v);
-  }
-  if (dot(total, total) < 1e-20 * scale) return {0.0, 0.0};
-  double F = 0, G = 0;
-  for (std::size_t m = 1; m < n; ++m) {
-    const std::vector<Vec3> left(q.begin(), q.begin() + static_cast<long>(m)),
-        right(q.begin() + static_cast<long>(m), q.end());
-    Vec3 k1 = {0, 0, 0}, k2 = {0, 0, 0};
-    for (const Vec3& v : left) k1 = k1 + v;
-    for (const Vec3& v : right) k2 = k2 + v;
-    const KernelPair a = recursion(left), b = recursion(right);
-    if (a.G == 0 || (b.F == 0 && b.G == 0)) continue;
-    const Vec3 k12 = k1 + k2;
-    const double alpha = dot(k12, k1) / dot(k1, k1);
-    const double beta = dot(k12, k12) * dot(k1, k2) / (2 * dot(k1, k1) * dot(k2, k2));
-    const double nn = static_cast<double>(n);
-    F += a.G / ((2 * nn + 3) * (nn - 1)) * ((2 * nn + 1) * alpha * b.F + 2 * beta * b.G);
-    G += a.G / ((2 * nn + 3) * (nn - 1)) * (3 * alpha * b.F + 2 * nn * beta * b.G);
-  }
-  return {F, G};
-}
+using testing::spt_recursion;
 
 KernelPair by_permutations(std::vector<Vec3> q) {
   std::vector<int> order(q.size());
@@ -68,7 +40,7 @@ KernelPair by_permutations(std::vector<Vec3> q) {
   do {
     std::vector<Vec3> p;
     for (int i : order) p.push_back(q[static_cast<std::size_t>(i)]);
-    const KernelPair k = recursion(p);
+    const KernelPair k = spt_recursion(p);
     sum.F += k.F;
     sum.G += k.G;
     ++count;
