@@ -26,6 +26,7 @@
 #include "bispec/shells/binning.hpp"
 #include "error_of.hpp"
 #include "temp_dir_test.hpp"
+#include "triangle_rows_check.hpp"
 
 namespace bispec {
 namespace {
@@ -199,16 +200,7 @@ void expect_same(const CombinedMeasurement& a, const CombinedMeasurement& b) {
   EXPECT_EQ(a.interlacing, b.interlacing);
   EXPECT_EQ(a.inputs, b.inputs);
   const CombinedBispectrum &x = a.bispectrum, &y = b.bispectrum;
-  EXPECT_EQ(x.i1, y.i1);
-  EXPECT_EQ(x.i2, y.i2);
-  EXPECT_EQ(x.i3, y.i3);
-  EXPECT_EQ(x.k1, y.k1);
-  EXPECT_EQ(x.k3, y.k3);
-  EXPECT_EQ(x.k1_eff, y.k1_eff);
-  EXPECT_EQ(x.k2_eff, y.k2_eff);
-  EXPECT_EQ(x.k3_eff, y.k3_eff);
-  EXPECT_EQ(x.cos12_eff, y.cos12_eff);
-  EXPECT_EQ(x.ntri, y.ntri);
+  testing::expect_same_triangle_rows(x, y);
   using Stats = std::vector<std::pair<const MeanAndError*, const MeanAndError*>>;
   for (const auto& [u, v] : Stats{{&x.B_G, &y.B_G},
                                   {&x.B_NG, &y.B_NG},

@@ -27,6 +27,7 @@
 #include "bispec/io/mesh_hdf5.hpp"
 #include "error_of.hpp"
 #include "temp_dir_test.hpp"
+#include "triangle_rows_check.hpp"
 
 namespace bispec {
 namespace {
@@ -534,17 +535,7 @@ void expect_same(const Measurement& a, const Measurement& b) {
   EXPECT_EQ(a.power.P, b.power.P);
   EXPECT_EQ(a.power.n_modes, b.power.n_modes);
   const BispectrumTable &x = a.bispectrum, &y = b.bispectrum;
-  EXPECT_EQ(x.i1, y.i1);
-  EXPECT_EQ(x.i2, y.i2);
-  EXPECT_EQ(x.i3, y.i3);
-  EXPECT_EQ(x.k1, y.k1);
-  EXPECT_EQ(x.k2, y.k2);
-  EXPECT_EQ(x.k3, y.k3);
-  EXPECT_EQ(x.k1_eff, y.k1_eff);
-  EXPECT_EQ(x.k2_eff, y.k2_eff);
-  EXPECT_EQ(x.k3_eff, y.k3_eff);
-  EXPECT_EQ(x.cos12_eff, y.cos12_eff);
-  EXPECT_EQ(x.ntri, y.ntri);
+  testing::expect_same_triangle_rows(x, y);
   EXPECT_EQ(x.B, y.B);
   EXPECT_EQ(x.B_shot, y.B_shot);
   EXPECT_EQ(x.Q, y.Q);
