@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Whole-run benchmark: writes a demo snapshot of NP^3 particles and measures it on an N^3 mesh at
 # each rank count, "cold" (triangle counts computed and FFTW plans measured, in a fresh cache folder)
-# and "warm" (both read from that cache), printing each stage's wall time from bispec's log and the
-# peak memory per rank. With REPEAT=k the warm run is repeated k times, the rank counts alternating,
-# and the minimum and median totals are printed (timings on a shared machine scatter).
+# and "warm" (both read from that cache), printing each stage's wall time from bispec's log (the
+# bispectrum stage split into shell fields and kernel, with the kernel's GFLOP/s), the whole run
+# against its own shell fields, and the peak memory per rank. With REPEAT=k the warm run is repeated
+# k times, the rank counts alternating, and the minimum and median totals are printed (timings on a
+# shared machine scatter).
 # Usage: [REPEAT=k] bench/run_measure.sh [N=128] [NP=128] [RANKS="1 2"]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,6 +25,10 @@ run() {  # run RANKS: one measurement, its log lines kept in $work/log
     mpirun "${flags[@]}" -np "$1" "$bin" measure --input "$work/snap.hdf5" --ngrid "$n" \
     --cache-dir "$work/cache_$1" --output "$work/out_$1.h5" --overwrite >"$work/log" 2>&1
   grep -E '^\[stage\]|^done|wall' "$work/log"
+  # Issue 6's ratio: the whole run against its own shell fields (their FFTs), from the same log.
+  awk '/^\[stage\] bispectrum/ { for (i = 1; i < NF; ++i) if ($i == "fields") fft = $(i + 1) }
+       /^done:/ { for (i = 1; i < NF; ++i) if ($i == "in") total = $(i + 1) }
+       END { if (fft > 0) printf "whole run / its shell fields: %.1f (%s s / %s s)\n", total / fft, total, fft }' "$work/log"
 }
 for r in $ranks; do
   for cache in cold warm; do

@@ -10,15 +10,19 @@ namespace bispec {
 namespace {
 template <class T>
 std::vector<double> mode_sums_in(const SlabField<double>& delta, const Binning& binning, const ShellModes& shells,
-                                 const std::vector<Triangle>& triangles, int group_size, MPI_Comm comm) {
+                                 const std::vector<Triangle>& triangles, int group_size, MPI_Comm comm,
+                                 BispectrumWork* work) {
   const SlabLayout& layout = delta.layout();
   const PrunedShellFft<T> fft(layout, comm, shells.band);
   ShellFieldCache<T> cache(layout, fft, shells, &delta);
   const int nb = binning.n_bispec;
   const std::vector<GroupPass> passes = group_passes(triangles, nb, group_size > 0 ? group_size : nb);
+  KernelWork kernel;
   std::vector<double> sums = grouped_triangle_sums(cache, passes, triangles, nb, {ShellWeight::Delta},
-                                                   {{ShellWeight::Delta, ShellWeight::Delta, ShellWeight::Delta}})
+                                                   {{ShellWeight::Delta, ShellWeight::Delta, ShellWeight::Delta}},
+                                                   &kernel)
                                  .front();
+  if (work) *work = {cache.build_seconds(), kernel.seconds, kernel.flops};
   MPI_Allreduce(MPI_IN_PLACE, sums.data(), static_cast<int>(sums.size()), MPI_DOUBLE, MPI_SUM, comm);
   const double n3 = std::pow(static_cast<double>(layout.n), 3);
   for (double& s : sums) s /= n3;
@@ -28,10 +32,11 @@ std::vector<double> mode_sums_in(const SlabField<double>& delta, const Binning& 
 
 std::vector<double> bispectrum_mode_sums(const SlabField<double>& delta, const Binning& binning,
                                          const ShellModes& shells, const std::vector<Triangle>& triangles,
-                                         Precision precision, MPI_Comm comm, int group_size) {
+                                         Precision precision, MPI_Comm comm, int group_size,
+                                         BispectrumWork* work) {
   if (precision == Precision::Double)
-    return mode_sums_in<double>(delta, binning, shells, triangles, group_size, comm);
-  return mode_sums_in<float>(delta, binning, shells, triangles, group_size, comm);
+    return mode_sums_in<double>(delta, binning, shells, triangles, group_size, comm, work);
+  return mode_sums_in<float>(delta, binning, shells, triangles, group_size, comm, work);
 }
 
 BispectrumTable assemble_bispectrum(const std::vector<Triangle>& triangles, const Binning& binning,

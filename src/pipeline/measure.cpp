@@ -7,6 +7,7 @@
 
 #include "bispec/core/collective.hpp"
 #include "bispec/core/error.hpp"
+#include "bispec/core/format.hpp"
 #include "bispec/core/log.hpp"
 #include "bispec/core/threads.hpp"
 #include "bispec/estimate/bispectrum.hpp"
@@ -263,10 +264,24 @@ Measurement estimate(Source source, Measurement m, const MeasureParams& params, 
                                     (cache_file.empty() ? "" : ", cached in " + cache_file)));
 
   StageTimer bispectrum_timer(log, comm, "bispectrum");
+  BispectrumWork work;
   const std::vector<double> sums =
-      bispectrum_mode_sums(delta, binning, shells, triangles, params.precision, comm, groups.bispectrum);
-  bispectrum_timer.done(groups.bispectrum > 0 ? "in shell groups of " + std::to_string(groups.bispectrum)
-                                              : std::to_string(binning.n_bispec) + " shell FFTs");
+      bispectrum_mode_sums(delta, binning, shells, triangles, params.precision, comm, groups.bispectrum, &work);
+  {
+    // The slowest rank's split, and the kernel's rate per rank (issue 6: the stage against its FFTs).
+    double slowest[2] = {work.shell_seconds, work.kernel_seconds};
+    MPI_Allreduce(MPI_IN_PLACE, slowest, 2, MPI_DOUBLE, MPI_MAX, comm);
+    double flops = work.kernel_flops;
+    MPI_Allreduce(MPI_IN_PLACE, &flops, 1, MPI_DOUBLE, MPI_SUM, comm);
+    int ranks = 1;
+    MPI_Comm_size(comm, &ranks);
+    std::ostringstream detail;
+    detail << (groups.bispectrum > 0 ? "in shell groups of " + std::to_string(groups.bispectrum)
+                                     : std::to_string(binning.n_bispec) + " shell FFTs")
+           << "; shell fields " << short_number(slowest[0], 3) << " s, kernel " << short_number(slowest[1], 3) << " s";
+    if (slowest[1] > 0) detail << " (" << short_number(flops / ranks / slowest[1] / 1e9, 3) << " GFLOP/s per rank)";
+    bispectrum_timer.done(detail.str());
+  }
 
   m.box_size = box;
   m.ngrid = ngrid;

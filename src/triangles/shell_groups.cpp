@@ -48,8 +48,10 @@ void ShellFieldCache<T>::require(const std::vector<ShellWeight>& weights, const 
     for (const int bin : bins) {
       const std::pair<int, int> key(static_cast<int>(weight), bin);
       if (fields_.count(key)) continue;
+      const double start = MPI_Wtime();
       auto [it, inserted] = fields_.emplace(key, SlabField<T>(layout_));
       make_shell_field(it->second, fft_, shells_, bin, weight, delta_);
+      build_seconds_ += MPI_Wtime() - start;
       ++builds_;
     }
 }
@@ -66,7 +68,8 @@ template <class T>
 std::vector<std::vector<double>> grouped_triangle_sums(ShellFieldCache<T>& cache, const std::vector<GroupPass>& passes,
                                                        const std::vector<Triangle>& triangles, int n_bins,
                                                        const std::vector<ShellWeight>& weights,
-                                                       const std::vector<LegWeights>& products) {
+                                                       const std::vector<LegWeights>& products,
+                                                       KernelWork* work) {
   std::vector<std::vector<double>> result(products.size(), std::vector<double>(triangles.size(), 0.0));
   if (passes.empty()) return result;
   const SlabLayout& l = cache.layout();
@@ -79,7 +82,12 @@ std::vector<std::vector<double>> grouped_triangle_sums(ShellFieldCache<T>& cache
     for (std::size_t p = 0; p < products.size(); ++p) {
       const auto a = cache.pointers(products[p].a, n_bins), b = cache.pointers(products[p].b, n_bins);
       const auto c = cache.pointers(products[p].c, n_bins);
+      const double start = MPI_Wtime();
       const std::vector<double> sums = triangle_sums(a, b, c, length, subset);
+      if (work) {
+        work->seconds += MPI_Wtime() - start;
+        work->flops += 2.0 * static_cast<double>(length) * static_cast<double>(subset.size());
+      }
       for (std::size_t s = 0; s < subset.size(); ++s) result[p][pass.triangles[s]] = sums[s];
     }
   }
@@ -90,9 +98,9 @@ template class ShellFieldCache<float>;
 template class ShellFieldCache<double>;
 template std::vector<std::vector<double>> grouped_triangle_sums<float>(
     ShellFieldCache<float>&, const std::vector<GroupPass>&, const std::vector<Triangle>&, int,
-    const std::vector<ShellWeight>&, const std::vector<LegWeights>&);
+    const std::vector<ShellWeight>&, const std::vector<LegWeights>&, KernelWork*);
 template std::vector<std::vector<double>> grouped_triangle_sums<double>(
     ShellFieldCache<double>&, const std::vector<GroupPass>&, const std::vector<Triangle>&, int,
-    const std::vector<ShellWeight>&, const std::vector<LegWeights>&);
+    const std::vector<ShellWeight>&, const std::vector<LegWeights>&, KernelWork*);
 
 }  // namespace bispec

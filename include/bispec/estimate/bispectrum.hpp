@@ -15,12 +15,20 @@
 
 namespace bispec {
 
+// Where this rank's bispectrum stage went (issue 6's split): building the shell fields (allocating
+// them, scattering the modes, their inverse FFTs) and the triangle-sum kernel.
+struct BispectrumWork {
+  double shell_seconds = 0, kernel_seconds = 0, kernel_flops = 0;
+};
+
 // Σ_{q1∈i,q2∈j,q3∈l, q1+q2+q3=0} δ_q1 δ_q2 δ_q3 for every triangle (no normalisation by N_tri or
 // V), with shell fields stored in `precision`. Collective; the sums are complete on every rank.
 // `group_size` > 0 holds at most 3 groups of that many shells at once (triangles/shell_groups.hpp).
+// `work`, if given, receives this rank's split of the time.
 std::vector<double> bispectrum_mode_sums(const SlabField<double>& delta, const Binning& binning,
                                          const ShellModes& shells, const std::vector<Triangle>& triangles,
-                                         Precision precision, MPI_Comm comm, int group_size = 0);
+                                         Precision precision, MPI_Comm comm, int group_size = 0,
+                                         BispectrumWork* work = nullptr);
 
 struct ShotNoise {
   bool poisson = false;

@@ -44,6 +44,7 @@ class ShellFieldCache {
   // Per bin, the real-space values of field `weight` (nullptr where it is not held).
   std::vector<const T*> pointers(ShellWeight weight, int n_bins) const;
   std::size_t builds() const { return builds_; }
+  double build_seconds() const { return build_seconds_; }  // filling and transforming the fields
   const SlabLayout& layout() const { return layout_; }
 
  private:
@@ -53,6 +54,13 @@ class ShellFieldCache {
   const SlabField<double>* delta_;
   std::map<std::pair<int, int>, SlabField<T>> fields_;  // (weight, bin)
   std::size_t builds_ = 0;
+  double build_seconds_ = 0;
+};
+
+// This rank's time in the triangle-sum kernel and the flops it did (2 per field value per triangle,
+// as bench/bench_kernels counts them).
+struct KernelWork {
+  double seconds = 0, flops = 0;
 };
 
 // One product per leg: Σ_x A(x) B(x) C(x) with A, B, C the fields of the given weights.
@@ -66,7 +74,8 @@ template <class T>
 std::vector<std::vector<double>> grouped_triangle_sums(ShellFieldCache<T>& cache, const std::vector<GroupPass>& passes,
                                                        const std::vector<Triangle>& triangles, int n_bins,
                                                        const std::vector<ShellWeight>& weights,
-                                                       const std::vector<LegWeights>& products);
+                                                       const std::vector<LegWeights>& products,
+                                                       KernelWork* work = nullptr);
 
 extern template class ShellFieldCache<float>;
 extern template class ShellFieldCache<double>;
