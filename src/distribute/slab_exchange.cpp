@@ -9,6 +9,7 @@
 
 #include "bispec/assign/mas_kernel.hpp"
 #include "bispec/core/error.hpp"
+#include "bispec/core/memory_reuse.hpp"
 #include "bispec/core/mpi_datatype.hpp"
 
 namespace bispec {
@@ -111,8 +112,9 @@ ParticleSet exchange_to_slab_owners(ParticleSet local, const std::vector<int>& o
       mine[static_cast<std::size_t>(x)] = plane_cursor[static_cast<std::size_t>(x)];
       plane_cursor[static_cast<std::size_t>(x)] += c;
     }
-  std::vector<double> send_pos(3 * count);
-  std::vector<double> send_mass_buffer(send_mass ? count : 0);
+  std::vector<double> send_pos, send_mass_buffer;
+  resize_populated(send_pos, 3 * count);
+  resize_populated(send_mass_buffer, send_mass ? count : 0);
 #pragma omp parallel for num_threads(threads) schedule(static, 1)
   for (int t = 0; t < threads; ++t) {
     std::vector<std::size_t>& cursor = thread_counts[static_cast<std::size_t>(t)];
@@ -139,7 +141,7 @@ ParticleSet exchange_to_slab_owners(ParticleSet local, const std::vector<int>& o
   }
   const auto fit = [](std::vector<double>& v, std::size_t size) {
     if (v.capacity() < size) std::vector<double>().swap(v);
-    v.resize(size);
+    resize_populated(v, size);
   };
   const ContiguousType triplet(3, MPI_DOUBLE);
   fit(received.pos, 3 * static_cast<std::size_t>(recv_total));

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <new>
 
+#include "bispec/core/memory_reuse.hpp"
+
 namespace bispec {
 
 namespace {
@@ -26,6 +28,7 @@ template <class T>
 SlabField<T>::SlabField(const SlabLayout& layout)
     : layout_(layout), data_(fftw_allocate<T>(layout.real_alloc())) {
   if (!data_) throw std::bad_alloc();
+  populate_pages(data_.get(), sizeof(T) * layout.real_alloc());  // cheaper than faulting them in one by one
   fill_zero();
 }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bispec/core/measure_params.hpp"
+#include "bispec/core/memory_reuse.hpp"
 
 namespace bispec {
 
@@ -40,10 +41,10 @@ inline std::size_t with_exchange_slack(std::size_t count) { return count + count
 // with that spare capacity.
 inline void size_for_reading(ParticleSet& particles, std::size_t count, bool with_masses) {
   particles.pos.reserve(3 * with_exchange_slack(count));
-  particles.pos.resize(3 * count);
+  resize_populated(particles.pos, 3 * count);
   if (!with_masses) return;
   particles.mass.reserve(with_exchange_slack(count));
-  particles.mass.resize(count);
+  resize_populated(particles.mass, count);
 }
 
 struct ParticleReadOptions {
