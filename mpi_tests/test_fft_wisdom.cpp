@@ -52,44 +52,35 @@ SlabField<T> example_modes(const SlabLayout& l) {
   return f;
 }
 
-template <class T>
-std::vector<T> real_values(const SlabField<T>& f) {
-  const SlabLayout& l = f.layout();
-  std::vector<T> out;
-  for (std::ptrdiff_t row = 0; row < l.local_n0 * kN; ++row)
-    for (int z = 0; z < kN; ++z) out.push_back(f.real()[row * l.nz_padded() + z]);
-  return out;
-}
-
 // Every band of a shell transform: this grid's transforms are not pruned.
 constexpr int kFullBand = kN / 2 + 1;
 
-// The real values (padding left out) of FFTW-MPI's full inverse transform of `modes`, estimated:
-// the reference every shell transform is compared with.
+// The whole real field of FFTW-MPI's full inverse transform of `modes`, estimated: the reference
+// every shell transform is compared with.
 template <class T>
-std::vector<T> reference_inverse(const SlabField<T>& modes) {
+std::vector<double> reference_inverse(const SlabField<T>& modes) {
   const SlabLayout& l = modes.layout();
   SlabField<T> f(l);
   const SlabFft<T> fft(f, MPI_COMM_WORLD, FFTW_ESTIMATE, FftDirections::InverseOnly);
   std::memcpy(f.real(), modes.real(), modes.size() * sizeof(T));
   fft.inverse(f);
-  return real_values(f);
+  return testing::gather_real_field(f, testing::slab_pencil(l), MPI_COMM_WORLD);
 }
 
 template <class T>
-std::vector<T> inverse_of(const PrunedShellFft<T>& fft, const SlabField<T>& modes) {
+std::vector<double> inverse_of(const PrunedShellFft<T>& fft, const SlabField<T>& modes) {
   const SlabLayout& l = modes.layout();
   SlabField<T> f(l);
   std::memcpy(f.real(), modes.real(), modes.size() * sizeof(T));
   fft.inverse(f, kFullBand);
-  return real_values(f);
+  return testing::gather_real_field(
+      f, [&fft](std::ptrdiff_t r) { return fft.pencil_of_row(r); }, MPI_COMM_WORLD);
 }
 
-template <class T>
-void expect_close(const std::vector<T>& a, const std::vector<T>& b, double tolerance) {
+void expect_close(const std::vector<double>& a, const std::vector<double>& b, double tolerance) {
   ASSERT_EQ(a.size(), b.size());
   double scale = 0;
-  for (const T v : b) scale = std::max(scale, std::abs(static_cast<double>(v)));
+  for (const double v : b) scale = std::max(scale, std::abs(v));
   for (std::size_t i = 0; i < a.size(); ++i) ASSERT_NEAR(a[i], b[i], tolerance * scale) << "element " << i;
 }
 
@@ -120,17 +111,19 @@ void round_trip(const char* precision, double tolerance) {
   set_fft_planning(planning);
   const SlabLayout layout = make_slab_layout(kN, MPI_COMM_WORLD);
   const SlabField<T> modes = example_modes<T>(layout);
-  const std::vector<T> reference = reference_inverse(modes);
+  const std::vector<double> reference = reference_inverse(modes);
 
   forget_wisdom<T>();
-  const std::vector<T> measured = inverse_of(PrunedShellFft<T>(layout, MPI_COMM_WORLD, {kFullBand, 2}), modes);
+  const std::vector<double> measured =
+      inverse_of(PrunedShellFft<T>(layout, MPI_COMM_WORLD, {kFullBand, 2}), modes);
   const std::string file = fft_wisdom_file(planning.wisdom_dir, precision, testing::size_of(MPI_COMM_WORLD));
   ASSERT_TRUE(exists_on_root(file)) << file;
   expect_close(measured, reference, tolerance);
 
   // Planned again from the file alone: the same plan, so the very same values.
   forget_wisdom<T>();
-  const std::vector<T> from_wisdom = inverse_of(PrunedShellFft<T>(layout, MPI_COMM_WORLD, {kFullBand, 2}), modes);
+  const std::vector<double> from_wisdom =
+      inverse_of(PrunedShellFft<T>(layout, MPI_COMM_WORLD, {kFullBand, 2}), modes);
   EXPECT_EQ(from_wisdom, measured);
   forget_wisdom<T>();
 }

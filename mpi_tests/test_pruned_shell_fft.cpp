@@ -1,6 +1,7 @@
 // The pruned shell inverse FFT (issue 6) against FFTW-MPI's full 3-D c2r transform: band-limited
 // Hermitian modes of a random field, several bands in an interleaved order (plans are cached per
-// band), both precisions, grids whose slabs are uneven or empty at 3 ranks.
+// band), both precisions, grids whose slabs are uneven or empty at 3 ranks. Compared as whole
+// fields, each transform's rows placed where its layout (pencil_of_row) says.
 #include <fftw3.h>
 #include <gtest/gtest.h>
 #include <mpi.h>
@@ -8,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 #include "bispec/fft/pruned_shell_fft.hpp"
@@ -40,19 +42,17 @@ SlabField<T> band_limited_modes(const SlabLayout& l, int band) {
   return f;
 }
 
-template <class T>
-double max_abs_difference(const SlabField<T>& a, const SlabField<T>& b, double& scale) {
-  const SlabLayout& l = a.layout();
-  double diff = 0, biggest = 0;
-  for (std::ptrdiff_t row = 0; row < l.local_n0 * l.n; ++row)
-    for (std::ptrdiff_t z = 0; z < l.n; ++z) {
-      const double va = a.real()[row * l.nz_padded() + z], vb = b.real()[row * l.nz_padded() + z];
-      diff = std::max(diff, std::abs(va - vb));
-      biggest = std::max(biggest, std::abs(vb));
-    }
-  MPI_Allreduce(MPI_IN_PLACE, &diff, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
-  MPI_Allreduce(MPI_IN_PLACE, &biggest, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
-  scale = biggest;
+// The largest |a - b| over the whole field (infinite where a point is missing, NaN), and in `scale`
+// the largest |b|.
+double max_abs_difference(const std::vector<double>& a, const std::vector<double>& b, double& scale) {
+  double diff = 0;
+  scale = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double d = std::abs(a[i] - b[i]);
+    if (std::isnan(d)) return std::numeric_limits<double>::infinity();
+    diff = std::max(diff, d);
+    scale = std::max(scale, std::abs(b[i]));
+  }
   return diff;
 }
 
@@ -72,13 +72,22 @@ void check_against_fftw(int n, double tolerance) {
     std::memcpy(got.real(), expected.real(), expected.size() * sizeof(T));
     full.inverse(expected);
     pruned.inverse(got, band);
+    const auto pencil_of = [&](const PrunedShellFft<T>& fft) {
+      return [&fft](std::ptrdiff_t r) { return fft.pencil_of_row(r); };
+    };
+    const std::vector<double> reference =
+        testing::gather_real_field(expected, testing::slab_pencil(l), MPI_COMM_WORLD);
     double scale = 0;
-    const double diff = max_abs_difference(got, expected, scale);
+    const double diff = max_abs_difference(testing::gather_real_field(got, pencil_of(pruned), MPI_COMM_WORLD),
+                                           reference, scale);
     if (band == n / 3) {  // the same modes (band n/3 <= single) through the other transform
       SlabField<T> again = band_limited_modes<T>(l, band);
       alone.inverse(again, single);
       double unused = 0;
-      EXPECT_LE(max_abs_difference(again, expected, unused), tolerance * scale) << "n " << n << " single band";
+      EXPECT_LE(max_abs_difference(testing::gather_real_field(again, pencil_of(alone), MPI_COMM_WORLD),
+                                   reference, unused),
+                tolerance * scale)
+          << "n " << n << " single band";
     }
     EXPECT_GT(scale, 0.0) << "n " << n << " band " << band;
     EXPECT_LE(diff, tolerance * scale) << "n " << n << " band " << band << " ranks "

@@ -39,7 +39,7 @@ struct PrunedShellFft<T>::Plans {
   std::vector<std::ptrdiff_t> rows_of;                      // how many of them each rank's slab holds
   std::ptrdiff_t zc = 0;                                     // kz < zc
   std::vector<std::pair<std::ptrdiff_t, Plan<T>>> along_y;  // (first local x-plane, plan) per run
-  Plan<T> along_x = nullptr;                                 // in place (one rank) or on work_
+  Plan<T> along_x = nullptr;  // in place (one rank), or from work_ into the field's rows (several)
   ~Plans() {
     for (auto& run : along_y) Fftw1d<T>::destroy(run.second);
     if (along_x) Fftw1d<T>::destroy(along_x);
@@ -138,7 +138,7 @@ void PrunedShellFft<T>::plan_band(int band, std::complex<T>* a, unsigned flags) 
     const iodim many[2] = {{n, nzc, nzc}, {plans->zc, 1, 1}};
     plans->along_x = checked<T>(Fftw1d<T>::guru_backward(1, dims, 2, many, a, flags));
   } else if (nxl > 0) {
-    // work_ holds [x][local y][kz < zc].
+    // In place on work_, [x][local y][kz < zc].
     const iodim dims[1] = {{n, nxl * plans->zc, nxl * plans->zc}};
     const iodim many[2] = {{nxl, plans->zc, plans->zc}, {plans->zc, 1, 1}};
     plans->along_x = checked<T>(Fftw1d<T>::guru_backward(1, dims, 2, many, work_.data, flags));
@@ -214,27 +214,21 @@ void PrunedShellFft<T>::inverse(SlabField<T>& field, int band) const {
       }
       for (std::ptrdiff_t x = 0; x < n; ++x)
         if (!filled[static_cast<std::size_t>(x)]) std::fill_n(work + static_cast<std::size_t>(x) * row, row, std::complex<T>(0));
+      // Into the field, whose modes have all been sent or copied: row x * nxl + yl is the pencil
+      // (x, y_start + yl). Its kz >= zc were zero and stay so. No all-to-all back to the x-slabs:
+      // the consumers sum products of fields in one layout (pencil_of_row).
       Fftw1d<T>::exec(p.along_x, work);
-    }
-    // All-to-all 2: back to the x-slabs; work_'s rows x of a receiver's slab are one block.
-    for (std::size_t d = 0; d < ranks; ++d) {
-      send_n[d] = static_cast<int>(slab_count_[d] * nxl * zc);
-      send_at[d] = static_cast<int>(slab_start_[d] * nxl * zc);
-      recv_n[d] = static_cast<int>(nxl * slab_count_[d] * zc);
-    }
-    recv_at = displacements(recv_n);
-    exchange(work, send_n, send_at, receive, recv_n, recv_at);
-    // From source s: [local x][y of s's slab][kz < zc] (this rank's own from work_); kz >= zc stays
-    // zero as it came in.
-    for (std::size_t s = 0; s < ranks; ++s) {
-      const bool own = s == me;
-      const std::complex<T>* in = own ? work + static_cast<std::size_t>(x_start) * row : receive + recv_at[s];
-      for (std::ptrdiff_t xl = 0; xl < nxl; ++xl)
-        for (std::ptrdiff_t y = slab_start_[s]; y < slab_start_[s] + slab_count_[s]; ++y, in += zc)
-          std::memcpy(a + (xl * n + y) * nzc, in, run);
+      for (std::ptrdiff_t r = 0; r < n * nxl; ++r) std::memcpy(a + r * nzc, work + r * zc, run);
     }
   }
   if (c2r_plan_) Fftw1d<T>::exec_c2r(reinterpret_cast<Plan<T>>(c2r_plan_), a);
+}
+
+template <class T>
+std::array<std::ptrdiff_t, 2> PrunedShellFft<T>::pencil_of_row(std::ptrdiff_t row) const {
+  const std::ptrdiff_t n = layout_.n, nxl = layout_.local_n0, start = layout_.local_0_start;
+  if (ranks_ == 1) return {start + row / n, row % n};
+  return {row / nxl, start + row % nxl};
 }
 
 template class PrunedShellFft<float>;

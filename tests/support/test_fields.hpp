@@ -1,6 +1,9 @@
 #pragma once
 // Deterministic test fields: a value per global mesh point from a counter-based hash, so the same
 // field is produced at any rank count.
+#include <mpi.h>
+
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -51,6 +54,37 @@ inline void fill_quadratic_field(SlabField<double>& field, std::uint64_t seed, d
       for (int z = 0; z < n; ++z)
         field.real()[l.real_index(xl, y, z)] =
             quadratic_field_value(seed, n, static_cast<int>(l.local_0_start + xl), y, z, a);
+}
+
+// The whole n^3 real field, on every rank, from each rank's padded rows: local row r holds the
+// values at the global (x, y) = pencil(r), which is the slab's (local_0_start + r / n, r % n) for
+// SlabFft and PrunedShellFft::pencil_of_row for the shell transform. A point no rank holds stays
+// NaN and one held twice is summed, so a wrong mapping cannot compare equal.
+template <class T, class Pencil>
+std::vector<double> gather_real_field(const SlabField<T>& f, Pencil pencil, MPI_Comm comm) {
+  const SlabLayout& l = f.layout();
+  const std::ptrdiff_t n = l.n;
+  std::vector<double> all(static_cast<std::size_t>(n * n * n), 0.0), held(all.size(), 0.0);
+  for (std::ptrdiff_t row = 0; row < l.local_n0 * n; ++row) {
+    const std::array<std::ptrdiff_t, 2> xy = pencil(row);
+    for (std::ptrdiff_t z = 0; z < n; ++z) {
+      const auto at = static_cast<std::size_t>((xy[0] * n + xy[1]) * n + z);
+      all[at] += static_cast<double>(f.real()[row * l.nz_padded() + z]);
+      held[at] += 1;
+    }
+  }
+  MPI_Allreduce(MPI_IN_PLACE, all.data(), static_cast<int>(all.size()), MPI_DOUBLE, MPI_SUM, comm);
+  MPI_Allreduce(MPI_IN_PLACE, held.data(), static_cast<int>(held.size()), MPI_DOUBLE, MPI_SUM, comm);
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (held[i] == 0) all[i] = std::nan("");
+  return all;
+}
+
+// The slab layout's pencil of a row (SlabFft's output).
+inline auto slab_pencil(const SlabLayout& l) {
+  return [l](std::ptrdiff_t row) {
+    return std::array<std::ptrdiff_t, 2>{l.local_0_start + row / l.n, row % l.n};
+  };
 }
 
 }  // namespace bispec::testing

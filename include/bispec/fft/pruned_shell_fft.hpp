@@ -4,13 +4,16 @@
 // band = ceil(hi). The 3-D c2r transform is done as three passes of 1-D transforms:
 //   1. along y, on this rank's x-planes with |nx| < band and for kz < band only;
 //   2. along x for kz < band: in place with one rank; with several, the (x, kz < band) rows go to
-//      y-slabs by an all-to-all, are transformed there and come back by a second one;
-//   3. c2r along z over every (x, y) row.
-// The result is SlabFft::inverse's (the same padded slab layout, unnormalised, SPEC §1) to round-off.
+//      y-slabs by an all-to-all and are transformed there, into the field's storage;
+//   3. c2r along z over every (x, y) row of this rank.
+// The values are SlabFft::inverse's (unnormalised, SPEC §1) to round-off. With one rank they are in
+// its padded slab layout; with several each rank keeps its y-slab of every x (pencil_of_row), which
+// saves the all-to-all back to x-slabs: the triangle sums only need all fields in one layout.
 // The 1-D plans are measured (FFTW_ESTIMATE plans the strided passes up to 6x slower) on scratch
 // memory when the transform is made, with the wisdom kept like the other shell transforms'.
 #include <mpi.h>
 
+#include <array>
 #include <complex>
 #include <map>
 #include <memory>
@@ -33,9 +36,14 @@ class PrunedShellFft {
   const SlabLayout& layout() const { return layout_; }
 
   // Collective, in place: `field` holds modes with |n_x|, |n_y|, n_z < band only, band one of those
-  // planned. On return it holds Σ_k F_k e^{+ik·x} as SlabFft::inverse leaves it: padded real
-  // storage, the z padding unspecified.
+  // planned. On return it holds Σ_k F_k e^{+ik·x}: padded real rows (the z padding unspecified),
+  // row r the values at the (x, y) of pencil_of_row(r), z = 0..n-1.
   void inverse(SlabField<T>& field, int band) const;
+
+  // The global (x, y) whose values inverse() leaves in local row r (of layout().local_n0 * n): the
+  // slab's (local_0_start + r / n, r % n) with one rank, (r / local_n0, local_0_start + r % local_n0)
+  // with several (this rank's y-slab, which has as many planes as its x-slab, of every x).
+  std::array<std::ptrdiff_t, 2> pencil_of_row(std::ptrdiff_t row) const;
 
  private:
   struct Plans;
@@ -59,7 +67,8 @@ class PrunedShellFft {
   std::vector<std::ptrdiff_t> slab_start_, slab_count_;  // every rank's x-slab (= its y-slab)
   std::map<int, std::unique_ptr<Plans>> plans_;           // by band
   void* c2r_plan_ = nullptr;                              // along z over every local (x, y) row
-  // Middle-pass buffers with several ranks, each n x local_n0 x min(band, n/2+1) complex values.
+  // Middle-pass buffers with several ranks, each n x local_n0 x min(band, n/2+1) complex values:
+  // work_ sends the first all-to-all and then holds the x pass's input, receive_ receives.
   mutable Buffer work_, receive_;
 };
 
