@@ -1,5 +1,5 @@
 # Google Benchmark kernels (Debian's libbenchmark-dev). Build with -DBISPEC_BUILD_BENCH=ON.
 find_package(benchmark REQUIRED)
-add_executable(bispec_bench_kernels bench_kernels.cpp triangle_sums_reference.cpp)
+add_executable(bispec_bench_kernels bench_kernels.cpp machine_limits.cpp triangle_sums_reference.cpp)
 target_link_libraries(bispec_bench_kernels PRIVATE bispec_core benchmark::benchmark)
 bispec_set_warnings(bispec_bench_kernels)
