@@ -21,7 +21,9 @@ TriangleGeometry compute_triangle_geometry(const SlabLayout& layout, const Binni
   const PrunedShellFft<double> fft(layout, comm, shells.band);
   const double n3 = std::pow(static_cast<double>(layout.n), 3);
   const std::vector<GroupPass> passes = group_passes(triangles, nb, group_size > 0 ? group_size : nb);
-  ShellFieldCache<double> cache(layout, fft, shells, nullptr);
+  // Every field here is isotropic: summed over the folded cells only, 1/8 of the mesh.
+  const CellFolding folding(layout, [&fft](std::ptrdiff_t row) { return fft.pencil_of_row(row); });
+  ShellFieldCache<double> cache(layout, fft, shells, nullptr, &folding);
   using W = ShellWeight;
 
   // Stage 1: I = Σ e^{ikx}, W = Σ |n| e^{ikx}, R = Σ |n|^{-1} e^{ikx} per bin.

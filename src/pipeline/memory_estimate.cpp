@@ -10,6 +10,11 @@ namespace bispec {
 
 double MemoryEstimate::peak() const { return std::max({assignment, triangle_counts, bispectrum}); }
 
+double folded_field_bytes(const SlabLayout& slab) {
+  const double half = static_cast<double>(slab.n / 2);
+  return 8.0 * static_cast<double>(slab.local_n0) * (half + 1) * (half + 2) / 2;
+}
+
 MemoryEstimate estimate_memory(const SlabLayout& slab, int n_bispec_shells, std::size_t local_particles,
                                bool with_masses, bool interlace, Precision precision, bool counts_cached) {
   const double mesh_values = static_cast<double>(slab.real_alloc());
@@ -19,7 +24,7 @@ MemoryEstimate estimate_memory(const SlabLayout& slab, int n_bispec_shells, std:
   MemoryEstimate e;
   // As read plus the exchanged copy, while the mesh (and its interlaced twin) is filled.
   e.assignment = 2.0 * particle_bytes + field * (interlace ? 2.0 : 1.0);
-  e.triangle_counts = counts_cached ? 0.0 : (3.0 * n_bispec_shells + 2.0) * field;
+  e.triangle_counts = counts_cached ? 0.0 : 3.0 * field + 3.0 * n_bispec_shells * folded_field_bytes(slab);
   e.bispectrum = field + shell_value * mesh_values * (n_bispec_shells + 1.0);
   return e;
 }
@@ -56,12 +61,12 @@ ShellGroupPlan plan_shell_groups(const SlabLayout& slab, int n_bispec_shells, Pr
     throw Error("--memory-budget", gigabytes(budget_bytes) + " per rank is below the assignment stage's " +
                                        gigabytes(estimate.assignment) + " (particles and mesh); use more ranks");
   ShellGroupPlan plan;
-  // As estimate_memory: the counts hold 3 double fields per shell beside the mesh and the pruned
-  // FFT's buffers (one field); the bispectrum 1 field per shell beside the mesh and those buffers in
-  // the shells' precision.
+  // As estimate_memory: the counts hold 3 folded double fields per shell beside the mesh, the mesh
+  // they are built in and the pruned FFT's buffers (one field each); the bispectrum 1 field per shell
+  // beside the mesh and those buffers in the shells' precision.
   if (estimate.triangle_counts > 0)
-    plan.counts = group_size(budget_bytes, 2.0 * field, 3.0 * field, n_bispec_shells, "triangle counts",
-                             plan.counts_bytes);
+    plan.counts = group_size(budget_bytes, 3.0 * field, 3.0 * folded_field_bytes(slab), n_bispec_shells,
+                             "triangle counts", plan.counts_bytes);
   plan.bispectrum = group_size(budget_bytes, field + shell_value * mesh_values, shell_value * mesh_values,
                                n_bispec_shells, "bispectrum", plan.bispectrum_bytes);
   return plan;

@@ -44,16 +44,32 @@ void ShellFieldCache<T>::require(const std::vector<ShellWeight>& weights, const 
            std::find(bins.begin(), bins.end(), key.second) != bins.end();
   };
   for (auto it = fields_.begin(); it != fields_.end();) it = wanted(it->first) ? std::next(it) : fields_.erase(it);
+  for (auto it = folded_.begin(); it != folded_.end();) it = wanted(it->first) ? std::next(it) : folded_.erase(it);
   for (const ShellWeight weight : weights)
     for (const int bin : bins) {
       const std::pair<int, int> key(static_cast<int>(weight), bin);
-      if (fields_.count(key)) continue;
+      if (fields_.count(key) || folded_.count(key)) continue;
       const double start = MPI_Wtime();
-      auto [it, inserted] = fields_.emplace(key, SlabField<T>(layout_));
-      make_shell_field(it->second, fft_, shells_, bin, weight, delta_);
+      if (folding_) {
+        if (mesh_) mesh_->fill_zero();  // make_shell_field starts from a zero mesh
+        else mesh_.emplace(layout_);
+        make_shell_field(*mesh_, fft_, shells_, bin, weight, delta_);
+        std::vector<T>& values = folded_[key];
+        values.resize(folding_->size());
+        folding_->gather(mesh_->real(), values.data());
+      } else {
+        auto [it, inserted] = fields_.emplace(key, SlabField<T>(layout_));
+        make_shell_field(it->second, fft_, shells_, bin, weight, delta_);
+      }
       build_seconds_ += MPI_Wtime() - start;
       ++builds_;
     }
+}
+
+template <class T>
+std::vector<CellFolding::Segment> ShellFieldCache<T>::segments() const {
+  if (folding_) return folding_->segments();
+  return {{0, static_cast<std::size_t>(layout_.local_n0 * layout_.n * layout_.nz_padded()), 1.0}};
 }
 
 template <class T>
@@ -61,6 +77,8 @@ std::vector<const T*> ShellFieldCache<T>::pointers(ShellWeight weight, int n_bin
   std::vector<const T*> out(static_cast<std::size_t>(n_bins), nullptr);
   for (const auto& [key, field] : fields_)
     if (key.first == static_cast<int>(weight)) out[static_cast<std::size_t>(key.second)] = field.real();
+  for (const auto& [key, values] : folded_)
+    if (key.first == static_cast<int>(weight)) out[static_cast<std::size_t>(key.second)] = values.data();
   return out;
 }
 
@@ -72,8 +90,12 @@ std::vector<std::vector<double>> grouped_triangle_sums(ShellFieldCache<T>& cache
                                                        KernelWork* work) {
   std::vector<std::vector<double>> result(products.size(), std::vector<double>(triangles.size(), 0.0));
   if (passes.empty()) return result;
-  const SlabLayout& l = cache.layout();
-  const std::size_t length = static_cast<std::size_t>(l.local_n0 * l.n * l.nz_padded());
+  const std::vector<CellFolding::Segment> segments = cache.segments();
+  const auto shifted = [](std::vector<const T*> fields, std::size_t by) {
+    for (const T*& f : fields)
+      if (f) f += by;
+    return fields;
+  };
   for (const GroupPass& pass : passes) {
     cache.require(weights, pass.bins);
     std::vector<Triangle> subset;
@@ -82,13 +104,17 @@ std::vector<std::vector<double>> grouped_triangle_sums(ShellFieldCache<T>& cache
     for (std::size_t p = 0; p < products.size(); ++p) {
       const auto a = cache.pointers(products[p].a, n_bins), b = cache.pointers(products[p].b, n_bins);
       const auto c = cache.pointers(products[p].c, n_bins);
-      const double start = MPI_Wtime();
-      const std::vector<double> sums = triangle_sums(a, b, c, length, subset);
-      if (work) {
-        work->seconds += MPI_Wtime() - start;
-        work->flops += 2.0 * static_cast<double>(length) * static_cast<double>(subset.size());
+      for (const CellFolding::Segment& segment : segments) {
+        if (segment.length == 0) continue;
+        const double start = MPI_Wtime();
+        const std::vector<double> sums = triangle_sums(shifted(a, segment.begin), shifted(b, segment.begin),
+                                                       shifted(c, segment.begin), segment.length, subset);
+        if (work) {
+          work->seconds += MPI_Wtime() - start;
+          work->flops += 2.0 * static_cast<double>(segment.length) * static_cast<double>(subset.size());
+        }
+        for (std::size_t s = 0; s < subset.size(); ++s) result[p][pass.triangles[s]] += segment.weight * sums[s];
       }
-      for (std::size_t s = 0; s < subset.size(); ++s) result[p][pass.triangles[s]] = sums[s];
     }
   }
   return result;

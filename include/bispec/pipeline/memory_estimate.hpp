@@ -2,9 +2,11 @@
 // Peak memory per rank, predicted before the large allocations (issue 6 / SPEC §12), from what the
 // pipeline holds at once in each stage:
 //   assignment:      particles (and their exchange copies) + the density mesh (+ interlaced copy);
-//   triangle counts: 3 double unit-shell fields per bispectrum shell + the mesh + one field for the
-//                    pruned shell FFT (its scratch while planning, then its two middle-pass buffers
-//                    of at most 2/3 of a field each at kmax = N/3 with several ranks);
+//   triangle counts: the folded cells (1/8 of the mesh, triangles/cell_folding.hpp) of 3 double
+//                    unit-shell fields per bispectrum shell + the mesh + the double mesh each field
+//                    is built in + one field for the pruned shell FFT (its scratch while planning,
+//                    then its two middle-pass buffers of at most 2/3 of a field each at kmax = N/3
+//                    with several ranks);
 //   bispectrum:      1 shell field per shell in the chosen precision + the mesh + that one field.
 #include <cstddef>
 
@@ -22,6 +24,10 @@ struct MemoryEstimate {
 // mesh); `counts_cached` drops the triangle-count stage.
 MemoryEstimate estimate_memory(const SlabLayout& slab, int n_bispec_shells, std::size_t local_particles,
                                bool with_masses, bool interlace, Precision precision, bool counts_cached);
+
+// Bytes of one folded double field of `slab` (CellFolding's cells: 0 <= z <= x <= N/2 of every
+// local x-z plane).
+double folded_field_bytes(const SlabLayout& slab);
 
 // SPEC §12 --memory-budget: the shell group sizes (triangles/shell_groups.hpp) that keep each shell
 // stage under `budget_bytes` per rank; 0 means all shells at once (they fit, or no budget). A stage

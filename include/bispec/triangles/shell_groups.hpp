@@ -7,6 +7,7 @@
 // 3 groups while the FFT count goes up; with one group (the default) every field is built once.
 #include <cstddef>
 #include <map>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "bispec/shells/binning.hpp"
 #include "bispec/shells/shell_fields.hpp"
 #include "bispec/shells/shell_modes.hpp"
+#include "bispec/triangles/cell_folding.hpp"
 
 namespace bispec {
 
@@ -30,19 +32,25 @@ std::vector<GroupPass> group_passes(const std::vector<Triangle>& triangles, int 
 // pass keeps what it shares with the one before.
 std::size_t shell_builds(const std::vector<GroupPass>& passes, int fields_per_bin);
 
-// Shell fields (weight, bin) held for the current pass.
+// Shell fields (weight, bin) held for the current pass. With a CellFolding (isotropic weights only,
+// never the density: cell_folding.hpp) each field is built in one reused mesh and only its folded
+// cells are kept.
 template <class T>
 class ShellFieldCache {
  public:
   ShellFieldCache(const SlabLayout& layout, const PrunedShellFft<T>& fft, const ShellModes& shells,
-                  const SlabField<double>* delta)
-      : layout_(layout), fft_(fft), shells_(shells), delta_(delta) {}
+                  const SlabField<double>* delta, const CellFolding* folding = nullptr)
+      : layout_(layout), fft_(fft), shells_(shells), delta_(delta), folding_(folding) {}
 
   // Afterwards exactly the fields `weights` × `bins` are held: others are freed first, missing ones
   // built.
   void require(const std::vector<ShellWeight>& weights, const std::vector<int>& bins);
-  // Per bin, the real-space values of field `weight` (nullptr where it is not held).
+  // Per bin, the values of field `weight` (nullptr where it is not held): the padded real-space rows,
+  // or the folded cells.
   std::vector<const T*> pointers(ShellWeight weight, int n_bins) const;
+  // The stretches of those values to sum over and their weights: the whole padded storage once, or
+  // the folding's segments.
+  std::vector<CellFolding::Segment> segments() const;
   std::size_t builds() const { return builds_; }
   double build_seconds() const { return build_seconds_; }  // filling and transforming the fields
   const SlabLayout& layout() const { return layout_; }
@@ -52,7 +60,10 @@ class ShellFieldCache {
   const PrunedShellFft<T>& fft_;
   const ShellModes& shells_;
   const SlabField<double>* delta_;
-  std::map<std::pair<int, int>, SlabField<T>> fields_;  // (weight, bin)
+  const CellFolding* folding_;
+  std::map<std::pair<int, int>, SlabField<T>> fields_;     // (weight, bin), without folding
+  std::map<std::pair<int, int>, std::vector<T>> folded_;  // (weight, bin), with folding
+  std::optional<SlabField<T>> mesh_;                       // where folded fields are built
   std::size_t builds_ = 0;
   double build_seconds_ = 0;
 };

@@ -1,0 +1,47 @@
+#pragma once
+// Sums of isotropic shell fields over a fraction of the mesh (issue 6). The fields of the triangle
+// counts and effective triangles (unit weights, |n|, 1/|n|, |n|^2 on each shell, SPEC §4) depend on
+// the modes through |n| only, and a shell's mode set is unchanged by n_x -> -n_x, n_z -> -n_z and
+// n_x <-> n_z. Their real-space fields are therefore unchanged by x -> -x, z -> -z (mod N) and
+// x <-> z, and so is any product of them: a sum over the mesh equals the sum over one cell of each
+// orbit of that group of 8, each weighted by its orbit's size (1, 2, 4 or 8). Those cells are
+// 0 <= z <= x <= N/2, about 1/8 of the mesh, which cuts the counts' memory and kernel work by 8.
+// Only x and z are folded because every rank holds whole x-z planes (its rows cover every x for its
+// own y values, as PrunedShellFft leaves them), so no orbit crosses ranks.
+#include <array>
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+#include "bispec/grid/slab_layout.hpp"
+
+namespace bispec {
+
+class CellFolding {
+ public:
+  // The cells of one orbit's size, consecutive in the folded order.
+  struct Segment {
+    std::size_t begin = 0, length = 0;
+    double weight = 0;  // the orbit size: the number of mesh cells each folded cell stands for
+  };
+
+  // `pencil_of_row(r)` is the global (x, y) of local row r (of layout.local_n0 * n rows of
+  // layout.nz_padded() values). Throws if the rows are not whole x-ranges of their y values.
+  CellFolding(const SlabLayout& layout,
+              const std::function<std::array<std::ptrdiff_t, 2>(std::ptrdiff_t)>& pencil_of_row);
+
+  std::size_t size() const { return offsets_.size(); }
+  const std::vector<Segment>& segments() const { return segments_; }
+
+  // out[c] = field[offset of folded cell c], for the size() folded cells.
+  template <class T>
+  void gather(const T* field, T* out) const {
+    for (std::size_t c = 0; c < offsets_.size(); ++c) out[c] = field[offsets_[c]];
+  }
+
+ private:
+  std::vector<std::size_t> offsets_;  // into the padded real storage, ordered by orbit size
+  std::vector<Segment> segments_;
+};
+
+}  // namespace bispec
