@@ -5,7 +5,7 @@
 # bispectrum stage split into shell fields and kernel, with the kernel's GFLOP/s), the whole run
 # against its own shell fields, and the peak memory per rank. With REPEAT=k the warm run is repeated
 # k times, the rank counts alternating, and the minimum and median totals are printed (timings on a
-# shared machine scatter).
+# shared machine scatter), with the speed-up from the first rank count to each other.
 # Usage: [REPEAT=k] bench/run_measure.sh [N=128] [NP=128] [RANKS="1 2"]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -44,6 +44,11 @@ if [ "$repeat" -gt 1 ]; then
   done
   for r in $ranks; do
     sort -g "$work/totals_$r" | awk -v r="$r" -v k="$repeat" \
-      '{t[NR]=$1} END {printf "== %s rank(s), %d warm runs: min %.3f s, median %.3f s\n", r, k, t[1], t[int((NR+1)/2)]}'
+      '{t[NR]=$1} END {printf "== %s rank(s), %d warm runs: min %.3f s, median %.3f s\n", r, k, t[1], t[int((NR+1)/2)]}' |
+      tee -a "$work/summary"
   done
+  # Issue 6's scaling figure: the first rank count's times over each other's (min over min, median
+  # over median).
+  awk 'NR == 1 {r0 = $2; m0 = $8; d0 = $11} NR > 1 {printf "== speed-up %s -> %s rank(s): %.2f (min), %.2f (median)\n", r0, $2, m0 / $8, d0 / $11}' \
+    "$work/summary"
 fi
