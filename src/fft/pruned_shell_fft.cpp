@@ -214,10 +214,10 @@ void PrunedShellFft<T>::inverse(SlabField<T>& field, int band) const {
       }
       for (std::ptrdiff_t x = 0; x < n; ++x)
         if (!filled[static_cast<std::size_t>(x)]) std::fill_n(work + static_cast<std::size_t>(x) * row, row, std::complex<T>(0));
+      Fftw1d<T>::exec(p.along_x, work);
       // Into the field, whose modes have all been sent or copied: row x * nxl + yl is the pencil
       // (x, y_start + yl). Its kz >= zc were zero and stay so. No all-to-all back to the x-slabs:
       // the consumers sum products of fields in one layout (pencil_of_row).
-      Fftw1d<T>::exec(p.along_x, work);
       for (std::ptrdiff_t r = 0; r < n * nxl; ++r) std::memcpy(a + r * nzc, work + r * zc, run);
     }
   }
