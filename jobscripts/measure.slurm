@@ -3,10 +3,13 @@
 # Submit: sbatch jobscripts/measure.slurm /path/to/snap_005 results/snap_005_bk.h5
 # (from the repository root, so that the default BISPEC is found; or set BISPEC).
 #
-# Sizing: the shell fields dominate memory. Peak per rank is about
-#   N^2 (N+2) / ranks * (24 n_bins + 16) bytes
-# with n_bins ~ N/(3 dk) bispectrum shells (27 at N = 256, dk = 3): ~11 GB in total at N = 256,
-# ~180 GB at N = 512 (56 shells). Spread it over enough nodes. Ranks must not exceed N (slabs along x).
+# Sizing: peak memory per rank is the largest of (bispec prints its own estimate before allocating)
+#   particles:  48 bytes per particle of the rank (as read and exchanged) + the 8 N^2 (N+2) / ranks mesh
+#   bispectrum: N^2 (N+2) / ranks * (4 n_bins + 12) bytes (single-precision shells; 8 n_bins + 16 in double)
+#   the first run on a grid and binning (triangle counts, then cached): N^3 / ranks * (3 n_bins + 24) bytes
+# with n_bins ~ N/(3 dk) bispectrum shells (27 at N = 256, dk = 3): in total about 2 GB for the shells at
+# N = 256, 32 GB at N = 512 (56 shells), and 51 GB while 1024^3 particles are exchanged. Spread it over
+# enough nodes. Ranks must not exceed N (slabs along x).
 #
 # Environment (all optional; `sbatch --export=ALL,NGRID=256 ...` or set them before sbatch):
 #   BISPEC     the program                  (default: build/bin/bispec of the submit directory)
