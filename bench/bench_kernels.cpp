@@ -76,9 +76,11 @@ void BM_TriangleSums(benchmark::State& state) {
         bispec::triangle_sums(k.pointers, k.pointers, k.pointers, k.length, k.triangles));
   k.count(state);
 }
-// Args: grid n, and the ranks sharing it (256/2: one rank's slab of the 2-rank 256^3 run).
+// Args: grid n, and the ranks sharing it (256/2: one rank's slab of the 2-rank 256^3 run; 1024/1024:
+// one plane of the paper's 1024^3 grid, its 113 shells and 128,269 triangles, for the cache
+// behaviour of many fields at once).
 BENCHMARK_TEMPLATE(BM_TriangleSums, float)
-    ->Args({64, 1})->Args({128, 1})->Args({256, 2})->Unit(benchmark::kMillisecond);
+    ->Args({64, 1})->Args({128, 1})->Args({256, 2})->Args({1024, 1024})->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_TriangleSums, double)->Args({64, 1})->Args({128, 1})->Unit(benchmark::kMillisecond);
 
 // The kernel before the 2-D register blocking, for a before/after ratio measured in one run.
