@@ -19,7 +19,9 @@ function(bispec_add_mpi_test name target)
   foreach(np IN LISTS ARG_RANKS)
     add_test(NAME ${name}_np${np}
              COMMAND ${BISPEC_MPIEXEC} ${BISPEC_MPIEXEC_FLAGS} -np ${np} $<TARGET_FILE:${target}> ${ARG_ARGS})
-    set_tests_properties(${name}_np${np} PROPERTIES LABELS "mpi;${ARG_LABELS}" PROCESSORS ${np}
+    # TIMEOUT: a rank left waiting in a collective (say, after another rank's failed assertion) fails
+    # the test after 5 minutes instead of stalling the whole run; each takes 3-7 s on 2 cores.
+    set_tests_properties(${name}_np${np} PROPERTIES LABELS "mpi;${ARG_LABELS}" PROCESSORS ${np} TIMEOUT 300
                          ENVIRONMENT "OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_btl_vader_single_copy_mechanism=none")
   endforeach()
 endfunction()
