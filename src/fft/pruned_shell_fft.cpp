@@ -39,7 +39,7 @@ struct PrunedShellFft<T>::Plans {
   std::vector<std::ptrdiff_t> rows_of;                      // how many of them each rank's slab holds
   std::ptrdiff_t zc = 0;                                     // kz < zc
   std::vector<std::pair<std::ptrdiff_t, Plan<T>>> along_y;  // (first local x-plane, plan) per run
-  Plan<T> along_x = nullptr;  // in place (one rank), or from work_ into the field's rows (several)
+  Plan<T> along_x = nullptr;  // in place: on the field (one rank) or on work_ (several)
   ~Plans() {
     for (auto& run : along_y) Fftw1d<T>::destroy(run.second);
     if (along_x) Fftw1d<T>::destroy(along_x);
@@ -165,21 +165,15 @@ void PrunedShellFft<T>::inverse(SlabField<T>& field, int band) const {
     const auto ranks = static_cast<std::size_t>(ranks_), me = static_cast<std::size_t>(rank_);
     const auto owner = [&](std::ptrdiff_t x) { return static_cast<std::size_t>(owner_[static_cast<std::size_t>(x)]); };
     const std::vector<std::ptrdiff_t>& rows_of = p.rows_of;
-    // All-to-alls leave out this rank's own block, which is copied directly.
-    const auto exchange = [&](const std::complex<T>* out, std::vector<int> out_n, const std::vector<int>& out_at,
-                              std::complex<T>* in, std::vector<int> in_n, const std::vector<int>& in_at) {
-      out_n[me] = in_n[me] = 0;
-      MPI_Alltoallv(out, out_n.data(), out_at.data(), element.get(), in, in_n.data(), in_at.data(), element.get(),
-                    comm_);
-    };
     if (static_cast<std::size_t>(n * nxl * zc) > std::min(work_.size, receive_.size))
       throw Error("fft", "pruned shell transform buffers too small for band " + std::to_string(band));
     std::complex<T>* receive = receive_.data;
     std::complex<T>* work = work_.data;
     const std::size_t row = static_cast<std::size_t>(nxl * zc);  // one x of work_: [local y][kz < zc]
 
-    // All-to-all 1: this slab's rows x in `rows` to the y-slabs, as [x][y of the receiver][kz < zc],
-    // sent from work_ (its contents are dead until the unpack below refills it).
+    // The all-to-all: this slab's rows x in `rows` to the y-slabs, as [x][y of the receiver][kz < zc],
+    // sent from work_ (its contents are dead until the unpack below refills it). This rank's own
+    // block keeps its place in the displacements but is copied directly, not sent.
     std::vector<int> send_n(ranks), recv_n(ranks);
     for (std::size_t d = 0; d < ranks; ++d) {
       send_n[d] = static_cast<int>(rows_of[me] * slab_count_[d] * zc);
@@ -194,7 +188,9 @@ void PrunedShellFft<T>::inverse(SlabField<T>& field, int band) const {
           for (std::ptrdiff_t y = slab_start_[d]; y < slab_start_[d] + slab_count_[d]; ++y, out += zc)
             std::memcpy(out, a + ((x - x_start) * n + y) * nzc, run);
     }
-    exchange(work, send_n, send_at, receive, recv_n, recv_at);
+    send_n[me] = recv_n[me] = 0;
+    MPI_Alltoallv(work, send_n.data(), send_at.data(), element.get(), receive, recv_n.data(), recv_at.data(),
+                  element.get(), comm_);
     if (nxl > 0) {
       // work_ = [x][local y][kz < zc]: received rows, this rank's own rows, zero elsewhere.
       std::vector<const std::complex<T>*> next(ranks);

@@ -62,7 +62,6 @@ void ShellFieldCache<T>::require(const std::vector<ShellWeight>& weights, const 
         make_shell_field(it->second, fft_, shells_, bin, weight, delta_);
       }
       build_seconds_ += MPI_Wtime() - start;
-      ++builds_;
     }
 }
 

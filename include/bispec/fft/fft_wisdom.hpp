@@ -12,7 +12,6 @@
 #include <functional>
 #include <string>
 
-
 namespace bispec {
 
 struct FftPlanning {
@@ -41,6 +40,5 @@ std::string fft_wisdom_file(const std::string& dir, const std::string& precision
 // only runs `plan`.
 template <class T>
 void with_fft_wisdom(MPI_Comm comm, const std::function<void()>& plan);
-
 
 }  // namespace bispec

@@ -33,8 +33,6 @@ class PrunedShellFft {
   PrunedShellFft(const PrunedShellFft&) = delete;
   PrunedShellFft& operator=(const PrunedShellFft&) = delete;
 
-  const SlabLayout& layout() const { return layout_; }
-
   // Collective, in place: `field` holds modes with |n_x|, |n_y|, n_z < band only, band one of those
   // planned. On return it holds Σ_k F_k e^{+ik·x}: padded real rows (the z padding unspecified),
   // row r the values at the (x, y) of pencil_of_row(r), z = 0..n-1.

@@ -51,9 +51,7 @@ class ShellFieldCache {
   // The stretches of those values to sum over and their weights: the whole padded storage once, or
   // the folding's segments.
   std::vector<CellFolding::Segment> segments() const;
-  std::size_t builds() const { return builds_; }
   double build_seconds() const { return build_seconds_; }  // filling and transforming the fields
-  const SlabLayout& layout() const { return layout_; }
 
  private:
   const SlabLayout& layout_;
@@ -64,7 +62,6 @@ class ShellFieldCache {
   std::map<std::pair<int, int>, SlabField<T>> fields_;     // (weight, bin), without folding
   std::map<std::pair<int, int>, std::vector<T>> folded_;  // (weight, bin), with folding
   std::optional<SlabField<T>> mesh_;                       // where folded fields are built
-  std::size_t builds_ = 0;
   double build_seconds_ = 0;
 };
 
