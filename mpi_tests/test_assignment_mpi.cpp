@@ -16,6 +16,7 @@
 #include "bispec/core/threads.hpp"
 #include "bispec/distribute/slab_exchange.hpp"
 #include "bispec/grid/slab_layout.hpp"
+#include "test_fields.hpp"
 
 namespace bispec {
 namespace {
@@ -90,12 +91,7 @@ std::vector<double> gather_all(const std::vector<double>& local) {
 
 // The owned planes of every rank, without z padding, as one dense N^3 array (on every rank).
 std::vector<double> gather_mesh(const SlabField<double>& field) {
-  const SlabLayout& l = field.layout();
-  std::vector<double> mine;
-  for (std::ptrdiff_t x = 0; x < l.local_n0; ++x)
-    for (std::ptrdiff_t y = 0; y < l.n; ++y)
-      for (std::ptrdiff_t z = 0; z < l.n; ++z) mine.push_back(field.real()[l.real_index(x, y, z)]);
-  return gather_all(mine);  // ranks own ascending plane ranges, so rank order is x order
+  return testing::gather_real_field(field, testing::slab_pencil(field.layout()), MPI_COMM_WORLD);
 }
 
 struct Scenario {
