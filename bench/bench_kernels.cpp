@@ -1,5 +1,5 @@
 // Kernel benchmarks: the triangle-sum kernel (GFLOP/s, 2 flops per field value per triangle:
-// a multiply by the hoisted pair product and an add), now and as it was before issue 6, and one
+// a multiply by the hoisted pair product and an add), now and as it was before the register blocking, and one
 // shell inverse FFT planned with FFTW_ESTIMATE or FFTW_MEASURE, on one rank (the *Fixed variants
 // also under mpirun).
 #include <benchmark/benchmark.h>

@@ -1,4 +1,4 @@
-// The machine's own limits, against which the kernel and the rank scaling are judged (issue 6):
+// The machine's own limits, against which the kernel and the rank scaling are judged:
 // the float multiply-add peak of one core, and the memory bandwidth of a STREAM-like triad. Run
 // under `mpirun -np 1` and `-np 2` (--benchmark_filter=Machine): each rank prints its own rate, so
 // the sum over ranks against the one-rank figure is the most any memory-bound stage can gain from

@@ -25,7 +25,7 @@ run() {  # run RANKS: one measurement, its log lines kept in $work/log
     mpirun "${flags[@]}" -np "$1" "$bin" measure --input "$work/snap.hdf5" --ngrid "$n" \
     --cache-dir "$work/cache_$1" --output "$work/out_$1.h5" --overwrite >"$work/log" 2>&1
   grep -E '^\[stage\]|^done|wall' "$work/log"
-  # Issue 6's ratio: the whole run against its own shell fields (their FFTs), from the same log.
+  # The ratio: the whole run against its own shell fields (their FFTs), from the same log.
   awk '/^\[stage\] bispectrum/ { for (i = 1; i < NF; ++i) if ($i == "fields") fft = $(i + 1) }
        /^done:/ { for (i = 1; i < NF; ++i) if ($i == "in") total = $(i + 1) }
        END { if (fft > 0) printf "whole run / its shell fields: %.1f (%s s / %s s)\n", total / fft, total, fft }' "$work/log"
@@ -47,7 +47,7 @@ if [ "$repeat" -gt 1 ]; then
       '{t[NR]=$1} END {printf "== %s rank(s), %d warm runs: min %.3f s, median %.3f s\n", r, k, t[1], t[int((NR+1)/2)]}' |
       tee -a "$work/summary"
   done
-  # Issue 6's scaling figure: the first rank count's times over each other's (min over min, median
+  # The scaling figure: the first rank count's times over each other's (min over min, median
   # over median).
   awk 'NR == 1 {r0 = $2; m0 = $8; d0 = $11} NR > 1 {printf "== speed-up %s -> %s rank(s): %.2f (min), %.2f (median)\n", r0, $2, m0 / $8, d0 / $11}' \
     "$work/summary"

@@ -1,4 +1,4 @@
-// The triangle-sum kernel as it was before the 2-D register blocking (issue 6), kept so that
+// The triangle-sum kernel as it was before the 2-D register blocking, kept so that
 // bench_kernels compares both in one run.
 #include <omp.h>
 

@@ -1,5 +1,5 @@
 #!/bin/bash
-# After suite_array.slurm: combine the members of the suite at each redshift (SPEC §9: per
+# After suite_array.slurm: combine the members of the suite at each redshift (docs/conventions.md: Realization suites: per
 # realization ratio B(+f)/B(0), difference B(+f) - B(0) and even combination
 # [B(+f) + B(-f) - 2B(0)]/2, then their mean and error on the mean over the realizations), write
 # the shape-set and theory tables, and draw the paper's figures with scripts/plot_suite.py.

@@ -1,7 +1,7 @@
 #!/bin/bash
 # One member of the paper's N-body suite, start to finish (Sefusatti, Crocce & Desjacques 2010, §3):
 #   1. ics:     `bispec ics` writes the initial conditions at z_i = 99 for one realization (seed)
-#               and one fNL (SPEC §8, §9): a Gadget-4-layout HDF5 snapshot in Mpc/h, km/s.
+#               and one fNL (docs/conventions.md: Initial conditions and Realization suites): a Gadget-4-layout HDF5 snapshot in Mpc/h, km/s.
 #   2. gadget:  Gadget-4 evolves them to z = 0, writing snapshots at z = 2, 1, 0 (the paper's
 #               outputs), with jobscripts/gadget4/param.txt filled in for this member.
 #   3. measure: `bispec measure` on each output snapshot, labelled with the member's fNL and seed
@@ -15,7 +15,7 @@
 # as `bispec suite` numbers them (I = 0..n-1, realization-major, fNL order 0, +f, -f):
 #     sbatch --array=0-23 jobscripts/gadget4_ics.slurm      # 8 realizations x (0, +100, -100)
 # The seed is FIRST_SEED + REALIZATION - 1 (the same field phi for the three fNL values of a
-# realization, SPEC §8), unless SEED is given.
+# realization, docs/conventions.md: Initial conditions), unless SEED is given.
 #
 # Gadget-4 is not part of bispec: build it with jobscripts/gadget4/Config.sh (its options match the
 # parameter file: Gadget stops on a missing or an unknown parameter) and set GADGET4 to the

@@ -1,5 +1,5 @@
 #!/bin/bash
-# One bispectrum measurement of one snapshot with bispec (SPEC §6).
+# One bispectrum measurement of one snapshot with bispec (docs/conventions.md: Command line).
 # Submit: sbatch jobscripts/measure.slurm /path/to/snap_005 results/snap_005_bk.h5
 # (from the repository root, so that the default BISPEC is found; or set BISPEC).
 #

@@ -1,6 +1,6 @@
 #!/bin/bash
 # The realization suite as a SLURM array job: one array task per member (realization r, fNL) of
-# `bispec suite` (SPEC §9). Each task makes its member's initial conditions from the member's seed,
+# `bispec suite` (docs/conventions.md: Realization suites). Each task makes its member's initial conditions from the member's seed,
 # displaces them to every redshift of the suite and measures P(k) and B(k1,k2,k3) there, writing
 # DIR/members/r{r}_fnl{0|+100|-100}/z{z}.h5. When every task has finished, combine.slurm averages
 # the members (ratio, difference and even combination per realization, then mean and error on the

@@ -1,4 +1,4 @@
-// Measured shell-FFT plans (the pruned shell transforms) with FFTW wisdom on disk (issue 6): the
+// Measured shell-FFT plans (the pruned shell transforms) with FFTW wisdom on disk: the
 // wisdom is written on the first plan and read on the next, plans made from it give the same
 // transform, and a damaged wisdom file is ignored with a note and replaced.
 #include <fftw3.h>

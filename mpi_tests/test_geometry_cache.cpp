@@ -1,4 +1,4 @@
-// The on-disk cache of triangle counts and effective triangles (SPEC §12): written on the first
+// The on-disk cache of triangle counts and effective triangles (docs/conventions.md: Performance options): written on the first
 // run, read on the next (also at another rank count) with identical results, and a damaged or
 // foreign cache file is recomputed and replaced rather than trusted.
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
-// `bispec ics` fields and particles (SPEC §8, §9) against independent answers: the same seed at every
+// `bispec ics` fields and particles (docs/conventions.md: Initial conditions and Realization suites) against independent answers: the same seed at every
 // rank count, the Gaussian P against M²P_φ, the local-fNL field against its definition, the primordial
-// bispectrum of ±fNL pairs against B0 averaged over each bin's fundamental triangles (issue 4), and
+// bispectrum of ±fNL pairs against B0 averaged over each bin's fundamental triangles, and
 // the LPT displacements of plane waves against their closed forms.
 #include <fftw3.h>
 #include <gtest/gtest.h>
@@ -89,7 +89,7 @@ TEST(Ics, FnlFieldIsPhiPlusFnlTimesPhiSquaredMinusMean) {
 }
 
 TEST(Ics, GaussianLinearPowerMatchesPoissonFactorSquaredTimesPphi) {
-  // Every mode's |δ_k|² V / (M² P_φ) has mean 1 and variance 1 for a Gaussian field (SPEC §8), so
+  // Every mode's |δ_k|² V / (M² P_φ) has mean 1 and variance 1 for a Gaussian field (docs/conventions.md: Initial conditions), so
   // their mean over the ~N³/2 independent modes is 1 within ~1/sqrt(N³/2).
   const int n = 48;
   const double box = 1600.0, volume = box * box * box;
@@ -125,7 +125,7 @@ TEST(Ics, GaussianLinearPowerMatchesPoissonFactorSquaredTimesPphi) {
 }
 
 // Σ over each bin's fundamental triangles of B0(q1,q2,q3) / N_tri, with B0 = 2 fNL [A1 A2 C3 + A1 C2 A3 +
-// C1 A2 A3], A = M P_φ and C = M (SPEC §8): products of weighted shell fields, as the estimator does.
+// C1 A2 A3], A = M P_φ and C = M (docs/conventions.md: Initial conditions): products of weighted shell fields, as the estimator does.
 std::vector<double> bin_averaged_b0(const SlabLayout& layout, const Binning& binning, const ShellModes& shells,
                                     const std::vector<Triangle>& triangles, const TriangleGeometry& geometry,
                                     double fnl, double z) {
@@ -167,7 +167,7 @@ std::vector<double> bin_averaged_b0(const SlabLayout& layout, const Binning& bin
 }
 
 TEST(Ics, PairedFnlFieldsGiveTheBinAveragedPrimordialBispectrum) {
-  // Issue 4: for 8 paired seeds of 64³ linear fields, the mean of (B(+f) − B(−f))/2 matches B0 averaged
+  // for 8 paired seeds of 64³ linear fields, the mean of (B(+f) − B(−f))/2 matches B0 averaged
   // over each bin's triangles with χ²/dof ≈ 1. The Gaussian part cancels exactly in the difference.
   const int n = 64, realizations = 8;
   const double box = 1600.0, fnl = 100.0, z = 0.0, volume = box * box * box;
@@ -247,7 +247,7 @@ TEST(Ics, LptDisplacementsOfTwoPlaneWavesMatchTheirClosedForms) {
   EXPECT_LT(worst, 1e-12);
 }
 
-// Issue 4: a snapshot's low-k P follows the P of its own linear field. The same modes are compared,
+// a snapshot's low-k P follows the P of its own linear field. The same modes are compared,
 // so cosmic variance cancels: at z = 99 (displacements of 0.1 Mpc/h) only the lattice's response to
 // CIC assignment remains (< 1%); at z = 1 LPT's damping of the propagator (exp(−k²σ_v²/2)) and mode
 // coupling add a few per cent.
@@ -267,7 +267,7 @@ TEST(Ics, SnapshotPowerFollowsItsOwnLinearField) {
     params.quiet = true;
     const Measurement m =
         measure_particles(lattice_input(particles.pos, particles.n_total, box, z, 100.0, 77, "test"), params, MPI_COMM_WORLD);
-    EXPECT_EQ(m.shot_noise, 0.0);  // lattice ICs: no Poisson shot noise (SPEC §5)
+    EXPECT_EQ(m.shot_noise, 0.0);  // lattice ICs: no Poisson shot noise (docs/conventions.md: Estimators)
 
     SlabField<double> linear(member.layout);
     const double growth = background.growth_factor(z) / background.growth_factor(0.0);

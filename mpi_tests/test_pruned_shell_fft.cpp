@@ -1,4 +1,4 @@
-// The pruned shell inverse FFT (issue 6) against FFTW-MPI's full 3-D c2r transform: band-limited
+// The pruned shell inverse FFT against FFTW-MPI's full 3-D c2r transform: band-limited
 // Hermitian modes of a random field, several bands in an interleaved order (plans are cached per
 // band), both precisions, grids whose slabs are uneven or empty at 3 ranks. Compared as whole
 // fields, each transform's rows placed where its layout (pencil_of_row) says.

@@ -1,4 +1,4 @@
-// Shell groups (SPEC §12 --memory-budget, triangles/shell_groups.hpp): the passes cover every
+// Shell groups (docs/conventions.md: Performance options --memory-budget, triangles/shell_groups.hpp): the passes cover every
 // triangle once with at most 3 groups of bins held, and the grouped counts, effective triangles and
 // bispectrum sums equal the all-at-once ones exactly (each triangle's sum is accumulated the same way
 // whatever else is held), at 1, 2 and 3 ranks.

@@ -1,4 +1,4 @@
-// Threads inside a rank (SPEC §12 --threads) change only the order of the sums: the bispectrum of
+// Threads inside a rank (docs/conventions.md: Performance options --threads) change only the order of the sums: the bispectrum of
 // one field with 1, 2 and 3 threads agrees to round-off, and the exact counts agree exactly.
 #include <gtest/gtest.h>
 #include <mpi.h>

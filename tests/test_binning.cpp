@@ -1,4 +1,4 @@
-// Shells and triangle bins (SPEC §3, §4): the integer tie rule, the default and maximal kmax, and
+// Shells and triangle bins (docs/conventions.md: Shells and Triangles): the integer tie rule, the default and maximal kmax, and
 // the triangle list, against values worked out by hand or by plain integer arithmetic.
 #include <gtest/gtest.h>
 

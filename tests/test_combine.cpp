@@ -1,4 +1,4 @@
-// `bispec combine` (SPEC §9): pairing and statistics against a hand computation, independence of the
+// `bispec combine` (docs/conventions.md: Realization suites): pairing and statistics against a hand computation, independence of the
 // member order, every refusal, the HDF5 round trip, the shape sets on a real binning, their tables,
 // the option parser and the whole subcommand on one rank.
 #include <gtest/gtest.h>
@@ -411,7 +411,7 @@ TEST_F(CombineFilesTest, ReadingAMeasurementFileAsCombinedNamesIt) {
   EXPECT_EQ(e.where(), file);
 }
 
-// Rows of a real binning (SPEC §3-§4: 64³, L = 600 Mpc/h, Δk = 3 k_f, default kmin and kmax), with
+// Rows of a real binning (docs/conventions.md: Shells and Triangles: 64³, L = 600 Mpc/h, Δk = 3 k_f, default kmin and kmax), with
 // effective sides a little above the centres, as for real shells.
 CombinedMeasurement on_real_binning(Binning& binning) {
   binning = make_binning(64, 600, 3, 0, 0, false);

@@ -212,7 +212,7 @@ TEST_F(GadgetBinaryTest, PieceAndStemNamesResolveToAllPieces) {
 TEST_F(GadgetBinaryTest, KpcBoxIsDetectedAndAnExplicitUnitWins) {
   const auto pos = random_positions(20, 25.0, 4);
   auto spec = spec_for(25.0, 2, 1, false, true);
-  spec.kpc = true;  // written as BoxSize 25000 > 20000: kpc/h by SPEC §6
+  spec.kpc = true;  // written as BoxSize 25000 > 20000: kpc/h by docs/conventions.md: Command line
   write_gadget_binary(path("kpc"), spec, dark_matter(pos));
   const ParticleInput input = read(path("kpc"));
   EXPECT_DOUBLE_EQ(input.info.box, 25.0);

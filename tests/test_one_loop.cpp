@@ -1,4 +1,4 @@
-// One-loop power spectrum (issue 5; paper §2.2 eq. Pexp; SPEC §11) and the primordial templates: the
+// One-loop power spectrum (paper §2.2 eq. Pexp; docs/conventions.md: Theory) and the primordial templates: the
 // P13 kernel against the F3 recursion, P13 and P22 against their low-k limits, P22 and P12 against an
 // independent crude quadrature in (q, cos) variables, linearity in fNL, and convergence in resolution.
 #include <gtest/gtest.h>
@@ -74,7 +74,7 @@ TEST(OneLoopPower, TableFollowsTheLinearSpectrum) {
   EXPECT_THROW(table.at(1e3), Error);
 }
 
-// The paper's spectrum written out from SPEC §8 without the table: M = (2/3) k² T D / (Ωm H0²).
+// The paper's spectrum written out from docs/conventions.md: Initial conditions without the table: M = (2/3) k² T D / (Ωm H0²).
 struct DirectSpectrum {
   CosmologyParams params;
   EisensteinHuTransfer transfer{params};
@@ -208,7 +208,7 @@ TEST(OneLoopPower, P12IsLinearInFnlAndTheRestIsNot) {
 }
 
 TEST(OneLoopPower, ConvergedAtTheDefaultResolution) {
-  // Doubling every panel count changes each term by < 0.5% (issue 5) for k = 0.01..0.3 at z = 0.
+  // Doubling every panel count changes each term by < 0.5% for k = 0.01..0.3 at z = 0.
   const LinearPower power{CosmologyParams{}};
   const OneLoopPowerModel coarse(power, 0.0, 100.0, PrimordialTemplate::local, 0.3, 1),
       fine(power, 0.0, 100.0, PrimordialTemplate::local, 0.3, 2);

@@ -1,4 +1,4 @@
-// One-loop bispectrum (issue 7; paper §2.2 eq. Bexp and eqs. B112II–B114; SPEC §11) and the kernels:
+// One-loop bispectrum (paper §2.2 eq. Bexp and eqs. B112II–B114; docs/conventions.md: Theory) and the kernels:
 // F_n (n ≤ 4) against an independent unsymmetrised recursion symmetrised by permutations, F2/F3 closed
 // forms and limits; each of the nine terms against an independent crude quadrature (midpoint rule in
 // spherical coordinates about the nearest singular point, Voronoi cells) on equilateral, squeezed,
@@ -25,7 +25,7 @@ namespace bispec {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kKir = 2 * kPi / 1600;  // k_f of the paper's box (SPEC §10)
+constexpr double kKir = 2 * kPi / 1600;  // k_f of the paper's box (docs/conventions.md: Default cosmology)
 
 // ---------------------------------------------------------------------------------------------
 // Kernels

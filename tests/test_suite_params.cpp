@@ -1,4 +1,4 @@
-// `bispec suite` and `bispec ics` settings (SPEC §9): member numbering and names, the results tree's
+// `bispec suite` and `bispec ics` settings (docs/conventions.md: Realization suites): member numbering and names, the results tree's
 // paths, the suite.ini a rerun is compared with, and option parsing.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Tree-level theory (issue 5; SPEC §8, §10, §11): growth, EH98 transfer, σ8, the F2 kernel, B0, B112 and
+// Tree-level theory (docs/conventions.md: Initial conditions, Default cosmology and Theory): growth, EH98 transfer, σ8, the F2 kernel, B0, B112 and
 // SC01, against closed forms, fitting formulae and independent numerical solutions.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -149,7 +149,7 @@ TEST(Transfer, TableIsNormalisedAndInterpolated) {
   std::remove(camb.c_str());
 }
 
-// A P(k) table made from the default model gives back its T and A_φ (SPEC §8: P = M² P_φ), and so
+// A P(k) table made from the default model gives back its T and A_φ (docs/conventions.md: Initial conditions: P = M² P_φ), and so
 // its σ8; a table that is not positive, or does not start on the plateau, is refused.
 TEST(Transfer, PowerTableGivesBackTheModelItWasMadeFrom) {
   const CosmologyParams params;
@@ -191,7 +191,7 @@ TEST(Transfer, PowerTableGivesBackTheModelItWasMadeFrom) {
 TEST(LinearPower, PrimordialAndPoissonFactors) {
   const CosmologyParams params;
   const LinearPower power(params);
-  // SPEC §8 written out by hand at k = 1e-4 h/Mpc, where T = 1 to 1e-4.
+  // docs/conventions.md: Initial conditions written out by hand at k = 1e-4 h/Mpc, where T = 1 to 1e-4.
   const double k = 1e-4, z = 0.5;
   const double H0 = 1.0 / 2997.92458;
   const double D = power.background().growth_factor(z);
@@ -408,7 +408,7 @@ TEST(TheoryOptions, ActionsFlagsAndConfig) {
                                "--output", "b.txt"})
                 .primordial,
             PrimordialTemplate::equilateral);
-  // HDF5 output is accepted (SPEC §11 T.h5); --kir belongs to the one-loop bispectrum only.
+  // HDF5 output is accepted (docs/conventions.md: Theory T.h5); --kir belongs to the one-loop bispectrum only.
   EXPECT_NO_THROW(
       parse_theory_args({"bispectrum", "--triangles", "t.txt", "--z", "0", "--output", "b.h5"}).validate());
   EXPECT_TRUE(parse_theory_args({"bispectrum", "--triangles", "t.txt", "--z", "0", "--output", "b.h5"})

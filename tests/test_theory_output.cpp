@@ -1,4 +1,4 @@
-// `bispec theory` end to end on one rank (issue 5; SPEC §9, §11): --from a combined-layout file (SPEC §9,
+// `bispec theory` end to end on one rank (docs/conventions.md: Realization suites and Theory): --from a combined-layout file (docs/conventions.md: Realization suites,
 // written here with the raw HDF5 helpers) and a measurement-layout one, the defaults of --z and --fnl
 // taken from the file, the HDF5 and text outputs and their columns.
 #include <gtest/gtest.h>
@@ -65,7 +65,7 @@ class TheoryOutput : public testing::TempDirTest {
     }
   }
 
-  // SPEC §9 layout of `bispec combine` output.
+  // docs/conventions.md: Realization suites layout of `bispec combine` output.
   std::string write_combined(double fnl, double redshift) {
     const std::string file = path("combined.h5");
     h5::Id f = h5::create_file(file);
@@ -83,7 +83,7 @@ class TheoryOutput : public testing::TempDirTest {
     return file;
   }
 
-  // The parts of SPEC §7 that --from reads, without fnl (a measurement of unlabelled input).
+  // The parts of docs/conventions.md: Output file that --from reads, without fnl (a measurement of unlabelled input).
   std::string write_measurement(double redshift) {
     const std::string file = path("measurement.h5");
     h5::Id f = h5::create_file(file);
@@ -113,7 +113,7 @@ TEST_F(TheoryOutput, FromCombinedFileToHdf5) {
   run({"bispectrum", "--from", combined, "--output", out});
   const h5::Id file = h5::open_file(out);
   const hid_t root = file.get();
-  // z and fNL default to the file's (SPEC §11, issue 5).
+  // z and fNL default to the file's (docs/conventions.md: Theory).
   EXPECT_EQ(h5::read_attribute_double(root, "z", "", out), 1.0);
   EXPECT_EQ(h5::read_attribute_double(root, "fnl", "", out), 100.0);
   EXPECT_EQ(h5::read_attribute_string(root, "transfer", "", out), "eh98");

@@ -89,7 +89,7 @@ DepositTally deposit(const ParticleSet& particles, double inv_h, double shift, G
   return tally;
 }
 
-// Threads (SPEC §12 --threads) split this rank's planes into chunks of consecutive base planes,
+// Threads (docs/conventions.md: Performance options --threads) split this rank's planes into chunks of consecutive base planes,
 // wide enough (P + 2 planes) that the stencils of chunks two apart never meet: the even chunks are
 // deposited in parallel, then the odd ones, so no two threads add to one node at once. The exchange
 // delivers the particles as a few runs sorted by base plane (one per source rank), so each chunk is

@@ -1,4 +1,4 @@
-// Option table of `bispec combine` (SPEC §9).
+// Option table of `bispec combine` (docs/conventions.md: Realization suites).
 #include "bispec/cli/combine_options.hpp"
 
 #include "bispec/core/measure_params.hpp"

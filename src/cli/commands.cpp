@@ -95,7 +95,7 @@ std::string theory_usage() {
   std::string text =
       "Usage: [mpirun -np R] bispec theory ACTION [options]\n"
       "\n"
-      "Perturbation theory for the paper's cosmology (SPEC §8, §10, §11): linear P with EH98 (or a CAMB\n"
+      "Perturbation theory for the paper's cosmology (docs/conventions.md: Initial conditions, Default cosmology and Theory): linear P with EH98 (or a CAMB\n"
       "transfer file), the one-loop power spectrum P22 + P13 + P12 (paper eq. Pexp), the tree-level\n"
       "bispectrum B0 (primordial: local, equilateral or orthogonal template) + B112 (gravity), the\n"
       "SC01 fitting formula, and the one-loop bispectrum with local fNL (paper eq. Bexp). Actions:\n"
@@ -134,7 +134,7 @@ int theory_command(const Args& args, MPI_Comm comm) {
 std::string ics_usage() {
   return "Usage: [mpirun -np R] bispec ics --particles NP --seed S --output STEM [options]\n"
          "\n"
-         "Local-fNL initial conditions (SPEC §8-§10): a Gaussian potential phi from a counter-based stream\n"
+         "Local-fNL initial conditions (docs/conventions.md: Initial conditions, Realization suites and Default cosmology): a Gaussian potential phi from a counter-based stream\n"
          "(the same field at any rank count), Phi = phi + fNL (phi^2 - <phi^2>), delta_L = M(k,z) Phi with\n"
          "EH98 (or a CAMB transfer file), and Zel'dovich or 2LPT displacements of an NP^3 lattice, written\n"
          "in parallel as a Gadget-4-layout HDF5 snapshot (Mpc/h, km/s as u = v/sqrt(a), 1e10 Msun/h).\n"
@@ -160,7 +160,7 @@ int ics_command(const Args& args, MPI_Comm comm) {
 std::string combine_usage() {
   return "Usage: [mpirun -np R] bispec combine --output OUT.h5 [options] FILE...\n"
          "\n"
-         "Combines `bispec measure` results of a realization suite (SPEC §9): members are paired by seed\n"
+         "Combines `bispec measure` results of a realization suite (docs/conventions.md: Realization suites): members are paired by seed\n"
          "and split by fnl (0, +f, optionally -f); ratio, difference and even part are formed per\n"
          "realization, then averaged, with the error on the mean. Writes OUT.h5 and, beside it, the\n"
          "shape-set tables OUT.equilateral.txt, OUT.isosceles.txt, OUT.squeezed.txt, OUT.generic1.txt, ...\n"
@@ -186,7 +186,7 @@ int combine_command(const Args& args, MPI_Comm comm) {
 std::string suite_usage() {
   return "Usage: [mpirun -np R] bispec suite [--config suite.ini] [options]\n"
          "\n"
-         "The paper's study (SPEC §9): realizations x fNL (0, +F, -F) x redshifts of local-fNL initial\n"
+         "The paper's study (docs/conventions.md: Realization suites): realizations x fNL (0, +F, -F) x redshifts of local-fNL initial\n"
          "conditions (bispec ics), each measured in memory (bispec measure), then combined per redshift\n"
          "(bispec combine) with tree-level theory beside it. Without --config it runs the built-in default:\n"
          "8 realizations x fNL 0, +-100 x z = 0, 1, 2 of 128^3 particles in 1600 Mpc/h on a 128^3 mesh.\n"

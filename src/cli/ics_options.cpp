@@ -1,4 +1,4 @@
-// Option table of `bispec ics` (SPEC §9, §10).
+// Option table of `bispec ics` (docs/conventions.md: Realization suites and Default cosmology).
 #include "bispec/cli/ics_options.hpp"
 
 #include "option_table.hpp"

@@ -165,7 +165,7 @@ std::string options_help(const OptionTable<P>& table) {
 
 namespace bispec::cli {
 
-// The flat ΛCDM and primordial parameters (SPEC §8, §10) as options of any settings struct with a
+// The flat ΛCDM and primordial parameters (docs/conventions.md: Initial conditions and Default cosmology) as options of any settings struct with a
 // `cosmology` member (bispec ics, bispec suite).
 template <class P>
 OptionTable<P> cosmology_options() {

@@ -1,4 +1,4 @@
-// Option table of `bispec suite` (SPEC §9, §10; issue 4).
+// Option table of `bispec suite` (docs/conventions.md: Realization suites and Default cosmology).
 #include "bispec/cli/suite_options.hpp"
 
 #include "option_table.hpp"

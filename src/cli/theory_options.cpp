@@ -1,4 +1,4 @@
-// Option tables of `bispec theory` (SPEC §11).
+// Option tables of `bispec theory` (docs/conventions.md: Theory).
 #include <initializer_list>
 
 #include "bispec/cli/options.hpp"
@@ -10,7 +10,7 @@ namespace {
 
 using namespace cli;
 
-// `bispec theory` (SPEC §11): options shared by every action, then each action's own, so that an
+// `bispec theory` (docs/conventions.md: Theory): options shared by every action, then each action's own, so that an
 // option an action does not use is an unknown option there.
 const OptionTable<TheoryParams> kTheoryCommonOptions = joined<TheoryParams>({
     {"z", "Z", "redshift (required; with --from the default is the measurement's redshift)",

@@ -1,5 +1,5 @@
 // Pairing the members of a realization suite and averaging the per-realization combinations
-// (SPEC §9, paper §4: ratio, difference and even part are formed within each realization, then
+// (docs/conventions.md: Realization suites, paper §4: ratio, difference and even part are formed within each realization, then
 // averaged, so that the shared seed cancels most of the sampling variance).
 #include <algorithm>
 #include <cmath>
@@ -120,7 +120,7 @@ bool same_doubles(const std::vector<double>& a, const std::vector<double>& b) {
   return true;
 }
 
-// Everything that makes two members comparable row by row (SPEC §9: binning, grids, boxes, redshifts).
+// Everything that makes two members comparable row by row (docs/conventions.md: Realization suites: binning, grids, boxes, redshifts).
 void check_compatible(const Member& member, const Member& reference) {
   const Measurement& m = member.second;
   const Measurement& ref = reference.second;
@@ -235,7 +235,7 @@ CombinedMeasurement combine_members(const std::vector<Member>& members) {
   c.interlacing = ref.interlacing;
   c.version = version_string;
 
-  // Counts and effective triangles depend only on grid and binning (SPEC §5): the reference's.
+  // Counts and effective triangles depend only on grid and binning (docs/conventions.md: Estimators): the reference's.
   const BispectrumTable& rb = ref.bispectrum;
   CombinedBispectrum& b = c.bispectrum;
   static_cast<TriangleRows&>(b) = rb;

@@ -1,4 +1,4 @@
-// Checks of `bispec combine` settings (SPEC §6, §9) before anything is read or written.
+// Checks of `bispec combine` settings (docs/conventions.md: Command line and Realization suites) before anything is read or written.
 #include <cmath>
 #include <filesystem>
 #include <system_error>

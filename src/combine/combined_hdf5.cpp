@@ -1,4 +1,4 @@
-// The combined file of `bispec combine` (SPEC §9) in HDF5, and reading it back.
+// The combined file of `bispec combine` (docs/conventions.md: Realization suites) in HDF5, and reading it back.
 #include <sstream>
 
 #include "bispec/combine/combined.hpp"

@@ -1,4 +1,4 @@
-// `bispec combine` (SPEC §9): the whole subcommand on a communicator. The work is small (a few
+// `bispec combine` (docs/conventions.md: Realization suites): the whole subcommand on a communicator. The work is small (a few
 // tables of rows), so rank 0 does it alone and the other ranks only share its outcome.
 #include "bispec/combine/run_combine.hpp"
 

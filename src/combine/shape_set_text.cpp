@@ -1,4 +1,4 @@
-// Text tables of the shape sets (SPEC §9), in the manner of the measurement's --text (SPEC §7):
+// Text tables of the shape sets (docs/conventions.md: Realization suites), in the manner of the measurement's --text (docs/conventions.md: Output file):
 // '#' lines, then `# columns: ...`, then one whitespace-separated row per triangle.
 #include <cmath>
 #include <cstdio>

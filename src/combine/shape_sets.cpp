@@ -1,4 +1,4 @@
-// Which triangle rows make up each of the paper's shape sets (paper §4, SPEC §9).
+// Which triangle rows make up each of the paper's shape sets (paper §4, docs/conventions.md: Realization suites).
 #include "bispec/combine/shape_sets.hpp"
 
 #include <algorithm>
@@ -14,7 +14,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Δk in h/Mpc (SPEC §3: dk in units of k_f = 2π/L).
+// Δk in h/Mpc (docs/conventions.md: Shells: dk in units of k_f = 2π/L).
 double bin_width(const CombinedMeasurement& c) { return c.dk * 2 * kPi / c.box_size; }
 
 std::string number(double value) {
@@ -133,7 +133,7 @@ ShapeSet generic_set(const CombinedMeasurement& c, double k1, double k2, const s
     }
     if (leg2 < 0) continue;
     const double q1 = sides[leg1], q2 = sides[leg2], q3 = sides[3 - leg1 - leg2];
-    // SPEC §4: θ between the vectors of the two legs, with q1 + q2 + q3 = 0 (θ → π squeezed).
+    // docs/conventions.md: Triangles: θ between the vectors of the two legs, with q1 + q2 + q3 = 0 (θ → π squeezed).
     const double cosine = std::clamp((q3 * q3 - q1 * q1 - q2 * q2) / (2 * q1 * q2), -1.0, 1.0);
     by_angle.emplace_back(std::acos(cosine), r);
   }

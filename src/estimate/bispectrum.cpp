@@ -52,7 +52,7 @@ BispectrumTable assemble_bispectrum(const std::vector<Triangle>& triangles, cons
     const double p1 = power.P[static_cast<std::size_t>(tri.i)];
     const double p2 = power.P[static_cast<std::size_t>(tri.j)];
     const double p3 = power.P[static_cast<std::size_t>(tri.l)];
-    // SPEC §5: B_shot = (P_i + P_j + P_l)/n̄ + 1/n̄² with shot-noise-subtracted P's.
+    // docs/conventions.md: Estimators: B_shot = (P_i + P_j + P_l)/n̄ + 1/n̄² with shot-noise-subtracted P's.
     const double b_shot = shot.poisson ? (p1 + p2 + p3) / shot.nbar + 1.0 / (shot.nbar * shot.nbar) : 0.0;
     const double b = volume * volume * mode_sums[r] / static_cast<double>(ntri) - b_shot;
     t.i1.push_back(tri.i);
@@ -72,7 +72,7 @@ BispectrumTable assemble_bispectrum(const std::vector<Triangle>& triangles, cons
     t.P1.push_back(p1);
     t.P2.push_back(p2);
     t.P3.push_back(p3);
-    // Paper eq. Bvariance with V_f/V_B = V/N_tri in our normalisation (SPEC §5).
+    // Paper eq. Bvariance with V_f/V_B = V/N_tri in our normalisation (docs/conventions.md: Estimators).
     const double ps = shot.poisson ? shot.p_shot : 0.0;
     t.var_gauss.push_back(symmetry_factor(tri) * volume * (p1 + ps) * (p2 + ps) * (p3 + ps) /
                           static_cast<double>(ntri));

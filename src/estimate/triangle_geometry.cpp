@@ -57,7 +57,7 @@ TriangleGeometry compute_triangle_geometry(const SlabLayout& layout, const Binni
     g.k1_eff.push_back(q1[t] * norm);
     g.k2_eff.push_back(q2[t] * norm);
     g.k3_eff.push_back(q3[t] * norm);
-    // cos θ12 = (q3² − q1² − q2²) / (2 q1 q2) on each fundamental triangle (SPEC §4).
+    // cos θ12 = (q3² − q1² − q2²) / (2 q1 q2) on each fundamental triangle (docs/conventions.md: Triangles).
     g.cos12_eff.push_back(0.5 * (q3sq_over_q1q2[t] - q1_over_q2[t] - q2_over_q1[t]) * norm);
   }
   return g;

@@ -51,7 +51,7 @@ std::vector<std::string> write_demo_snapshot(const std::string& stem, const Demo
   const double volume = spec.box * spec.box * spec.box, n3 = std::pow(static_cast<double>(n), 3);
   const double norm = spec.sigma8 / sigma8_of_shape(spec);
 
-  // White noise → δ_k with <|δ_k|²> = P(k)/V (SPEC §1 normalisation).
+  // White noise → δ_k with <|δ_k|²> = P(k)/V (docs/conventions.md: Units and Fourier convention normalisation).
   SlabField<double> noise(layout);
   for (std::ptrdiff_t xl = 0; xl < layout.local_n0; ++xl)
     for (std::ptrdiff_t y = 0; y < n; ++y)
@@ -121,7 +121,7 @@ std::vector<std::string> write_demo_snapshot(const std::string& stem, const Demo
     write.box = spec.box;
     write.redshift = 0;
     write.seed = static_cast<long long>(spec.seed);
-    write.lattice_ics = true;  // displaced-lattice discreteness noise is far below Poisson (SPEC §5)
+    write.lattice_ics = true;  // displaced-lattice discreteness noise is far below Poisson (docs/conventions.md: Estimators)
     files = write_gadget_hdf5(stem, write, all);
   });
   return files;

@@ -52,12 +52,12 @@ SlabField<double> primordial_potential_modes(const SlabLayout& layout, double bo
       }
   forward_transform_normalised(field, comm);
 
-  // ⟨|w_k|²⟩ = 1/N³ for unit white noise, so √(P_φ N³/V) gives ⟨|φ_k|²⟩ = P_φ/V (SPEC §1, §8).
+  // ⟨|w_k|²⟩ = 1/N³ for unit white noise, so √(P_φ N³/V) gives ⟨|φ_k|²⟩ = P_φ/V (docs/conventions.md: Units and Fourier convention and Initial conditions).
   const double cells = std::pow(static_cast<double>(n), 3), volume = box * box * box;
   scale_modes(field, box, [&](double k) { return std::sqrt(power.primordial_power(k) * cells / volume); });
   if (fnl == 0) return field;
 
-  // Φ = φ + fNL (φ² − ⟨φ²⟩) is local in real space (SPEC §8, paper eq. for Φ).
+  // Φ = φ + fNL (φ² − ⟨φ²⟩) is local in real space (docs/conventions.md: Initial conditions, paper eq. for Φ).
   const SlabFft<double> fft(field, comm, FFTW_ESTIMATE);
   fft.inverse(field);
   double sum_sq = 0;
@@ -80,7 +80,7 @@ SlabField<double> primordial_potential_modes(const SlabLayout& layout, double bo
 }
 
 void apply_poisson_factor(SlabField<double>& modes, double box, const LinearPower& power, double z) {
-  // M(k, z) = (2/3) k² T(k) D(z)/(Ωm H0²) (SPEC §8): everything but k² T(k) is evaluated once.
+  // M(k, z) = (2/3) k² T(k) D(z)/(Ωm H0²) (docs/conventions.md: Initial conditions): everything but k² T(k) is evaluated once.
   const double k_ref = 0.1;
   const double per_k2_transfer = power.poisson_factor(k_ref, z) / (k_ref * k_ref * power.transfer()(k_ref));
   scale_modes(modes, box, [&](double k) { return per_k2_transfer * k * k * power.transfer()(k); });

@@ -72,7 +72,7 @@ GadgetHdf5WriteSpec snapshot_spec(const IcsParams& params, double z, double sigm
   spec.nfiles = params.nfiles;
   spec.fnl = params.fnl;
   spec.seed = params.seed;
-  spec.lattice_ics = true;  // SPEC §5: lattice discreteness noise is far below Poisson
+  spec.lattice_ics = true;  // docs/conventions.md: Estimators: lattice discreteness noise is far below Poisson
   const double np3 = std::pow(static_cast<double>(params.particles), 3);
   spec.particle_mass = kCriticalDensity * params.cosmology.omega_m * std::pow(params.box, 3) / np3;
   spec.omega0 = params.cosmology.omega_m;

@@ -125,7 +125,7 @@ SnapshotLayout read_layout(const std::string& path, const ParticleReadOptions& o
   }
   if (info.n_total == 0) throw Error(path, "no particles of type " + type_list(options.ptypes));
 
-  // No unit in the file: SPEC §6's BoxSize rule, unless --length-unit says otherwise.
+  // No unit in the file: docs/conventions.md: Command line's BoxSize rule, unless --length-unit says otherwise.
   info.length_to_mpc = length_to_mpc_factor(options.length_unit, 0, first.box);
   info.box = options.box_override > 0 ? options.box_override : first.box * info.length_to_mpc;
   info.redshift = first.redshift;

@@ -37,7 +37,7 @@ void write_gadget_header(hid_t file, const GadgetHdf5WriteSpec& spec, std::uint6
                          std::uint64_t count, const std::string& path);
 
 // Renames every piece into place. If one rename fails, the pieces already renamed are removed
-// again (outputs appear complete or not at all, SPEC §6) and the Error is rethrown; the remaining
+// again (outputs appear complete or not at all, docs/conventions.md: Command line) and the Error is rethrown; the remaining
 // temporaries are removed by their destructors.
 void commit_pieces(std::vector<TemporaryOutput>& outputs);
 

@@ -1,4 +1,4 @@
-// The parallel Gadget-4 HDF5 writer (`bispec ics`, SPEC §9): rank 0 lays out every piece, then each
+// The parallel Gadget-4 HDF5 writer (`bispec ics`, docs/conventions.md: Realization suites): rank 0 lays out every piece, then each
 // rank writes its own particles into them by MPI-IO. The steps are separated by collective_try, so
 // that a failure on any rank is seen by every rank before the next collective HDF5 call and no rank
 // is left waiting in one.
@@ -112,7 +112,7 @@ Overlap stage_overlap(const GadgetHdf5WriteSpec& spec, const Range& range, const
   overlap.begin = lo - range.first;
   overlap.rows = hi - lo;
   overlap.offset = lo - piece_first;
-  // Lengths in the file's unit (kpc/h when asked, SPEC §6); velocities are km/s and not scaled.
+  // Lengths in the file's unit (kpc/h when asked, docs/conventions.md: Command line); velocities are km/s and not scaled.
   const double unit = detail::gadget_length_unit(spec);
   const auto from = pos.begin() + static_cast<std::ptrdiff_t>(3 * overlap.begin);
   const auto to = from + static_cast<std::ptrdiff_t>(3 * overlap.rows);

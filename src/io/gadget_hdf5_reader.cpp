@@ -18,7 +18,7 @@ namespace {
 
 constexpr double kpc_in_cm = 3.085678e21;
 constexpr double mpc_in_cm = 3.085678e24;
-// BoxSize above this (in the file's unit) can only be kpc/h for a cosmological box (SPEC §6).
+// BoxSize above this (in the file's unit) can only be kpc/h for a cosmological box (docs/conventions.md: Command line).
 constexpr double kpc_box_threshold = 20000;
 
 std::string type_group(int ptype) { return "PartType" + std::to_string(ptype); }

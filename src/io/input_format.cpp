@@ -129,7 +129,7 @@ InputFormat detect_format(const std::string& path, const std::string& dataset) {
     if (const auto first = find_first_piece(path)) {
       file_path = *first;
     } else if (h5::file_exists(path + ".0")) {
-      file_path = path + ".0";  // the stem of a Gadget binary snapshot: pieces have no extension (SPEC §6)
+      file_path = path + ".0";  // the stem of a Gadget binary snapshot: pieces have no extension (docs/conventions.md: Command line)
     } else {
       throw Error(path, "no such file");
     }

@@ -229,7 +229,7 @@ void write_mesh_slab(const std::string& path, const MeshWriteSpec& spec, const S
   detail::BroadcastBuffer temporary;
   collective_try(comm, [&] {
     if (rank != 0) return;
-    ensure_can_write(path, spec.overwrite);  // existing output is kept unless asked (SPEC §6)
+    ensure_can_write(path, spec.overwrite);  // existing output is kept unless asked (docs/conventions.md: Command line)
     output.emplace(path);
     h5::Id file = h5::create_file(output->path());
     {

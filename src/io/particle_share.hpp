@@ -1,7 +1,7 @@
 #pragma once
 // What every parallel particle reader does the same way once it knows where the particles are:
-// split them into contiguous rank shares, wrap coordinates into the box (SPEC §2) and turn
-// per-particle masses into the shot-noise weight n_effective (SPEC §5).
+// split them into contiguous rank shares, wrap coordinates into the box (docs/conventions.md: Mass assignment) and turn
+// per-particle masses into the shot-noise weight n_effective (docs/conventions.md: Estimators).
 #include <mpi.h>
 
 #include <cmath>
@@ -31,7 +31,7 @@ struct ShareSlice {
 };
 std::vector<ShareSlice> share_slices(const std::vector<std::uint64_t>& segment_counts, int rank, int size);
 
-// In place: `rows` positions in file units to Mpc/h wrapped into [0, box) (SPEC §2); returns how
+// In place: `rows` positions in file units to Mpc/h wrapped into [0, box) (docs/conventions.md: Mass assignment); returns how
 // many were outside. A non-finite value throws Error(path, "non-finite coordinate " + where(i)),
 // i the row within this call.
 template <class Where>

@@ -37,7 +37,7 @@ std::string format_memory(double bytes) {
   return text;
 }
 
-// Decides P_shot (SPEC §5): none for a mesh or for particles still near a lattice under `auto`.
+// Decides P_shot (docs/conventions.md: Estimators): none for a mesh or for particles still near a lattice under `auto`.
 ShotNoise choose_shot_noise(ShotNoiseMode mode, bool particles, bool lattice, double n_effective, double volume) {
   ShotNoise shot;
   shot.poisson = mode == ShotNoiseMode::Poisson || (mode == ShotNoiseMode::Auto && particles && !lattice);
@@ -268,7 +268,7 @@ Measurement estimate(Source source, Measurement m, const MeasureParams& params, 
   const std::vector<double> sums =
       bispectrum_mode_sums(delta, binning, shells, triangles, params.precision, comm, groups.bispectrum, &work);
   {
-    // The slowest rank's split, and the kernel's rate per rank (issue 6: the stage against its FFTs).
+    // The slowest rank's split, and the kernel's rate per rank (the stage against its FFTs).
     double slowest[2] = {work.shell_seconds, work.kernel_seconds};
     MPI_Allreduce(MPI_IN_PLACE, slowest, 2, MPI_DOUBLE, MPI_MAX, comm);
     double flops = work.kernel_flops;

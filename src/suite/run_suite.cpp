@@ -200,16 +200,16 @@ void combine_all(const SuiteParams& params, const Log& log, MPI_Comm comm) {
 
 std::string results_tree_readme(const SuiteParams& params) {
   std::ostringstream out;
-  out << "Results of `bispec suite` (bispec " << version_string << "; SPEC §9).\n\n"
+  out << "Results of `bispec suite` (bispec " << version_string << "; docs/conventions.md: Realization suites).\n\n"
       << "suite.ini                    the settings of this suite; a rerun into this folder must match them\n"
       << "                             (finished members are skipped, so a killed job resumes)\n"
       << "cache/                       triangle counts and effective triangles, computed once per grid/binning\n"
-      << "members/rR_fnlF/zZ.h5        `bispec measure` result (SPEC §7) of realization R (seed first-seed+R-1)\n"
+      << "members/rR_fnlF/zZ.h5        `bispec measure` result (docs/conventions.md: Output file) of realization R (seed first-seed+R-1)\n"
       << "                             at fNL = F and redshift Z; attributes fnl and seed say the same\n";
   if (params.keep_snapshots)
     out << "members/rR_fnlF/snapshot_zZ.hdf5  the member's particles at Z (Gadget-4 HDF5 layout, Mpc/h)\n";
   if (params.mesh_out) out << "members/rR_fnlF/linear_zZ.h5 the member's linear delta_L(x, Z) on the particle grid\n";
-  out << "combined/zZ.h5               members combined (`bispec combine`, SPEC §9): means and errors on the\n"
+  out << "combined/zZ.h5               members combined (`bispec combine`, docs/conventions.md: Realization suites): means and errors on the\n"
       << "                             mean of B_G, B_NG, Q_G, ratio, diff, even, and the same for P\n"
       << "combined/zZ.<set>.txt        the shape sets: equilateral, isosceles, squeezed, generic1, generic2\n"
       << "combined/zZ.theory.txt       `bispec theory bispectrum --from combined/zZ.h5 [--one-loop]`: B0, B112,\n"

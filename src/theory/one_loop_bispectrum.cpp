@@ -34,7 +34,7 @@ double local_b0(double fnl, const TabulatedLinearPower::Sample& a, const Tabulat
   return a.M * b.M * c.M * 2.0 * fnl * (a.P_phi * b.P_phi + a.P_phi * c.P_phi + b.P_phi * c.P_phi);
 }
 
-// The triangle as vectors: k1 on the z axis, k2 in the x–z plane, k3 = −k1 − k2 (SPEC §4).
+// The triangle as vectors: k1 on the z axis, k2 in the x–z plane, k3 = −k1 − k2 (docs/conventions.md: Triangles).
 struct TriangleVectors {
   Vec3 k[3];
   double mag[3];

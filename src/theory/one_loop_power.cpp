@@ -49,7 +49,7 @@ TabulatedLinearPower::TabulatedLinearPower(const LinearPower& power, double z, d
     }
     ln_M_[i] = std::log(M);
   }
-  // P_φ = 2π² A_φ (k/k0)^{ns−1} / k³ (SPEC §8) is a power law: ln P_φ = ln P_φ(1) + (ns − 4) ln k.
+  // P_φ = 2π² A_φ (k/k0)^{ns−1} / k³ (docs/conventions.md: Initial conditions) is a power law: ln P_φ = ln P_φ(1) + (ns − 4) ln k.
   ln_phi_amplitude_ = std::log(power.primordial_power(1.0));
   phi_slope_ = power.params().ns - 4.0;
 }
@@ -197,7 +197,7 @@ OneLoopPowerTerms OneLoopPowerModel::evaluate(double k) const {
   terms.P_lin = power_.linear(k, z_);
   mode_coupling(k, &terms.P22, &terms.P12);
   terms.P13 = p13(k);
-  terms.P_1loop = terms.P_lin + terms.P22 + terms.P13 + terms.P12;  // SPEC §11
+  terms.P_1loop = terms.P_lin + terms.P22 + terms.P13 + terms.P12;  // docs/conventions.md: Theory
   return terms;
 }
 

@@ -43,11 +43,11 @@ std::string short_number(double value) {
   return out.str();
 }
 
-// The spectrum with wiggles from --transfer; the no-wiggle one is always EH98's (SPEC §11 uses it for
+// The spectrum with wiggles from --transfer; the no-wiggle one is always EH98's (docs/conventions.md: Theory uses it for
 // SC01's slope and for k_nl), and equals the first with --transfer eh98-nowiggle.
 LinearPower make_power(const TheoryParams& params) {
   if (!params.power_table.empty()) {
-    // The table fixes T and A_φ (SPEC §8 P = M² P_φ); the no-wiggle shape keeps the table's A_φ.
+    // The table fixes T and A_φ (docs/conventions.md: Initial conditions P = M² P_φ); the no-wiggle shape keeps the table's A_φ.
     PowerTableModel table = read_power_table(params.power_table, params.cosmology);
     CosmologyParams cosmology = params.cosmology;
     cosmology.A_phi = table.A_phi;
@@ -117,7 +117,7 @@ void write_text_table(const TheoryParams& params, const Table& table, const std:
   if (!out) throw Error(params.output, std::string("cannot write: ") + std::strerror(errno));
 }
 
-// SPEC §11 `T.h5`: root attributes (z, fnl, transfer, the cosmology and the derived D, f, σ8, k_nl,
+// docs/conventions.md: Theory `T.h5`: root attributes (z, fnl, transfer, the cosmology and the derived D, f, σ8, k_nl,
 // '-' in names spelled '_'), and a group with one 1-D dataset per column.
 void write_hdf5_table(const TheoryParams& params, const Table& table, const std::string& path) {
   h5::silence_error_printing();
@@ -151,7 +151,7 @@ void write_hdf5_table(const TheoryParams& params, const Table& table, const std:
 }
 
 // Writes the table, text or HDF5 by the output's name, through a temporary file renamed into place
-// when complete (SPEC §6).
+// when complete (docs/conventions.md: Command line).
 void write_table(const TheoryParams& params, const Table& table) {
   ensure_can_write(params.output, params.overwrite);
   TemporaryOutput temporary(params.output);
@@ -210,7 +210,7 @@ std::vector<OneLoopPowerTerms> one_loop_terms(const TheoryParams& params, const 
     terms[i].P22 = total[kTerms * i + 1];
     terms[i].P13 = total[kTerms * i + 2];
     terms[i].P12 = total[kTerms * i + 3];
-    terms[i].P_1loop = terms[i].P_lin + terms[i].P22 + terms[i].P13 + terms[i].P12;  // SPEC §11
+    terms[i].P_1loop = terms[i].P_lin + terms[i].P22 + terms[i].P13 + terms[i].P12;  // docs/conventions.md: Theory
   }
   return terms;
 }
@@ -227,7 +227,7 @@ void run_power(const TheoryParams& params, MPI_Comm comm) {
     const LinearPower power = make_power(params);
     const double z = *params.z;
     Table table{"power", params.one_loop ? "one loop" : "tree level", describe_model(power, z), {}};
-    // fnl and template enter P12 only, but are recorded for every table (SPEC §11 output attributes).
+    // fnl and template enter P12 only, but are recorded for every table (docs/conventions.md: Theory output attributes).
     table.header.emplace_back("fnl", short_number(params.fnl.value_or(0.0)));
     table.header.emplace_back("template", to_string(params.primordial));
     table.columns = {{"k", k}, {"P_lin", {}}, {"P_nowiggle", {}}};
@@ -264,7 +264,7 @@ std::vector<Column> prediction_columns() {
   return {{"B0", {}}, {"B112", {}}, {"B_tree", {}}, {"B_sc01", {}}, {"B_tree_nowiggle", {}}};
 }
 
-// The one-loop columns (SPEC §11) after the tree-level ones, in this order.
+// The one-loop columns (docs/conventions.md: Theory) after the tree-level ones, in this order.
 constexpr int kLoopColumns = 12;
 const char* const kLoopColumnNames[kLoopColumns] = {"B222",   "B123I",   "B123II", "B114",
                                                     "B112II", "B122I",   "B122II", "B113I",
@@ -375,7 +375,7 @@ void run_bispectrum(const TheoryParams& params, MPI_Comm comm) {
       k_ir = *params.kir;
       k_ir_source = "--kir";
     } else if (file.box_size) {
-      k_ir = 2 * 3.141592653589793 / *file.box_size;  // k_f of the measured box (SPEC §1)
+      k_ir = 2 * 3.141592653589793 / *file.box_size;  // k_f of the measured box (docs/conventions.md: Units and Fourier convention)
       k_ir_source = "k_f = 2 pi / box_size of --from";
     } else {
       throw Error("--kir", params.from.empty() ? "is required with --one-loop --triangles"

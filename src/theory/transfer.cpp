@@ -179,7 +179,7 @@ void TabulatedTransfer::fit(const std::vector<double>& k, const std::vector<doub
     ln_T_.push_back(std::log(T[i]));
   }
   if (ln_k_.size() < 4) throw Error(path, "needs at least 4 rows of k T");
-  // T(k → 0) = 1 (SPEC §8) needs a first row on the plateau, far below k_eq ~ 0.01 h/Mpc.
+  // T(k → 0) = 1 (docs/conventions.md: Initial conditions) needs a first row on the plateau, far below k_eq ~ 0.01 h/Mpc.
   if (std::exp(ln_k_.front()) > 1e-3)
     throw Error(path, "the first k must be <= 1e-3 h/Mpc, so that T can be normalised to T(k -> 0) = 1");
   const double ln_T0 = ln_T_.front();
@@ -227,7 +227,7 @@ double TabulatedTransfer::operator()(double k_hmpc) const {
 PowerTableModel read_power_table(const std::string& path, const CosmologyParams& cosmology) {
   const auto rows =
       read_rows(path, "power-spectrum table", [](std::size_t n) { return n == 2; }, "2 columns (k/h P)");
-  // P = M² P_φ with M = (2/3) k² T D(0)/(Ωm H0²) and P_φ = 2π² A_φ (k/k0)^{ns−1}/k³ (SPEC §8): the
+  // P = M² P_φ with M = (2/3) k² T D(0)/(Ωm H0²) and P_φ = 2π² A_φ (k/k0)^{ns−1}/k³ (docs/conventions.md: Initial conditions): the
   // table's T √A_φ = √(P / (M₁² P_φ₁)) for T = 1, A_φ = 1.
   const double growth = Background(cosmology).growth_factor(0.0);
   constexpr double two_pi_sq = 2.0 * 3.141592653589793 * 3.141592653589793;

@@ -58,7 +58,7 @@ double kernel_f2_sc01(double k1, double k2, double mu, const Sc01Coefficients& c
 TreeLevelModel::TreeLevelModel(const LinearPower& power, double z, double fnl, PrimordialTemplate shape)
     : power_(power), z_(z), fnl_(fnl), shape_(shape) {
   const Background& background = power.background();
-  // SPEC §11: σ8(z) = σ8 D(z)/D(0).
+  // docs/conventions.md: Theory: σ8(z) = σ8 D(z)/D(0).
   sigma8_z_ = power.sigma8(0.0) * background.growth_factor(z) / background.growth_factor(0.0);
   k_nl_ = power.nonlinear_scale(z);
 }

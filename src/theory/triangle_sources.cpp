@@ -54,7 +54,7 @@ EffectiveTriangles read_effective_triangles(const std::string& path) {
   const h5::Id file = h5::open_file(path);
   const hid_t root = file.get();
   EffectiveTriangles t;
-  // SPEC §9: a combined file is the one with `n_realizations` at the root.
+  // docs/conventions.md: Realization suites: a combined file is the one with `n_realizations` at the root.
   t.kind = h5::has_attribute(root, "n_realizations") ? "combined" : "measurement";
   if (t.kind == "combined") t.n_realizations = h5::read_attribute_integer(root, "n_realizations", "", path);
   t.redshift = h5::read_attribute_double(root, "redshift", "", path);

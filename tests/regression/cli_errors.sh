@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# End-to-end error behaviour of `bispec measure` (SPEC §6), as a plain process and at 1 and 2 ranks:
+# End-to-end error behaviour of `bispec measure` (docs/conventions.md: Command line), as a plain process and at 1 and 2 ranks:
 # every bad invocation must exit non-zero within 20 s, print exactly one line on stderr that starts
 # with "bispec:" and names the offending file or option, and leave the directory as it was (no
 # output file, no temporary file, an existing output byte for byte unchanged).

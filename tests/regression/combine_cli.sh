@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# End-to-end `bispec combine` (SPEC §9): a suite of three seeds with fnl = 0, +100 and -100, each
+# End-to-end `bispec combine` (docs/conventions.md: Realization suites): a suite of three seeds with fnl = 0, +100 and -100, each
 # member the demo snapshot of its own seed measured on a 32^3 mesh and labelled with --fnl --seed.
 # Combined as a plain process and at 2 ranks; every row of every shape-set table (the generic sets
 # chosen to cover every triangle) is checked against a recomputation from the members' --text tables;

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# End-to-end `bispec ics` and `bispec suite` (SPEC §8-§9, issue 4) at tiny sizes: the snapshot's
+# End-to-end `bispec ics` and `bispec suite` (docs/conventions.md: Initial conditions and Realization suites) at tiny sizes: the snapshot's
 # Header and files, the suite's results tree, resuming a killed suite without redoing finished
 # members, one member per call (array jobs) then --combine-only, and refusals (one `bispec:` line,
 # nothing written): an existing snapshot, a different suite in the same folder, a member out of range,

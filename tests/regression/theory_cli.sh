@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# End-to-end `bispec theory` (SPEC §11, issues 5 and 7): summary, power (tree level and --one-loop) and
+# End-to-end `bispec theory` (docs/conventions.md: Theory): summary, power (tree level and --one-loop) and
 # bispectrum (from a triangle table and from a measurement file, text and HDF5 output, primordial
 # templates, --one-loop with its columns, B_1loop = B_tree + the nine terms, the default --kir from the
 # box, the same table at 1 and 2 ranks) as a plain process and at 2 ranks, checking the `name: value` lines, the column headers,
@@ -182,7 +182,7 @@ else
   fail "bispectrum --one-loop: the tables at 1 and 2 ranks differ"
 fi
 
-# HDF5 output (SPEC §11 T.h5): an HDF5 file (signature \x89HDF) for *.h5, text otherwise.
+# HDF5 output (docs/conventions.md: Theory T.h5): an HDF5 file (signature \x89HDF) for *.h5, text otherwise.
 rm -f b.h5 p.h5
 if run 2 theory bispectrum --triangles tri.txt --z 0 --fnl 100 --output b.h5 &&
    run plain theory power --z 0 --kmin 0.01 --kmax 0.3 --nk 5 --one-loop --output p.h5; then
@@ -208,7 +208,7 @@ else
   fail "bispectrum --template equilateral: exit status $?"; cat "$work/logs/stderr"
 fi
 
-# --from the output of `bispec combine` (SPEC §9), when the program has it: z and fnl from the file.
+# --from the output of `bispec combine` (docs/conventions.md: Realization suites), when the program has it: z and fnl from the file.
 if "$bispec" combine --help > /dev/null 2>&1; then
   made=yes
   for seed in 1 2; do

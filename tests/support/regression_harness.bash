@@ -1,7 +1,7 @@
 # Shared by the end-to-end tests (sourced, not run by ctest), as
 #   source regression_harness.bash "$@"     # the script's arguments: BISPEC MPIEXEC "MPIEXEC FLAGS"
 # Sets $bispec, $mpiexec and the array mpiexec_flags, makes $work (removed on exit) with run/ and
-# logs/, and enters $work/run. check_command runs the program and checks that it fails as SPEC §6
+# logs/, and enters $work/run. check_command runs the program and checks that it fails as docs/conventions.md: Command line
 # requires.
 bispec=$(realpath "$1")
 mpiexec=$2

@@ -1,5 +1,5 @@
 #pragma once
-// The triangle columns of two tables (measurements or combined files, SPEC §7/§9) are identical.
+// The triangle columns of two tables (measurements or combined files, docs/conventions.md: Output file and Realization suites) are identical.
 #include <gtest/gtest.h>
 
 #include "bispec/estimate/measurement.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// One-dimensional weights of the mass-assignment schemes (SPEC §2): the B-splines of order p = 1..4
+// One-dimensional weights of the mass-assignment schemes (docs/conventions.md: Mass assignment): the B-splines of order p = 1..4
 // (NGP, CIC, TSC, PCS) sampled at the grid nodes, node i sitting at u = i (u = x/H, in cells).
 // Inline because they run once per particle and axis in the deposit loop.
 #include <cmath>

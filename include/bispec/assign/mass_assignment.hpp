@@ -1,6 +1,6 @@
 #pragma once
-// Depositing particles onto the mesh with a B-spline scheme (SPEC §2) and turning the deposit into
-// the density contrast δ = ρ/ρ̄ − 1 (SPEC §1).
+// Depositing particles onto the mesh with a B-spline scheme (docs/conventions.md: Mass assignment) and turning the deposit into
+// the density contrast δ = ρ/ρ̄ − 1 (docs/conventions.md: Units and Fourier convention).
 #include <mpi.h>
 
 #include <vector>

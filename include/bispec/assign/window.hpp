@@ -1,5 +1,5 @@
 #pragma once
-// Undoing the smoothing of the mass-assignment scheme in Fourier space (SPEC §2).
+// Undoing the smoothing of the mass-assignment scheme in Fourier space (docs/conventions.md: Mass assignment).
 #include <cstddef>
 
 #include "bispec/core/measure_params.hpp"
@@ -8,7 +8,7 @@
 namespace bispec {
 
 // W(n) = Π_d [sinc(π n_d / N)]^p with sinc(x) = sin x / x and n_d the signed integer mode index
-// (SPEC §2): the Fourier transform of the order-p B-spline sampled at mode n.
+// (docs/conventions.md: Mass assignment): the Fourier transform of the order-p B-spline sampled at mode n.
 double mas_window(std::ptrdiff_t nx, std::ptrdiff_t ny, std::ptrdiff_t nz, int ngrid, int order);
 
 // Divides every stored mode of `modes` (after the forward FFT: complex layout, x index =

@@ -1,5 +1,5 @@
 #pragma once
-// Command line of `bispec combine` (SPEC §9): options from the shared option table, member files as
+// Command line of `bispec combine` (docs/conventions.md: Realization suites): options from the shared option table, member files as
 // positional arguments.
 #include <string>
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-// Command-line flags and INI files for the subcommands. For `bispec measure` (SPEC §6, §12) both fill
+// Command-line flags and INI files for the subcommands. For `bispec measure` (docs/conventions.md: Command line and Performance options) both fill
 // one MeasureParams through the same option table; this layer checks syntax (known names, numbers,
 // enum names) and leaves ranges, required options and file checks to MeasureParams::validate().
 #include <string>
@@ -47,7 +47,7 @@ struct ExampleParams {
 ExampleParams parse_example_args(const std::vector<std::string>& args);
 std::string example_options_help();
 
-// `bispec theory ACTION [options]` (SPEC §11): ARGS starts with the action (summary, power,
+// `bispec theory ACTION [options]` (docs/conventions.md: Theory): ARGS starts with the action (summary, power,
 // bispectrum); each action has its own option table (an option another action takes is unknown
 // here), same flag and INI rules as measure, INI section [theory]. Ranges are left to validate().
 TheoryParams parse_theory_args(const std::vector<std::string>& args);

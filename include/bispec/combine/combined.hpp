@@ -1,5 +1,5 @@
 #pragma once
-// A realization suite combined (SPEC §9, paper §4): members of `bispec measure` paired by seed and
+// A realization suite combined (docs/conventions.md: Realization suites, paper §4): members of `bispec measure` paired by seed and
 // split by fNL, the per-realization combinations averaged, with the error on the mean.
 #include <cstdint>
 #include <string>
@@ -17,7 +17,7 @@ struct MeanAndError {
   std::size_t size() const { return mean.size(); }
 };
 
-struct CombinedBispectrum : TriangleRows {  // the row columns, as in every member (SPEC §7)
+struct CombinedBispectrum : TriangleRows {  // the row columns, as in every member (docs/conventions.md: Output file)
   // B_G = B_0, B_NG = B_+, Q_G = Q_0, ratio = B_+/B_0, diff = B_+ − B_0,
   // even = (B_+ + B_− − 2 B_0)/2 (empty unless the suite has −f members).
   MeanAndError B_G, B_NG, Q_G, ratio, diff, even;
@@ -39,7 +39,7 @@ struct CombinedMeasurement {
   // Shared by every member.
   double box_size = 0;
   int ngrid = 0;
-  double dk = 0, kmin = 0, kmax = 0;  // as in SPEC §7: dk in units of k_f, kmin and kmax in h/Mpc
+  double dk = 0, kmin = 0, kmax = 0;  // as in docs/conventions.md: Output file: dk in units of k_f, kmin and kmax in h/Mpc
   std::string mas;
   bool interlacing = false;
   std::string version;  // of the program that combined them

@@ -1,5 +1,5 @@
 #pragma once
-// `bispec combine` (SPEC §9): read the member files, combine them, write OUT.h5 and the shape-set
+// `bispec combine` (docs/conventions.md: Realization suites): read the member files, combine them, write OUT.h5 and the shape-set
 // tables.
 #include <mpi.h>
 
@@ -21,7 +21,7 @@ struct CombineParams {
   std::vector<std::pair<double, double>> generic;
   std::string config_file;
 
-  // Required options, ranges, and the file rules of SPEC §6 for every output (existing outputs need
+  // Required options, ranges, and the file rules of docs/conventions.md: Command line for every output (existing outputs need
   // --overwrite; no output may be one of the inputs). Throws Error naming the option or file.
   void validate() const;
   // The generic pairs in use.

@@ -1,5 +1,5 @@
 #pragma once
-// The paper's five sets of triangle shapes (paper §4, SPEC §9) picked out of a combined suite, and
+// The paper's five sets of triangle shapes (paper §4, docs/conventions.md: Realization suites) picked out of a combined suite, and
 // their text tables.
 #include <string>
 #include <utility>

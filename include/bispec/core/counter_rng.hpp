@@ -1,6 +1,6 @@
 #pragma once
 // A counter-based random stream: the deviate for element `index` of stream `seed` is a pure function
-// of (seed, index), so a field drawn on a slab grid is the same at any rank count (SPEC §8, "same
+// of (seed, index), so a field drawn on a slab grid is the same at any rank count (docs/conventions.md: Initial conditions, "same
 // seed => same φ for every fNL, any rank count").
 #include <cmath>
 #include <cstdint>

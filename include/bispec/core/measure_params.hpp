@@ -1,5 +1,5 @@
 #pragma once
-// Every option of `bispec measure` (SPEC §6, §12) in one typed struct. Flags and an INI file fill
+// Every option of `bispec measure` (docs/conventions.md: Command line and Performance options) in one typed struct. Flags and an INI file fill
 // the same struct; validate() rejects inconsistent values before any work starts.
 #include <optional>
 #include <string>
@@ -9,7 +9,7 @@
 namespace bispec {
 
 enum class InputFormat { Auto, GadgetHdf5, Gadget, MeshHdf5 };
-enum class MassAssignment { NGP = 1, CIC = 2, TSC = 3, PCS = 4 };  // value = order p (SPEC §2)
+enum class MassAssignment { NGP = 1, CIC = 2, TSC = 3, PCS = 4 };  // value = order p (docs/conventions.md: Mass assignment)
 enum class ShotNoiseMode { Auto, Poisson, None };
 enum class LengthUnit { Auto, Mpc, Kpc };
 enum class MeshKind { Delta, Density };
@@ -24,7 +24,7 @@ struct MeasureParams {
   double box = 0;             // Mpc/h; 0: from the file
   MassAssignment mas = MassAssignment::CIC;
   bool interlace = false;
-  std::optional<bool> deconvolve;  // unset: on for particles, off for a mesh (SPEC §2)
+  std::optional<bool> deconvolve;  // unset: on for particles, off for a mesh (docs/conventions.md: Mass assignment)
   double dk = 3;              // bin width in units of k_f
   double kmin = 0;            // h/Mpc; 0: Δk/2
   double kmax = 0;            // h/Mpc; 0: largest edge <= N k_f / 3
@@ -33,7 +33,7 @@ struct MeasureParams {
   LengthUnit length_unit = LengthUnit::Auto;
   ShotNoiseMode shot_noise = ShotNoiseMode::Auto;
   std::vector<int> ptypes = {1};  // Gadget particle types read
-  std::optional<double> fnl;      // label a member (SPEC §9); overrides the header
+  std::optional<double> fnl;      // label a member (docs/conventions.md: Realization suites); overrides the header
   std::optional<long long> seed;
   std::string output;         // HDF5 result
   std::string text;           // optional text table
@@ -50,7 +50,7 @@ struct MeasureParams {
   void validate() const;
   // (name, value) pairs of every option as given, for the output's attributes and the log. Names
   // are the INI keys (long flag names without "--"); a value parses back through --config, "" means
-  // "not given" (deconvolve unset is "auto"). Some names equal SPEC §7 root attributes that hold
+  // "not given" (deconvolve unset is "auto"). Some names equal docs/conventions.md: Output file root attributes that hold
   // the resolved numbers (ngrid, kmin, ...): write these pairs where they cannot collide with them.
   std::vector<std::pair<std::string, std::string>> as_attributes() const;
 };

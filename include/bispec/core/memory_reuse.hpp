@@ -1,5 +1,5 @@
 #pragma once
-// Freed memory kept in the process for later allocations (issue 6, docs/performance.md).
+// Freed memory kept in the process for later allocations (see docs/performance.md).
 //
 // First-touch page faults cost 1–2 GB/s per rank on some machines (virtual machines whose host backs
 // guest memory lazily): a cold 256^3 run spent 37% of its time zeroing fresh pages. With glibc's

@@ -1,5 +1,5 @@
 #pragma once
-// Threads per rank (SPEC §12 --threads) for OpenMP loops and FFTW's planner.
+// Threads per rank (docs/conventions.md: Performance options --threads) for OpenMP loops and FFTW's planner.
 #include <mpi.h>
 
 namespace bispec {

@@ -1,5 +1,5 @@
 #pragma once
-// The FFT bispectrum estimator (paper eq. Best; SPEC §5):
+// The FFT bispectrum estimator (paper eq. Best; docs/conventions.md: Estimators):
 //   B(i,j,l) = V^2 Σ_{q1+q2+q3=0} Re(δ_q1 δ_q2 δ_q3) / N_tri − B_shot,
 // with the triple sum done as Σ_x D_i(x) D_j(x) D_l(x) / N^3 over shell fields D_b.
 #include <mpi.h>
@@ -15,7 +15,7 @@
 
 namespace bispec {
 
-// Where this rank's bispectrum stage went (issue 6's split): building the shell fields (allocating
+// Where this rank's bispectrum stage went (the stage split): building the shell fields (allocating
 // them, scattering the modes, their inverse FFTs) and the triangle-sum kernel.
 struct BispectrumWork {
   double shell_seconds = 0, kernel_seconds = 0, kernel_flops = 0;
@@ -36,7 +36,7 @@ struct ShotNoise {
   double nbar = 0;    // N_eff / V
 };
 
-// Builds the SPEC §7 rows: B and B_shot, Q, P1..P3, var_gauss (paper eq. Bvariance), bin centres and
+// Builds the docs/conventions.md: Output file rows: B and B_shot, Q, P1..P3, var_gauss (paper eq. Bvariance), bin centres and
 // the effective triangle, for the triangles with N_tri > 0.
 BispectrumTable assemble_bispectrum(const std::vector<Triangle>& triangles, const Binning& binning,
                                     const TriangleGeometry& geometry, const std::vector<double>& mode_sums,

@@ -1,5 +1,5 @@
 #pragma once
-// The result of one `bispec measure` run: the rows and attributes of SPEC §7, as held on the root
+// The result of one `bispec measure` run: the rows and attributes of docs/conventions.md: Output file, as held on the root
 // rank before writing.
 #include <cstdint>
 #include <optional>
@@ -15,7 +15,7 @@ struct PowerSpectrumTable {
   std::size_t size() const { return P.size(); }
 };
 
-// What identifies a triangle row, in measurements and combined files alike (SPEC §7, §9).
+// What identifies a triangle row, in measurements and combined files alike (docs/conventions.md: Output file and Realization suites).
 struct TriangleRows {
   std::vector<int> i1, i2, i3;
   std::vector<double> k1, k2, k3;              // bin centres, h/Mpc
@@ -31,7 +31,7 @@ struct BispectrumTable : TriangleRows {
 };
 
 struct Measurement {
-  // Root attributes of SPEC §7.
+  // Root attributes of docs/conventions.md: Output file.
   double box_size = 0;
   int ngrid = 0;
   std::uint64_t n_particles = 0;  // 0 for a mesh

@@ -1,5 +1,5 @@
 #pragma once
-// P(k) in shells (SPEC §5): P_b = V Σ_{n∈b} |δ_n|^2 / M_b − P_shot, k_eff the mean |k| of the modes.
+// P(k) in shells (docs/conventions.md: Estimators): P_b = V Σ_{n∈b} |δ_n|^2 / M_b − P_shot, k_eff the mean |k| of the modes.
 #include <mpi.h>
 
 #include "bispec/estimate/measurement.hpp"
@@ -8,7 +8,7 @@
 
 namespace bispec {
 
-// `delta` holds δ_k (SPEC §1 normalisation). Collective; the table is complete on every rank.
+// `delta` holds δ_k (docs/conventions.md: Units and Fourier convention normalisation). Collective; the table is complete on every rank.
 PowerSpectrumTable measure_power_spectrum(const SlabField<double>& delta, const Binning& binning, double p_shot,
                                           MPI_Comm comm);
 

@@ -1,5 +1,5 @@
 #pragma once
-// What a triangle bin is made of, independent of the field (SPEC §5): the exact number of ordered
+// What a triangle bin is made of, independent of the field (docs/conventions.md: Estimators): the exact number of ordered
 // fundamental triangles N_tri, the effective sides k1_eff, k2_eff, k3_eff (paper §3.2, k̃_i) and the
 // effective angle cos12_eff (paper eq. thetaeff). All come from FFT products of unit shells and
 // weighted unit shells, computed in double so that N_tri rounds to its exact integer.

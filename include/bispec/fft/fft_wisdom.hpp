@@ -1,10 +1,10 @@
 #pragma once
-// Measured FFTW plans for the shell transforms, with the wisdom kept on disk (issue 6).
+// Measured FFTW plans for the shell transforms, with the wisdom kept on disk.
 //
 // FFTW_ESTIMATE picks poor plans for the strided 1-D passes of the pruned shell transforms (up to 6x
 // slower than FFTW_MEASURE at 256^3, docs/performance.md), but measuring costs seconds per grid. So
 // shell transforms are measured once per machine, grid, precision and rank count and the wisdom is stored
-// in the cache folder (the triangle-count cache's, SPEC §12): rank 0 imports it and broadcasts it,
+// in the cache folder (the triangle-count cache's, docs/conventions.md: Performance options): rank 0 imports it and broadcasts it,
 // after planning the ranks' wisdom is gathered and rank 0 writes it back (temporary name + rename,
 // safe when array jobs race). A damaged wisdom file is ignored with a note and replaced.
 #include <mpi.h>

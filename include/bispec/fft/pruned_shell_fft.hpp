@@ -1,12 +1,12 @@
 #pragma once
-// The inverse FFT of a band-limited shell field that skips the pencils known to be zero (issue 6,
+// The inverse FFT of a band-limited shell field that skips the pencils known to be zero (see
 // docs/performance.md). A shell holds modes with |n| < hi only, so every component |n_c| < band,
 // band = ceil(hi). The 3-D c2r transform is done as three passes of 1-D transforms:
 //   1. along y, on this rank's x-planes with |nx| < band and for kz < band only;
 //   2. along x for kz < band: in place with one rank; with several, the (x, kz < band) rows go to
 //      y-slabs by an all-to-all and are transformed there, into the field's storage;
 //   3. c2r along z over every (x, y) row of this rank.
-// The values are SlabFft::inverse's (unnormalised, SPEC §1) to round-off. With one rank they are in
+// The values are SlabFft::inverse's (unnormalised, docs/conventions.md: Units and Fourier convention) to round-off. With one rank they are in
 // its padded slab layout; with several each rank keeps its y-slab of every x (pencil_of_row), which
 // saves the all-to-all back to x-slabs: the triangle sums only need all fields in one layout.
 // The 1-D plans are measured (FFTW_ESTIMATE plans the strided passes up to 6x slower) on scratch

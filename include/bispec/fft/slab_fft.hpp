@@ -2,7 +2,7 @@
 // FFTW3-MPI plans for in-place transforms of SlabField<T>, owned by RAII types. A plan is made once
 // (collectively) against one field and executed on any field with the same layout.
 //
-// Conventions (SPEC §1): forward() computes Σ_x f(x) e^{-ik·x} (unnormalised; callers scale by
+// Conventions (docs/conventions.md: Units and Fourier convention): forward() computes Σ_x f(x) e^{-ik·x} (unnormalised; callers scale by
 // 1/N^3 to get δ_k), inverse() computes Σ_k f_k e^{+ik·x} over the full grid.
 #include <mpi.h>
 
@@ -40,7 +40,7 @@ class SlabFft {
 extern template class SlabFft<float>;
 extern template class SlabFft<double>;
 
-// In place: real δ(x) -> δ_k = (1/N^3) Σ_x δ(x) e^{-ik·x} (SPEC §1). Collective.
+// In place: real δ(x) -> δ_k = (1/N^3) Σ_x δ(x) e^{-ik·x} (docs/conventions.md: Units and Fourier convention). Collective.
 void forward_transform_normalised(SlabField<double>& field, MPI_Comm comm);
 
 // FFTW-MPI library set-up; one instance lives for the program (or test binary), after MPI_Init.

@@ -1,5 +1,5 @@
 #pragma once
-// Settings of `bispec ics` (SPEC §8, §9, §10): local-fNL initial conditions on an NP^3 lattice.
+// Settings of `bispec ics` (docs/conventions.md: Initial conditions, Realization suites and Default cosmology): local-fNL initial conditions on an NP^3 lattice.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -12,11 +12,11 @@ namespace bispec {
 
 struct IcsParams {
   int particles = 0;                   // NP per side; required
-  double box = 1600;                   // Mpc/h (SPEC §10)
+  double box = 1600;                   // Mpc/h (docs/conventions.md: Default cosmology)
   std::optional<long long> seed;       // required, >= 0
   double fnl = 0;
   std::optional<double> redshift;      // where the particles are displaced to; default redshift_initial
-  double redshift_initial = 99;        // start of an N-body run from these ICs (SPEC §10)
+  double redshift_initial = 99;        // start of an N-body run from these ICs (docs/conventions.md: Default cosmology)
   int lpt = 2;                         // 1: Zel'dovich, 2: 2LPT
   std::string transfer = "eh98";       // eh98 | eh98-nowiggle | FILE (CAMB transfer table)
   int nfiles = 1;                      // snapshot pieces
@@ -31,7 +31,7 @@ struct IcsParams {
   double target_redshift() const { return redshift.value_or(redshift_initial); }
   // The snapshot's files: STEM.hdf5, or STEM.0.hdf5 ... for nfiles > 1.
   std::vector<std::string> snapshot_files() const;
-  // Ranges, required options and the output rules of SPEC §6 (existing outputs need --overwrite).
+  // Ranges, required options and the output rules of docs/conventions.md: Command line (existing outputs need --overwrite).
   // Throws bispec::Error naming the flag or the file.
   void validate() const;
   // (name, value) of every setting, for the snapshot Header and the log.

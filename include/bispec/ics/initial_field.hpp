@@ -1,7 +1,7 @@
 #pragma once
-// The linear density of local non-Gaussian initial conditions on an NP^3 slab grid (SPEC §8, paper
+// The linear density of local non-Gaussian initial conditions on an NP^3 slab grid (docs/conventions.md: Initial conditions, paper
 // §2.1, §3): a Gaussian potential φ from a counter-based stream, Φ = φ + fNL (φ² − ⟨φ²⟩) in real
-// space, and δ_L(k, z) = M(k, z) Φ_k. Fourier amplitudes follow SPEC §1: f_k = (1/N³) Σ_x f(x) e^{−ik·x},
+// space, and δ_L(k, z) = M(k, z) Φ_k. Fourier amplitudes follow docs/conventions.md: Units and Fourier convention: f_k = (1/N³) Σ_x f(x) e^{−ik·x},
 // so that ⟨|f_k|²⟩ = P(k)/V.
 #include <mpi.h>
 
@@ -19,10 +19,10 @@ namespace bispec {
 SlabField<double> primordial_potential_modes(const SlabLayout& layout, double box, std::uint64_t seed,
                                              double fnl, const LinearPower& power, MPI_Comm comm);
 
-// In place: Φ_k → δ_L(k, z) = M(k, z) Φ_k (SPEC §8), with the k = 0 mode zero.
+// In place: Φ_k → δ_L(k, z) = M(k, z) Φ_k (docs/conventions.md: Initial conditions), with the k = 0 mode zero.
 void apply_poisson_factor(SlabField<double>& modes, double box, const LinearPower& power, double z);
 
-// Collective. The real-space field f(x) = Σ_k f_k e^{ik·x} of `modes` (SPEC §1 amplitudes), in a new
+// Collective. The real-space field f(x) = Σ_k f_k e^{ik·x} of `modes` (docs/conventions.md: Units and Fourier convention amplitudes), in a new
 // field's padded real layout; `modes` is left as it was.
 SlabField<double> real_space_copy(const SlabField<double>& modes, MPI_Comm comm);
 

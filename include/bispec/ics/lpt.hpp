@@ -1,5 +1,5 @@
 #pragma once
-// Lagrangian perturbation theory displacements of an NP^3 particle lattice (SPEC §9; Zel'dovich 1970;
+// Lagrangian perturbation theory displacements of an NP^3 particle lattice (docs/conventions.md: Realization suites; Zel'dovich 1970;
 // second order as in Crocce, Pueblas & Scoccimarro 2006, "2LPTic"):
 //   x = q + D1 ψ1(q) + D2 ψ2(q),  ψ1 = −∇φ1 with ∇²φ1 = δ_L,  ψ2 = ∇φ2 with
 //   ∇²φ2 = Σ_{i>j} [φ1,ii φ1,jj − (φ1,ij)²],  D2 ≈ −(3/7) D1² Ωm(z)^{−1/143},
@@ -23,7 +23,7 @@ struct LptDisplacement {
   std::vector<SlabField<double>> psi2;  // 3 components for order 2, else empty
 };
 
-// Collective. `delta_modes`: δ_L(k) on the lattice's slab layout (SPEC §1 amplitudes); `box` in Mpc/h.
+// Collective. `delta_modes`: δ_L(k) on the lattice's slab layout (docs/conventions.md: Units and Fourier convention amplitudes); `box` in Mpc/h.
 // Modes on a Nyquist plane get no displacement (an odd derivative has no real counterpart there).
 LptDisplacement lpt_displacement(const SlabField<double>& delta_modes, double box, int order, MPI_Comm comm);
 

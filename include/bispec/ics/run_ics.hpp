@@ -1,5 +1,5 @@
 #pragma once
-// `bispec ics` (SPEC §8, §9): local-fNL initial conditions written as a Gadget-4-layout snapshot, and
+// `bispec ics` (docs/conventions.md: Initial conditions and Realization suites): local-fNL initial conditions written as a Gadget-4-layout snapshot, and
 // the pieces `bispec suite` reuses to hand the same particles straight to the estimator.
 #include <mpi.h>
 
@@ -30,7 +30,7 @@ MemberField make_member_field(int particles, double box, std::uint64_t seed, dou
                               const LinearPower& power, MPI_Comm comm);
 
 // Collective. Writes the member's linear δ_L(x, z) = D(z)/D(0) δ_L(x, 0) (the fNL term is in Φ
-// already, SPEC §9) to `path` as a mesh file labelled with box, z, fnl and seed.
+// already, docs/conventions.md: Realization suites) to `path` as a mesh file labelled with box, z, fnl and seed.
 void write_linear_mesh(const MemberField& member, double box, const LinearPower& power, double z, double fnl,
                        long long seed, const std::string& path, bool overwrite, MPI_Comm comm);
 

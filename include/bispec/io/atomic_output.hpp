@@ -1,5 +1,5 @@
 #pragma once
-// Output files appear complete or not at all (SPEC §6): they are written under a temporary name
+// Output files appear complete or not at all (docs/conventions.md: Command line): they are written under a temporary name
 // and renamed into place.
 #include <string>
 

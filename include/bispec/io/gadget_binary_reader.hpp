@@ -16,7 +16,7 @@ namespace bispec {
 // piece's header and block framing (gadget_binary_layout.hpp) and their agreement (num_files, box,
 // redshift, per-type totals); any failure, here or while reading (a non-finite coordinate on any
 // rank), is thrown as the same bispec::Error on every rank. Lengths: `--length-unit`, else BoxSize
-// > 20000 means kpc/h (SPEC §6; binary files carry no unit). Types with header mass 0 take their
+// > 20000 means kpc/h (docs/conventions.md: Command line; binary files carry no unit). Types with header mass 0 take their
 // per-particle masses from the MASS block.
 ParticleInput read_gadget_binary(const std::string& path, const ParticleReadOptions& options, MPI_Comm comm);
 

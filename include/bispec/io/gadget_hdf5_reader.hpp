@@ -16,7 +16,7 @@ namespace bispec {
 // shape, non-finite coordinate on any rank) is thrown as the same bispec::Error on every rank.
 ParticleInput read_gadget_hdf5(const std::string& path, const ParticleReadOptions& options, MPI_Comm comm);
 
-// The factor taking the snapshot's lengths to Mpc/h, by SPEC §6: an explicit unit wins; otherwise
+// The factor taking the snapshot's lengths to Mpc/h, by docs/conventions.md: Command line: an explicit unit wins; otherwise
 // UnitLength_in_cm (Gadget convention: the unit carries the implicit 1/h, so 3.085678e21 is kpc/h)
 // when present (`unit_length_in_cm` > 0), else BoxSize > 20000 means kpc/h, else Mpc/h.
 double length_to_mpc_factor(LengthUnit requested, double unit_length_in_cm, double header_box);

@@ -1,5 +1,5 @@
 #pragma once
-// On-disk cache of triangle counts and effective triangles (SPEC §5, §12). They depend only on the
+// On-disk cache of triangle counts and effective triangles (docs/conventions.md: Estimators and Performance options). They depend only on the
 // grid and the binning, so every snapshot measured with the same N, Δk, kmin and triangle list
 // reuses them; in a realization suite they are computed once. A missing, stale or damaged cache
 // file is never an error: the geometry is recomputed and the file replaced.

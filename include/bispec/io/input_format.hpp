@@ -1,6 +1,6 @@
 #pragma once
 // What kind of file the user named, decided from its content (never its name), and which files
-// make up a multi-file snapshot (SPEC §6).
+// make up a multi-file snapshot (docs/conventions.md: Command line).
 #include <string>
 #include <vector>
 

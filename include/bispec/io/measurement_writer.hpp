@@ -1,5 +1,5 @@
 #pragma once
-// The result file of `bispec measure` (SPEC §7) in HDF5, its text twin, and reading it back.
+// The result file of `bispec measure` (docs/conventions.md: Output file) in HDF5, its text twin, and reading it back.
 #include <string>
 
 #include "bispec/estimate/measurement.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// Mesh input (SPEC §6): an NxNxN array, C order, float or double, with an attribute BoxSize; read
+// Mesh input (docs/conventions.md: Command line): an NxNxN array, C order, float or double, with an attribute BoxSize; read
 // in parallel, each rank its own x-planes. And the serial writer for tests and `ics --mesh-out`.
 #include <mpi.h>
 

@@ -1,5 +1,5 @@
 #pragma once
-// The particle snapshot readers behind one call, chosen by format (SPEC §6).
+// The particle snapshot readers behind one call, chosen by format (docs/conventions.md: Command line).
 #include <mpi.h>
 
 #include <string>

@@ -18,12 +18,12 @@ struct SnapshotInfo {
   double redshift = 0;
   double length_to_mpc = 1;    // factor applied to the file's lengths (1e-3 for kpc/h)
   std::uint64_t n_total = 0;   // particles of the selected types over all pieces
-  bool lattice_ics = false;    // written by `bispec ics`: shot noise is not Poisson (SPEC §5)
+  bool lattice_ics = false;    // written by `bispec ics`: shot noise is not Poisson (docs/conventions.md: Estimators)
   std::optional<double> fnl;
   std::optional<long long> seed;
   // Shot-noise weights: n_effective = (Σm)^2 / Σm^2 (= n_total for equal masses).
   double n_effective = 0;
-  std::uint64_t n_wrapped = 0;  // particles that were outside [0, box) and wrapped (SPEC §2)
+  std::uint64_t n_wrapped = 0;  // particles that were outside [0, box) and wrapped (docs/conventions.md: Mass assignment)
 };
 
 struct ParticleSet {
@@ -48,7 +48,7 @@ inline void size_for_reading(ParticleSet& particles, std::size_t count, bool wit
 }
 
 struct ParticleReadOptions {
-  LengthUnit length_unit = LengthUnit::Auto;  // SPEC §6
+  LengthUnit length_unit = LengthUnit::Auto;  // docs/conventions.md: Command line
   double box_override = 0;                    // Mpc/h; > 0 replaces Header/BoxSize
   std::vector<int> ptypes = {1};              // Gadget particle types read
 };

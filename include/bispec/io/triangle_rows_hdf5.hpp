@@ -1,6 +1,6 @@
 #pragma once
 // The triangle-row columns (i1 i2 i3 k1 k2 k3 k1_eff k2_eff k3_eff cos12_eff ntri) of a `bispectrum`
-// group, shared by the measurement (SPEC §7) and combined (SPEC §9) files.
+// group, shared by the measurement (docs/conventions.md: Output file) and combined (docs/conventions.md: Realization suites) files.
 #include <hdf5.h>
 
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// The density contrast in Fourier space, δ_k with SPEC §1 normalisation, on this rank's slab: from
+// The density contrast in Fourier space, δ_k with docs/conventions.md: Units and Fourier convention normalisation, on this rank's slab: from
 // particles (distribute → assign → FFT → deconvolve, optionally interlaced) or from a mesh file.
 #include <mpi.h>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Peak memory per rank, predicted before the large allocations (issue 6 / SPEC §12), from what the
+// Peak memory per rank, predicted before the large allocations (docs/conventions.md: Performance options), from what the
 // pipeline holds at once in each stage:
 //   assignment:      particles (and their exchange copies) + the density mesh (+ interlaced copy);
 //   triangle counts: the folded cells (1/8 of the mesh, triangles/cell_folding.hpp) of 3 double
@@ -29,7 +29,7 @@ MemoryEstimate estimate_memory(const SlabLayout& slab, int n_bispec_shells, std:
 // local x-z plane).
 double folded_field_bytes(const SlabLayout& slab);
 
-// SPEC §12 --memory-budget: the shell group sizes (triangles/shell_groups.hpp) that keep each shell
+// docs/conventions.md: Performance options --memory-budget: the shell group sizes (triangles/shell_groups.hpp) that keep each shell
 // stage under `budget_bytes` per rank; 0 means all shells at once (they fit, or no budget). A stage
 // holding fixed + n × per_bin bytes keeps 3 groups of g bins when all n do not fit, g as large as fits.
 // A budget below one pass of 3 single-shell groups (or below the assignment stage) is an Error naming

@@ -1,5 +1,5 @@
 #pragma once
-// Shells in |k| (SPEC §3) and the triangle bins built from them (SPEC §4).
+// Shells in |k| (docs/conventions.md: Shells) and the triangle bins built from them (docs/conventions.md: Triangles).
 #include <cstdint>
 #include <vector>
 
@@ -26,7 +26,7 @@ struct Binning {
   double kmax() const { return hi(n_bispec - 1) * kf(); }
 };
 
-// Builds the binning of SPEC §3. dk in units of k_f; kmin, kmax in h/Mpc, a value <= 0 meaning the
+// Builds the binning of docs/conventions.md: Shells. dk in units of k_f; kmin, kmax in h/Mpc, a value <= 0 meaning the
 // default (kmin = Δk/2, kmax = the largest edge <= N k_f / 3). A kmax beyond N k_f/3 throws unless
 // allow_aliasing. Throws bispec::Error naming `option_source` for invalid values.
 Binning make_binning(int ngrid, double box, double dk, double kmin, double kmax, bool allow_aliasing);
@@ -36,7 +36,7 @@ struct Triangle {
   bool closed = true;       // c_l <= c_i + c_j
 };
 
-// Sorted triples of bispectrum bins (SPEC §4): the closed ones, and with `open` also every other
+// Sorted triples of bispectrum bins (docs/conventions.md: Triangles): the closed ones, and with `open` also every other
 // triple that may hold fundamental triangles (lo_l < hi_i + hi_j); open triples whose exact count
 // turns out zero are dropped by the caller once counts are known.
 std::vector<Triangle> make_triangles(const Binning& binning, bool open);

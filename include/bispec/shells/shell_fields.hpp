@@ -1,6 +1,6 @@
 #pragma once
 // Shell fields: inverse transforms of the modes of one shell, F_b(x) = Σ_{n∈b} w(n) e^{ik·x}
-// (SPEC §5). With w = δ_n they give the bispectrum, with w = 1, |n|, 1/|n|, |n|^2 ("unit" and
+// (docs/conventions.md: Estimators). With w = δ_n they give the bispectrum, with w = 1, |n|, 1/|n|, |n|^2 ("unit" and
 // weighted unit shells) the exact triangle counts and the effective triangle.
 #include <complex>
 #include <vector>

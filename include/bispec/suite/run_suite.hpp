@@ -1,5 +1,5 @@
 #pragma once
-// `bispec suite` (SPEC §9, issue 4): for every member (realization × fNL) one initial field from
+// `bispec suite` (docs/conventions.md: Realization suites): for every member (realization × fNL) one initial field from
 // `bispec ics`, moved by LPT to each redshift and measured in memory by the `bispec measure` pipeline;
 // finished members are skipped on rerun; then, when every member is there, `bispec combine` per
 // redshift and `bispec theory bispectrum --from` beside each combined file.

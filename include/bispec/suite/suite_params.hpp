@@ -1,5 +1,5 @@
 #pragma once
-// Settings of `bispec suite` (SPEC §9, §10; issue 4): realizations × fNL values × redshifts of
+// Settings of `bispec suite` (docs/conventions.md: Realization suites and Default cosmology): realizations × fNL values × redshifts of
 // local-fNL initial conditions, each measured with `bispec measure`, then combined.
 #include <optional>
 #include <string>
@@ -27,7 +27,7 @@ struct SuiteParams {
   double fnl = 100;                  // members at 0, +fnl (and −fnl)
   bool minus_fnl = true;
   std::vector<double> redshifts = {0, 1, 2};
-  int particles = 128;               // per side (SPEC §10 has 1024 for the paper)
+  int particles = 128;               // per side (docs/conventions.md: Default cosmology has 1024 for the paper)
   double box = 1600;                 // Mpc/h
   int ngrid = 128;
   int lpt = 2;
@@ -62,7 +62,7 @@ struct SuiteParams {
   // The measure settings of one member at redshift index zi (output: its file in the results tree).
   MeasureParams measure_params(const SuiteMember& member, std::size_t zi) const;
 
-  // Paths of the results tree (SPEC §9; see README.txt written into OUTPUT_DIR).
+  // Paths of the results tree (docs/conventions.md: Realization suites; see README.txt written into OUTPUT_DIR).
   std::string member_dir(const SuiteMember& member) const;
   std::string measurement_file(const SuiteMember& member, double z) const;
   std::string snapshot_stem(const SuiteMember& member, double z) const;

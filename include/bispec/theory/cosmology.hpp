@@ -1,5 +1,5 @@
 #pragma once
-// Flat ΛCDM background for the theory predictions (SPEC §10): parameters, expansion rate and the
+// Flat ΛCDM background for the theory predictions (docs/conventions.md: Default cosmology): parameters, expansion rate and the
 // linear growth factor D(z) with its logarithmic rate f(z).
 #include <optional>
 #include <string>
@@ -8,14 +8,14 @@
 
 namespace bispec {
 
-// SPEC §10 defaults: the cosmology of the paper's simulations.
+// docs/conventions.md: Default cosmology defaults: the cosmology of the paper's simulations.
 struct CosmologyParams {
   double h = 0.7;
   double omega_m = 0.279;  // baryons + CDM
   double omega_b = 0.0462;
   double ns = 0.96;
-  double A_phi = 7.96e-10;       // Δ²_φ at the pivot k0 (SPEC §8)
-  double k0_mpc = 0.02;          // pivot in 1/Mpc, not h/Mpc (SPEC §8)
+  double A_phi = 7.96e-10;       // Δ²_φ at the pivot k0 (docs/conventions.md: Initial conditions)
+  double k0_mpc = 0.02;          // pivot in 1/Mpc, not h/Mpc (docs/conventions.md: Initial conditions)
   double T_cmb = 2.7255;         // K; enters only EH98
   std::optional<double> sigma8;  // if set, A_phi is rescaled so that σ8(z = 0) equals it
 
@@ -27,11 +27,11 @@ struct CosmologyParams {
   std::vector<std::pair<std::string, std::string>> describe() const;
 };
 
-// H0 in h/Mpc with c = 1 (SPEC §8).
+// H0 in h/Mpc with c = 1 (docs/conventions.md: Initial conditions).
 inline constexpr double kHubbleOverC = 1.0 / 2997.92458;
 
 // Growth in flat ΛCDM with matter and Λ only: radiation is left out, so that D(z)(1+z) → 1 deep in
-// matter domination holds exactly as SPEC §8 normalises it.
+// matter domination holds exactly as docs/conventions.md: Initial conditions normalises it.
 class Background {
  public:
   explicit Background(const CosmologyParams& params);

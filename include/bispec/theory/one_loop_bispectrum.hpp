@@ -1,5 +1,5 @@
 #pragma once
-// One-loop matter bispectrum with local primordial non-Gaussianity (paper §2.2, eq. Bexp; SPEC §11):
+// One-loop matter bispectrum with local primordial non-Gaussianity (paper §2.2, eq. Bexp; docs/conventions.md: Theory):
 // the nine one-loop terms B222 B123^I B123^II B114^I (Gaussian) and B112^II B122^I B122^II B113^I
 // B113^II (from the initial bispectrum B0 and trispectrum T0, paper eqs. B0, T0, Tlc), in the (2π)³
 // convention of one_loop_power.hpp (the paper's ∫d³q is ∫d³q/(2π)³ here), with the EdS kernels F_n of
@@ -42,7 +42,7 @@ struct OneLoopBispectrumTerms {
 struct OneLoopBispectrumResult {
   TreeLevelBispectrum tree;
   OneLoopBispectrumTerms loop;
-  double B_1loop = 0;                              // B_tree + every one-loop term (SPEC §11)
+  double B_1loop = 0;                              // B_tree + every one-loop term (docs/conventions.md: Theory)
   double P_lin[3] = {0, 0, 0}, dP[3] = {0, 0, 0};  // P_lin and P22 + P13 + P12 at k1, k2, k3
   double Q_tree = 0, Q_1loop = 0;
 };

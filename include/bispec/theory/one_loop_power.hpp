@@ -1,6 +1,6 @@
 #pragma once
 // One-loop matter power spectrum in standard perturbation theory with primordial non-Gaussianity
-// (paper §2.2, eq. Pexp; SPEC §11): P_1loop = P_lin + P22 + P13 + P12 in the (2π)³ convention
+// (paper §2.2, eq. Pexp; docs/conventions.md: Theory): P_1loop = P_lin + P22 + P13 + P12 in the (2π)³ convention
 // ⟨δ_k δ_k'⟩ = (2π)³ δ_D(k + k') P(k), so that the paper's ∫d³q reads ∫d³q/(2π)³ here:
 //   P22 = 2 ∫d³q/(2π)³ F2²(q, k−q) P(q) P(|k−q|),
 //   P13 = 6 P(k) ∫d³q/(2π)³ F3(k, q, −q) P(q),
@@ -28,7 +28,7 @@ class TabulatedLinearPower {
   struct Sample {
     double P = 0;      // P_lin(k, z), (Mpc/h)³
     double M = 0;      // M(k, z), paper §2.1
-    double P_phi = 0;  // P_φ(k), SPEC §8
+    double P_phi = 0;  // P_φ(k), docs/conventions.md: Initial conditions
   };
   Sample at(double k) const;
   double linear(double k) const { return at(k).P; }
@@ -49,7 +49,7 @@ double p13_kernel(double r);
 
 struct OneLoopPowerTerms {
   double P_lin = 0, P22 = 0, P13 = 0, P12 = 0;
-  double P_1loop = 0;  // P_lin + P22 + P13 + P12 (SPEC §11)
+  double P_1loop = 0;  // P_lin + P22 + P13 + P12 (docs/conventions.md: Theory)
 };
 
 class OneLoopPowerModel {

@@ -1,5 +1,5 @@
 #pragma once
-// `bispec theory summary|power|bispectrum` (SPEC §11). Tree-level predictions are computed and written
+// `bispec theory summary|power|bispectrum` (docs/conventions.md: Theory). Tree-level predictions are computed and written
 // on rank 0 (they take well under a second); the one-loop power spectrum is spread over the ranks by k,
 // the one-loop bispectrum by triangle, and gathered on rank 0. Errors are raised on every rank together.
 #include <mpi.h>

@@ -1,5 +1,5 @@
 #pragma once
-// Settings of `bispec theory summary|power|bispectrum` (SPEC §11), filled from flags or an INI file
+// Settings of `bispec theory summary|power|bispectrum` (docs/conventions.md: Theory), filled from flags or an INI file
 // by cli/options (one option table per action).
 #include <optional>
 #include <string>
@@ -31,14 +31,14 @@ struct TheoryParams {
   // power
   std::optional<double> kmin, kmax;
   std::optional<int> nk;
-  // bispectrum: exactly one of these (--from: a measurement, SPEC §7, or combined, SPEC §9, file)
+  // bispectrum: exactly one of these (--from: a measurement, docs/conventions.md: Output file, or combined, docs/conventions.md: Realization suites, file)
   std::string triangles, from;
 
   std::string output;  // T.h5 or T.hdf5: HDF5, one dataset per column; anything else: a text table
   bool overwrite = false;
   std::string config_file;
 
-  // Ranges, required options, and the output file rules of SPEC §6 (an existing output needs
+  // Ranges, required options, and the output file rules of docs/conventions.md: Command line (an existing output needs
   // --overwrite; the output may not be one of the inputs). Throws bispec::Error naming the flag or file.
   void validate() const;
   bool hdf5_output() const;

@@ -1,5 +1,5 @@
 #pragma once
-// Matter transfer functions T(k), k in h/Mpc, normalised to T(k → 0) = 1 (SPEC §8): the Eisenstein &
+// Matter transfer functions T(k), k in h/Mpc, normalised to T(k → 0) = 1 (docs/conventions.md: Initial conditions): the Eisenstein &
 // Hu (1998, ApJ 496, 605; "EH98") fitting formula with baryon acoustic oscillations, its no-wiggle
 // form, and a table read from a CAMB transfer file. Chosen by name with make_transfer().
 #include <memory>
@@ -64,7 +64,7 @@ class TabulatedTransfer final : public TransferFunction {
 };
 
 // A linear P(k) table at z = 0 (whitespace `k/h P` in h/Mpc and (Mpc/h)³, '#' comments) read as the
-// paper's model P = M² P_φ (SPEC §8): T(k) = √(P / (M₁² P_φ₁)) with M₁, P_φ₁ the factors for T = 1 and
+// paper's model P = M² P_φ (docs/conventions.md: Initial conditions): T(k) = √(P / (M₁² P_φ₁)) with M₁, P_φ₁ the factors for T = 1 and
 // A_φ = 1, normalised at the first row (k <= 1e-3 h/Mpc) so that T(k → 0) = 1, and A_φ the square of
 // that normalisation. `cosmology` gives h, Ωm, ns and k0 (its A_phi is ignored).
 struct PowerTableModel {

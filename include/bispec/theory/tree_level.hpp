@@ -1,5 +1,5 @@
 #pragma once
-// Tree-level matter bispectrum with local primordial non-Gaussianity (paper §2, SPEC §8, §11), and the
+// Tree-level matter bispectrum with local primordial non-Gaussianity (paper §2, docs/conventions.md: Initial conditions and Theory), and the
 // Scoccimarro & Couchman (2001, MNRAS 325, 1312; "SC01") fitting formula for Gaussian initial
 // conditions. Triangles are given by their sides; k in h/Mpc, B in (Mpc/h)⁶.
 #include "bispec/theory/linear_power.hpp"
@@ -11,7 +11,7 @@ struct TriangleSides {
   double k1 = 0, k2 = 0, k3 = 0;
 };
 
-// cos θ12 = (k3² − k1² − k2²)/(2 k1 k2), the angle between k1 and k2 with k1 + k2 + k3 = 0 (SPEC §4).
+// cos θ12 = (k3² − k1² − k2²)/(2 k1 k2), the angle between k1 and k2 with k1 + k2 + k3 = 0 (docs/conventions.md: Triangles).
 // Sides that do not close by more than 1e-6 relative throw bispec::Error; round-off is clamped.
 double cos_theta12(const TriangleSides& t);
 
@@ -22,7 +22,7 @@ double kernel_f2(double k1, double k2, double mu);
 //   a = [1 + σ8(z)^{a6} √(0.7 Q3(n)) (q a1)^{n+a2}] / [1 + (q a1)^{n+a2}],
 //   b = [1 + 0.2 a3 (n+3) q^{n+3}] / [1 + q^{n+3.5}],
 //   c = [1 + 4.5 a4 / (1.5 + (n+3)⁴) (q a5)^{n+3}] / [1 + (q a5)^{n+3.5}],
-// with Q3(n) = (4 − 2ⁿ)/(1 + 2^{n+1}), q = k/k_nl, n the no-wiggle slope at k (SPEC §11).
+// with Q3(n) = (4 − 2ⁿ)/(1 + 2^{n+1}), q = k/k_nl, n the no-wiggle slope at k (docs/conventions.md: Theory).
 struct Sc01Coefficients {
   double a = 1, b = 1, c = 1;
 };
@@ -49,12 +49,12 @@ class TreeLevelModel {
   TreeLevelModel(const LinearPower& power, double z, double fnl,
                  PrimordialTemplate shape = PrimordialTemplate::local);
 
-  // B0 = M1 M2 M3 B_Φ (paper eq. B0), for local B_Φ = 2 fNL [P_φ1 P_φ2 + 2 perm.] (eq. Blc; SPEC §8).
+  // B0 = M1 M2 M3 B_Φ (paper eq. B0), for local B_Φ = 2 fNL [P_φ1 P_φ2 + 2 perm.] (eq. Blc; docs/conventions.md: Initial conditions).
   // With `no_wiggle`, M from the no-wiggle transfer function.
   double primordial(const TriangleSides& t, bool no_wiggle = false) const;
   // B112^I = 2 F2(k1,k2) P(k1) P(k2) + 2 perm. with the linear P (paper eq. B112I), or P_nowiggle.
   double gravitational(const TriangleSides& t, bool no_wiggle = false) const;
-  // 2 F2_eff(k1,k2) P(k1) P(k2) + 2 perm. with F2_eff of SC01 and the linear P with wiggles (SPEC §11).
+  // 2 F2_eff(k1,k2) P(k1) P(k2) + 2 perm. with F2_eff of SC01 and the linear P with wiggles (docs/conventions.md: Theory).
   double sc01(const TriangleSides& t) const;
   TreeLevelBispectrum evaluate(const TriangleSides& t) const;
 

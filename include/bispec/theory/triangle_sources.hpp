@@ -1,6 +1,6 @@
 #pragma once
-// Where `bispec theory bispectrum` takes its triangles from (SPEC §11): a whitespace table of sides
-// (--triangles) or the effective triangles of a measurement (SPEC §7) or combined (SPEC §9) file (--from).
+// Where `bispec theory bispectrum` takes its triangles from (docs/conventions.md: Theory): a whitespace table of sides
+// (--triangles) or the effective triangles of a measurement (docs/conventions.md: Output file) or combined (docs/conventions.md: Realization suites) file (--from).
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,7 +13,7 @@ namespace bispec {
 std::vector<TriangleSides> read_triangle_table(const std::string& path);
 
 // The rows of a `bispec measure` or `bispec combine` HDF5 file, read with the raw HDF5 helpers. The
-// kind is "combined" if the root has the attribute `n_realizations` (SPEC §9), else "measurement".
+// kind is "combined" if the root has the attribute `n_realizations` (docs/conventions.md: Realization suites), else "measurement".
 struct EffectiveTriangles {
   std::string kind;
   std::vector<long long> i1, i2, i3;           // bin indices

@@ -1,6 +1,6 @@
 #pragma once
-// Sums of isotropic shell fields over a fraction of the mesh (issue 6). The fields of the triangle
-// counts and effective triangles (unit weights, |n|, 1/|n|, |n|^2 on each shell, SPEC §4) depend on
+// Sums of isotropic shell fields over a fraction of the mesh. The fields of the triangle
+// counts and effective triangles (unit weights, |n|, 1/|n|, |n|^2 on each shell, docs/conventions.md: Triangles) depend on
 // the modes through |n| only, and a shell's mode set is unchanged by n_x -> -n_x, n_z -> -n_z and
 // n_x <-> n_z. Their real-space fields are therefore unchanged by x -> -x, z -> -z (mod N) and
 // x <-> z, and so is any product of them: a sum over the mesh equals the sum over one cell of each

@@ -1,6 +1,6 @@
 #pragma once
 // Triangle sums with the shells in groups, for when the fields of every shell do not fit in memory
-// (SPEC §12 --memory-budget, issue 6). Shells are split into groups of at most `group_size` bins;
+// (docs/conventions.md: Performance options --memory-budget). Shells are split into groups of at most `group_size` bins;
 // for every triple of groups a ≤ b ≤ c that holds triangles, the fields of the three groups are held
 // at once and the triangles (i ∈ a, j ∈ b, l ∈ c) summed. Each group's fields are rebuilt (one inverse
 // FFT per field) for every pass that needs them and does not hold them yet, so memory goes down to

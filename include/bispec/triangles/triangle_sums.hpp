@@ -1,7 +1,7 @@
 #pragma once
 // The estimator's inner loop: for every triangle (i, j, l), the local sum over the mesh of the
 // product of three shell fields, Σ_x A_i(x) B_j(x) C_l(x). By the convolution theorem this is N^3
-// times the sum over closed triples of modes (SPEC §5), so one pass over the mesh gives every
+// times the sum over closed triples of modes (docs/conventions.md: Estimators), so one pass over the mesh gives every
 // triangle bin at once. Sums are local to the rank; callers reduce them.
 #include <vector>
 
