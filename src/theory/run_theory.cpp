@@ -21,6 +21,7 @@
 #include "bispec/theory/linear_power.hpp"
 #include "bispec/theory/one_loop_bispectrum.hpp"
 #include "bispec/theory/one_loop_power.hpp"
+#include "bispec/theory/redshift_space.hpp"
 #include "bispec/theory/transfer.hpp"
 #include "bispec/theory/tree_level.hpp"
 #include "bispec/theory/triangle_sources.hpp"
@@ -215,6 +216,53 @@ std::vector<OneLoopPowerTerms> one_loop_terms(const TheoryParams& params, const 
   return terms;
 }
 
+bool has_triangle(const TriangleSides& t) {
+  return t.k1 > 0 && t.k2 > 0 && t.k3 > 0 && std::isfinite(t.k1 + t.k2 + t.k3);
+}
+
+// Kaiser's P0 P2 P4 of the linear spectrum at z (redshift_space.hpp).
+void add_kaiser_columns(Table& table, const LinearPower& power, double z, const std::vector<double>& k) {
+  const double f = power.background().growth_rate(z);
+  std::vector<double> P0, P2, P4;
+  for (const double ki : k) {
+    const KaiserMultipoles m = kaiser_multipoles(power.linear(ki, z), f);
+    P0.push_back(m.P0);
+    P2.push_back(m.P2);
+    P4.push_back(m.P4);
+  }
+  table.columns.push_back({"P0", std::move(P0)});
+  table.columns.push_back({"P2", std::move(P2)});
+  table.columns.push_back({"P4", std::move(P4)});
+  table.header.emplace_back("note_rsd", "P0 P2 P4: Kaiser multipoles (2l+1)/2 int dmu (1 + f mu^2)^2 P_lin L_l(mu)");
+}
+
+// The redshift-space multipole columns: ell = 0 (the same on every leg), then ell = 2 and 4 on legs
+// 1, 2, 3 (the sides k1, k2, k3 of each row).
+const char* const kRsdColumnNames[7] = {"B0_1", "B2_1", "B2_2", "B2_3", "B4_1", "B4_2", "B4_3"};
+
+void add_rsd_columns(Table& table, const TreeLevelModel& real_space, const LinearPower& power, double z,
+                     const std::vector<TriangleSides>& tri) {
+  const RedshiftSpaceTreeModel model(real_space, power, z);
+  const std::size_t first = table.columns.size();
+  for (const char* name : kRsdColumnNames) table.columns.push_back({name, {}});
+  for (const TriangleSides& t : tri) {
+    double values[7];
+    if (!has_triangle(t)) {
+      for (double& v : values) v = std::nan("");
+    } else {
+      const RedshiftSpaceBispectrum b = model.multipoles(t);
+      values[0] = b.B[0][0];
+      for (int l = 1; l < 3; ++l)
+        for (int j = 0; j < 3; ++j) values[1 + 3 * (l - 1) + j] = b.B[l][j];
+    }
+    for (int c = 0; c < 7; ++c) table.columns[first + c].values.push_back(values[c]);
+  }
+  table.header.emplace_back("note_rsd",
+                            "Bl_j = (2l+1) <B_s L_l(mu_j)> over the triangle's orientation, B_s the tree-level "
+                            "redshift-space bispectrum (SCF99 Z1, Z2, with Z1^3 B0), mu_j = cosine of leg j with "
+                            "the line of sight");
+}
+
 // Collective (the one-loop terms are spread over the ranks); rank 0 writes.
 void run_power(const TheoryParams& params, MPI_Comm comm) {
   int rank = 0;
@@ -249,6 +297,7 @@ void run_power(const TheoryParams& params, MPI_Comm comm) {
       table.header.emplace_back("loop_resolution", std::to_string(params.loop_resolution));
       table.header.emplace_back("note", "P_1loop = P_lin + P22 + P13 + P12; SPT with P_lin (wiggles) at z");
     }
+    if (params.rsd) add_kaiser_columns(table, power, z, k);
     table.header.emplace_back("units", "k in h/Mpc, P in (Mpc/h)^3");
     write_table(params, table);
   });
@@ -275,10 +324,6 @@ void loop_values(const OneLoopBispectrumResult& r, double* out) {
   const double values[kLoopColumns] = {l.B222,   l.B123I, l.B123II, l.B114,    l.B112II, l.B122I,
                                        l.B122II, l.B113I, l.B113II, r.B_1loop, r.Q_tree, r.Q_1loop};
   for (int j = 0; j < kLoopColumns; ++j) out[j] = values[j];
-}
-
-bool has_triangle(const TriangleSides& t) {
-  return t.k1 > 0 && t.k2 > 0 && t.k3 > 0 && std::isfinite(t.k1 + t.k2 + t.k3);
 }
 
 // Collective: the one-loop columns of every triangle, rank r evaluating the rows i ≡ r (mod ranks)
@@ -440,6 +485,7 @@ void run_bispectrum(const TheoryParams& params, MPI_Comm comm) {
     table.header.emplace_back("units",
                               "k in h/Mpc, B in (Mpc/h)^6; B_sc01 is for Gaussian initial conditions; "
                               "B_tree_nowiggle = B0 + B112 with the no-wiggle linear spectrum");
+    if (params.rsd) add_rsd_columns(table, model, power, z, tri);
     if (params.one_loop) {
       add_loop_columns(table, loop);
       add_loop_header(params, table, k_ir, k_ir_source);

@@ -27,6 +27,8 @@ struct TheoryParams {
   // bispectrum --one-loop: the infrared cutoff of B112^II (h/Mpc); default 2π/box_size of --from.
   std::optional<double> kir;
   int loop_resolution = 1;  // quadrature panels multiplier of the one-loop integrals
+  // power: Kaiser's P0 P2 P4; bispectrum: the tree-level multipoles B{ell}_{leg} (redshift_space.hpp)
+  bool rsd = false;
 
   // power
   std::optional<double> kmin, kmax;
