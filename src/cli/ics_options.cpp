@@ -1,4 +1,4 @@
-// Option table of `bispec ics` (docs/conventions.md: Realization suites and Default cosmology).
+// Option table of `bispec ics` (docs/conventions.md: Initial conditions and Default cosmology).
 #include "bispec/cli/ics_options.hpp"
 
 #include "option_table.hpp"

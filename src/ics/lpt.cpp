@@ -131,7 +131,7 @@ LatticeParticles displace_lattice(const LptDisplacement& displacement, double bo
   const std::ptrdiff_t n = l.n;
   const double cell = box / static_cast<double>(n);
   const bool second = displacement.order >= 2 && displacement.psi2.size() == 3;
-  // Gadget's velocity variable u = v_pec/√a with v_pec = a H (f1 D1 ψ1 + f2 D2 ψ2) (docs/conventions.md: Realization suites).
+  // Gadget's velocity variable u = v_pec/√a with v_pec = a H (f1 D1 ψ1 + f2 D2 ψ2) (docs/conventions.md: Initial conditions).
   const double velocity_scale = growth.a * growth.hubble / std::sqrt(growth.a);
   LatticeParticles out;
   out.first = static_cast<std::uint64_t>(l.local_0_start * n * n);

@@ -1,4 +1,4 @@
-// The parallel Gadget-4 HDF5 writer (`bispec ics`, docs/conventions.md: Realization suites): rank 0 lays out every piece, then each
+// The parallel Gadget-4 HDF5 writer (`bispec ics`, docs/conventions.md: Initial conditions): rank 0 lays out every piece, then each
 // rank writes its own particles into them by MPI-IO. The steps are separated by collective_try, so
 // that a failure on any rank is seen by every rank before the next collective HDF5 call and no rank
 // is left waiting in one.

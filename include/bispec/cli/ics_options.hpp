@@ -1,5 +1,5 @@
 #pragma once
-// `bispec ics` options (docs/conventions.md: Realization suites): flags and an INI file ([ics] section) through the shared option
+// `bispec ics` options (docs/conventions.md: Initial conditions): flags and an INI file ([ics] section) through the shared option
 // table, with the same rules as `bispec measure` (see cli/options.hpp).
 #include <string>
 #include <vector>

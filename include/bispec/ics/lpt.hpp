@@ -1,5 +1,5 @@
 #pragma once
-// Lagrangian perturbation theory displacements of an NP^3 particle lattice (docs/conventions.md: Realization suites; Zel'dovich 1970;
+// Lagrangian perturbation theory displacements of an NP^3 particle lattice (docs/conventions.md: Initial conditions; Zel'dovich 1970;
 // second order as in Crocce, Pueblas & Scoccimarro 2006, "2LPTic"):
 //   x = q + D1 ψ1(q) + D2 ψ2(q),  ψ1 = −∇φ1 with ∇²φ1 = δ_L,  ψ2 = ∇φ2 with
 //   ∇²φ2 = Σ_{i>j} [φ1,ii φ1,jj − (φ1,ij)²],  D2 ≈ −(3/7) D1² Ωm(z)^{−1/143},

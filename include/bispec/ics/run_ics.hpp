@@ -30,7 +30,7 @@ MemberField make_member_field(int particles, double box, std::uint64_t seed, dou
                               const LinearPower& power, MPI_Comm comm);
 
 // Collective. Writes the member's linear δ_L(x, z) = D(z)/D(0) δ_L(x, 0) (the fNL term is in Φ
-// already, docs/conventions.md: Realization suites) to `path` as a mesh file labelled with box, z, fnl and seed.
+// already, docs/conventions.md: Initial conditions) to `path` as a mesh file labelled with box, z, fnl and seed.
 void write_linear_mesh(const MemberField& member, double box, const LinearPower& power, double z, double fnl,
                        long long seed, const std::string& path, bool overwrite, MPI_Comm comm);
 
