@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "bispec/core/error.hpp"
 #include "bispec/shells/binning.hpp"
@@ -66,6 +67,29 @@ TEST(Binning, KmaxAboveTheAliasFreeLimitNeedsPermission) {
   } catch (const Error& e) {
     EXPECT_EQ(e.where(), "--kmax");
   }
+}
+
+TEST(Binning, KOutsideTheMeshNamesTheNyquistFrequency) {
+  // k_Ny = pi N / L = 64 pi / 1000 = 0.20106 h/Mpc: the message gives it and the value asked.
+  const auto message_of = [](double kmin, double kmax) {
+    try {
+      make_binning(64, 1000.0, 3.0, kmin, kmax, true);
+    } catch (const Error& e) {
+      return e.message();
+    }
+    return std::string("no error");
+  };
+  const std::string kmax = message_of(0.0, 0.5);
+  EXPECT_NE(kmax.find("--kmax: kmax = 0.5 h/Mpc is above the Nyquist frequency"), std::string::npos) << kmax;
+  EXPECT_NE(kmax.find("k_Ny = pi N / L = 0.201062 h/Mpc (N = 64, L = 1000 Mpc/h)"), std::string::npos)
+      << kmax;
+  const std::string kmin = message_of(0.25, 0.0);
+  EXPECT_NE(
+      kmin.find("--kmin: kmin = 0.25 h/Mpc is at or above the Nyquist frequency k_Ny = pi N / L = 0.201062"),
+      std::string::npos)
+      << kmin;
+  // Just below k_Ny is allowed with --allow-aliasing.
+  EXPECT_EQ(message_of(0.0, 0.2), "no error");
 }
 
 TEST(Binning, RejectsImpossibleGrids) {

@@ -14,6 +14,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "bispec/core/error.hpp"
@@ -590,7 +591,18 @@ TEST_F(Hdf5IoTest, MeasurementIsNotClobberedWithoutOverwrite) {
   write_measurement_text(m, path("out.txt"), false);
   EXPECT_EQ(error_of([&] { write_measurement_text(m, path("out.txt"), false); }).where(), path("out.txt"));
   write_measurement_text(m, path("out.txt"), true);
-  EXPECT_EQ(directory_listing(), (std::vector<std::string>{"out.h5", "out.txt"}));
+  EXPECT_EQ(directory_listing(), (std::vector<std::string>{"out.h5", "out.power.txt", "out.txt"}));
+}
+
+TEST_F(Hdf5IoTest, TextTablesAreRefusedTogether) {
+  // An existing power table alone refuses the pair: neither file is written.
+  const Measurement m = example_measurement();
+  { std::ofstream(path("t.power.txt")) << "previous\n"; }
+  EXPECT_EQ(error_of([&] { write_measurement_text(m, path("t.txt"), false); }).where(), path("t.power.txt"));
+  EXPECT_EQ(directory_listing(), std::vector<std::string>{"t.power.txt"});
+  EXPECT_EQ(power_table_path("bk.txt"), "bk.power.txt");
+  EXPECT_EQ(power_table_path("runs/z0.table"), "runs/z0.table.power.txt");
+  EXPECT_EQ(power_table_path(".txt"), ".txt.power.txt");
 }
 
 TEST_F(Hdf5IoTest, FailedMeasurementWriteLeavesNoTemporary) {
@@ -606,24 +618,47 @@ TEST_F(Hdf5IoTest, FailedMeasurementWriteLeavesNoTemporary) {
   EXPECT_TRUE(directory_listing().empty());
 }
 
-TEST_F(Hdf5IoTest, TextTableHasHeaderColumnsAndRows) {
-  const Measurement m = example_measurement();
-  write_measurement_text(m, path("out.txt"), false);
-  std::ifstream in(path("out.txt"));
+// Every line of `file`.
+std::vector<std::string> lines_of(const std::string& file) {
+  std::ifstream in(file);
   std::vector<std::string> lines;
   for (std::string line; std::getline(in, line);) lines.push_back(line);
-  const auto find = [&](const std::string& text) {
-    return static_cast<std::size_t>(std::find(lines.begin(), lines.end(), text) - lines.begin());
-  };
-  const std::size_t b_header =
-      find("# columns: i1 i2 i3 k1 k2 k3 k1_eff k2_eff k3_eff cos12_eff ntri B B_shot Q P1 P2 P3 var_gauss");
-  const std::size_t p_header = find("# columns: k_lo k_hi k_center k_eff P n_modes");
-  ASSERT_LT(b_header, lines.size());
-  ASSERT_LT(p_header, lines.size());
-  EXPECT_NE(find("# box_size = 1600"), lines.size());
-  EXPECT_NE(find("# fnl = 100"), lines.size());
+  return lines;
+}
 
-  std::istringstream row(lines[b_header + 2]);
+TEST_F(Hdf5IoTest, TextTablesHaveHeaderColumnsAndRows) {
+  // One table per file, as numpy.loadtxt needs: '#' lines, then rows with as many fields as the
+  // `# columns:` line names, and nothing else.
+  const Measurement m = example_measurement();
+  write_measurement_text(m, path("out.txt"), false);
+  for (const auto& [file, columns, rows] :
+       {std::tuple<std::string, std::string, std::size_t>{
+            "out.txt", "i1 i2 i3 k1 k2 k3 k1_eff k2_eff k3_eff cos12_eff ntri B B_shot Q P1 P2 P3 var_gauss",
+            2},
+        {"out.power.txt", "k_lo k_hi k_center k_eff P n_modes", 3}}) {
+    const std::vector<std::string> lines = lines_of(path(file));
+    std::size_t header = 0, data = 0;
+    for (const std::string& line : lines) {
+      if (line.rfind("#", 0) == 0) {
+        ASSERT_EQ(data, 0u) << file << ": a '#' line after the rows: " << line;
+        ++header;
+        continue;
+      }
+      std::istringstream fields(line);
+      std::size_t n = 0;
+      for (std::string field; fields >> field;) ++n;
+      EXPECT_EQ(n, std::count(columns.begin(), columns.end(), ' ') + 1u) << file << ": " << line;
+      ++data;
+    }
+    EXPECT_EQ(data, rows) << file;
+    ASSERT_GE(header, 2u);
+    EXPECT_EQ(lines[header - 1], "# columns: " + columns) << file;
+    EXPECT_NE(std::find(lines.begin(), lines.end(), "# box_size = 1600"), lines.end()) << file;
+    EXPECT_NE(std::find(lines.begin(), lines.end(), "# fnl = 100"), lines.end()) << file;
+  }
+
+  const std::vector<std::string> triangles = lines_of(path("out.txt"));
+  std::istringstream row(triangles[triangles.size() - 1]);
   int i1 = 0, i2 = 0, i3 = 0;
   double k[7];
   long long ntri = 0;
@@ -637,14 +672,13 @@ TEST_F(Hdf5IoTest, TextTableHasHeaderColumnsAndRows) {
   EXPECT_DOUBLE_EQ(k[6], -0.02);
   EXPECT_EQ(ntri, 8000000000LL);
   EXPECT_DOUBLE_EQ(rest[0], -2e7);
-  EXPECT_TRUE(lines[b_header + 3].empty());
 
-  ASSERT_EQ(lines.size(), p_header + 4);
-  std::istringstream power(lines.back());
+  const std::vector<std::string> power = lines_of(path("out.power.txt"));
+  std::istringstream last(power.back());
   double p[5];
   long long modes = 0;
-  for (double& v : p) power >> v;
-  power >> modes;
+  for (double& v : p) last >> v;
+  last >> modes;
   EXPECT_DOUBLE_EQ(p[4], 2e3);
   EXPECT_EQ(modes, 9000000000LL);
 }

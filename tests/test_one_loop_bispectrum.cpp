@@ -351,7 +351,25 @@ TEST(OneLoopBispectrum, ReducedBispectrumExpansion) {
 TEST(OneLoopBispectrum, RefusesSidesOutsideTheModel) {
   const OneLoopBispectrumModel model(default_power(), 0.0, 0.0, 0.1, kKir);
   EXPECT_THROW(model.evaluate({0.2, 0.2, 0.2}), Error);
-  EXPECT_THROW(OneLoopBispectrumModel(default_power(), 0.0, 0.0, 0.1, 0.0), Error);
+  EXPECT_THROW(OneLoopBispectrumModel(default_power(), 0.0, 100.0, 0.1, 0.0), Error);
+  EXPECT_THROW(OneLoopBispectrumModel(default_power(), 0.0, 0.0, 0.1, -1.0), Error);
+}
+
+TEST(OneLoopBispectrum, NoInfraredCutoffIsNeededWithoutFnl) {
+  // At fNL = 0 every non-Gaussian term vanishes, so the model needs no k_ir, and the Gaussian terms
+  // agree with those of a model given one (the cutoff only adds a panel edge to the quadrature).
+  const TriangleSides t{0.05, 0.06, 0.07};
+  const OneLoopBispectrumResult none =
+      OneLoopBispectrumModel(default_power(), 0.0, 0.0, 0.1, 0.0).evaluate(t);
+  const OneLoopBispectrumResult cut =
+      OneLoopBispectrumModel(default_power(), 0.0, 0.0, 0.1, kKir).evaluate(t);
+  EXPECT_EQ(none.loop.B112II, 0.0);
+  EXPECT_EQ(none.loop.B122II, 0.0);
+  EXPECT_EQ(none.loop.B113II, 0.0);
+  EXPECT_NEAR(none.loop.B222, cut.loop.B222, 2e-3 * std::abs(cut.loop.B222));
+  EXPECT_NEAR(none.loop.B123I, cut.loop.B123I, 2e-3 * std::abs(cut.loop.B123I));
+  EXPECT_NEAR(none.loop.B114, cut.loop.B114, 2e-3 * std::abs(cut.loop.B114));
+  EXPECT_GT(none.loop.B222, 0.0);
 }
 
 }  // namespace

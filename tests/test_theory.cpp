@@ -380,10 +380,16 @@ TEST(TheoryOptions, ActionsFlagsAndConfig) {
                 .where(),
             "--kmax");
   // The one-loop bispectrum of a triangle table needs the infrared cutoff of B112^II (no box to take
-  // it from).
+  // it from) when fNL is not 0; at fNL = 0 that term vanishes and no cutoff is asked for.
   const Error one_loop = theory_parse_error(
-      {"bispectrum", "--triangles", "t.txt", "--z", "0", "--one-loop", "--output", "b.txt"});
+      {"bispectrum", "--triangles", "t.txt", "--z", "0", "--fnl", "100", "--one-loop", "--output", "b.txt"});
   EXPECT_EQ(one_loop.where(), "--kir");
+  EXPECT_TRUE(
+      parse_theory_args({"bispectrum", "--triangles", "t.txt", "--z", "0", "--one-loop", "--output", "b.txt"})
+          .one_loop);
+  EXPECT_TRUE(parse_theory_args({"bispectrum", "--triangles", "t.txt", "--z", "0", "--fnl", "0", "--one-loop",
+                                 "--output", "b.txt"})
+                  .one_loop);
   EXPECT_EQ(theory_parse_error({"bispectrum", "--z", "0", "--output", "b.txt"}).where(), "--triangles");
   const TheoryParams loop =
       parse_theory_args({"power", "--z", "0", "--kmin", "0.01", "--kmax", "0.3", "--nk", "4", "--one-loop",

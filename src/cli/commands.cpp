@@ -6,17 +6,18 @@
 #include <filesystem>
 #include <thread>
 
-#include "bispec/cli/ics_options.hpp"
-#include "bispec/cli/suite_options.hpp"
 #include "bispec/cli/combine_options.hpp"
+#include "bispec/cli/ics_options.hpp"
 #include "bispec/cli/options.hpp"
+#include "bispec/cli/suite_options.hpp"
 #include "bispec/combine/run_combine.hpp"
 #include "bispec/core/collective.hpp"
 #include "bispec/core/error.hpp"
 #include "bispec/example/demo_snapshot.hpp"
 #include "bispec/ics/run_ics.hpp"
-#include "bispec/suite/run_suite.hpp"
+#include "bispec/io/atomic_output.hpp"
 #include "bispec/pipeline/measure.hpp"
+#include "bispec/suite/run_suite.hpp"
 #include "bispec/theory/run_theory.hpp"
 #include "bispec/version.hpp"
 
@@ -72,8 +73,10 @@ void validate_example(const ExampleParams& params) {
     throw Error("--particles", "must be an even number >= 4, got " + std::to_string(np));
   if (!(params.snapshot.box > 0)) throw Error("--box", "must be > 0");
   const std::string file = params.stem + ".hdf5";
+  if (std::filesystem::is_directory(file)) throw Error(file, "is a directory, not a file (--output)");
   if (!params.overwrite && std::filesystem::exists(file))
     throw Error(file, "exists; use --overwrite to replace it");
+  check_output_folder(file);
 }
 
 int example_command(const Args& args, MPI_Comm comm) {
@@ -95,7 +98,8 @@ std::string theory_usage() {
   std::string text =
       "Usage: [mpirun -np R] bispec theory ACTION [options]\n"
       "\n"
-      "Perturbation theory for the paper's cosmology (docs/conventions.md: Initial conditions, Default cosmology and Theory): linear P with EH98 (or a CAMB\n"
+      "Perturbation theory for the paper's cosmology (docs/conventions.md: Initial conditions, Default "
+      "cosmology and Theory): linear P with EH98 (or a CAMB\n"
       "transfer file), the one-loop power spectrum P22 + P13 + P12 (paper eq. Pexp), the tree-level\n"
       "bispectrum B0 (primordial: local, equilateral or orthogonal template) + B112 (gravity), the\n"
       "SC01 fitting formula, and the one-loop bispectrum with local fNL (paper eq. Bexp). Actions:\n"
@@ -108,7 +112,8 @@ std::string theory_usage() {
       "               and fnl are the defaults of --z and --fnl); with --one-loop also `B222 B123I\n"
       "               B123II B114 B112II B122I B122II B113I B113II B_1loop Q_tree Q_1loop`, the triangles\n"
       "               shared among ranks (~0.06 s each); --kir K cuts the internal P_phi of B112II below K\n"
-      "               (default with --from: 2 pi / box_size; required with --triangles)\n"
+      "               (default with --from: 2 pi / box_size; with --triangles required unless\n"
+      "               fNL = 0, where B112II vanishes)\n"
       "\n"
       "--output T.h5 (or .hdf5) writes HDF5: one dataset per column in group `power` or `bispectrum`, the\n"
       "model (z, fnl, transfer, cosmology, D, f, sigma8, k_nl) as root attributes; any other name, text.\n";

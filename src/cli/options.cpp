@@ -82,9 +82,9 @@ const OptionTable<MeasureParams> kMeasureOptions = {
      [](MeasureParams& p, const std::string& v) { p.fnl = parse_double(v); }},
     {"seed", "S", "seed label of the output (overrides the header)",
      [](MeasureParams& p, const std::string& v) { p.seed = parse_long(v); }},
-    {"output", "OUT.h5", "HDF5 result file; required",
+    {"output", "OUT.h5", "HDF5 result file, in an existing folder; required",
      [](MeasureParams& p, const std::string& v) { p.output = v; }},
-    {"text", "OUT.txt", "also write the triangle rows as a text table",
+    {"text", "OUT.txt", "also write the rows as text tables: OUT.txt (triangles), OUT.power.txt (power)",
      [](MeasureParams& p, const std::string& v) { p.text = v; }},
     {"overwrite", nullptr, "replace existing output files",
      [](MeasureParams& p, const std::string& v) { p.overwrite = parse_bool(v); }},
@@ -95,8 +95,8 @@ const OptionTable<MeasureParams> kMeasureOptions = {
     {"threads", "T", "threads per rank (default 0: the cores the rank may use)",
      [](MeasureParams& p, const std::string& v) { p.threads = parse_int(v); }},
     {"cache-dir", "DIR",
-     "cache of triangle counts (default: $BISPEC_CACHE_DIR, $XDG_CACHE_HOME/bispec or ~/.cache/bispec;"
-     " none: off)",
+     "cache of triangle counts and FFTW plans, created with its parents if missing (default:"
+     " $BISPEC_CACHE_DIR, $XDG_CACHE_HOME/bispec or ~/.cache/bispec; none: off)",
      [](MeasureParams& p, const std::string& v) { p.cache_dir = v; }},
     {"memory-budget", "GB", "memory per rank in GB (default 0: no limit)",
      [](MeasureParams& p, const std::string& v) { p.memory_budget_gb = parse_double(v); }},

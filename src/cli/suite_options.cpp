@@ -24,7 +24,7 @@ std::vector<std::string> split_commas(const std::string& text) {
 const OptionTable<SuiteParams>& suite_options() {
   static const OptionTable<SuiteParams> table = joined<SuiteParams>(
       {
-          {"output-dir", "DIR", "results tree (default out/suite)",
+          {"output-dir", "DIR", "results tree, created with its parents (default out/suite)",
            [](SuiteParams& p, const std::string& v) { p.output_dir = v; }},
           {"realizations", "R", "realizations, each with its own seed (default 8)",
            [](SuiteParams& p, const std::string& v) { p.realizations = parse_int(v); }},
@@ -63,11 +63,13 @@ const OptionTable<SuiteParams>& suite_options() {
            [](SuiteParams& p, const std::string& v) { p.keep_snapshots = parse_bool(v); }},
           {"mesh-out", "yes|no", "also write every member's linear delta_L(x, z) mesh (default no)",
            [](SuiteParams& p, const std::string& v) { p.mesh_out = parse_bool(v); }},
-          {"one-loop", "yes|no", "one-loop bispectrum in the theory tables (default yes; ~60 ms per triangle)",
+          {"one-loop", "yes|no",
+           "one-loop bispectrum in the theory tables (default yes; ~60 ms per triangle)",
            [](SuiteParams& p, const std::string& v) { p.one_loop = parse_bool(v); }},
           {"threads", "T", "threads per rank (default 0: the cores the rank may use)",
            [](SuiteParams& p, const std::string& v) { p.threads = parse_int(v); }},
-          {"cache-dir", "DIR", "triangle-count cache (default DIR/cache of the results tree)",
+          {"cache-dir", "DIR",
+           "triangle-count cache, created if missing (default DIR/cache of the results tree)",
            [](SuiteParams& p, const std::string& v) { p.cache_dir = v; }},
           {"member", "R,F", "run only realization R at fNL F (for array jobs)",
            [](SuiteParams& p, const std::string& v) {
@@ -81,7 +83,8 @@ const OptionTable<SuiteParams>& suite_options() {
            [](SuiteParams& p, const std::string& v) { p.list_members = parse_bool(v); }},
           {"combine-only", nullptr, "only combine finished members (after an array job)",
            [](SuiteParams& p, const std::string& v) { p.combine_only = parse_bool(v); }},
-          {"quiet", nullptr, "no progress output", [](SuiteParams& p, const std::string& v) { p.quiet = parse_bool(v); }},
+          {"quiet", nullptr, "no progress output",
+           [](SuiteParams& p, const std::string& v) { p.quiet = parse_bool(v); }},
       },
       joined<SuiteParams>(cosmology_options<SuiteParams>(),
                           {{"config", "FILE.ini", "read options from an INI file ([suite] section) first",

@@ -7,6 +7,7 @@
 #include "bispec/combine/shape_sets.hpp"
 #include "bispec/core/error.hpp"
 #include "bispec/io/atomic_output.hpp"
+#include "bispec/io/file_status.hpp"
 
 namespace bispec {
 
@@ -44,14 +45,14 @@ void CombineParams::validate() const {
     if (!(k1 > 0 && k2 > 0 && std::isfinite(k1) && std::isfinite(k2)))
       throw Error("--generic", "wavenumbers must be > 0 (h/Mpc)");
   for (const std::string& input : inputs) {
-    if (!std::filesystem::exists(input)) throw Error(input, "no such file");
-    if (std::filesystem::is_directory(input)) throw Error(input, "is a directory, not a measurement file");
+    if (!std::filesystem::is_regular_file(input)) throw not_a_file(input, "a measurement file");
   }
   const std::vector<std::string> outputs = output_files();
   for (const std::string& file : outputs) {
     for (const std::string& input : inputs)
       if (canonical_name(file) == canonical_name(input))
         throw Error(file, "is also an input; choose another --output");
+    check_output_folder(file);
     ensure_can_write(file, overwrite);
   }
 }

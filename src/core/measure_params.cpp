@@ -1,7 +1,5 @@
 #include "bispec/core/measure_params.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -12,6 +10,8 @@
 
 #include "bispec/core/error.hpp"
 #include "bispec/core/format.hpp"
+#include "bispec/io/atomic_output.hpp"
+#include "bispec/io/measurement_writer.hpp"
 
 namespace bispec {
 
@@ -107,12 +107,7 @@ void check_writable_output(const std::string& option, const std::string& path, b
     if (fs::is_directory(status)) throw Error(path, "is a directory, not a file (" + option + ")");
     if (!overwrite) throw Error(path, "exists; use --overwrite to replace it");
   }
-  fs::path directory = fs::path(path).parent_path();
-  if (directory.empty()) directory = ".";
-  if (!fs::is_directory(directory, ec))
-    throw Error(path, "cannot be written: directory '" + directory.string() + "' does not exist");
-  if (access(directory.c_str(), W_OK) != 0)
-    throw Error(path, "cannot be written: directory '" + directory.string() + "' is not writable");
+  check_output_folder(path);
 }
 
 }  // namespace
@@ -189,10 +184,13 @@ void MeasureParams::validate() const {
   check_not_input("--output", output, input);
   check_writable_output("--output", output, overwrite);
   if (!text.empty()) {
-    check_not_input("--text", text, input);
-    if (fs::weakly_canonical(text) == fs::weakly_canonical(output))
-      throw Error("--text", "'" + text + "' is also the --output file");
-    check_writable_output("--text", text, overwrite);
+    // --text writes two tables: TEXT and its power-spectrum twin (docs/conventions.md: Output file).
+    for (const std::string& table : {text, power_table_path(text)}) {
+      check_not_input("--text", table, input);
+      if (fs::weakly_canonical(table) == fs::weakly_canonical(output))
+        throw Error("--text", "'" + table + "' is also the --output file");
+      check_writable_output("--text", table, overwrite);
+    }
   }
 }
 

@@ -13,7 +13,9 @@ std::vector<double> mode_sums_in(const SlabField<double>& delta, const Binning& 
                                  const std::vector<Triangle>& triangles, int group_size, MPI_Comm comm,
                                  BispectrumWork* work) {
   const SlabLayout& layout = delta.layout();
+  const double plan_start = MPI_Wtime();
   const PrunedShellFft<T> fft(layout, comm, shells.band);
+  const double plan_seconds = MPI_Wtime() - plan_start;
   ShellFieldCache<T> cache(layout, fft, shells, &delta);
   const int nb = binning.n_bispec;
   const std::vector<GroupPass> passes = group_passes(triangles, nb, group_size > 0 ? group_size : nb);
@@ -22,7 +24,7 @@ std::vector<double> mode_sums_in(const SlabField<double>& delta, const Binning& 
                                                    {{ShellWeight::Delta, ShellWeight::Delta, ShellWeight::Delta}},
                                                    &kernel)
                                  .front();
-  if (work) *work = {cache.build_seconds(), kernel.seconds, kernel.flops};
+  if (work) *work = {plan_seconds, cache.build_seconds(), kernel.seconds, kernel.flops};
   MPI_Allreduce(MPI_IN_PLACE, sums.data(), static_cast<int>(sums.size()), MPI_DOUBLE, MPI_SUM, comm);
   const double n3 = std::pow(static_cast<double>(layout.n), 3);
   for (double& s : sums) s /= n3;

@@ -50,7 +50,7 @@ void import_wisdom(const std::string& file, const Log& log) {
 template <class T>
 void export_wisdom(const std::string& file, const Log& log) {
   try {
-    create_cache_folder_for(file);
+    create_cache_folder_for(file, log);
     TemporaryOutput out(file);
     if (!Wisdom<T>::export_file(out.path().c_str())) throw Error(out.path(), "FFTW cannot write its wisdom");
     out.commit();

@@ -6,6 +6,7 @@
 
 #include "bispec/core/error.hpp"
 #include "bispec/core/format.hpp"
+#include "bispec/io/atomic_output.hpp"
 
 namespace bispec {
 
@@ -33,9 +34,7 @@ void IcsParams::validate() const {
   if (!mesh_out.empty()) outputs.push_back(mesh_out);
   for (const std::string& file : outputs) {
     if (!overwrite && std::filesystem::exists(file)) throw Error(file, "exists; use --overwrite to replace it");
-    const std::filesystem::path parent = std::filesystem::path(file).parent_path();
-    if (!parent.empty() && !std::filesystem::is_directory(parent))
-      throw Error(file, "its folder " + parent.string() + " does not exist");
+    check_output_folder(file);
   }
 }
 

@@ -111,7 +111,9 @@ void run_ics(const IcsParams& params, MPI_Comm comm) {
   int n_ranks = 1;
   MPI_Comm_size(comm, &n_ranks);
   const double t_start = MPI_Wtime();
-  set_threads(resolve_threads(params.threads, comm));
+  const int threads = resolve_threads(params.threads, comm);
+  set_threads(threads);
+  warn_if_oversubscribed(threads, log, comm);
   const double z = params.target_redshift();
   {
     std::ostringstream banner;

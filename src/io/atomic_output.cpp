@@ -18,11 +18,22 @@ void ensure_can_write(const std::string& path, bool overwrite) {
     throw Error(path, "output exists (pass --overwrite to replace it)");
 }
 
-void create_cache_folder_for(const std::string& file) {
+void check_output_folder(const std::string& path) {
+  std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  if (folder.empty()) folder = ".";
+  std::error_code ec;
+  if (!std::filesystem::is_directory(folder, ec))
+    throw Error(path, "cannot be written: folder '" + folder.string() + "' does not exist");
+  if (::access(folder.c_str(), W_OK) != 0)
+    throw Error(path, "cannot be written: folder '" + folder.string() + "' is not writable");
+}
+
+void create_cache_folder_for(const std::string& file, const Log& log) {
   const std::string dir = file.substr(0, file.find_last_of('/'));
   std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
+  const bool created = std::filesystem::create_directories(dir, ec);
   if (ec) throw Error(dir, "cannot create the cache folder: " + ec.message());
+  if (created) log.info("created the cache folder " + dir);
 }
 
 TemporaryOutput::TemporaryOutput(std::string final_path)

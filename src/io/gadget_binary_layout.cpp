@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "bispec/core/error.hpp"
+#include "bispec/io/file_status.hpp"
 #include "byte_order.hpp"
 
 namespace bispec {
@@ -37,7 +38,7 @@ class RecordFile {
  public:
   explicit RecordFile(const std::string& path) : path_(path) {
     struct stat status {};
-    if (::stat(path.c_str(), &status) != 0 || !S_ISREG(status.st_mode)) throw Error(path, "no such file");
+    if (::stat(path.c_str(), &status) != 0 || !S_ISREG(status.st_mode)) throw not_a_file(path);
     size_ = static_cast<std::uint64_t>(status.st_size);
     in_.open(path, std::ios::binary);
     if (!in_) throw Error(path, "cannot open for reading");
@@ -306,7 +307,7 @@ std::vector<std::string> resolve_gadget_binary_pieces(const std::string& path) {
   };
   std::string named = path;
   if (!exists(named)) {
-    if (!exists(path + ".0")) throw Error(path, "no such file (nor " + path + ".0)");
+    if (!exists(path + ".0")) throw not_a_file(path, "a snapshot file", " (nor " + path + ".0)");
     named = path + ".0";
   }
   const std::int32_t count = scan_gadget_binary_piece(named).header.num_files;

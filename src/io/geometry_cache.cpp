@@ -115,7 +115,7 @@ std::optional<TriangleGeometry> load_geometry(const std::string& file, const Bin
 void store_geometry(const std::string& file, const Binning& binning, const std::vector<Triangle>& triangles,
                     const TriangleGeometry& geometry, const Log& log) {
   try {
-    create_cache_folder_for(file);
+    create_cache_folder_for(file, log);
     TemporaryOutput out(file);
     {
       h5::Id f = h5::create_file(out.path());

@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "bispec/core/error.hpp"
+#include "bispec/io/file_status.hpp"
 
 namespace bispec::h5 {
 
@@ -130,7 +131,7 @@ bool file_exists(const std::string& path) {
 
 Id open_file(const std::string& path) {
   silence_error_printing();
-  if (!file_exists(path)) throw Error(path, "no such file");
+  if (!file_exists(path)) throw not_a_file(path);
   if (H5Fis_hdf5(path.c_str()) <= 0) throw Error(path, "not an HDF5 file");
   return checked(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, path,
                  "cannot open as HDF5 (truncated or damaged file?)");

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "bispec/core/error.hpp"
+#include "bispec/io/file_status.hpp"
 #include "bispec/io/hdf5_handle.hpp"
 
 namespace bispec {
@@ -119,7 +120,7 @@ std::vector<std::string> resolve_snapshot_pieces(const std::string& path) {
   h5::silence_error_printing();
   if (h5::file_exists(path)) return pieces_from_existing_file(path);
   if (const auto first = find_first_piece(path)) return pieces_from_existing_file(*first);
-  throw Error(path, "no such file (nor " + path + ".hdf5 or " + path + ".0.hdf5)");
+  throw not_a_file(path, "a snapshot file", " (nor " + path + ".hdf5 or " + path + ".0.hdf5)");
 }
 
 InputFormat detect_format(const std::string& path, const std::string& dataset) {
@@ -131,7 +132,7 @@ InputFormat detect_format(const std::string& path, const std::string& dataset) {
     } else if (h5::file_exists(path + ".0")) {
       file_path = path + ".0";  // the stem of a Gadget binary snapshot: pieces have no extension (docs/conventions.md: Command line)
     } else {
-      throw Error(path, "no such file");
+      throw not_a_file(path, "a snapshot or mesh file");
     }
   }
   if (H5Fis_hdf5(file_path.c_str()) > 0) {

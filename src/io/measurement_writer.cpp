@@ -96,8 +96,9 @@ struct FileCloser {
   void operator()(std::FILE* f) const { std::fclose(f); }
 };
 
-void write_text_contents(std::FILE* out, const Measurement& m) {
-  std::fprintf(out, "# bispec %s measurement of %s\n", m.version.c_str(), m.input.c_str());
+// The '#' lines both tables start with: what was measured, and how.
+void write_text_header(std::FILE* out, const Measurement& m, const char* table) {
+  std::fprintf(out, "# bispec %s measurement of %s: %s\n", m.version.c_str(), m.input.c_str(), table);
   std::fprintf(out, "# box_size = %.17g\n# ngrid = %d\n# n_particles = %" PRIu64 "\n", m.box_size, m.ngrid,
                static_cast<std::uint64_t>(m.n_particles));
   std::fprintf(out, "# mas = %s\n# interlacing = %d\n", m.mas.c_str(), m.interlacing ? 1 : 0);
@@ -110,10 +111,13 @@ void write_text_contents(std::FILE* out, const Measurement& m) {
   if (m.seed) std::fprintf(out, "# seed = %lld\n", *m.seed);
   for (const auto& [name, value] : m.options)
     std::fprintf(out, "# option %s = %s\n", name.c_str(), value.c_str());
+}
 
+void write_bispectrum_text(std::FILE* out, const Measurement& m) {
+  write_text_header(out, m, "bispectrum, one row per triangle bin");
   const BispectrumTable& b = m.bispectrum;
   std::fprintf(out,
-               "# bispectrum\n# columns: i1 i2 i3 k1 k2 k3 k1_eff k2_eff k3_eff cos12_eff ntri B B_shot Q "
+               "# columns: i1 i2 i3 k1 k2 k3 k1_eff k2_eff k3_eff cos12_eff ntri B B_shot Q "
                "P1 P2 P3 var_gauss\n");
   for (std::size_t r = 0; r < b.size(); ++r) {
     std::fprintf(out, "%d %d %d", b.i1[r], b.i2[r], b.i3[r]);
@@ -124,12 +128,26 @@ void write_text_contents(std::FILE* out, const Measurement& m) {
       std::fprintf(out, " %.10e", v);
     std::fprintf(out, "\n");
   }
+}
 
+void write_power_text(std::FILE* out, const Measurement& m) {
+  write_text_header(out, m, "power spectrum, one row per shell");
   const PowerSpectrumTable& p = m.power;
-  std::fprintf(out, "\n# power spectrum\n# columns: k_lo k_hi k_center k_eff P n_modes\n");
+  std::fprintf(out, "# columns: k_lo k_hi k_center k_eff P n_modes\n");
   for (std::size_t r = 0; r < p.size(); ++r)
     std::fprintf(out, "%.10e %.10e %.10e %.10e %.10e %" PRId64 "\n", p.k_lo[r], p.k_hi[r], p.k_center[r],
                  p.k_eff[r], p.P[r], static_cast<std::int64_t>(p.n_modes[r]));
+}
+
+// One text table under its temporary name; the caller commits.
+void write_text_table(TemporaryOutput& output, const Measurement& m,
+                      void (*contents)(std::FILE*, const Measurement&)) {
+  const std::string& path = output.final_path();
+  std::unique_ptr<std::FILE, FileCloser> out(std::fopen(output.path().c_str(), "w"));
+  if (!out) throw Error(path, "cannot create file");
+  contents(out.get(), m);
+  const bool failed = std::ferror(out.get()) != 0;
+  if (std::fclose(out.release()) != 0 || failed) throw Error(path, "cannot write file (disk full?)");
 }
 
 }  // namespace
@@ -144,16 +162,23 @@ void write_measurement_hdf5(const Measurement& m, const std::string& path, bool 
   output.commit();
 }
 
+std::string power_table_path(const std::string& text_path) {
+  const std::string txt = ".txt";
+  const bool has_txt =
+      text_path.size() > txt.size() && text_path.compare(text_path.size() - txt.size(), txt.size(), txt) == 0;
+  return (has_txt ? text_path.substr(0, text_path.size() - txt.size()) : text_path) + ".power.txt";
+}
+
 void write_measurement_text(const Measurement& m, const std::string& path, bool overwrite) {
   check_tables(m, path);
+  const std::string power_path = power_table_path(path);
   ensure_can_write(path, overwrite);
-  TemporaryOutput output(path);
-  std::unique_ptr<std::FILE, FileCloser> out(std::fopen(output.path().c_str(), "w"));
-  if (!out) throw Error(path, "cannot create file");
-  write_text_contents(out.get(), m);
-  const bool failed = std::ferror(out.get()) != 0;
-  if (std::fclose(out.release()) != 0 || failed) throw Error(path, "cannot write file (disk full?)");
-  output.commit();
+  ensure_can_write(power_path, overwrite);
+  TemporaryOutput triangles(path), power(power_path);
+  write_text_table(triangles, m, write_bispectrum_text);
+  write_text_table(power, m, write_power_text);
+  power.commit();
+  triangles.commit();
 }
 
 Measurement read_measurement_hdf5(const std::string& path) {

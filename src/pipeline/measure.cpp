@@ -96,6 +96,7 @@ double start_run(const Log& log, const MeasureParams& params, MPI_Comm comm) {
   const int threads = resolve_threads(params.threads, comm);
   set_threads(threads);
   log_banner(log, params, threads, comm);
+  warn_if_oversubscribed(threads, log, comm);
   return t_start;
 }
 
@@ -269,8 +270,8 @@ Measurement estimate(Source source, Measurement m, const MeasureParams& params, 
       bispectrum_mode_sums(delta, binning, shells, triangles, params.precision, comm, groups.bispectrum, &work);
   {
     // The slowest rank's split, and the kernel's rate per rank (the stage against its FFTs).
-    double slowest[2] = {work.shell_seconds, work.kernel_seconds};
-    MPI_Allreduce(MPI_IN_PLACE, slowest, 2, MPI_DOUBLE, MPI_MAX, comm);
+    double slowest[3] = {work.plan_seconds, work.shell_seconds, work.kernel_seconds};
+    MPI_Allreduce(MPI_IN_PLACE, slowest, 3, MPI_DOUBLE, MPI_MAX, comm);
     double flops = work.kernel_flops;
     MPI_Allreduce(MPI_IN_PLACE, &flops, 1, MPI_DOUBLE, MPI_SUM, comm);
     int ranks = 1;
@@ -278,8 +279,10 @@ Measurement estimate(Source source, Measurement m, const MeasureParams& params, 
     std::ostringstream detail;
     detail << (groups.bispectrum > 0 ? "in shell groups of " + std::to_string(groups.bispectrum)
                                      : std::to_string(binning.n_bispec) + " shell FFTs")
-           << "; shell fields " << short_number(slowest[0], 3) << " s, kernel " << short_number(slowest[1], 3) << " s";
-    if (slowest[1] > 0) detail << " (" << short_number(flops / ranks / slowest[1] / 1e9, 3) << " GFLOP/s per rank)";
+           << "; FFTW planning " << short_number(slowest[0], 3) << " s, shell fields "
+           << short_number(slowest[1], 3) << " s, kernel " << short_number(slowest[2], 3) << " s";
+    if (slowest[2] > 0)
+      detail << " (" << short_number(flops / ranks / slowest[2] / 1e9, 3) << " GFLOP/s per rank)";
     bispectrum_timer.done(detail.str());
   }
 
@@ -301,6 +304,7 @@ Measurement estimate(Source source, Measurement m, const MeasureParams& params, 
     // Refuse before writing anything, so that a refused text file cannot leave a new HDF5 file behind.
     if (!params.output.empty()) ensure_can_write(params.output, params.overwrite);
     if (!params.text.empty()) ensure_can_write(params.text, params.overwrite);
+    if (!params.text.empty()) ensure_can_write(power_table_path(params.text), params.overwrite);
     if (!params.output.empty()) write_measurement_hdf5(m, params.output, params.overwrite);
     if (!params.text.empty()) write_measurement_text(m, params.text, params.overwrite);
   });

@@ -39,7 +39,15 @@ Binning make_binning(int ngrid, double box, double dk, double kmin, double kmax,
   b.dk_f = snap(dk);
   b.kmin_f = kmin > 0 ? snap(kmin / b.kf()) : snap(dk / 2.0);
   const double nyquist_f = ngrid / 2.0;
-  if (b.kmin_f >= nyquist_f) throw Error("--kmin", "kmin is above the Nyquist frequency");
+  // The Nyquist frequency in the messages, so that a refused value can be corrected at once.
+  const auto above_nyquist = [&](const char* name, double asked, const char* relation) {
+    std::ostringstream msg;
+    msg << name << " = " << asked << " h/Mpc is " << relation
+        << " the Nyquist frequency k_Ny = pi N / L = " << nyquist_f * b.kf() << " h/Mpc (N = " << ngrid
+        << ", L = " << box << " Mpc/h)";
+    return Error(std::string("--") + name, msg.str());
+  };
+  if (b.kmin_f >= nyquist_f) throw above_nyquist("kmin", b.kmin_f * b.kf(), "at or above");
   // P(k) bins run up to the bin that holds k_Ny.
   b.n_power = static_cast<int>(std::ceil((nyquist_f - b.kmin_f) / b.dk_f - 1e-12));
   if (b.n_power < 1) b.n_power = 1;
@@ -54,7 +62,7 @@ Binning make_binning(int ngrid, double box, double dk, double kmin, double kmax,
           << " h/Mpc, where FFT triangle sums include aliased triangles (use --allow-aliasing)";
       throw Error("--kmax", msg.str());
     }
-    if (kmax_f > nyquist_f + 1e-9) throw Error("--kmax", "kmax is above the Nyquist frequency");
+    if (kmax_f > nyquist_f + 1e-9) throw above_nyquist("kmax", kmax, "above");
   }
   b.n_bispec = static_cast<int>(std::floor((kmax_f - b.kmin_f) / b.dk_f + 1e-9));
   if (b.n_bispec > b.n_power) b.n_bispec = b.n_power;

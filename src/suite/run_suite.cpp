@@ -236,7 +236,9 @@ void run_suite(const SuiteParams& params, MPI_Comm comm) {
     return;
   }
   const double t_start = MPI_Wtime();
-  set_threads(resolve_threads(params.threads, comm));
+  const int threads = resolve_threads(params.threads, comm);
+  set_threads(threads);
+  warn_if_oversubscribed(threads, log, comm);
   collective_try(comm, [&] {
     if (rank != 0) return;
     const std::string ini = params.output_dir + "/suite.ini";

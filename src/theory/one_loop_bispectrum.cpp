@@ -72,7 +72,8 @@ OneLoopBispectrumModel::OneLoopBispectrumModel(const LinearPower& power, double 
       resolution_(resolution),
       power_model_(power, z, fnl, PrimordialTemplate::local, k_max, resolution),
       tree_model_(power, z, fnl, PrimordialTemplate::local) {
-  if (!(k_ir > 0) || !std::isfinite(k_ir)) throw Error("--kir", "must be > 0");
+  // k_ir cuts B112^II, which is ∝ fNL²: at fNL = 0 none is needed (0 means none).
+  if (!std::isfinite(k_ir) || k_ir < 0 || (fnl != 0 && !(k_ir > 0))) throw Error("--kir", "must be > 0");
   // The range of the one-loop power spectrum (theory_params.cpp); beyond it one-loop PT means nothing.
   if (!(k_max > 0 && k_max <= 10)) {
     std::ostringstream what;

@@ -422,8 +422,11 @@ void run_bispectrum(const TheoryParams& params, MPI_Comm comm) {
     } else if (file.box_size) {
       k_ir = 2 * 3.141592653589793 / *file.box_size;  // k_f of the measured box (docs/conventions.md: Units and Fourier convention)
       k_ir_source = "k_f = 2 pi / box_size of --from";
+    } else if (fnl == 0) {
+      k_ir = 0;  // every non-Gaussian term vanishes: no cutoff needed (docs/conventions.md: Theory)
+      k_ir_source = "none needed at fNL = 0 (B112II vanishes)";
     } else {
-      throw Error("--kir", params.from.empty() ? "is required with --one-loop --triangles"
+      throw Error("--kir", params.from.empty() ? "is required with --one-loop --triangles when fNL is not 0"
                                                : params.from + " has no box_size attribute: give --kir");
     }
   });

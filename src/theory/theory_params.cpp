@@ -49,7 +49,12 @@ void TheoryParams::validate() const {
     if (primordial != PrimordialTemplate::local)
       throw Error("--one-loop",
                   "the one-loop bispectrum needs --template local (its trispectrum, paper eq. Tlc)");
-    if (!kir && from.empty()) throw Error("--kir", "is required with --one-loop --triangles");
+    // B112^II, the only term that needs the cutoff, is ∝ fNL² (docs/conventions.md: Theory); --from
+    // takes fNL from the file and a default cutoff from its box.
+    if (!kir && from.empty() && fnl.value_or(0.0) != 0)
+      throw Error(
+          "--kir",
+          "is required with --one-loop --triangles when --fnl is not 0 (the infrared cutoff of B112II)");
   }
   if (fnl && !std::isfinite(*fnl)) throw Error("--fnl", "must be finite");
   if (loop_resolution < 1 || loop_resolution > 64) throw Error("--loop-resolution", "must be in [1, 64]");
@@ -79,13 +84,10 @@ void TheoryParams::validate() const {
   }
   if (action != TheoryAction::summary) {
     if (output.empty()) throw Error("--output", "is required");
-    const std::filesystem::path path(output);
     for (const std::string& input : {from, triangles, transfer, power_table})
       if (!input.empty() && same_file(output, input))
         throw Error(output, "is also an input of this run; choose another --output");
-    const auto folder = path.parent_path();
-    if (!folder.empty() && !std::filesystem::is_directory(folder))
-      throw Error(output, "the output folder " + folder.string() + " does not exist");
+    check_output_folder(output);
     ensure_can_write(output, overwrite);
   }
 }

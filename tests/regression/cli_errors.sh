@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# End-to-end error behaviour of `bispec measure` (docs/conventions.md: Command line), as a plain process and at 1 and 2 ranks:
+# End-to-end error behaviour of `bispec measure` and of the other subcommands' output rules
+# (docs/conventions.md: Command line), as a plain process and at 1 and 2 ranks:
 # every bad invocation must exit non-zero within 20 s, print exactly one line on stderr that starts
 # with "bispec:" and names the offending file or option, and leave the directory as it was (no
 # output file, no temporary file, an existing output byte for byte unchanged).
@@ -13,6 +14,9 @@ source "$here/../support/regression_harness.bash" "$@"
 printf '[measure]\nngrid = 16\nngird = 16\n' > bad_key.ini
 printf 'previous result, must survive\n' > existing.h5
 printf 'previous table, must survive\n' > existing.txt
+printf 'previous power table, must survive\n' > fresh.power.txt
+mkdir snapdir
+"$bispec" example --particles 16 --box 200 --output snap --quiet
 
 for launch in plain 1 2; do
   check "$launch" "unknown option" "--bogus" \
@@ -29,6 +33,30 @@ for launch in plain 1 2; do
     --input no_such_snapshot.hdf5 --ngrid 16 --output existing.h5
   check "$launch" "existing text output without --overwrite" "existing.txt" \
     --input no_such_snapshot.hdf5 --ngrid 16 --output bk.h5 --text existing.txt
+  # An existing directory is named as one, whichever reader is asked for.
+  for format in auto gadget-hdf5 gadget mesh-hdf5; do
+    check "$launch" "input is a directory (--format $format)" "snapdir: is a directory, not a" \
+      --input snapdir --format "$format" --ngrid 16 --output bk.h5
+  done
+  check "$launch" "existing power table of --text" "fresh.power.txt" \
+    --input snap.hdf5 --ngrid 16 --output bk.h5 --text fresh.txt
+  check "$launch" "--text whose power table is the --output" "--text" \
+    --input snap.hdf5 --ngrid 16 --output bk.power.txt --text bk.txt
+  # kmax above k_Ny = pi 16 / 200 = 0.2513 h/Mpc even with --allow-aliasing: the message gives both.
+  check "$launch" "kmax above Nyquist" "kmax = 0.5 h/Mpc is above the Nyquist frequency k_Ny = pi N / L = 0.251327 h/Mpc" \
+    --input snap.hdf5 --ngrid 16 --kmax 0.5 --allow-aliasing --output bk.h5
+  # A missing output folder: the file asked for and its folder, never a temporary name.
+  check "$launch" "output folder missing" "nodir/bk.h5: cannot be written: folder 'nodir' does not exist" \
+    --input snap.hdf5 --ngrid 16 --output nodir/bk.h5
+  check_command "$launch" "example: output folder missing" \
+    "nodir/x.hdf5: cannot be written: folder 'nodir' does not exist" example --output nodir/x
+  check_command "$launch" "ics: output folder missing" \
+    "nodir/x.hdf5: cannot be written: folder 'nodir' does not exist" ics --particles 8 --seed 1 --output nodir/x
+  check_command "$launch" "theory: output folder missing" \
+    "nodir/p.txt: cannot be written: folder 'nodir' does not exist" \
+    theory power --z 0 --kmin 0.01 --kmax 1 --nk 4 --output nodir/p.txt
+  check_command "$launch" "combine: member is a directory" "snapdir: is a directory, not a measurement file" \
+    combine --output z0.h5 snapdir
 done
 
 finish cli_errors

@@ -130,6 +130,22 @@ for launch in plain 2; do
   fi
   cp bl.txt "bl_$launch.txt"
 
+  # at fNL = 0 the one-loop bispectrum of a triangle table needs no --kir: the fNL terms are 0
+  if [ "$launch" = plain ]; then
+    if run "$launch" theory bispectrum --triangles tri.txt --z 0 --one-loop --output bl0.txt; then
+      if ! grep -v '^#' bl0.txt | awk 'NF { if ($13 != 0 || $15 != 0 || $17 != 0 || !($9 > 0)) bad = 1; n++ }
+             END { exit bad || n != 4 }'; then
+        fail "[$launch] bispectrum --one-loop at fNL = 0: B112II, B122II, B113II not 0 (or B222 not > 0)"
+      elif ! grep -q '^# kir_source: none needed at fNL = 0' bl0.txt; then
+        fail "[$launch] bispectrum --one-loop at fNL = 0: the missing cutoff is not recorded"
+      else
+        pass "[$launch] bispectrum --one-loop at fNL = 0 without --kir"
+      fi
+    else
+      fail "[$launch] bispectrum --one-loop at fNL = 0 without --kir: exit status $?"; cat "$work/logs/stderr"
+    fi
+  fi
+
   # one-loop bispectrum at the effective triangles of a measurement: --kir defaults to 2 pi / box (200)
   rm -f bfl.h5
   if run "$launch" theory bispectrum --from meas.h5 --one-loop --output bfl.txt --overwrite; then
@@ -288,7 +304,7 @@ else
 fi
 
 for launch in plain 2; do
-  check_command "$launch" "one-loop bispectrum without --kir" "--kir" theory bispectrum --triangles tri.txt --z 0 --one-loop --output new.txt
+  check_command "$launch" "one-loop bispectrum at fNL != 0 without --kir" "--kir" theory bispectrum --triangles tri.txt --z 0 --fnl 100 --one-loop --output new.txt
   check_command "$launch" "--kir without --one-loop" "--kir" theory bispectrum --triangles tri.txt --z 0 --kir 0.004 --output new.txt
   check_command "$launch" "one loop with a non-local template" "--one-loop" theory bispectrum --triangles tri.txt --z 0 --one-loop --kir 0.004 --template equilateral --output new.txt
   check_command "$launch" "one loop beyond its k range" "outside" theory bispectrum --triangles big.txt --z 0 --one-loop --kir 0.004 --output new.txt

@@ -2,6 +2,8 @@
 // Threads per rank (docs/conventions.md: Performance options --threads) for OpenMP loops and FFTW's planner.
 #include <mpi.h>
 
+#include "bispec/core/log.hpp"
+
 namespace bispec {
 
 // `requested` > 0 is taken as given. 0 means: $OMP_NUM_THREADS if set, else the cores this rank may
@@ -12,5 +14,22 @@ int resolve_threads(int requested, MPI_Comm comm);
 
 // Sets the thread count of OpenMP regions and of FFTW plans made from now on.
 void set_threads(int threads);
+
+// The threads of the ranks sharing one node against the cores those ranks may run on (the union of
+// their CPU affinity masks; the node's processor count if a mask cannot be read).
+struct NodeLoad {
+  int threads = 0;  // summed over the node's ranks
+  int ranks = 0;
+  int cores = 0;
+  bool oversubscribed() const { return threads > cores; }
+};
+
+// Collective over `comm`: the load of the node where threads exceed cores most (the same answer on
+// every rank). `threads` is this rank's count.
+NodeLoad busiest_node(int threads, MPI_Comm comm);
+
+// Collective: when threads × ranks on some node exceed its cores (docs/conventions.md: Performance
+// options), logs one warning on rank 0 saying so: threads then share cores and run slower.
+void warn_if_oversubscribed(int threads, const Log& log, MPI_Comm comm);
 
 }  // namespace bispec

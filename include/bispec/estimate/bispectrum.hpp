@@ -15,10 +15,11 @@
 
 namespace bispec {
 
-// Where this rank's bispectrum stage went (the stage split): building the shell fields (allocating
-// them, scattering the modes, their inverse FFTs) and the triangle-sum kernel.
+// Where this rank's bispectrum stage went (the stage split): planning the shell FFTs (FFTW's
+// measurements on a cold run, reading its wisdom on a warm one), building the shell fields
+// (allocating them, scattering the modes, their inverse FFTs) and the triangle-sum kernel.
 struct BispectrumWork {
-  double shell_seconds = 0, kernel_seconds = 0, kernel_flops = 0;
+  double plan_seconds = 0, shell_seconds = 0, kernel_seconds = 0, kernel_flops = 0;
 };
 
 // Σ_{q1∈i,q2∈j,q3∈l, q1+q2+q3=0} δ_q1 δ_q2 δ_q3 for every triangle (no normalisation by N_tri or

@@ -10,13 +10,17 @@ namespace bispec {
 // PATH.tmp.<pid> and renames it; nothing is left behind on failure.
 void write_measurement_hdf5(const Measurement& m, const std::string& path, bool overwrite);
 
-// Root only, same file rules. One file, two tables: '#' lines with the attributes (and options),
-// the bispectrum table under
+// The power-spectrum table that goes with the triangle table `text_path`: "OUT.txt" -> "OUT.power.txt",
+// any other name gets ".power.txt" appended (docs/conventions.md: Output file).
+std::string power_table_path(const std::string& text_path);
+
+// Root only, same file rules for both files (neither is written if either exists without
+// `overwrite`). One table per file, so that numpy.loadtxt and pandas.read_csv read each as it is:
+// `path` holds the triangle rows under
 //   # columns: i1 i2 i3 k1 k2 k3 k1_eff k2_eff k3_eff cos12_eff ntri B B_shot Q P1 P2 P3 var_gauss
-// then a blank line and the power spectrum table under
+// and power_table_path(path) the power-spectrum rows under
 //   # columns: k_lo k_hi k_center k_eff P n_modes
-// Two tables in one file keep a measurement in one place; a reader splits at the second
-// '# columns:' line (numpy.loadtxt with max_rows, or awk on the blank line).
+// each after '#' lines with the attributes and options.
 void write_measurement_text(const Measurement& m, const std::string& path, bool overwrite);
 
 // Reads a file written by write_measurement_hdf5. Throws Error naming the file for anything missing.

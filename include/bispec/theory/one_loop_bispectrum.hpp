@@ -55,7 +55,8 @@ void reduce_one_loop(OneLoopBispectrumResult& r);
 class OneLoopBispectrumModel {
  public:
   // Local template only (T0, paper eq. Tlc). `k_max`: the largest side that will be evaluated;
-  // `k_ir` > 0 the infrared cutoff of B112^II; `resolution` >= 1 multiplies every panel count.
+  // `k_ir` > 0 the infrared cutoff of B112^II (0, none, is allowed only at fnl = 0, where it vanishes);
+  // `resolution` >= 1 multiplies every panel count.
   OneLoopBispectrumModel(const LinearPower& power, double z, double fnl, double k_max, double k_ir,
                          int resolution = 1);
 
