@@ -23,11 +23,11 @@ if [ -z "$python" ]; then
   exit 0
 fi
 
-# A member: the demo snapshot of SNAPSHOT_SEED measured on a 16^3 mesh, labelled FNL and SEED.
+# A member: the demo snapshot of SNAPSHOT_SEED measured on a 32^3 mesh, labelled FNL and SEED.
 member() {
   local name=$1 snapshot_seed=$2 fnl=$3 seed=$4
   "$bispec" example --particles 16 --box 200 --seed "$snapshot_seed" --output "snap$snapshot_seed" --quiet &&
-    "$bispec" measure --input "snap$snapshot_seed.hdf5" --ngrid 16 --fnl "$fnl" --seed "$seed" \
+    "$bispec" measure --input "snap$snapshot_seed.hdf5" --ngrid 32 --fnl "$fnl" --seed "$seed" \
       --output "$name.h5" --text "$name.txt" --quiet
 }
 if ! member g1 1 0 1 || ! member p1 101 100 1 || ! member g2 2 0 2 || ! member p2 102 100 2; then

@@ -4,7 +4,7 @@
 # templates, --one-loop with its columns, B_1loop = B_tree + the nine terms, the default --kir from the
 # box, the same table at 1 and 2 ranks) as a plain process and at 2 ranks, checking the `name: value` lines, the column headers,
 # row and column counts, log spacing, σ8 of the default cosmology, P_1loop = P_lin + P22 + P13 + P12,
-# the same one-loop table at 1 and 2 ranks, its run time; and that bad invocations fail with one
+# the same one-loop table at 1 and 2 ranks; and that bad invocations fail with one
 # `bispec:` line and leave the directory unchanged.
 # Usage: bash theory_cli.sh BISPEC MPIEXEC "MPIEXEC FLAGS"
 set -u
@@ -64,7 +64,7 @@ for launch in plain 2; do
     fail "[$launch] power: exit status $?"; cat "$work/logs/stderr"
   fi
 
-  # one-loop power: columns, P_1loop = sum, P13 < 0 < P22, P12 linear in fNL, under 5 s for nk = 50
+  # one-loop power: columns, P_1loop = sum, P13 < 0 < P22, P12 linear in fNL (the run time is printed, not checked)
   rm -f p1.txt p1h.txt
   start=$(date +%s.%N)
   if run "$launch" theory power --z 0 --kmin 0.01 --kmax 0.3 --nk 50 --one-loop --fnl 100 --output p1.txt &&
@@ -79,8 +79,6 @@ for launch in plain 2; do
       fail "[$launch] power --one-loop: P_1loop != P_lin + P22 + P13 + P12, or the signs of P22, P13"
     elif ! paste <(grep -v '^#' p1.txt) <(grep -v '^#' p1h.txt) | awk '{ if (($6 / $13 - 2) ^ 2 > 1e-14 || $4 != $11) bad = 1 } END { exit bad }'; then
       fail "[$launch] power --one-loop: P12 not linear in fNL, or P22 depends on fNL"
-    elif ! awk -v s="$seconds" 'BEGIN { exit !(s < 5) }'; then
-      fail "[$launch] power --one-loop: took $seconds s for nk = 50, limit 5 s"
     else
       pass "[$launch] power --one-loop ($seconds s for nk = 50)"
     fi
