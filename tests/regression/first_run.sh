@@ -15,11 +15,14 @@ log="$work/logs/stdout"
 # count PATTERN: lines of the last run's log matching the extended regular expression.
 count() { grep -cE -- "$1" "$log"; }
 
-# Cold, plain process, 64 threads (no machine this runs on has 64 cores per rank here).
+# More threads than the machine has cores (64, as a user tried on 2 cores, or more on a larger one).
+many=$(nproc --all)
+many=$((many < 64 ? 64 : many + 1))
+# Cold, plain process, $many threads.
 cache="$work/new/deeper/cache"
-if run plain measure --input snap.hdf5 --ngrid 16 --threads 64 --cache-dir "$cache" --output a.h5; then
-  n=$(count '^warning: 64 threads in 1 rank\(s\) on a node whose ranks may use [0-9]+ core\(s\)')
-  [ "$n" -eq 1 ] && pass "[plain] --threads 64: one warning" || fail "[plain] --threads 64: $n warnings"
+if run plain measure --input snap.hdf5 --ngrid 16 --threads "$many" --cache-dir "$cache" --output a.h5; then
+  n=$(count "^warning: $many threads in 1 rank\\(s\\) on a node whose ranks may use [0-9]+ core\\(s\\)")
+  [ "$n" -eq 1 ] && pass "[plain] --threads $many: one warning" || fail "[plain] --threads $many: $n warnings"
   n=$(count "^created the cache folder $cache\$")
   [ "$n" -eq 1 ] && pass "[plain] missing --cache-dir created and logged" ||
     fail "[plain] 'created the cache folder' logged $n times"
@@ -42,10 +45,10 @@ else
 fi
 
 # Two ranks: one warning in all, from rank 0, counting both ranks' threads.
-if run 2 measure --input snap.hdf5 --ngrid 16 --threads 64 --cache-dir "$cache" --output c.h5; then
-  n=$(count '^warning: 128 threads in 2 rank\(s\) on a node')
-  [ "$n" -eq 1 ] && [ "$(count '^warning:')" -eq 1 ] && pass "[2] --threads 64: one warning for the node" ||
-    fail "[2] --threads 64: $(count '^warning:') warnings: $(grep '^warning:' "$log")"
+if run 2 measure --input snap.hdf5 --ngrid 16 --threads "$many" --cache-dir "$cache" --output c.h5; then
+  n=$(count "^warning: $((2 * many)) threads in 2 rank\\(s\\) on a node")
+  [ "$n" -eq 1 ] && [ "$(count '^warning:')" -eq 1 ] && pass "[2] --threads $many: one warning for the node" ||
+    fail "[2] --threads $many: $(count '^warning:') warnings: $(grep '^warning:' "$log")"
 else
   fail "[2] run failed: $(cat "$work/logs/stderr")"
 fi
