@@ -11,6 +11,28 @@ bool any_rank_failed(MPI_Comm comm, bool local_ok) {
   return all_ok == 0;
 }
 
+void broadcast_from_root(bool& value, MPI_Comm comm) {
+  int flag = value ? 1 : 0;
+  MPI_Bcast(&flag, 1, MPI_INT, 0, comm);
+  value = flag != 0;
+}
+
+void broadcast_from_root(int& value, MPI_Comm comm) { MPI_Bcast(&value, 1, MPI_INT, 0, comm); }
+
+void broadcast_from_root(std::string& value, MPI_Comm comm) {
+  unsigned long long length = value.size();
+  MPI_Bcast(&length, 1, MPI_UNSIGNED_LONG_LONG, 0, comm);
+  value.resize(static_cast<std::size_t>(length));
+  MPI_Bcast(value.data(), static_cast<int>(length), MPI_CHAR, 0, comm);
+}
+
+void broadcast_from_root(std::vector<double>& values, MPI_Comm comm) {
+  unsigned long long length = values.size();
+  MPI_Bcast(&length, 1, MPI_UNSIGNED_LONG_LONG, 0, comm);
+  values.resize(static_cast<std::size_t>(length));
+  MPI_Bcast(values.data(), static_cast<int>(length), MPI_DOUBLE, 0, comm);
+}
+
 void collective_try(MPI_Comm comm, const std::function<void()>& work) {
   int rank = 0, size = 1;
   MPI_Comm_rank(comm, &rank);

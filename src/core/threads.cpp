@@ -9,6 +9,8 @@
 #include <cstdlib>
 #include <string>
 
+#include "bispec/core/collective.hpp"
+
 namespace bispec {
 
 int resolve_threads(int requested, MPI_Comm comm) {
@@ -18,13 +20,22 @@ int resolve_threads(int requested, MPI_Comm comm) {
   MPI_Comm_size(node, &ranks_on_node);
   MPI_Comm_free(&node);
   if (requested > 0) return requested;
-  if (const char* env = std::getenv("OMP_NUM_THREADS"); env && std::atoi(env) > 0) return std::atoi(env);
+  // Rank 0's environment holds for every rank (a launcher may export it to some ranks only), so
+  // that the banner's "threads each" is true.
+  const int from_env = root_decides<int>(comm, [] {
+    const char* env = std::getenv("OMP_NUM_THREADS");
+    return env ? std::max(0, std::atoi(env)) : 0;
+  });
+  if (from_env > 0) return from_env;
   cpu_set_t mask;
   CPU_ZERO(&mask);
   const int allowed = sched_getaffinity(0, sizeof mask, &mask) == 0 ? CPU_COUNT(&mask) : 1;
   const long online = sysconf(_SC_NPROCESSORS_ONLN);
   const int fair_share = static_cast<int>(std::max(1L, online / std::max(1, ranks_on_node)));
-  return std::max(1, std::min(allowed, fair_share));
+  // The smallest rank's count for all, the same on every rank, and never more than a rank's cores.
+  int threads = std::max(1, std::min(allowed, fair_share));
+  MPI_Allreduce(MPI_IN_PLACE, &threads, 1, MPI_INT, MPI_MIN, comm);
+  return threads;
 }
 
 NodeLoad busiest_node(int threads, MPI_Comm comm) {

@@ -20,7 +20,6 @@
 #include "bispec/io/measurement_writer.hpp"
 #include "bispec/io/mesh_hdf5.hpp"
 #include "bispec/io/particle_reader.hpp"
-#include "bispec/io/hdf5_handle.hpp"
 #include "bispec/pipeline/density_field.hpp"
 #include "bispec/pipeline/memory_estimate.hpp"
 #include "bispec/shells/shell_modes.hpp"
@@ -49,10 +48,11 @@ ShotNoise choose_shot_noise(ShotNoiseMode mode, bool particles, bool lattice, do
   return shot;
 }
 
+// Rank 0 looks at the file; a rank that saw another format would read it with another reader.
 InputFormat resolve_format(const MeasureParams& params, MPI_Comm comm) {
-  InputFormat format = params.format;
-  if (format == InputFormat::Auto) collective_try(comm, [&] { format = detect_format(params.input); });
-  return format;
+  if (params.format != InputFormat::Auto) return params.format;
+  return static_cast<InputFormat>(
+      root_decides<int>(comm, [&] { return static_cast<int>(detect_format(params.input)); }));
 }
 
 }  // namespace
@@ -201,9 +201,15 @@ Measurement estimate(Source source, Measurement m, const MeasureParams& params, 
   }
 
   const std::vector<Triangle> triangles = make_triangles(binning, params.open_triangles);
-  const std::string cache_dir = resolve_cache_dir(params.cache_dir);
+  // Rank 0's cache folder (from the option or its environment) and rank 0's look into it hold for
+  // every rank: whether the counts are cached changes the shell-group plan, and ranks with different
+  // plans meet in mismatched all-to-alls (node-local caches, array jobs racing on a shared one).
+  const std::string cache_dir = root_decides<std::string>(comm, [&] { return resolve_cache_dir(params.cache_dir); });
   set_fft_wisdom_dir(cache_dir, params.quiet);  // measured FFTW plans kept beside the triangle counts
   const std::string cache_file = cache_dir.empty() ? "" : geometry_cache_file(cache_dir, binning, triangles);
+  // Read before the plan, so that a damaged cache file (recomputed) is planned for as no cache.
+  std::optional<TriangleGeometry> cached;
+  if (!cache_file.empty()) cached = load_geometry(cache_file, binning, triangles, log, comm);
   ShellGroupPlan groups;
   {
     // Predicted peak per rank (the largest slab and share), before the large allocations.
@@ -214,11 +220,10 @@ Measurement estimate(Source source, Measurement m, const MeasureParams& params, 
     SlabLayout widest = layout;
     widest.local_n0 = static_cast<std::ptrdiff_t>(largest_slab);
     widest.alloc_complex = widest.local_n0 * widest.n * widest.nz_complex();
-    const bool cached = !cache_file.empty() && h5::file_exists(cache_file);
     const MemoryEstimate memory =
         estimate_memory(widest, binning.n_bispec, static_cast<std::size_t>(most_particles),
                         !is_mesh && !particles.particles.mass.empty(), params.interlace && !is_mesh,
-                        params.precision, cached);
+                        params.precision, cached.has_value());
     log.info("memory estimate per rank: " + format_memory(memory.peak()) + " (assignment " +
              format_memory(memory.assignment) + ", triangle counts " +
              (cached ? std::string("cached") : format_memory(memory.triangle_counts)) + ", bispectrum " +
@@ -253,8 +258,6 @@ Measurement estimate(Source source, Measurement m, const MeasureParams& params, 
   const ShellModes shells = collect_shell_modes(layout, binning);
 
   StageTimer geometry_timer(log, comm, "triangle counts");
-  std::optional<TriangleGeometry> cached;
-  if (!cache_file.empty()) cached = load_geometry(cache_file, binning, triangles, log, comm);
   const TriangleGeometry geometry =
       cached ? *cached : compute_triangle_geometry(layout, binning, shells, triangles, comm, groups.counts);
   if (!cached && !cache_file.empty() && rank == 0) store_geometry(cache_file, binning, triangles, geometry, log);
