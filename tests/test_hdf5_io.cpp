@@ -144,6 +144,37 @@ TEST_F(Hdf5IoTest, SinglePieceDoubleRoundTripKeepsPositionsAndHeader) {
   EXPECT_EQ(ids.back(), 50u);
 }
 
+// Gadget-4 stops unless NumPart_ThisFile, NumPart_Total, NumPart_Total_HighWord and MassTable have
+// exactly its build's NTYPES entries; the writer writes spec.ntypes of each (6 by default, Gadget-4's
+// default), and the reader takes any count.
+TEST_F(Hdf5IoTest, PerTypeArraysHaveTheRequestedLengthAndReadBack) {
+  const auto pos = random_positions(20, 50.0, 3);
+  for (const int ntypes : {2, 6}) {
+    auto spec = spec_for(50.0, 2);
+    if (ntypes != 6) spec.ntypes = ntypes;
+    const std::string stem = path("types" + std::to_string(ntypes));
+    const auto files = write_gadget_hdf5(stem, spec, pos);
+    for (const std::string& file : files) {
+      const h5::Id f = h5::open_file(file);
+      const h5::Id header = h5::open_group(f.get(), "Header", file);
+      for (const char* name : {"NumPart_ThisFile", "NumPart_Total", "NumPart_Total_HighWord"})
+        EXPECT_EQ(h5::read_attribute_integers(header.get(), name, "Header", file).size(),
+                  static_cast<std::size_t>(ntypes))
+            << file << " " << name;
+      const auto mass_table = h5::read_attribute_doubles(header.get(), "MassTable", "Header", file);
+      ASSERT_EQ(mass_table.size(), static_cast<std::size_t>(ntypes)) << file;
+      EXPECT_EQ(mass_table[1], spec.particle_mass);
+      EXPECT_EQ(h5::read_attribute_integers(header.get(), "NumPart_Total", "Header", file)[1], 20);
+    }
+    const ParticleInput input = read(stem);
+    EXPECT_EQ(input.particles.pos, pos);
+    EXPECT_EQ(input.info.n_total, 20u);
+  }
+  auto only_gas = spec_for(50.0);
+  only_gas.ntypes = 1;  // type 1 does not exist with NTYPES = 1
+  EXPECT_EQ(error_of([&] { write_gadget_hdf5(path("bad"), only_gas, pos); }).where(), path("bad"));
+}
+
 TEST_F(Hdf5IoTest, FourFloatPiecesReadBackInOrder) {
   const auto pos = random_positions(103, 250.0, 2);
   const auto files = write_gadget_hdf5(path("snap_005"), spec_for(250.0, 4, false), pos);

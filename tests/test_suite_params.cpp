@@ -7,6 +7,8 @@
 #include "bispec/cli/ics_options.hpp"
 #include "bispec/cli/suite_options.hpp"
 #include "bispec/core/error.hpp"
+#include "bispec/ics/run_ics.hpp"
+#include "bispec/io/gadget_hdf5_writer.hpp"
 #include "error_of.hpp"
 #include "temp_dir_test.hpp"
 
@@ -102,11 +104,49 @@ TEST(IcsOptions, ParseAndValidate) {
   EXPECT_EQ(p.fnl, -100);
   EXPECT_EQ(p.cosmology.omega_m, 0.3);
   EXPECT_EQ(p.target_redshift(), 99);  // default: the initial redshift
+  EXPECT_EQ(p.initial_redshift(), 99);
+  EXPECT_EQ(p.gadget_ntypes, 6);  // Gadget-4's default NTYPES
   EXPECT_EQ(p.snapshot_files(), (std::vector<std::string>{"s.0.hdf5", "s.1.hdf5"}));
   IcsParams bad = p;
   bad.lpt = 3;
   EXPECT_EQ(error_of([&] { bad.validate(); }).where(), "--lpt");
   EXPECT_EQ(error_of([] { parse_ics_args({"--particle", "32"}); }).where(), "--particle");
+}
+
+// The Header's BispecRedshiftInitial is the start redshift used: the particles' redshift when only
+// --redshift is given (an N-body run from these ICs starts there), as given otherwise.
+TEST(IcsOptions, RecordedInitialRedshiftIsTheOneUsed) {
+  const auto header_value = [](const IcsParams& p) {
+    const GadgetHdf5WriteSpec spec = snapshot_spec(p, p.target_redshift(), 0.8);
+    for (const auto& [name, value] : spec.extra_numbers)
+      if (name == "BispecRedshiftInitial") return value;
+    return -2.0;
+  };
+  const std::vector<std::string> base = {"--particles", "8", "--seed", "1", "--output", "s"};
+  const auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = base;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return parse_ics_args(args);
+  };
+  const IcsParams at49 = with({"--redshift", "49"});
+  EXPECT_EQ(at49.target_redshift(), 49);
+  EXPECT_EQ(header_value(at49), 49);
+  const IcsParams at150 = with({"--redshift", "150"});
+  EXPECT_EQ(header_value(at150), 150);
+  const IcsParams both = with({"--redshift", "0", "--redshift-initial", "99"});
+  EXPECT_EQ(both.target_redshift(), 0);
+  EXPECT_EQ(header_value(both), 99);
+  const IcsParams start_only = with({"--redshift-initial", "60"});
+  EXPECT_EQ(start_only.target_redshift(), 60);
+  EXPECT_EQ(header_value(start_only), 60);
+  EXPECT_EQ(header_value(with({})), 99);
+
+  const IcsParams two = with({"--gadget-ntypes", "2"});
+  EXPECT_EQ(two.gadget_ntypes, 2);
+  EXPECT_EQ(snapshot_spec(two, 99, 0.8).ntypes, 2);
+  EXPECT_EQ(snapshot_spec(with({}), 99, 0.8).ntypes, 6);
+  IcsParams one = with({"--gadget-ntypes", "1"});
+  EXPECT_EQ(error_of([&] { one.validate(); }).where(), "--gadget-ntypes");
 }
 
 }  // namespace

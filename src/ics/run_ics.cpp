@@ -79,7 +79,8 @@ GadgetHdf5WriteSpec snapshot_spec(const IcsParams& params, double z, double sigm
   spec.omega_lambda = params.cosmology.omega_lambda();
   spec.omega_baryon = params.cosmology.omega_b;
   spec.hubble_param = params.cosmology.h;
-  spec.extra_numbers = {{"BispecRedshiftInitial", params.redshift_initial},
+  spec.ntypes = params.gadget_ntypes;
+  spec.extra_numbers = {{"BispecRedshiftInitial", params.initial_redshift()},
                         {"BispecLptOrder", params.lpt},
                         {"BispecParticlesPerSide", params.particles},
                         {"BispecNs", params.cosmology.ns},

@@ -13,8 +13,6 @@
 
 namespace bispec::detail {
 
-constexpr int n_gadget_types = 6;
-
 // Throws Error(stem, ...) for a spec no writer can honour (box, nfiles, ptype, mass, cosmology,
 // extra Header attributes that are unnamed, repeated or would replace a standard one).
 void check_gadget_spec(const std::string& stem, const GadgetHdf5WriteSpec& spec);

@@ -21,6 +21,8 @@ namespace {
 
 constexpr double kpc_in_cm = 3.085678e21;
 constexpr double mpc_in_cm = 3.085678e24;
+// A sanity bound on NTYPES (Gadget-4 builds use 2..7 or so).
+constexpr int kMaxGadgetTypes = 64;
 
 // Every attribute write_gadget_header writes itself (keep in step with it); an extra attribute of
 // the same name would replace it.
@@ -52,7 +54,12 @@ void check_gadget_spec(const std::string& stem, const GadgetHdf5WriteSpec& spec)
   if (!(spec.box > 0) || !std::isfinite(spec.box))
     throw Error(stem, "snapshot box must be a positive length");
   if (spec.nfiles < 1) throw Error(stem, "a snapshot needs at least one file");
-  if (spec.ptype < 0 || spec.ptype >= n_gadget_types) throw Error(stem, "particle type must be 0..5");
+  if (spec.ntypes < 1 || spec.ntypes > kMaxGadgetTypes)
+    throw Error(stem, "Gadget particle types (NTYPES) must be 1.." + std::to_string(kMaxGadgetTypes) + ", got " +
+                          std::to_string(spec.ntypes));
+  if (spec.ptype < 0 || spec.ptype >= spec.ntypes)
+    throw Error(stem, "particle type must be 0.." + std::to_string(spec.ntypes - 1) + " with NTYPES = " +
+                          std::to_string(spec.ntypes));
   if (!(spec.particle_mass > 0) || !std::isfinite(spec.particle_mass))
     throw Error(stem, "particle mass must be positive");
   if (!(spec.hubble_param >= 0) || !std::isfinite(spec.hubble_param))
@@ -85,10 +92,11 @@ void write_gadget_header(hid_t file, const GadgetHdf5WriteSpec& spec, std::uint6
   const auto type = static_cast<std::size_t>(spec.ptype);
   // Creation order is tracked so that the extra attributes read back in the order given.
   const h5::Id header = h5::create_group(file, "Header", path, /*track_attribute_order=*/true);
-  std::vector<std::uint64_t> this_file(n_gadget_types, 0), total(n_gadget_types, 0);
+  const auto ntypes = static_cast<std::size_t>(spec.ntypes);
+  std::vector<std::uint64_t> this_file(ntypes, 0), total(ntypes, 0);
   this_file[type] = count;
   total[type] = n_total;
-  std::vector<double> mass_table(n_gadget_types, 0.0);
+  std::vector<double> mass_table(ntypes, 0.0);
   mass_table[type] = spec.particle_mass;
   const hid_t h = header.get();
   h5::write_attribute(h, "BoxSize", spec.box * gadget_length_unit(spec), path);
@@ -96,7 +104,7 @@ void write_gadget_header(hid_t file, const GadgetHdf5WriteSpec& spec, std::uint6
   h5::write_attribute(h, "Time", 1.0 / (1.0 + spec.redshift), path);
   h5::write_attribute(h, "NumPart_ThisFile", this_file, path);
   h5::write_attribute(h, "NumPart_Total", total, path);
-  h5::write_attribute(h, "NumPart_Total_HighWord", std::vector<std::uint32_t>(n_gadget_types, 0), path);
+  h5::write_attribute(h, "NumPart_Total_HighWord", std::vector<std::uint32_t>(ntypes, 0), path);
   h5::write_attribute(h, "MassTable", mass_table, path);
   h5::write_attribute(h, "NumFilesPerSnapshot", spec.nfiles, path);
   h5::write_attribute(h, "Flag_DoublePrecision", spec.double_precision ? 1 : 0, path);

@@ -15,8 +15,10 @@ struct IcsParams {
   double box = 1600;                   // Mpc/h (docs/conventions.md: Default cosmology)
   std::optional<long long> seed;       // required, >= 0
   double fnl = 0;
-  std::optional<double> redshift;      // where the particles are displaced to; default redshift_initial
-  double redshift_initial = 99;        // start of an N-body run from these ICs (docs/conventions.md: Default cosmology)
+  std::optional<double> redshift;      // where the particles are displaced to; default redshift_initial, else 99
+  // Start of an N-body run from these ICs (docs/conventions.md: Default cosmology); default: the
+  // redshift the particles are displaced to, where such a run starts.
+  std::optional<double> redshift_initial;
   int lpt = 2;                         // 1: Zel'dovich, 2: 2LPT
   std::string transfer = "eh98";       // eh98 | eh98-nowiggle | FILE (CAMB transfer table)
   int nfiles = 1;                      // snapshot pieces
@@ -28,7 +30,12 @@ struct IcsParams {
   CosmologyParams cosmology;
   std::string config_file;
 
-  double target_redshift() const { return redshift.value_or(redshift_initial); }
+  int gadget_ntypes = 6;               // entries of the Header's per-type arrays: the Gadget-4 build's NTYPES
+
+  static constexpr double default_redshift = 99;  // docs/conventions.md: Default cosmology
+  double target_redshift() const { return redshift.value_or(redshift_initial.value_or(default_redshift)); }
+  // The start redshift recorded in the Header (BispecRedshiftInitial): as given, else the target's.
+  double initial_redshift() const { return redshift_initial.value_or(target_redshift()); }
   // The snapshot's files: STEM.hdf5, or STEM.0.hdf5 ... for nfiles > 1.
   std::vector<std::string> snapshot_files() const;
   // Ranges, required options and the output rules of docs/conventions.md: Command line (existing outputs need --overwrite).

@@ -22,6 +22,10 @@ struct GadgetHdf5WriteSpec {
   bool lattice_ics = false;  // Header/BispecLatticeICs = 1
   double particle_mass = 1.0;  // MassTable entry, 1e10 Msun/h for Gadget
   int ptype = 1;
+  // Entries of the Header's per-type arrays (NumPart_ThisFile, NumPart_Total, NumPart_Total_HighWord,
+  // MassTable): Gadget-4 stops unless there are exactly as many as its build's NTYPES (Config.sh);
+  // 6 is its default.
+  int ntypes = 6;
   // Gadget's cosmology attributes Omega0, OmegaLambda, OmegaBaryon, HubbleParam go in the Header
   // when hubble_param > 0.
   double omega0 = 0, omega_lambda = 0, omega_baryon = 0, hubble_param = 0;
@@ -32,7 +36,8 @@ struct GadgetHdf5WriteSpec {
 
 // `pos`: x y z triplets in Mpc/h. Writes STEM.hdf5 (nfiles == 1) or STEM.0.hdf5 ... STEM.K-1.hdf5,
 // each piece holding a contiguous, near-equal part of the particles in order: Header (BoxSize,
-// Redshift, Time = 1/(1+z), NumPart_ThisFile, NumPart_Total, NumPart_Total_HighWord = 0, MassTable,
+// Redshift, Time = 1/(1+z), NumPart_ThisFile, NumPart_Total, NumPart_Total_HighWord = 0, MassTable
+// (spec.ntypes entries each),
 // NumFilesPerSnapshot, Flag_DoublePrecision, BispecLatticeICs and fnl, seed when set),
 // Parameters/UnitLength_in_cm, PartType{ptype}/Coordinates and PartType{ptype}/ParticleIDs (uint64,
 // 1-based, in order). Existing files are replaced; every piece goes through a temporary name and
