@@ -50,4 +50,15 @@ PowerSpectrumTable measure_power_spectrum(const SlabField<double>& delta, const 
   return table;
 }
 
+ShotNoiseExcess shot_noise_excess(const PowerSpectrumTable& table, double p_shot) {
+  ShotNoiseExcess excess;
+  if (!(p_shot > 0)) return excess;
+  for (std::size_t b = 0; b < table.size(); ++b) {
+    // Measured (raw) power P + P_shot below P_shot, i.e. P < 0 (docs/conventions.md: Estimators).
+    if (table.n_modes[b] == 0 || !(table.P[b] + p_shot < p_shot)) continue;
+    if (excess.bins++ == 0) excess.first_k = table.k_eff[b];
+  }
+  return excess;
+}
+
 }  // namespace bispec

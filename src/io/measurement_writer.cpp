@@ -60,6 +60,8 @@ void write_hdf5_contents(hid_t file, const Measurement& m, const std::string& pa
   h5::write_attribute(file, "kmax", m.kmax, path);
   h5::write_attribute(file, "shot_noise", m.shot_noise, path);
   h5::write_attribute(file, "shot_noise_mode", m.shot_noise_mode, path);
+  h5::write_attribute(file, "shot_noise_exceeds_power", m.shot_noise_exceeds_power, path);
+  if (!m.shot_noise_warning.empty()) h5::write_attribute(file, "shot_noise_warning", m.shot_noise_warning, path);
   h5::write_attribute(file, "redshift", m.redshift, path);
   h5::write_attribute(file, "input", m.input, path);
   h5::write_attribute(file, "n_ranks", m.n_ranks, path);
@@ -105,6 +107,8 @@ void write_text_header(std::FILE* out, const Measurement& m, const char* table) 
   std::fprintf(out, "# dk = %.17g\n# kmin = %.17g\n# kmax = %.17g\n", m.dk, m.kmin, m.kmax);
   std::fprintf(out, "# shot_noise = %.17g\n# shot_noise_mode = %s\n", m.shot_noise,
                m.shot_noise_mode.c_str());
+  std::fprintf(out, "# shot_noise_exceeds_power = %d\n", m.shot_noise_exceeds_power);
+  if (!m.shot_noise_warning.empty()) std::fprintf(out, "# shot_noise_warning = %s\n", m.shot_noise_warning.c_str());
   std::fprintf(out, "# redshift = %.17g\n# input = %s\n# n_ranks = %d\n# version = %s\n", m.redshift,
                m.input.c_str(), m.n_ranks, m.version.c_str());
   if (m.fnl) std::fprintf(out, "# fnl = %.17g\n", *m.fnl);
@@ -196,6 +200,10 @@ Measurement read_measurement_hdf5(const std::string& path) {
   m.shot_noise = h5::read_attribute_double(root, "shot_noise", "", path);
   if (h5::has_attribute(root, "shot_noise_mode"))
     m.shot_noise_mode = h5::read_attribute_string(root, "shot_noise_mode", "", path);
+  if (h5::has_attribute(root, "shot_noise_exceeds_power"))
+    m.shot_noise_exceeds_power = static_cast<int>(h5::read_attribute_integer(root, "shot_noise_exceeds_power", "", path));
+  if (h5::has_attribute(root, "shot_noise_warning"))
+    m.shot_noise_warning = h5::read_attribute_string(root, "shot_noise_warning", "", path);
   m.redshift = h5::read_attribute_double(root, "redshift", "", path);
   m.input = h5::read_attribute_string(root, "input", "", path);
   m.n_ranks = static_cast<int>(h5::read_attribute_integer(root, "n_ranks", "", path));

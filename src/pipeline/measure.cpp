@@ -254,6 +254,17 @@ Measurement estimate(Source source, Measurement m, const MeasureParams& params, 
   StageTimer power_timer(log, comm, "power spectrum");
   const PowerSpectrumTable power = measure_power_spectrum(delta, binning, shot.p_shot, comm);
   power_timer.done();
+  const ShotNoiseExcess excess = shot_noise_excess(power, shot.p_shot);
+  if (excess.bins > 0) {
+    std::ostringstream warning;
+    warning << "P_shot = " << short_number(shot.p_shot, 4) << " (Mpc/h)^3 exceeds the measured power in "
+            << excess.bins << " of " << power.size() << " P bins, from k = " << short_number(excess.first_k, 4)
+            << " h/Mpc: these particles are less noisy than a Poisson sample (a displaced or evolved lattice?); "
+               "consider --shot-noise none (docs/conventions.md: Estimators)";
+    log.info("warning: " + warning.str());
+    m.shot_noise_warning = warning.str();
+  }
+  m.shot_noise_exceeds_power = excess.bins;
 
   const ShellModes shells = collect_shell_modes(layout, binning);
 

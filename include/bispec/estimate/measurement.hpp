@@ -40,6 +40,11 @@ struct Measurement {
   double dk = 0, kmin = 0, kmax = 0;  // dk in units of k_f; kmin, kmax (edges) in h/Mpc
   double shot_noise = 0;              // P_shot used
   std::string shot_noise_mode;        // "poisson" or "none"
+  // P bins whose measured power before subtraction, V Σ|δ|²/M, is below P_shot (P < 0 after it): the
+  // particles are less noisy than a Poisson sample, e.g. an evolved lattice (docs/conventions.md:
+  // Estimators). Written as `shot_noise_exceeds_power`, with `shot_noise_warning` when > 0.
+  int shot_noise_exceeds_power = 0;
+  std::string shot_noise_warning;
   double redshift = 0;
   std::string input;
   int n_ranks = 1;

@@ -12,4 +12,12 @@ namespace bispec {
 PowerSpectrumTable measure_power_spectrum(const SlabField<double>& delta, const Binning& binning, double p_shot,
                                           MPI_Comm comm);
 
+// The bins of `table` (measured with `p_shot` subtracted) whose power before the subtraction is below
+// p_shot, and the k_eff of the first of them (0 if none). Bins without modes do not count.
+struct ShotNoiseExcess {
+  int bins = 0;
+  double first_k = 0;
+};
+ShotNoiseExcess shot_noise_excess(const PowerSpectrumTable& table, double p_shot);
+
 }  // namespace bispec
