@@ -9,10 +9,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
 #include <string>
 
+#include "bispec/cli/commands.hpp"
 #include "bispec/core/collective.hpp"
 #include "bispec/core/threads.hpp"
+#include "bispec/ics/run_ics.hpp"
 #include "bispec/io/geometry_cache.hpp"
 #include "bispec/io/mesh_hdf5.hpp"
 #include "bispec/pipeline/measure.hpp"
@@ -119,6 +124,48 @@ TEST(RankDecisions, RootDecidesForEveryRank) {
     threw = std::string(e.what()).find("went wrong") != std::string::npos;
   }
   EXPECT_TRUE(threw);
+}
+
+// A folder each rank sees differently (here: each rank in its own working folder, as with node-local
+// disks): rank 0's view decides. The output folder `out` and the transfer file exist only where
+// rank 0 looks; the others' checks of them once refused the run.
+TEST(RankDecisions, OutputFolderAndTransferFileAsRankZeroSeesThem) {
+  const int rank = rank_of(MPI_COMM_WORLD);
+  const std::string dir = testing::shared_temp_dir("bispec_rank_view", MPI_COMM_WORLD);
+  ASSERT_FALSE(dir.empty());
+  const int n = 16;
+  if (rank == 0) {
+    std::filesystem::create_directories(dir + "/zero/out");
+    std::filesystem::create_directories(dir + "/other");
+    write_mesh_hdf5(dir + "/zero/mesh.h5", "delta", n, 200.0, testing::quadratic_field(3, n, 0.3), true);
+    std::ofstream table(dir + "/zero/T.txt");
+    for (double k = 1e-4; k < 20; k *= 1.5) table << k << ' ' << 1 / (1 + (k / 0.05) * (k / 0.05)) << '\n';
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+  const std::filesystem::path start = std::filesystem::current_path();
+  std::filesystem::current_path(dir + (rank == 0 ? "/zero" : "/other"));
+
+  int status = -1;
+  EXPECT_NO_THROW(status = run_command_line({"measure", "--input", dir + "/zero/mesh.h5", "--output",
+                                             "out/m.h5", "--quiet", "--cache-dir", "none"},
+                                            MPI_COMM_WORLD));
+  EXPECT_EQ(status, 0);
+  if (rank == 0) {
+    EXPECT_TRUE(std::filesystem::exists("out/m.h5"));
+  }
+
+  std::unique_ptr<LinearPower> power;
+  EXPECT_NO_THROW(power = ics_linear_power(CosmologyParams{}, "T.txt", MPI_COMM_WORLD));
+  if (power) {
+    // Every rank fitted rank 0's table: the same sigma8 everywhere.
+    double sigma8[2] = {power->sigma8(0.0), -power->sigma8(0.0)};
+    MPI_Allreduce(MPI_IN_PLACE, sigma8, 2, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+    EXPECT_EQ(sigma8[0], -sigma8[1]);
+  }
+
+  std::filesystem::current_path(start);
+  MPI_Barrier(MPI_COMM_WORLD);
+  if (rank == 0) std::filesystem::remove_all(dir);
 }
 
 }  // namespace

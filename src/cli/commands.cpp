@@ -41,18 +41,29 @@ bool asks_for_help(const Args& args) {
                      [](const std::string& a) { return a == "--help" || a == "-h"; });
 }
 
+// Every rank parses the same argv (and reads the same --config file); `validate` runs on rank 0
+// only, since its output and input checks look at the file system, which need not look the same
+// from every node (a folder on node-local disk), and only rank 0 writes. Its verdict is every
+// rank's: an error is thrown on every rank (collective_try).
+template <class Parse, class Validate>
+auto parsed_on_every_rank(MPI_Comm comm, Parse parse, Validate validate) {
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  decltype(parse()) params;
+  collective_try(comm, [&] {
+    params = parse();
+    if (rank == 0) validate(params);
+  });
+  return params;
+}
+
 int measure_command(const Args& args, MPI_Comm comm) {
   if (asks_for_help(args)) {
     print_on_root(comm, measure_usage());
     return 0;
   }
-  MeasureParams params;
-  // Every rank parses the same argv, but the INI file and the output checks read the file system,
-  // which need not look the same from every node; collective_try makes any failure everyone's.
-  collective_try(comm, [&] {
-    params = parse_measure_args(args);
-    params.validate();
-  });
+  const MeasureParams params = parsed_on_every_rank(comm, [&] { return parse_measure_args(args); },
+                                                   [](const MeasureParams& p) { p.validate(); });
   run_measure(params, comm);
   return 0;
 }
@@ -84,11 +95,8 @@ int example_command(const Args& args, MPI_Comm comm) {
     print_on_root(comm, example_usage());
     return 0;
   }
-  ExampleParams params;
-  collective_try(comm, [&] {
-    params = parse_example_args(args);
-    validate_example(params);
-  });
+  const ExampleParams params = parsed_on_every_rank(comm, [&] { return parse_example_args(args); },
+                                             [](const ExampleParams& p) { validate_example(p); });
   for (const std::string& file : write_demo_snapshot(params.stem, params.snapshot, comm))
     if (!params.quiet) print_on_root(comm, "wrote " + file + "\n");
   return 0;
@@ -127,11 +135,8 @@ int theory_command(const Args& args, MPI_Comm comm) {
     print_on_root(comm, theory_usage());
     return 0;
   }
-  TheoryParams params;
-  collective_try(comm, [&] {
-    params = parse_theory_args(args);
-    params.validate();
-  });
+  const TheoryParams params = parsed_on_every_rank(comm, [&] { return parse_theory_args(args); },
+                                             [](const TheoryParams& p) { p.validate(); });
   run_theory(params, comm);
   return 0;
 }
@@ -153,11 +158,8 @@ int ics_command(const Args& args, MPI_Comm comm) {
     print_on_root(comm, ics_usage());
     return 0;
   }
-  IcsParams params;
-  collective_try(comm, [&] {
-    params = parse_ics_args(args);
-    params.validate();
-  });
+  const IcsParams params = parsed_on_every_rank(comm, [&] { return parse_ics_args(args); },
+                                             [](const IcsParams& p) { p.validate(); });
   run_ics(params, comm);
   return 0;
 }
@@ -179,11 +181,8 @@ int combine_command(const Args& args, MPI_Comm comm) {
     print_on_root(comm, combine_usage());
     return 0;
   }
-  CombineParams params;
-  collective_try(comm, [&] {
-    params = parse_combine_args(args);
-    params.validate();
-  });
+  const CombineParams params = parsed_on_every_rank(comm, [&] { return parse_combine_args(args); },
+                                             [](const CombineParams& p) { p.validate(); });
   run_combine(params, comm);
   return 0;
 }
@@ -206,11 +205,8 @@ int suite_command(const Args& args, MPI_Comm comm) {
     print_on_root(comm, suite_usage());
     return 0;
   }
-  SuiteParams params;
-  collective_try(comm, [&] {
-    params = parse_suite_args(args);
-    params.validate();
-  });
+  const SuiteParams params = parsed_on_every_rank(comm, [&] { return parse_suite_args(args); },
+                                             [](const SuiteParams& p) { p.validate(); });
   run_suite(params, comm);
   return 0;
 }

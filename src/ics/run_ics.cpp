@@ -35,8 +35,9 @@ double rms_displacement(const std::vector<SlabField<double>>& psi, MPI_Comm comm
 
 }  // namespace
 
-std::unique_ptr<LinearPower> ics_linear_power(const CosmologyParams& cosmology, const std::string& transfer) {
-  return std::make_unique<LinearPower>(cosmology, make_transfer(transfer, cosmology),
+std::unique_ptr<LinearPower> ics_linear_power(const CosmologyParams& cosmology, const std::string& transfer,
+                                              MPI_Comm comm) {
+  return std::make_unique<LinearPower>(cosmology, make_transfer(transfer, cosmology, comm),
                                        make_transfer("eh98-nowiggle", cosmology));
 }
 
@@ -124,7 +125,7 @@ void run_ics(const IcsParams& params, MPI_Comm comm) {
     log.info(banner.str());
   }
   std::unique_ptr<LinearPower> power;
-  collective_try(comm, [&] { power = ics_linear_power(params.cosmology, params.transfer); });
+  collective_try(comm, [&] { power = ics_linear_power(params.cosmology, params.transfer, comm); });
   const double sigma8 = power->sigma8(0.0);
   {
     std::ostringstream msg;

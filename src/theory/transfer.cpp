@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "bispec/core/collective.hpp"
 #include "bispec/core/error.hpp"
 
 namespace bispec {
@@ -152,17 +153,22 @@ std::vector<std::vector<double>> read_rows(const std::string& path, const char* 
   return rows;
 }
 
-}  // namespace
-
-TabulatedTransfer::TabulatedTransfer(const std::string& path) : path_(path) {
+// The k and T columns of a transfer file.
+void read_transfer_columns(const std::string& path, std::vector<double>& k, std::vector<double>& T) {
   const auto rows = read_rows(
       path, "transfer file", [](std::size_t n) { return n == 2 || n >= 7; },
       "2 columns (k/h T) or the CAMB layout (7 or more, total matter in the 7th)");
-  std::vector<double> k, T;
   for (const auto& row : rows) {
     k.push_back(row[0]);
     T.push_back(row[row.size() == 2 ? 1 : 6]);
   }
+}
+
+}  // namespace
+
+TabulatedTransfer::TabulatedTransfer(const std::string& path) : path_(path) {
+  std::vector<double> k, T;
+  read_transfer_columns(path, k, T);
   fit(k, T);
 }
 
@@ -246,12 +252,34 @@ PowerTableModel read_power_table(const std::string& path, const CosmologyParams&
   return model;
 }
 
+namespace {
+void check_transfer_file(const std::string& name) {
+  if (!std::filesystem::exists(name))
+    throw Error(name, "is neither a built-in transfer function (eh98, eh98-nowiggle) nor an existing file");
+}
+}  // namespace
+
 std::unique_ptr<TransferFunction> make_transfer(const std::string& name, const CosmologyParams& params) {
   if (name == "eh98") return std::make_unique<EisensteinHuTransfer>(params);
   if (name == "eh98-nowiggle") return std::make_unique<EisensteinHuNoWiggleTransfer>(params);
-  if (!std::filesystem::exists(name))
-    throw Error(name, "is neither a built-in transfer function (eh98, eh98-nowiggle) nor an existing file");
+  check_transfer_file(name);
   return std::make_unique<TabulatedTransfer>(name);
+}
+
+std::unique_ptr<TransferFunction> make_transfer(const std::string& name, const CosmologyParams& params,
+                                                MPI_Comm comm) {
+  if (name == "eh98" || name == "eh98-nowiggle") return make_transfer(name, params);
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  std::vector<double> k, T;
+  collective_try(comm, [&] {
+    if (rank != 0) return;
+    check_transfer_file(name);
+    read_transfer_columns(name, k, T);
+  });
+  broadcast_from_root(k, comm);
+  broadcast_from_root(T, comm);
+  return std::make_unique<TabulatedTransfer>(name, k, T);
 }
 
 }  // namespace bispec

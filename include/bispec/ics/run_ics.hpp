@@ -17,7 +17,9 @@ namespace bispec {
 
 // The linear power of the ICs: T from `transfer` (eh98, eh98-nowiggle or a CAMB file), no-wiggle EH98
 // for the rest of the theory.
-std::unique_ptr<LinearPower> ics_linear_power(const CosmologyParams& cosmology, const std::string& transfer);
+// Collective (a transfer file is read by rank 0).
+std::unique_ptr<LinearPower> ics_linear_power(const CosmologyParams& cosmology, const std::string& transfer,
+                                              MPI_Comm comm);
 
 // One member's field: δ_L(k, z = 0) modes on the NP^3 lattice and its LPT displacement.
 struct MemberField {

@@ -2,6 +2,8 @@
 // Matter transfer functions T(k), k in h/Mpc, normalised to T(k → 0) = 1 (docs/conventions.md: Initial conditions): the Eisenstein &
 // Hu (1998, ApJ 496, 605; "EH98") fitting formula with baryon acoustic oscillations, its no-wiggle
 // form, and a table read from a CAMB transfer file. Chosen by name with make_transfer().
+#include <mpi.h>
+
 #include <memory>
 #include <string>
 #include <vector>
@@ -76,5 +78,9 @@ PowerTableModel read_power_table(const std::string& path, const CosmologyParams&
 // "eh98", "eh98-nowiggle", or else the path of a CAMB transfer file (an unreadable path's error
 // lists the two built-in names).
 std::unique_ptr<TransferFunction> make_transfer(const std::string& name, const CosmologyParams& params);
+// Collective, the same with a file read by rank 0 only and its table broadcast: every rank fits the
+// same rows, whatever its own view of the file system.
+std::unique_ptr<TransferFunction> make_transfer(const std::string& name, const CosmologyParams& params,
+                                                MPI_Comm comm);
 
 }  // namespace bispec
