@@ -90,11 +90,10 @@ bool exists_on_root(const std::string& file) {
   return exists != 0;
 }
 
-// Restores the default planning (no wisdom files) and removes the folder, also on failure.
+// Removes the folder, also on failure.
 struct WisdomFolder {
   std::string dir = testing::shared_temp_dir("bispec_wisdom", MPI_COMM_WORLD);
   ~WisdomFolder() {
-    set_fft_planning(FftPlanning());
     MPI_Barrier(MPI_COMM_WORLD);
     if (testing::rank_of(MPI_COMM_WORLD) == 0 && !dir.empty()) std::filesystem::remove_all(dir);
   }
@@ -108,14 +107,13 @@ void round_trip(const char* precision, double tolerance) {
   planning.wisdom_dir = folder.dir + "/cache/nested";  // created on demand
   planning.measure_from = planning.measure_c2r_from = 0;  // measure even this small grid
   planning.quiet = true;
-  set_fft_planning(planning);
   const SlabLayout layout = make_slab_layout(kN, MPI_COMM_WORLD);
   const SlabField<T> modes = example_modes<T>(layout);
   const std::vector<double> reference = reference_inverse(modes);
 
   forget_wisdom<T>();
   const std::vector<double> measured =
-      inverse_of(PrunedShellFft<T>(layout, MPI_COMM_WORLD, {kFullBand, 2}), modes);
+      inverse_of(PrunedShellFft<T>(layout, MPI_COMM_WORLD, {kFullBand, 2}, planning), modes);
   const std::string file = fft_wisdom_file(planning.wisdom_dir, precision, testing::size_of(MPI_COMM_WORLD));
   ASSERT_TRUE(exists_on_root(file)) << file;
   expect_close(measured, reference, tolerance);
@@ -123,7 +121,7 @@ void round_trip(const char* precision, double tolerance) {
   // Planned again from the file alone: the same plan, so the very same values.
   forget_wisdom<T>();
   const std::vector<double> from_wisdom =
-      inverse_of(PrunedShellFft<T>(layout, MPI_COMM_WORLD, {kFullBand, 2}), modes);
+      inverse_of(PrunedShellFft<T>(layout, MPI_COMM_WORLD, {kFullBand, 2}, planning), modes);
   EXPECT_EQ(from_wisdom, measured);
   forget_wisdom<T>();
 }
@@ -138,7 +136,6 @@ TEST(FftWisdom, DamagedWisdomFileIsIgnoredWithANoteAndReplaced) {
   FftPlanning planning;
   planning.wisdom_dir = folder.dir;
   planning.measure_from = planning.measure_c2r_from = 0;
-  set_fft_planning(planning);
   const std::string file = fft_wisdom_file(folder.dir, "double", testing::size_of(MPI_COMM_WORLD));
   if (root) std::ofstream(file) << "(fftw-3.3.10 fftw_wisdom #x0 not wisdom at all\n";
   MPI_Barrier(MPI_COMM_WORLD);
@@ -148,7 +145,7 @@ TEST(FftWisdom, DamagedWisdomFileIsIgnoredWithANoteAndReplaced) {
   const std::vector<double> reference = reference_inverse(modes);
   forget_wisdom<double>();
   if (root) ::testing::internal::CaptureStdout();
-  const PrunedShellFft<double> fft(layout, MPI_COMM_WORLD, {kFullBand});
+  const PrunedShellFft<double> fft(layout, MPI_COMM_WORLD, {kFullBand}, planning);
   if (root) {
     const std::string printed = ::testing::internal::GetCapturedStdout();
     EXPECT_NE(printed.find("note: ignoring the FFTW wisdom file " + file), std::string::npos) << printed;
@@ -167,12 +164,41 @@ TEST(FftWisdom, WithoutAWisdomFolderShellTransformsArePlannedWithoutFiles) {
   ASSERT_FALSE(folder.dir.empty());
   FftPlanning planning;
   planning.measure_from = planning.measure_c2r_from = 0;  // measured, nowhere to keep the wisdom
-  set_fft_planning(planning);
   const SlabLayout layout = make_slab_layout(kN, MPI_COMM_WORLD);
   const SlabField<double> modes = example_modes<double>(layout);
   const std::vector<double> reference = reference_inverse(modes);
-  expect_close(inverse_of(PrunedShellFft<double>(layout, MPI_COMM_WORLD, {kFullBand}), modes), reference, 1e-12);
+  expect_close(inverse_of(PrunedShellFft<double>(layout, MPI_COMM_WORLD, {kFullBand}, planning), modes), reference,
+               1e-12);
   EXPECT_FALSE(exists_on_root(fft_wisdom_file(folder.dir, "double", testing::size_of(MPI_COMM_WORLD))));
+}
+
+// The planning is the transform's own, not the process's: two transforms alive at once, one with a
+// wisdom folder and one without, each keeps its setting (a process-wide setting made for the first
+// would have written the second's wisdom too, or neither's).
+TEST(FftWisdom, EachTransformIsPlannedAsItsPlanningSays) {
+  WisdomFolder folder;
+  ASSERT_FALSE(folder.dir.empty());
+  FftPlanning with_folder;
+  with_folder.wisdom_dir = folder.dir + "/a";
+  with_folder.measure_from = with_folder.measure_c2r_from = 0;
+  with_folder.quiet = true;
+  FftPlanning other = with_folder;
+  other.wisdom_dir = folder.dir + "/b";
+  const SlabLayout layout = make_slab_layout(kN, MPI_COMM_WORLD);
+  const SlabField<float> modes = example_modes<float>(layout);
+  const std::vector<double> reference = reference_inverse(modes);
+  const int ranks = testing::size_of(MPI_COMM_WORLD);
+  forget_wisdom<float>();
+  const PrunedShellFft<float> first(layout, MPI_COMM_WORLD, {kFullBand}, with_folder);
+  forget_wisdom<float>();
+  const PrunedShellFft<float> unsaved(layout, MPI_COMM_WORLD, {kFullBand, 2}, FftPlanning());
+  forget_wisdom<float>();
+  const PrunedShellFft<float> second(layout, MPI_COMM_WORLD, {kFullBand, 3}, other);
+  EXPECT_TRUE(exists_on_root(fft_wisdom_file(with_folder.wisdom_dir, "float", ranks)));
+  EXPECT_TRUE(exists_on_root(fft_wisdom_file(other.wisdom_dir, "float", ranks)));
+  for (const PrunedShellFft<float>* fft : {&first, &unsaved, &second})
+    expect_close(inverse_of(*fft, modes), reference, 1e-5);
+  forget_wisdom<float>();
 }
 
 }  // namespace

@@ -11,10 +11,10 @@ namespace {
 template <class T>
 std::vector<double> mode_sums_in(const SlabField<double>& delta, const Binning& binning, const ShellModes& shells,
                                  const std::vector<Triangle>& triangles, int group_size, MPI_Comm comm,
-                                 BispectrumWork* work) {
+                                 BispectrumWork* work, const FftPlanning& planning) {
   const SlabLayout& layout = delta.layout();
   const double plan_start = MPI_Wtime();
-  const PrunedShellFft<T> fft(layout, comm, shells.band);
+  const PrunedShellFft<T> fft(layout, comm, shells.band, planning);
   const double plan_seconds = MPI_Wtime() - plan_start;
   ShellFieldCache<T> cache(layout, fft, shells, &delta);
   const int nb = binning.n_bispec;
@@ -35,10 +35,10 @@ std::vector<double> mode_sums_in(const SlabField<double>& delta, const Binning& 
 std::vector<double> bispectrum_mode_sums(const SlabField<double>& delta, const Binning& binning,
                                          const ShellModes& shells, const std::vector<Triangle>& triangles,
                                          Precision precision, MPI_Comm comm, int group_size,
-                                         BispectrumWork* work) {
+                                         BispectrumWork* work, const FftPlanning& planning) {
   if (precision == Precision::Double)
-    return mode_sums_in<double>(delta, binning, shells, triangles, group_size, comm, work);
-  return mode_sums_in<float>(delta, binning, shells, triangles, group_size, comm, work);
+    return mode_sums_in<double>(delta, binning, shells, triangles, group_size, comm, work, planning);
+  return mode_sums_in<float>(delta, binning, shells, triangles, group_size, comm, work, planning);
 }
 
 BispectrumTable assemble_bispectrum(const std::vector<Triangle>& triangles, const Binning& binning,

@@ -16,9 +16,9 @@ void reduce(std::vector<double>& v, MPI_Comm comm) {
 
 TriangleGeometry compute_triangle_geometry(const SlabLayout& layout, const Binning& binning,
                                            const ShellModes& shells, const std::vector<Triangle>& triangles,
-                                           MPI_Comm comm, int group_size) {
+                                           MPI_Comm comm, int group_size, const FftPlanning& planning) {
   const int nb = binning.n_bispec;
-  const PrunedShellFft<double> fft(layout, comm, shells.band);
+  const PrunedShellFft<double> fft(layout, comm, shells.band, planning);
   const double n3 = std::pow(static_cast<double>(layout.n), 3);
   const std::vector<GroupPass> passes = group_passes(triangles, nb, group_size > 0 ? group_size : nb);
   // Every field here is isotropic: summed over the folded cells only, 1/8 of the mesh.

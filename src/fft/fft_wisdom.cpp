@@ -19,11 +19,6 @@ namespace bispec {
 
 namespace {
 
-FftPlanning& planning_state() {
-  static FftPlanning state;
-  return state;
-}
-
 // FFTW's wisdom functions of one precision.
 template <class T>
 using Wisdom = detail::FftwApi<T>;
@@ -61,24 +56,14 @@ void export_wisdom(const std::string& file, const Log& log) {
 
 }  // namespace
 
-void set_fft_planning(const FftPlanning& planning) { planning_state() = planning; }
-const FftPlanning& fft_planning() { return planning_state(); }
-
-void set_fft_wisdom_dir(const std::string& dir, bool quiet) {
-  FftPlanning p;
-  p.wisdom_dir = dir;
-  p.quiet = quiet;
-  set_fft_planning(p);
-}
-
 std::string fft_wisdom_file(const std::string& dir, const std::string& precision, int ranks) {
   // Wisdom of MPI plans holds the rank count in its problems; one file per count keeps each small.
   return dir + "/fftw_wisdom_" + precision + "_ranks" + std::to_string(ranks) + ".txt";
 }
 
 template <class T>
-void with_fft_wisdom(MPI_Comm comm, const std::function<void()>& plan) {
-  const FftPlanning& planning = fft_planning();
+void with_fft_wisdom(const FftPlanning& planning, MPI_Comm comm, const std::function<void()>& plan) {
+  if (planning.threads > 0) Wisdom<T>::plan_with_threads(planning.threads);
   if (planning.wisdom_dir.empty()) {
     plan();
     return;
@@ -100,7 +85,7 @@ void with_fft_wisdom(MPI_Comm comm, const std::function<void()>& plan) {
   if (rank == 0 && wisdom_text<T>() != before) export_wisdom<T>(file, log);
 }
 
-template void with_fft_wisdom<float>(MPI_Comm, const std::function<void()>&);
-template void with_fft_wisdom<double>(MPI_Comm, const std::function<void()>&);
+template void with_fft_wisdom<float>(const FftPlanning&, MPI_Comm, const std::function<void()>&);
+template void with_fft_wisdom<double>(const FftPlanning&, MPI_Comm, const std::function<void()>&);
 
 }  // namespace bispec

@@ -62,6 +62,7 @@ struct FftwApi;
     static void forget() { P##forget_wisdom(); }                                                        \
     static void broadcast(MPI_Comm comm) { P##mpi_broadcast_wisdom(comm); }                             \
     static void gather(MPI_Comm comm) { P##mpi_gather_wisdom(comm); }                                   \
+    static void plan_with_threads(int threads) { P##plan_with_nthreads(threads); }                      \
   };
 
 BISPEC_FFTW_API(double, fftw_, "double", MPI_DOUBLE)

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <new>
 #include <string>
+#include <type_traits>
 
 #include "bispec/core/error.hpp"
 #include "bispec/core/mpi_datatype.hpp"
@@ -21,9 +22,9 @@ template <class T>
 using Plan = typename Fftw1d<T>::plan;
 
 template <class T>
-Plan<T> checked(Plan<T> p) {
+FftwPlan<T> checked(Plan<T> p) {
   if (!p) throw Error("fft", "FFTW could not plan a pruned shell transform");
-  return p;
+  return FftwPlan<T>(p);
 }
 }  // namespace
 
@@ -38,13 +39,11 @@ struct PrunedShellFft<T>::Plans {
   std::vector<std::ptrdiff_t> rows;                         // |signed mode| < band, increasing
   std::vector<std::ptrdiff_t> rows_of;                      // how many of them each rank's slab holds
   std::ptrdiff_t zc = 0;                                     // kz < zc
-  std::vector<std::pair<std::ptrdiff_t, Plan<T>>> along_y;  // (first local x-plane, plan) per run
-  Plan<T> along_x = nullptr;  // in place: on the field (one rank) or on work_ (several)
-  ~Plans() {
-    for (auto& run : along_y) Fftw1d<T>::destroy(run.second);
-    if (along_x) Fftw1d<T>::destroy(along_x);
-  }
+  std::vector<std::pair<std::ptrdiff_t, FftwPlan<T>>> along_y;  // (first local x-plane, plan) per run
+  FftwPlan<T> along_x;  // in place: on the field (one rank) or on work_ (several)
 };
+static_assert(!std::is_copy_constructible_v<FftwPlan<double>> && std::is_nothrow_move_constructible_v<FftwPlan<double>>,
+              "a plan has one owner");
 
 template <class T>
 PrunedShellFft<T>::Buffer::~Buffer() {
@@ -61,8 +60,10 @@ void PrunedShellFft<T>::Buffer::reserve(std::size_t count) {
 }
 
 template <class T>
-PrunedShellFft<T>::PrunedShellFft(const SlabLayout& layout, MPI_Comm comm, const std::vector<int>& bands)
+PrunedShellFft<T>::PrunedShellFft(const SlabLayout& layout, MPI_Comm comm, const std::vector<int>& bands,
+                                  const FftPlanning& planning)
     : layout_(layout), comm_(comm) {
+  static_assert(!std::is_copy_constructible_v<Plans>, "the plans of a band have one owner");
   MPI_Comm_rank(comm, &rank_);
   MPI_Comm_size(comm, &ranks_);
   owner_ = plane_owners(layout, comm);
@@ -79,22 +80,21 @@ PrunedShellFft<T>::PrunedShellFft(const SlabLayout& layout, MPI_Comm comm, const
   if (ranks_ > 1)
     for (Buffer* b : {&work_, &receive_}) b->reserve(static_cast<std::size_t>(layout.n * layout.local_n0 * zc));
   // Measured on scratch memory (measuring overwrites it), with the wisdom of the cache folder.
-  const unsigned flags = layout.n >= fft_planning().measure_from ? FFTW_MEASURE : FFTW_ESTIMATE;
-  const unsigned c2r_flags = layout.n >= fft_planning().measure_c2r_from ? FFTW_MEASURE : FFTW_ESTIMATE;
+  const unsigned flags = layout.n >= planning.measure_from ? FFTW_MEASURE : FFTW_ESTIMATE;
+  const unsigned c2r_flags = layout.n >= planning.measure_c2r_from ? FFTW_MEASURE : FFTW_ESTIMATE;
   SlabField<T> scratch(layout);
-  with_fft_wisdom<T>(comm, [&] {
+  with_fft_wisdom<T>(planning, comm, [&] {
     for (const int band : bands) plan_band(band, scratch.modes(), flags);
     if (layout.local_n0 > 0)
-      c2r_plan_ = reinterpret_cast<void*>(checked<T>(Fftw1d<T>::rows_c2r(
-          static_cast<int>(layout.n), static_cast<int>(layout.local_n0 * layout.n), scratch.modes(), c2r_flags)));
+      c2r_plan_ = checked<T>(Fftw1d<T>::rows_c2r(static_cast<int>(layout.n),
+                                                 static_cast<int>(layout.local_n0 * layout.n), scratch.modes(),
+                                                 c2r_flags));
   });
 }
 
+// Defined here, where Plans is complete.
 template <class T>
-PrunedShellFft<T>::~PrunedShellFft() {
-  plans_.clear();
-  if (c2r_plan_) Fftw1d<T>::destroy(reinterpret_cast<Plan<T>>(c2r_plan_));
-}
+PrunedShellFft<T>::~PrunedShellFft() = default;
 
 template <class T>
 int PrunedShellFft<T>::planned_band(int band) const {
@@ -156,10 +156,10 @@ void PrunedShellFft<T>::inverse(SlabField<T>& field, int band) const {
   const std::ptrdiff_t x_start = layout_.local_0_start;
   const std::size_t run = sizeof(std::complex<T>) * static_cast<std::size_t>(zc);
   std::complex<T>* a = field.modes();
-  for (const auto& [first, plan] : p.along_y) Fftw1d<T>::exec(plan, a + first * n * nzc);
+  for (const auto& [first, plan] : p.along_y) Fftw1d<T>::exec(plan.get(), a + first * n * nzc);
 
   if (ranks_ == 1) {
-    Fftw1d<T>::exec(p.along_x, a);
+    Fftw1d<T>::exec(p.along_x.get(), a);
   } else {
     const ContiguousType element(2, Fftw1d<T>::mpi());
     const auto ranks = static_cast<std::size_t>(ranks_), me = static_cast<std::size_t>(rank_);
@@ -210,14 +210,14 @@ void PrunedShellFft<T>::inverse(SlabField<T>& field, int band) const {
       }
       for (std::ptrdiff_t x = 0; x < n; ++x)
         if (!filled[static_cast<std::size_t>(x)]) std::fill_n(work + static_cast<std::size_t>(x) * row, row, std::complex<T>(0));
-      Fftw1d<T>::exec(p.along_x, work);
+      Fftw1d<T>::exec(p.along_x.get(), work);
       // Into the field, whose modes have all been sent or copied: row x * nxl + yl is the pencil
       // (x, y_start + yl). Its kz >= zc were zero and stay so. No all-to-all back to the x-slabs:
       // the consumers sum products of fields in one layout (pencil_of_row).
       for (std::ptrdiff_t r = 0; r < n * nxl; ++r) std::memcpy(a + r * nzc, work + r * zc, run);
     }
   }
-  if (c2r_plan_) Fftw1d<T>::exec_c2r(reinterpret_cast<Plan<T>>(c2r_plan_), a);
+  if (c2r_plan_) Fftw1d<T>::exec_c2r(c2r_plan_.get(), a);
 }
 
 template <class T>

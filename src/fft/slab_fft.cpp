@@ -17,41 +17,22 @@ using Fftw = detail::FftwApi<T>;
 template <class T>
 SlabFft<T>::SlabFft(SlabField<T>& example, MPI_Comm comm, unsigned fftw_flags, FftDirections directions)
     : layout_(example.layout()) {
-  using plan = typename Fftw<T>::plan;
   const bool both = directions == FftDirections::Both;
-  const plan f = both ? Fftw<T>::mpi_r2c(layout_.n, example.real(), comm, fftw_flags) : nullptr;
-  const plan b = Fftw<T>::mpi_c2r(layout_.n, example.real(), comm, fftw_flags);
-  if ((both && !f) || !b) {
-    if (f) Fftw<T>::destroy(f);
-    if (b) Fftw<T>::destroy(b);
-    throw Error("fft", "FFTW could not plan the transform");
-  }
-  forward_plan_ = reinterpret_cast<void*>(f);
-  inverse_plan_ = reinterpret_cast<void*>(b);
-}
-
-template <class T>
-SlabFft<T>::SlabFft(SlabFft&& other) noexcept
-    : forward_plan_(other.forward_plan_), inverse_plan_(other.inverse_plan_), layout_(other.layout_) {
-  other.forward_plan_ = other.inverse_plan_ = nullptr;
-}
-
-template <class T>
-SlabFft<T>::~SlabFft() {
-  using plan = typename Fftw<T>::plan;
-  if (forward_plan_) Fftw<T>::destroy(reinterpret_cast<plan>(forward_plan_));
-  if (inverse_plan_) Fftw<T>::destroy(reinterpret_cast<plan>(inverse_plan_));
+  if (both) forward_plan_ = FftwPlan<T>(Fftw<T>::mpi_r2c(layout_.n, example.real(), comm, fftw_flags));
+  inverse_plan_ = FftwPlan<T>(Fftw<T>::mpi_c2r(layout_.n, example.real(), comm, fftw_flags));
+  if ((both && !forward_plan_) || !inverse_plan_) throw Error("fft", "FFTW could not plan the transform");
 }
 
 template <class T>
 void SlabFft<T>::forward(SlabField<T>& field) const {
   if (!forward_plan_) throw Error("fft", "this transform was planned for inverse transforms only");
-  Fftw<T>::mpi_exec_r2c(reinterpret_cast<typename Fftw<T>::plan>(forward_plan_), field.real());
+  Fftw<T>::mpi_exec_r2c(forward_plan_.get(), field.real());
 }
 
 template <class T>
 void SlabFft<T>::inverse(SlabField<T>& field) const {
-  Fftw<T>::mpi_exec_c2r(reinterpret_cast<typename Fftw<T>::plan>(inverse_plan_), field.real());
+  if (!inverse_plan_) throw Error("fft", "this transform was moved from");
+  Fftw<T>::mpi_exec_c2r(inverse_plan_.get(), field.real());
 }
 
 template class SlabFft<float>;

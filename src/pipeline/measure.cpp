@@ -1,5 +1,7 @@
 #include "bispec/pipeline/measure.hpp"
 
+#include <omp.h>
+
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -205,7 +207,10 @@ Measurement estimate(Source source, Measurement m, const MeasureParams& params, 
   // every rank: whether the counts are cached changes the shell-group plan, and ranks with different
   // plans meet in mismatched all-to-alls (node-local caches, array jobs racing on a shared one).
   const std::string cache_dir = root_decides<std::string>(comm, [&] { return resolve_cache_dir(params.cache_dir); });
-  set_fft_wisdom_dir(cache_dir, params.quiet);  // measured FFTW plans kept beside the triangle counts
+  FftPlanning planning;
+  planning.wisdom_dir = cache_dir;  // measured FFTW plans kept beside the triangle counts
+  planning.quiet = params.quiet;
+  planning.threads = omp_get_max_threads();  // as start_run set them
   const std::string cache_file = cache_dir.empty() ? "" : geometry_cache_file(cache_dir, binning, triangles);
   // Read before the plan, so that a damaged cache file (recomputed) is planned for as no cache.
   std::optional<TriangleGeometry> cached;
@@ -270,7 +275,7 @@ Measurement estimate(Source source, Measurement m, const MeasureParams& params, 
 
   StageTimer geometry_timer(log, comm, "triangle counts");
   const TriangleGeometry geometry =
-      cached ? *cached : compute_triangle_geometry(layout, binning, shells, triangles, comm, groups.counts);
+      cached ? *cached : compute_triangle_geometry(layout, binning, shells, triangles, comm, groups.counts, planning);
   if (!cached && !cache_file.empty() && rank == 0) store_geometry(cache_file, binning, triangles, geometry, log);
   geometry_timer.done(std::to_string(triangles.size()) + " triangle bins, " +
                       (cached ? "from the cache " + cache_file
@@ -281,7 +286,8 @@ Measurement estimate(Source source, Measurement m, const MeasureParams& params, 
   StageTimer bispectrum_timer(log, comm, "bispectrum");
   BispectrumWork work;
   const std::vector<double> sums =
-      bispectrum_mode_sums(delta, binning, shells, triangles, params.precision, comm, groups.bispectrum, &work);
+      bispectrum_mode_sums(delta, binning, shells, triangles, params.precision, comm, groups.bispectrum, &work,
+                           planning);
   {
     // The slowest rank's split, and the kernel's rate per rank (the stage against its FFTs).
     double slowest[3] = {work.plan_seconds, work.shell_seconds, work.kernel_seconds};

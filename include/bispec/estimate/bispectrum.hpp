@@ -9,6 +9,7 @@
 #include "bispec/core/measure_params.hpp"
 #include "bispec/estimate/measurement.hpp"
 #include "bispec/estimate/triangle_geometry.hpp"
+#include "bispec/fft/fft_wisdom.hpp"
 #include "bispec/grid/slab_field.hpp"
 #include "bispec/shells/binning.hpp"
 #include "bispec/shells/shell_modes.hpp"
@@ -25,11 +26,12 @@ struct BispectrumWork {
 // Σ_{q1∈i,q2∈j,q3∈l, q1+q2+q3=0} δ_q1 δ_q2 δ_q3 for every triangle (no normalisation by N_tri or
 // V), with shell fields stored in `precision`. Collective; the sums are complete on every rank.
 // `group_size` > 0 holds at most 3 groups of that many shells at once (triangles/shell_groups.hpp).
-// `work`, if given, receives this rank's split of the time.
+// `work`, if given, receives this rank's split of the time. The shell transforms are planned as
+// `planning` says.
 std::vector<double> bispectrum_mode_sums(const SlabField<double>& delta, const Binning& binning,
                                          const ShellModes& shells, const std::vector<Triangle>& triangles,
                                          Precision precision, MPI_Comm comm, int group_size = 0,
-                                         BispectrumWork* work = nullptr);
+                                         BispectrumWork* work = nullptr, const FftPlanning& planning = FftPlanning());
 
 struct ShotNoise {
   bool poisson = false;

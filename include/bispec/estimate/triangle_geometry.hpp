@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "bispec/core/log.hpp"
+#include "bispec/fft/fft_wisdom.hpp"
 #include "bispec/grid/slab_layout.hpp"
 #include "bispec/shells/binning.hpp"
 #include "bispec/shells/shell_modes.hpp"
@@ -22,9 +23,11 @@ struct TriangleGeometry {
 };
 
 // Collective. Holds 3 double shell fields per bispectrum bin at its peak; with `group_size` > 0, 3 per
-// bin of at most 3 groups of that many bins (triangles/shell_groups.hpp).
+// bin of at most 3 groups of that many bins (triangles/shell_groups.hpp). The shell transforms are
+// planned as `planning` says.
 TriangleGeometry compute_triangle_geometry(const SlabLayout& layout, const Binning& binning,
                                            const ShellModes& shells, const std::vector<Triangle>& triangles,
-                                           MPI_Comm comm, int group_size = 0);
+                                           MPI_Comm comm, int group_size = 0,
+                                           const FftPlanning& planning = FftPlanning());
 
 }  // namespace bispec

@@ -14,6 +14,8 @@
 
 namespace bispec {
 
+// How the shell transforms are planned: passed to each PrunedShellFft (and so to the stages that make
+// them), never held process-wide, so that two transforms in one process may be planned differently.
 struct FftPlanning {
   std::string wisdom_dir;  // "" (the default): no wisdom files, plans measured afresh in every run
   // Smallest grids whose shell-transform plans are measured (FFTW_ESTIMATE below): the strided
@@ -22,23 +24,17 @@ struct FftPlanning {
   int measure_from = 256;
   int measure_c2r_from = 64;
   bool quiet = false;      // no notes on stdout
+  int threads = 0;         // threads of the plans made (0: as set by set_threads)
 };
-
-// Process-wide planning settings; measure.cpp sets them once from --cache-dir (resolved: "" when
-// `none`) and --quiet, before any shell transform is planned.
-void set_fft_planning(const FftPlanning& planning);
-const FftPlanning& fft_planning();
-// Shorthand for set_fft_planning with the default threshold.
-void set_fft_wisdom_dir(const std::string& dir, bool quiet = false);
 
 // The wisdom file for `precision` ("double" or "float") and `ranks` ranks inside `dir`.
 std::string fft_wisdom_file(const std::string& dir, const std::string& precision, int ranks);
 
-// Collective: runs `plan` (which makes FFTW plans in precision T) between reading the wisdom for
-// this precision and rank count from the folder set above (rank 0 reads, every rank receives) and
-// gathering what planning learnt, written back only when it learnt something. Without a folder it
-// only runs `plan`.
+// Collective: runs `plan` (which makes FFTW plans in precision T, with planning.threads if > 0)
+// between reading the wisdom for this precision and rank count from planning.wisdom_dir (rank 0
+// reads, every rank receives) and gathering what planning learnt, written back only when it learnt
+// something. Without a folder it only runs `plan`.
 template <class T>
-void with_fft_wisdom(MPI_Comm comm, const std::function<void()>& plan);
+void with_fft_wisdom(const FftPlanning& planning, MPI_Comm comm, const std::function<void()>& plan);
 
 }  // namespace bispec

@@ -19,6 +19,8 @@
 #include <memory>
 #include <vector>
 
+#include "bispec/fft/fft_wisdom.hpp"
+#include "bispec/fft/fftw_plan.hpp"
 #include "bispec/grid/slab_field.hpp"
 
 namespace bispec {
@@ -27,8 +29,10 @@ template <class T>
 class PrunedShellFft {
  public:
   // Collective: plans the transforms of every band in `bands` (each in [1, n/2+1]; larger means no
-  // pruning). The y-slabs of the middle pass follow the x-slabs' distribution of `layout`.
-  PrunedShellFft(const SlabLayout& layout, MPI_Comm comm, const std::vector<int>& bands);
+  // pruning) as `planning` says (measured or estimated, wisdom folder, threads). The y-slabs of the
+  // middle pass follow the x-slabs' distribution of `layout`.
+  PrunedShellFft(const SlabLayout& layout, MPI_Comm comm, const std::vector<int>& bands,
+                 const FftPlanning& planning = FftPlanning());
   ~PrunedShellFft();
   PrunedShellFft(const PrunedShellFft&) = delete;
   PrunedShellFft& operator=(const PrunedShellFft&) = delete;
@@ -57,6 +61,7 @@ class PrunedShellFft {
   };
   int planned_band(int band) const;
   void plan_band(int band, std::complex<T>* scratch, unsigned flags);
+  // Plans are owned by FftwPlan (copy deleted): a Plans cannot be copied into a double destroy.
 
   SlabLayout layout_;
   MPI_Comm comm_;
@@ -64,7 +69,7 @@ class PrunedShellFft {
   std::vector<int> owner_;                                // every x-plane's rank (plane_owners)
   std::vector<std::ptrdiff_t> slab_start_, slab_count_;  // every rank's x-slab (= its y-slab)
   std::map<int, std::unique_ptr<Plans>> plans_;           // by band
-  void* c2r_plan_ = nullptr;                              // along z over every local (x, y) row
+  FftwPlan<T> c2r_plan_;                                  // along z over every local (x, y) row
   // Middle-pass buffers with several ranks, each n x local_n0 x min(band, n/2+1) complex values:
   // work_ sends the first all-to-all and then holds the x pass's input, receive_ receives.
   mutable Buffer work_, receive_;

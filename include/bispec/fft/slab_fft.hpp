@@ -8,6 +8,7 @@
 
 #include <memory>
 
+#include "bispec/fft/fftw_plan.hpp"
 #include "bispec/grid/slab_field.hpp"
 
 namespace bispec {
@@ -22,18 +23,17 @@ class SlabFft {
   // Plans on `example`'s buffer (its contents are destroyed if flags measure).
   SlabFft(SlabField<T>& example, MPI_Comm comm, unsigned fftw_flags,
           FftDirections directions = FftDirections::Both);
-  ~SlabFft();
   SlabFft(const SlabFft&) = delete;
   SlabFft& operator=(const SlabFft&) = delete;
-  SlabFft(SlabFft&& other) noexcept;
-  SlabFft& operator=(SlabFft&&) = delete;
+  SlabFft(SlabFft&&) noexcept = default;
+  SlabFft& operator=(SlabFft&&) noexcept = default;
 
   void forward(SlabField<T>& field) const;  // real -> modes, in place (throws if not planned)
   void inverse(SlabField<T>& field) const;  // modes -> real, in place
 
  private:
-  void* forward_plan_ = nullptr;
-  void* inverse_plan_ = nullptr;
+  FftwPlan<T> forward_plan_;  // empty with FftDirections::InverseOnly
+  FftwPlan<T> inverse_plan_;
   SlabLayout layout_;
 };
 
