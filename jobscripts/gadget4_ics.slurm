@@ -47,6 +47,13 @@
 #   GADGET_RESTART     restart flag passed to Gadget-4 (unset: a new run; 1: from restart files)
 #   RUN_DIR            this member's folder (default: runs/r{REALIZATION}_fnl{0|+100|-100})
 #   NGRID, MAS, INTERLACE, DK   measurement settings (512, pcs, yes, 3), as in measure.slurm
+#   GADGET_NTYPES      particle types of the Gadget-4 build (default: NTYPES of jobscripts/gadget4/Config.sh);
+#                      Gadget-4 stops unless the ICs' Header arrays have exactly that many entries
+#   SHOT_NOISE         --shot-noise of the measurements (default none: the particles started on a
+#                      lattice, whose discreteness noise is far below Poisson before shell crossing and
+#                      tends towards, but does not equal, Poisson after it (docs/conventions.md:
+#                      Estimators); Gadget-4 does not copy the ICs' lattice flag, so `auto` would
+#                      subtract the full Poisson 1/n and make P < 0 where the power is low)
 #   OVERWRITE          yes: remake ICs that exist (otherwise they are kept and reused)
 #SBATCH --job-name=bispec-gadget4
 #SBATCH --nodes=8
@@ -95,6 +102,10 @@ run_dir=${RUN_DIR:-runs/r${realization}_fnl${fnl_tag}}
 mkdir -p "$run_dir"
 run_dir=$(cd "$run_dir" && pwd)   # Gadget runs inside it: absolute paths from here on
 ic_stem=$run_dir/ics/ics
+# NTYPES of the Gadget-4 build that reads the ICs: the project's own Config.sh says how it is built.
+gadget_ntypes=${GADGET_NTYPES:-$(awk '$1 ~ /^NTYPES=/ { sub(/^NTYPES=/, "", $1); print $1 }' "$repo/jobscripts/gadget4/Config.sh")}
+[ -n "$gadget_ntypes" ] || die "no NTYPES in $repo/jobscripts/gadget4/Config.sh (or set GADGET_NTYPES)"
+shot_noise=${SHOT_NOISE:-none}
 say "realization $realization, seed $seed, fnl $fnl, ${particles}^3 particles in ${box} Mpc/h -> $run_dir"
 
 # Output times: scale factors a = 1/(1+z), increasing, so snapshot_000 is the highest redshift.
@@ -112,7 +123,7 @@ if [[ $steps == *" ics "* ]]; then
       --particles "$particles" --box "$box" --seed "$seed" --fnl="$fnl" \
       --redshift "$z_initial" --redshift-initial "$z_initial" \
       --lpt "${LPT:-1}" --transfer "${TRANSFER:-eh98}" \
-      --nfiles "${NFILES:-1}" \
+      --nfiles "${NFILES:-1}" --gadget-ntypes "$gadget_ntypes" \
       --h "$hubble" --omega-m "$omega_m" --omega-b "$omega_b" \
       --output "$ic_stem" --overwrite
   fi
@@ -161,9 +172,10 @@ if [[ $steps == *" measure "* ]]; then
     elif [ -e "$multi.0.hdf5" ]; then input=$multi   # the stem: measure reads every piece
     else die "no Gadget-4 output $snap.hdf5 (or $multi.0.hdf5) for z = $z (a = $a)"
     fi
-    say "measure z = $z: $input"
+    say "measure z = $z: $input (shot noise: $shot_noise)"
     "${mpirun[@]}" "$bispec" measure \
       --input "$input" --ngrid "${NGRID:-512}" --mas "${MAS:-pcs}" "${interlace[@]}" --dk "${DK:-3}" \
+      --shot-noise "$shot_noise" \
       --fnl="$fnl" --seed "$seed" \
       --output "$run_dir/measure/z$z.h5" --text "$run_dir/measure/z$z.txt" --overwrite
     number=$((number + 1))

@@ -19,6 +19,11 @@
 #   INTERLACE  yes or no                     (default: yes)
 #   DK         shell width in units of k_f   (default: 3, as in the paper)
 #   FNL, SEED  label the output when the snapshot header lacks them (e.g. a Gadget-4 output)
+#   SHOT_NOISE auto, poisson or none         (default: auto, i.e. none for `bispec ics` snapshots, which
+#              carry a lattice flag, and Poisson 1/n for any other particles: right for particles
+#              sampled from a Poisson process, not for an N-body run started from a lattice, whose
+#              outputs lack the flag: use none there (docs/conventions.md: Estimators); bispec
+#              warns when P_shot exceeds the measured power in some shell)
 #SBATCH --job-name=bispec-measure
 #SBATCH --nodes=2
 #SBATCH --ntasks-per-node=32
@@ -47,6 +52,7 @@ labels=()
   --ngrid "${NGRID:-512}" \
   --mas "${MAS:-pcs}" "${interlace[@]}" \
   --dk "${DK:-3}" \
+  --shot-noise "${SHOT_NOISE:-auto}" \
   "${labels[@]}" \
   --output "$output" \
   --text "${output%.h5}.txt"

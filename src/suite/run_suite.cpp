@@ -164,8 +164,11 @@ void combine_all(const SuiteParams& params, const Log& log, MPI_Comm comm) {
     combine.overwrite = true;  // the combination of finished members is always made anew
     combine.quiet = true;
     run_combine(combine, comm);
-    const auto validated = [comm](const TheoryParams& theory) {
-      collective_try(comm, [&] { theory.validate(); });
+    // Rank 0's checks (its output folder) hold for every rank.
+    const auto validated = [comm, &log](const TheoryParams& theory) {
+      collective_try(comm, [&] {
+        if (log.is_root()) theory.validate();
+      });
       return theory;
     };
 
@@ -198,6 +201,11 @@ void combine_all(const SuiteParams& params, const Log& log, MPI_Comm comm) {
 
 }  // namespace
 
+// What the members' measurements do about shot noise, and why (docs/conventions.md: Estimators).
+constexpr const char* kSuiteShotNoise =
+    "shot noise: none subtracted (shot_noise_mode = none): the members are LPT-displaced lattices, whose\n"
+    "                             discreteness noise is far below Poisson (docs/conventions.md: Estimators)";
+
 std::string results_tree_readme(const SuiteParams& params) {
   std::ostringstream out;
   out << "Results of `bispec suite` (bispec " << version_string << "; docs/conventions.md: Realization suites).\n\n"
@@ -205,7 +213,8 @@ std::string results_tree_readme(const SuiteParams& params) {
       << "                             (finished members are skipped, so a killed job resumes)\n"
       << "cache/                       triangle counts and effective triangles, computed once per grid/binning\n"
       << "members/rR_fnlF/zZ.h5        `bispec measure` result (docs/conventions.md: Output file) of realization R (seed first-seed+R-1)\n"
-      << "                             at fNL = F and redshift Z; attributes fnl and seed say the same\n";
+      << "                             at fNL = F and redshift Z; attributes fnl and seed say the same;\n"
+      << "                             " << kSuiteShotNoise << "\n";
   if (params.keep_snapshots)
     out << "members/rR_fnlF/snapshot_zZ.hdf5  the member's particles at Z (Gadget-4 HDF5 layout, Mpc/h)\n";
   if (params.mesh_out) out << "members/rR_fnlF/linear_zZ.h5 the member's linear delta_L(x, Z) on the particle grid\n";
@@ -256,13 +265,15 @@ void run_suite(const SuiteParams& params, MPI_Comm comm) {
            << params.box << " Mpc/h, " << params.ngrid << "^3 mesh; " << n_ranks << " rank(s); results in "
            << params.output_dir;
     log.info(banner.str());
+    log.info("members measured with no shot noise subtracted: displaced lattices, far less noisy than Poisson "
+             "(docs/conventions.md: Estimators)");
     if (selected.size() < all.size())
       log.info("this call: member " + std::to_string(selected.front().index) + " (" + selected.front().name + ")");
   }
 
   if (!params.combine_only) {
     std::unique_ptr<LinearPower> power;
-    collective_try(comm, [&] { power = ics_linear_power(params.cosmology, params.transfer); });
+    collective_try(comm, [&] { power = ics_linear_power(params.cosmology, params.transfer, comm); });
     int n_done = 0, n_run = 0;
     double busy = 0;
     for (const SuiteMember& m : selected) {

@@ -67,6 +67,14 @@ if run 2 suite --config suite.ini; then
   else
     fail "suite: $members member files, $combined of 4 combined files"; ls -R tiny | head -40
   fi
+  # Which shot noise, and why, in the results' README and in every member's output.
+  member_file=$(ls tiny/members/*/z0.h5 | head -n 1)
+  mode=$(attribute "$member_file" /shot_noise_mode | tr -d '"')
+  if grep -q 'shot noise: none subtracted' tiny/README.txt && grep -q 'displaced lattices' tiny/README.txt && [ "$mode" = none ]; then
+    pass "suite: README.txt says no shot noise is subtracted and why; members have shot_noise_mode = none"
+  else
+    fail "suite: shot noise not explained in README.txt, or a member's shot_noise_mode is '$mode'"
+  fi
   nreal=$(attribute tiny/combined/z1.h5 /n_realizations)
   [ "$nreal" = 2 ] && pass "suite: combined z1 has n_realizations = 2" || fail "suite: n_realizations = $nreal"
 else

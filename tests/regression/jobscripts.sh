@@ -7,8 +7,11 @@
 #   gadget4_ics.slurm  with GADGET4 set to a STAND-IN for Gadget-4 (which is not installed here):
 #                      it checks the filled parameter file against the keys Gadget-4 requires
 #                      (the list of its register_parameters(), not our template), that the IC file
-#                      it names is readable HDF5 and the output list is sane, and then "evolves" by
-#                      copying the ICs to snapshot_000..002.hdf5 so that the measure step runs.
+#                      it names is readable HDF5 whose Header per-type arrays have exactly the
+#                      NTYPES of jobscripts/gadget4/Config.sh (as Gadget-4's read_header_fields
+#                      requires), and the output list is sane, and then "evolves" by copying the ICs
+#                      to snapshot_000..002.hdf5 without the bispec Header attributes (Gadget-4
+#                      writes its own Header) so that the measure step runs as on real outputs.
 # And scripts/plot_suite.py on a synthetic combined directory (tests/regression/support_make_combined.py):
 # every figure written as a PNG, a one-line error for a directory without combined files and for
 # missing Python modules. Plot steps are skipped (said so) without python3-h5py/python3-matplotlib.
@@ -207,6 +210,22 @@ elif [ -n "${PLOT_PYTHON:-}" ]; then
 else
   [ "$(head -c 4 "$ics" | od -An -c | tr -d ' ')" = '211HDF' ] || problem "$ics is not HDF5"
 fi
+# Gadget-4 stops unless each per-type Header array has exactly its build's NTYPES entries
+# (read_header_fields in src/io/snap_io.cc); FAKE_GADGET4_NTYPES is the stand-in's "build".
+attribute_length() {
+  if command -v h5dump > /dev/null; then
+    h5dump -a "/Header/$1" "$ics" 2> /dev/null | sed -n 's/.*DATASPACE  SIMPLE { ( \([0-9]*\) ).*/\1/p' | head -n 1
+  elif [ -n "${PLOT_PYTHON:-}" ]; then
+    "$PLOT_PYTHON" -c 'import h5py, sys; print(len(h5py.File(sys.argv[1], "r")["Header"].attrs[sys.argv[2]]))' "$ics" "$1" 2> /dev/null
+  else
+    problem "neither h5dump nor a python with h5py to read the Header of $ics"
+  fi
+}
+for name in NumPart_ThisFile NumPart_Total NumPart_Total_HighWord MassTable; do
+  length=$(attribute_length "$name")
+  [ "$length" = "$FAKE_GADGET4_NTYPES" ] ||
+    problem "Length of $name attribute (${length:-missing}) does not match NTYPES(ICS) ($FAKE_GADGET4_NTYPES)"
+done
 list=$(value OutputListFilename)
 [ -r "$list" ] || problem "output list $list not readable"
 awk 'NF { if (!($1 > 0 && $1 <= 1) || (n && $1 <= last)) bad = 1; last = $1; n++ } END { exit bad || n != 3 }' "$list" ||
@@ -218,7 +237,15 @@ mkdir -p "$out"
 n=0
 while read -r a; do
   [ -n "$a" ] || continue
-  cp "$ics" "$(printf '%s/%s_%03d.hdf5' "$out" "$(value SnapshotFileBase)" "$n")"
+  snap=$(printf '%s/%s_%03d.hdf5' "$out" "$(value SnapshotFileBase)" "$n")
+  cp "$ics" "$snap"
+  # Gadget-4 writes its own Header: none of bispec's attributes (the lattice flag, fnl, seed) survive.
+  if [ -n "${PLOT_PYTHON:-}" ]; then
+    "$PLOT_PYTHON" -c 'import h5py, sys
+header = h5py.File(sys.argv[1], "r+")["Header"]
+for key in [k for k in header.attrs if k.startswith("Bispec") or k in ("fnl", "seed")]:
+    del header.attrs[key]' "$snap" || problem "cannot drop the bispec attributes of $snap"
+  fi
   n=$((n + 1))
 done < "$list"
 echo "fake_gadget4: copied the ICs to $n snapshots in $out (a stand-in, not an N-body run)"
@@ -226,7 +253,10 @@ STANDIN
 chmod +x fake_gadget4
 
 # Member index 5 of a 3-fNL suite: realization 2, fNL -100, seed FIRST_SEED + 1.
+# The stand-in is "built" as jobscripts/gadget4/Config.sh says: its NTYPES.
+config_ntypes=$(awk '$1 ~ /^NTYPES=/ { sub(/^NTYPES=/, "", $1); print $1 }' "$repo/jobscripts/gadget4/Config.sh")
 export GADGET4=$PWD/fake_gadget4 PLOT_PYTHON=$python EXPECT_Z_INITIAL=99 EXPECT_BOX=400 EXPECT_PARTICLES=16
+export FAKE_GADGET4_NTYPES=$config_ntypes
 gadget_env=(MEMBER_INDEX=5 FIRST_SEED=21 PARTICLES=16 BOX=400 NGRID=16 MAS=cic INTERLACE=no
             "REDSHIFTS=0,1,2" RUN_DIR=gadget_run MAX_MEM_SIZE=100)
 if has_subcommand ics; then
@@ -247,10 +277,32 @@ if run_job gadget4_ics.slurm "${gadget_env[@]}" STEPS="$gadget_steps" "$repo/job
   else
     fail "gadget4_ics.slurm: z0.txt does not carry fnl -100 and seed 22"
   fi
+  if [ -n "$python" ]; then
+    # The stand-in's outputs lack the lattice flag, as Gadget-4's do: the job still measures without
+    # Poisson subtraction, and says so.
+    if grep -qx '# shot_noise_mode = none' gadget_run/measure/z0.txt && grep -q 'shot noise: none' "$work/logs/gadget4_ics.slurm"; then
+      pass "gadget4_ics.slurm: Gadget-4 outputs (no lattice flag) measured with --shot-noise none"
+    else
+      fail "gadget4_ics.slurm: z0.txt not measured with --shot-noise none: $(grep shot_noise gadget_run/measure/z0.txt | tr '\n' ' ')"
+    fi
+  else
+    skip "gadget4_ics.slurm shot noise: no python with h5py to drop the lattice flag as Gadget-4 does"
+  fi
   if awk 'NF { a[NR] = $1 } END { exit !(a[1] - 1/3 < 1e-9 && 1/3 - a[1] < 1e-9 && a[2] == 0.5 && a[3] == 1) }' gadget_run/outputs.txt; then
     pass "gadget4_ics.slurm: output list a = 1/3, 1/2, 1"
   else
     fail "gadget4_ics.slurm: output list $(tr '\n' ' ' < gadget_run/outputs.txt)"
+  fi
+fi
+# ICs with another NTYPES than the Gadget-4 build's are refused as Gadget-4 refuses them.
+if has_subcommand ics; then
+  if env "${gadget_env[@]}" RUN_DIR=gadget_ntypes GADGET_NTYPES=6 STEPS="ics gadget" \
+       bash "$repo/jobscripts/gadget4_ics.slurm" > "$work/logs/gadget_ntypes" 2>&1; then
+    fail "gadget4_ics.slurm with GADGET_NTYPES=6 for a build with NTYPES=$config_ntypes: the stand-in accepted it"
+  elif grep -q "Length of NumPart_ThisFile attribute (6) does not match NTYPES(ICS) ($config_ntypes)" "$work/logs/gadget_ntypes"; then
+    pass "gadget4_ics.slurm: ICs with 6 types refused by a NTYPES=$config_ntypes build, as Gadget-4 does"
+  else
+    fail "gadget4_ics.slurm with GADGET_NTYPES=6: not refused for the array length"; tail -n 5 "$work/logs/gadget_ntypes"
   fi
 fi
 # Without GADGET4 the gadget step must stop with a message naming it.
