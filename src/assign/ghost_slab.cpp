@@ -95,4 +95,56 @@ void GhostSlab::fold_ghosts() {
   std::fill(ghosts_.begin(), ghosts_.end(), 0.0);
 }
 
+void GhostSlab::fill_ghosts() {
+  int nranks = 1;
+  MPI_Comm_size(comm_, &nranks);
+  const std::ptrdiff_t n = layout_.n;
+  const auto plane_size = static_cast<std::size_t>(n * layout_.nz_padded());
+  const std::size_t record = static_cast<std::size_t>(n * n);
+  if (record > static_cast<std::size_t>(INT_MAX)) throw Error("ghost slab", "mesh too large for one MPI record");
+  const int ghosts = left_ + right_;
+
+  // 1. Every rank asks each owner for the planes its ghosts mirror (their global indices).
+  std::vector<int> ask_counts(static_cast<std::size_t>(nranks), 0);
+  for (int g = 0; g < ghosts; ++g)
+    ++ask_counts[static_cast<std::size_t>(owners_[static_cast<std::size_t>(ghost_global_plane(g))])];
+  std::vector<int> asked_counts(static_cast<std::size_t>(nranks), 0);
+  MPI_Alltoall(ask_counts.data(), 1, MPI_INT, asked_counts.data(), 1, MPI_INT, comm_);
+  const std::vector<int> ask_displs = displacements(ask_counts);
+  const std::vector<int> asked_displs = displacements(asked_counts);
+  const int asked_total = asked_displs.back() + asked_counts.back();
+  std::vector<int> ask(static_cast<std::size_t>(ghosts)), ghost_of_slot(static_cast<std::size_t>(ghosts));
+  {
+    std::vector<int> cursor = ask_displs;
+    for (int g = 0; g < ghosts; ++g) {
+      const std::ptrdiff_t global = ghost_global_plane(g);
+      const int slot = cursor[static_cast<std::size_t>(owners_[static_cast<std::size_t>(global)])]++;
+      ask[static_cast<std::size_t>(slot)] = static_cast<int>(global);
+      ghost_of_slot[static_cast<std::size_t>(slot)] = g;
+    }
+  }
+  std::vector<int> asked(static_cast<std::size_t>(asked_total));
+  MPI_Alltoallv(ask.data(), ask_counts.data(), ask_displs.data(), MPI_INT, asked.data(), asked_counts.data(),
+                asked_displs.data(), MPI_INT, comm_);
+
+  // 2. Owners send the planes asked for, without their z padding, in the order asked.
+  std::vector<double> send(static_cast<std::size_t>(asked_total) * record);
+  for (int r = 0; r < asked_total; ++r) {
+    const std::ptrdiff_t local_x = asked[static_cast<std::size_t>(r)] - layout_.local_0_start;
+    if (local_x < 0 || local_x >= layout_.local_n0) throw Error("ghost slab", "asked for a plane this rank does not own");
+    const double* in = planes_[static_cast<std::size_t>(left_ + local_x)];
+    double* out = send.data() + static_cast<std::size_t>(r) * record;
+    for (std::ptrdiff_t y = 0; y < n; ++y) std::copy_n(in + y * layout_.nz_padded(), n, out + y * n);
+  }
+  std::vector<double> recv(static_cast<std::size_t>(ghosts) * record);
+  const ContiguousType record_type(static_cast<int>(record), MPI_DOUBLE);
+  MPI_Alltoallv(send.data(), asked_counts.data(), asked_displs.data(), record_type.get(), recv.data(),
+                ask_counts.data(), ask_displs.data(), record_type.get(), comm_);
+  for (int slot = 0; slot < ghosts; ++slot) {
+    double* target = ghosts_.data() + static_cast<std::size_t>(ghost_of_slot[static_cast<std::size_t>(slot)]) * plane_size;
+    const double* in = recv.data() + static_cast<std::size_t>(slot) * record;
+    for (std::ptrdiff_t y = 0; y < n; ++y) std::copy_n(in + y * n, n, target + y * layout_.nz_padded());
+  }
+}
+
 }  // namespace bispec

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <thread>
 
+#include "bispec/cli/evolve_options.hpp"
 #include "bispec/cli/combine_options.hpp"
 #include "bispec/cli/ics_options.hpp"
 #include "bispec/cli/options.hpp"
@@ -13,6 +14,7 @@
 #include "bispec/combine/run_combine.hpp"
 #include "bispec/core/collective.hpp"
 #include "bispec/core/error.hpp"
+#include "bispec/evolve/run_evolve.hpp"
 #include "bispec/example/demo_snapshot.hpp"
 #include "bispec/ics/run_ics.hpp"
 #include "bispec/io/atomic_output.hpp"
@@ -164,6 +166,34 @@ int ics_command(const Args& args, MPI_Comm comm) {
   return 0;
 }
 
+std::string evolve_usage() {
+  return "Usage: [mpirun -np R] bispec evolve --input ICS --output STEM [--redshifts 2,1,0] [options]\n"
+         "\n"
+         "Particle-mesh N-body (docs/conventions.md: Evolution): kick-drift-kick steps with FastPM's\n"
+         "growth-based kick and drift factors (Feng et al. 2016; linear growth is exact at any step count),\n"
+         "CIC assignment onto the PM mesh, Poisson's equation in Fourier space with a four-point\n"
+         "finite-difference gradient, CIC force interpolation, a periodic box. Reads initial conditions with\n"
+         "velocities; the cosmology comes from their header where it has one. Writes one Gadget-4-layout\n"
+         "HDF5 snapshot STEM_zZ.hdf5 per redshift (Mpc/h, km/s as u = v/sqrt(a), IDs kept).\n"
+         "Options (also INI keys for --config, section [evolve]):\n"
+         "\n" +
+         evolve_options_help();
+}
+
+int evolve_command(const Args& args, MPI_Comm comm) {
+  if (asks_for_help(args)) {
+    print_on_root(comm, evolve_usage());
+    return 0;
+  }
+  EvolveParams params;
+  collective_try(comm, [&] {
+    params = parse_evolve_args(args);
+    params.validate();
+  });
+  run_evolve(params, comm);
+  return 0;
+}
+
 std::string combine_usage() {
   return "Usage: [mpirun -np R] bispec combine --output OUT.h5 [options] FILE...\n"
          "\n"
@@ -222,6 +252,7 @@ struct Subcommand {
 const Subcommand kSubcommands[] = {
     {"measure", "P(k) and B(k1,k2,k3) of a snapshot or mesh", measure_usage, measure_command},
     {"ics", "local-fNL initial conditions as a Gadget-4 HDF5 snapshot", ics_usage, ics_command},
+    {"evolve", "particle-mesh N-body from ICs to snapshots at given redshifts", evolve_usage, evolve_command},
     {"suite", "realizations x fNL x redshifts: ICs, measurements, combination", suite_usage, suite_command},
     {"combine", "mean and error of a G / NG realization suite", combine_usage, combine_command},
     {"theory", "predictions: linear and one-loop P, tree-level B, SC01", theory_usage, theory_command},

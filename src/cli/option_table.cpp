@@ -31,6 +31,38 @@ bool starts_with(const std::string& text, const std::string& prefix) {
   return text.compare(0, prefix.size(), prefix) == 0;
 }
 
+std::vector<std::string> split_commas(const std::string& text) {
+  std::vector<std::string> items;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    items.push_back(trim(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
+    if (items.back().empty()) throw Error("empty entry in list '" + text + "'");
+    if (comma == std::string::npos) return items;
+    start = comma + 1;
+  }
+}
+
+std::vector<int> parse_ptypes(const std::string& text) {
+  if (text == "all") return {0, 1, 2, 3, 4, 5};
+  std::vector<int> types;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    const std::string item =
+        trim(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (item.empty()) throw Error("empty entry in particle type list '" + text + "'");
+    const int type = parse_int(item);
+    if (std::find(types.begin(), types.end(), type) != types.end())
+      throw Error("particle type " + item + " is listed twice in '" + text + "'");
+    types.push_back(type);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  std::sort(types.begin(), types.end());
+  return types;
+}
+
 long long parse_long(const std::string& text) {
   const char* last = text.data() + text.size();
   long long value = 0;

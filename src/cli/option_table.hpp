@@ -15,6 +15,10 @@ namespace bispec::cli {
 
 std::string trim(const std::string& text);
 bool starts_with(const std::string& text, const std::string& prefix);
+// "a, b,c" → {"a", "b", "c"}; an empty entry is an Error.
+std::vector<std::string> split_commas(const std::string& text);
+// A Gadget particle-type list: "0,1,4" or "all", sorted; a repeated type is an Error.
+std::vector<int> parse_ptypes(const std::string& text);
 long long parse_long(const std::string& text);
 int parse_int(const std::string& text);
 double parse_double(const std::string& text);

@@ -15,26 +15,6 @@ namespace {
 
 using namespace cli;
 
-std::vector<int> parse_ptypes(const std::string& text) {
-  if (text == "all") return {0, 1, 2, 3, 4, 5};
-  std::vector<int> types;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = text.find(',', start);
-    const std::string item =
-        trim(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-    if (item.empty()) throw Error("empty entry in particle type list '" + text + "'");
-    const int type = parse_int(item);
-    if (std::find(types.begin(), types.end(), type) != types.end())
-      throw Error("particle type " + item + " is listed twice in '" + text + "'");
-    types.push_back(type);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  std::sort(types.begin(), types.end());
-  return types;
-}
-
 // The order is the order of `bispec measure --help`.
 const OptionTable<MeasureParams> kMeasureOptions = {
     {"input", "PATH", "snapshot (a piece or the stem of a multi-file one) or mesh; required",

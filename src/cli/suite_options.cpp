@@ -9,18 +9,6 @@ namespace {
 
 using namespace cli;
 
-std::vector<std::string> split_commas(const std::string& text) {
-  std::vector<std::string> items;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = text.find(',', start);
-    items.push_back(trim(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
-    if (items.back().empty()) throw Error("empty entry in list '" + text + "'");
-    if (comma == std::string::npos) return items;
-    start = comma + 1;
-  }
-}
-
 const OptionTable<SuiteParams>& suite_options() {
   static const OptionTable<SuiteParams> table = joined<SuiteParams>(
       {

@@ -5,6 +5,7 @@
 #include <climits>
 #include <cmath>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include "bispec/assign/mas_kernel.hpp"
@@ -40,8 +41,9 @@ ParticleSet exchange_to_slab_owners(ParticleSet local, const std::vector<int>& o
 
   const double inv_h = static_cast<double>(n) / box;
   const std::size_t count = local.size();
-  const bool has_mass = !local.mass.empty();
-  const bool shape_ok = local.pos.size() % 3 == 0 && (!has_mass || local.mass.size() == count);
+  const bool has_mass = !local.mass.empty(), has_vel = !local.vel.empty(), has_id = !local.id.empty();
+  const bool shape_ok = local.pos.size() % 3 == 0 && (!has_mass || local.mass.size() == count) &&
+                        (!has_vel || local.vel.size() == 3 * count) && (!has_id || local.id.size() == count);
 
   // Counting pass, per x-plane: the packing below groups particles by plane, not only by rank, so
   // that each rank receives its particles as a few plane-ordered runs and the deposit sweeps the
@@ -77,18 +79,23 @@ ParticleSet exchange_to_slab_owners(ParticleSet local, const std::vector<int>& o
   long long recv_total = 0;
   for (int r = 0; r < nranks; ++r) recv_total += recv_counts[static_cast<std::size_t>(r)];
 
-  // One reduction decides, on every rank alike, whether the exchange can go ahead.
-  int flags[4] = {unlocatable > 0 || !shape_ok, has_mass && count > 0, !has_mass && count > 0,
-                  static_cast<long long>(count) > INT_MAX || recv_total > INT_MAX};
-  int any[4] = {0, 0, 0, 0};
-  MPI_Allreduce(flags, any, 4, MPI_INT, MPI_MAX, comm);
+  // One reduction decides, on every rank alike, whether the exchange can go ahead. Each optional
+  // column (masses, velocities, IDs) must be held by every rank with particles or by none.
+  const bool holds = count > 0;
+  int flags[8] = {unlocatable > 0 || !shape_ok,
+                  static_cast<long long>(count) > INT_MAX || recv_total > INT_MAX,
+                  has_mass && holds, !has_mass && holds, has_vel && holds, !has_vel && holds,
+                  has_id && holds, !has_id && holds};
+  int any[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  MPI_Allreduce(flags, any, 8, MPI_INT, MPI_MAX, comm);
   if (any[0])
     throw Error("particle exchange",
-                "a particle has a non-finite position (or positions and masses disagree)");
-  if (any[1] && any[2]) throw Error("particle exchange", "some ranks hold particle masses and others do not");
-  if (any[3])
+                "a particle has a non-finite position (or positions and masses, velocities or IDs disagree)");
+  if (any[1])
     throw Error("particle exchange", "too many particles per rank for one MPI exchange; use more ranks");
-  const bool send_mass = any[1] != 0;
+  if ((any[2] && any[3]) || (any[4] && any[5]) || (any[6] && any[7]))
+    throw Error("particle exchange", "some ranks hold particle masses, velocities or IDs and others do not");
+  const bool send_mass = any[2] != 0, send_vel = any[4] != 0, send_id = any[6] != 0;
 
   std::vector<int> send_n(send_counts.begin(), send_counts.end());
   std::vector<int> recv_n(recv_counts.begin(), recv_counts.end());
@@ -112,47 +119,45 @@ ParticleSet exchange_to_slab_owners(ParticleSet local, const std::vector<int>& o
       mine[static_cast<std::size_t>(x)] = plane_cursor[static_cast<std::size_t>(x)];
       plane_cursor[static_cast<std::size_t>(x)] += c;
     }
-  std::vector<double> send_pos, send_mass_buffer;
-  resize_populated(send_pos, 3 * count);
-  resize_populated(send_mass_buffer, send_mass ? count : 0);
+  // slot[i]: where particle i goes in the send buffers (the same for every column).
+  std::vector<std::size_t> slot_of(count);
 #pragma omp parallel for num_threads(threads) schedule(static, 1)
   for (int t = 0; t < threads; ++t) {
     std::vector<std::size_t>& cursor = thread_counts[static_cast<std::size_t>(t)];
-    for (std::size_t i = segment(t); i < segment(t + 1); ++i) {
-      const double* xyz = &local.pos[3 * i];
-      const std::size_t slot = cursor[static_cast<std::size_t>(base_plane(xyz, inv_h, n))]++;
-      send_pos[3 * slot] = xyz[0];
-      send_pos[3 * slot + 1] = xyz[1];
-      send_pos[3 * slot + 2] = xyz[2];
-      if (send_mass) send_mass_buffer[slot] = local.mass[i];
-    }
+    for (std::size_t i = segment(t); i < segment(t + 1); ++i)
+      slot_of[i] = cursor[static_cast<std::size_t>(base_plane(&local.pos[3 * i], inv_h, n))]++;
   }
-  // The caller's copy is no longer needed as such. Its memory, already faulted in, receives the
-  // exchanged particles when it is large enough (fresh pages cost as much as the exchange itself on
-  // some machines); otherwise it is freed first. Either way the peak stays near two copies.
-  ParticleSet received;
-  received.pos = std::move(local.pos);
-  received.mass = std::move(local.mass);
-  local = ParticleSet();
-  if (nranks == 1) {
-    received.pos = std::move(send_pos);
-    received.mass = std::move(send_mass_buffer);
-    return received;
-  }
-  const auto fit = [](std::vector<double>& v, std::size_t size) {
-    if (v.capacity() < size) std::vector<double>().swap(v);
+  // One column at a time, so that at most two copies of one column exist beside the others.
+  // Its caller's copy, already faulted in, receives the exchanged values when it is large enough
+  // (fresh pages cost as much as the exchange itself on some machines); otherwise it is freed first.
+  const auto fit = [](auto& v, std::size_t size) {
+    if (v.capacity() < size) std::remove_reference_t<decltype(v)>().swap(v);
     resize_populated(v, size);
   };
-  const ContiguousType triplet(3, MPI_DOUBLE);
-  fit(received.pos, 3 * static_cast<std::size_t>(recv_total));
-  MPI_Alltoallv(send_pos.data(), send_n.data(), send_displs.data(), triplet.get(), received.pos.data(),
-                recv_n.data(), recv_displs.data(), triplet.get(), comm);
-  std::vector<double>().swap(send_pos);
-  if (send_mass) {
-    fit(received.mass, static_cast<std::size_t>(recv_total));
-    MPI_Alltoallv(send_mass_buffer.data(), send_n.data(), send_displs.data(), MPI_DOUBLE,
-                  received.mass.data(), recv_n.data(), recv_displs.data(), MPI_DOUBLE, comm);
-  }
+  const auto exchange_column = [&](auto& column, int width, MPI_Datatype type) {
+    using Value = typename std::remove_reference_t<decltype(column)>::value_type;
+    std::vector<Value> send;
+    resize_populated(send, static_cast<std::size_t>(width) * count);
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (std::size_t i = 0; i < count; ++i)
+      for (int c = 0; c < width; ++c)
+        send[static_cast<std::size_t>(width) * slot_of[i] + static_cast<std::size_t>(c)] =
+            column[static_cast<std::size_t>(width) * i + static_cast<std::size_t>(c)];
+    if (nranks == 1) {
+      column = std::move(send);
+      return;
+    }
+    fit(column, static_cast<std::size_t>(width) * static_cast<std::size_t>(recv_total));
+    const ContiguousType record(width, type);
+    MPI_Alltoallv(send.data(), send_n.data(), send_displs.data(), record.get(), column.data(), recv_n.data(),
+                  recv_displs.data(), record.get(), comm);
+  };
+  ParticleSet received = std::move(local);
+  local = ParticleSet();
+  exchange_column(received.pos, 3, MPI_DOUBLE);
+  if (send_mass) exchange_column(received.mass, 1, MPI_DOUBLE);
+  if (send_vel) exchange_column(received.vel, 3, MPI_DOUBLE);
+  if (send_id) exchange_column(received.id, 1, MPI_UINT64_T);
   return received;
 }
 

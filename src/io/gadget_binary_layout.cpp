@@ -286,11 +286,16 @@ GadgetBinaryPiece scan_gadget_binary_piece(const std::string& path) {
   piece.pos_value_bytes =
       value_size(*pos, n, 3, "POS ", "3 coordinates per particle of the header's npart", path);
   piece.pos = {pos->offset, pos->bytes};
-  if (const auto vel = find("VEL "); vel && vel->bytes != pos->bytes)
-    throw Error(
-        path, "'VEL ' block holds " + number(vel->bytes) + " bytes, but 'POS ' holds " + number(pos->bytes));
-  if (const auto ids = find("ID  "))
-    value_size(*ids, n, 1, "ID  ", "one ID per particle of the header's npart", path);
+  if (const auto vel = find("VEL ")) {
+    if (vel->bytes != pos->bytes)
+      throw Error(
+          path, "'VEL ' block holds " + number(vel->bytes) + " bytes, but 'POS ' holds " + number(pos->bytes));
+    piece.vel = {vel->offset, vel->bytes};
+  }
+  if (const auto ids = find("ID  ")) {
+    piece.id_value_bytes = value_size(*ids, n, 1, "ID  ", "one ID per particle of the header's npart", path);
+    piece.ids = {ids->offset, ids->bytes};
+  }
   const std::uint64_t n_mass = h.with_mass_entries();
   if (const auto mass = find("MASS"); mass && n_mass > 0) {
     piece.mass_value_bytes =

@@ -31,8 +31,11 @@ bool nearly_equal(double a, double b, double relative) {
 struct PieceAccess {
   std::uint64_t pos_offset = 0;
   std::uint64_t mass_offset = 0;
+  std::uint64_t vel_offset = 0;  // the VEL block, same value size as POS
+  std::uint64_t id_offset = 0;   // the ID block, 0 when absent
   std::int32_t pos_value_bytes = 4;
   std::int32_t mass_value_bytes = 4;
+  std::int32_t id_value_bytes = 4;
   std::int32_t swap = 0;
 };
 
@@ -80,6 +83,12 @@ SnapshotLayout read_layout(const std::string& path, const ParticleReadOptions& o
     const GadgetBinaryHeader& h = piece.header;
     if (p == 0) {
       first = h;
+      // Gadget-2 always writes these; a header with h = 0 has no cosmology to give.
+      if (h.hubble > 0) {
+        info.omega0 = h.omega0;
+        info.omega_lambda = h.omega_lambda;
+        info.hubble_param = h.hubble;
+      }
     } else {
       if (!nearly_equal(h.box, first.box, 1e-9))
         throw Error(file, "header BoxSize = " + std::to_string(h.box) + " differs from " +
@@ -91,8 +100,13 @@ SnapshotLayout read_layout(const std::string& path, const ParticleReadOptions& o
     if (h.num_files != static_cast<std::int32_t>(n_pieces))
       throw Error(file, "header num_files = " + std::to_string(h.num_files) + " differs from the " +
                             std::to_string(n_pieces) + " pieces found");
-    layout.pieces.push_back({piece.pos.offset, piece.mass.offset, piece.pos_value_bytes,
-                             piece.mass_value_bytes, piece.swap ? 1 : 0});
+    if (options.velocities && h.in_file() > 0 && piece.vel.bytes == 0)
+      throw Error(file, "has no 'VEL ' block (velocities are needed to evolve the particles)");
+    if (options.velocities && p > 0 && (piece.ids.bytes == 0) != (layout.pieces[0].id_offset == 0))
+      throw Error(file, "has an 'ID  ' block where " + info.files[0] + " has none, or the other way round");
+    layout.pieces.push_back({piece.pos.offset, piece.mass.offset, piece.vel.offset, piece.ids.offset,
+                             piece.pos_value_bytes, piece.mass_value_bytes, piece.id_value_bytes,
+                             piece.swap ? 1 : 0});
 
     // Offsets of each type inside the blocks: POS holds every type in type order, MASS only the
     // types with header mass 0 (Gadget-2 io.c).
@@ -129,6 +143,7 @@ SnapshotLayout read_layout(const std::string& path, const ParticleReadOptions& o
   info.length_to_mpc = length_to_mpc_factor(options.length_unit, 0, first.box);
   info.box = options.box_override > 0 ? options.box_override : first.box * info.length_to_mpc;
   info.redshift = first.redshift;
+  info.has_velocities = options.velocities;
   return layout;
 }
 
@@ -164,6 +179,19 @@ void read_values(std::ifstream& in, const std::string& path, std::uint64_t offse
   }
 }
 
+// `count` uint32 or uint64 IDs at byte `offset` of `path` into `out`.
+void read_ids(std::ifstream& in, const std::string& path, std::uint64_t offset, std::uint64_t count,
+              int value_bytes, bool swap, std::vector<unsigned char>& staging, std::uint64_t* out) {
+  const std::uint64_t bytes = count * static_cast<std::uint64_t>(value_bytes);
+  staging.resize(static_cast<std::size_t>(bytes));
+  in.seekg(static_cast<std::streamoff>(offset));
+  if (!in.read(reinterpret_cast<char*>(staging.data()), static_cast<std::streamsize>(bytes)))
+    throw Error(path, "cannot read " + std::to_string(bytes) + " bytes of IDs at byte " + std::to_string(offset));
+  const unsigned char* at = staging.data();
+  for (std::uint64_t i = 0; i < count; ++i, at += value_bytes)
+    out[i] = value_bytes == 4 ? detail::load<std::uint32_t>(at, swap) : detail::load<std::uint64_t>(at, swap);
+}
+
 struct LocalRead {
   ParticleSet particles;
   std::uint64_t n_wrapped = 0;
@@ -183,7 +211,7 @@ LocalRead read_share(const SnapshotLayout& layout, const ParticleReadOptions& op
   const std::uint64_t share = slices.empty() ? 0 : slices.back().offset + slices.back().rows;
   LocalRead local;
   ParticleSet& particles = local.particles;
-  size_for_reading(particles, static_cast<std::size_t>(share), per_particle_mass);
+  size_for_reading(particles, static_cast<std::size_t>(share), per_particle_mass, options.velocities);
 
   std::vector<unsigned char> staging;
   for (const detail::ShareSlice& slice : slices) {
@@ -206,6 +234,23 @@ LocalRead read_share(const SnapshotLayout& layout, const ParticleReadOptions& op
             return "of type " + std::to_string(ptype) + " particle " + std::to_string(row + i) +
                    " in the POS block";
           });
+      if (options.velocities) {
+        double* vel = particles.vel.data() + 3 * filled;
+        read_values(in, path, piece.vel_offset + (segment.pos_first + row) * pos_row_bytes, 3 * rows,
+                    piece.pos_value_bytes, piece.swap != 0, staging, vel);
+        for (std::uint64_t i = 0; i < 3 * rows; ++i)
+          if (!std::isfinite(vel[i]))
+            throw Error(path, "non-finite velocity of type " + std::to_string(ptype) + " particle " +
+                                  std::to_string(row + i / 3) + " in the VEL block");
+        std::uint64_t* id = particles.id.data() + filled;
+        if (piece.id_offset > 0) {
+          read_ids(in, path, piece.id_offset + (segment.pos_first + row) * piece.id_value_bytes, rows,
+                   piece.id_value_bytes, piece.swap != 0, staging, id);
+        } else {
+          const std::uint64_t first_global = detail::share_begin(info.n_total, rank, size) + filled;
+          for (std::uint64_t i = 0; i < rows; ++i) id[i] = first_global + i + 1;
+        }
+      }
       if (per_particle_mass) {
         double* mass = particles.mass.data() + filled;
         if (segment.table_mass > 0) {

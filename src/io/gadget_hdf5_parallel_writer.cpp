@@ -104,7 +104,7 @@ struct Overlap {
 };
 
 Overlap stage_overlap(const GadgetHdf5WriteSpec& spec, const Range& range, const std::vector<double>& pos,
-                      std::uint64_t piece_first, std::uint64_t piece_last) {
+                      const std::vector<std::uint64_t>& ids, std::uint64_t piece_first, std::uint64_t piece_last) {
   Overlap overlap;
   const std::uint64_t lo = std::max(piece_first, range.first);
   const std::uint64_t hi = std::min(piece_last, range.first + range.count);
@@ -125,7 +125,10 @@ Overlap stage_overlap(const GadgetHdf5WriteSpec& spec, const Range& range, const
                    [unit](double x) { return static_cast<float>(x * unit); });
   }
   overlap.ids.resize(static_cast<std::size_t>(overlap.rows));
-  std::iota(overlap.ids.begin(), overlap.ids.end(), lo + 1);  // 1-based global index
+  if (ids.empty())
+    std::iota(overlap.ids.begin(), overlap.ids.end(), lo + 1);  // 1-based global index
+  else
+    std::copy_n(ids.begin() + static_cast<std::ptrdiff_t>(overlap.begin), overlap.rows, overlap.ids.begin());
   return overlap;
 }
 
@@ -165,7 +168,7 @@ void write_overlap(const std::string& path, const std::string& final_path, const
 std::vector<std::string> write_gadget_hdf5_parallel(const std::string& stem, const GadgetHdf5WriteSpec& spec,
                                                     const std::vector<double>& local_pos,
                                                     const std::vector<float>& local_vel, std::uint64_t first,
-                                                    MPI_Comm comm) {
+                                                    MPI_Comm comm, const std::vector<std::uint64_t>& local_ids) {
   h5::silence_error_printing();
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
@@ -177,6 +180,9 @@ std::vector<std::string> write_gadget_hdf5_parallel(const std::string& stem, con
     if (!local_vel.empty() && local_vel.size() != local_pos.size())
       throw Error(stem, "rank " + std::to_string(rank) + " has " + std::to_string(local_vel.size() / 3) +
                             " velocities for " + std::to_string(local_pos.size() / 3) + " particles");
+    if (!local_ids.empty() && local_ids.size() != local_pos.size() / 3)
+      throw Error(stem, "rank " + std::to_string(rank) + " has " + std::to_string(local_ids.size()) +
+                            " IDs for " + std::to_string(local_pos.size() / 3) + " particles");
   });
   // 2. What the ranks must agree on.
   check_same_spec(stem, spec, comm);
@@ -213,7 +219,7 @@ std::vector<std::string> write_gadget_hdf5_parallel(const std::string& stem, con
     if (piece_first[i + 1] == piece_first[i]) continue;  // nothing to write (every rank knows)
     Overlap overlap;
     collective_try(
-        comm, [&] { overlap = stage_overlap(spec, range, local_pos, piece_first[i], piece_first[i + 1]); });
+        comm, [&] { overlap = stage_overlap(spec, range, local_pos, local_ids, piece_first[i], piece_first[i + 1]); });
     collective_try(comm, [&] { write_overlap(temporary, names[i], spec, range, overlap, local_vel, comm); });
   }
 

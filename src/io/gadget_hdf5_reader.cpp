@@ -35,6 +35,10 @@ struct SnapshotLayout {
   SnapshotInfo info;
   std::vector<std::uint64_t> counts;
   std::vector<double> table_masses;
+  // With ParticleReadOptions::velocities: the factor from the stored Velocities to Gadget's u in
+  // km/s, and whether ParticleIDs exist (else IDs are the 1-based reading order).
+  double velocity_to_u = 1;
+  int has_ids = 0;
 };
 
 struct PieceHeader {
@@ -86,6 +90,17 @@ double find_unit_length(hid_t file, const std::string& path) {
   return 0;
 }
 
+// UnitVelocity_in_cm_per_s (Gadget's Parameters, or Header, or Units) in km/s; 1 when absent.
+double velocity_unit_in_km_s(hid_t file, const std::string& path) {
+  for (const char* group : {"Parameters", "Header", "Units"}) {
+    if (!h5::is_group(file, group)) continue;
+    const h5::Id g = h5::open_group(file, group, path);
+    if (h5::has_attribute(g.get(), "UnitVelocity_in_cm_per_s"))
+      return h5::read_attribute_double(g.get(), "UnitVelocity_in_cm_per_s", group, path) / 1e5;
+  }
+  return 1;
+}
+
 void check_dataset_shape(hid_t file, const std::string& name, std::uint64_t rows, hsize_t columns,
                          const std::string& path) {
   const h5::Id dataset = h5::open_dataset(file, name, path);
@@ -131,6 +146,15 @@ SnapshotLayout read_layout(const std::string& path, const ParticleReadOptions& o
     if (p == 0) {
       first = piece;
       totals = read_totals(header.get(), file_path);
+      if (h5::has_attribute(header.get(), "Omega0"))
+        info.omega0 = h5::read_attribute_double(header.get(), "Omega0", "Header", file_path);
+      if (h5::has_attribute(header.get(), "OmegaLambda"))
+        info.omega_lambda = h5::read_attribute_double(header.get(), "OmegaLambda", "Header", file_path);
+      if (h5::has_attribute(header.get(), "HubbleParam"))
+        info.hubble_param = h5::read_attribute_double(header.get(), "HubbleParam", "Header", file_path);
+      if (h5::has_attribute(header.get(), "BispecLatticeEvolved"))
+        info.lattice_evolved =
+            h5::read_attribute_integer(header.get(), "BispecLatticeEvolved", "Header", file_path) == 1;
       unit_length_in_cm = find_unit_length(file.get(), file_path);
       if (h5::has_attribute(header.get(), "fnl"))
         info.fnl = h5::read_attribute_double(header.get(), "fnl", "Header", file_path);
@@ -165,8 +189,28 @@ SnapshotLayout read_layout(const std::string& path, const ParticleReadOptions& o
       if (count == 0) continue;
       check_dataset_shape(file.get(), type_group(t) + "/Coordinates", count, 3, file_path);
       if (table_mass == 0) check_dataset_shape(file.get(), type_group(t) + "/Masses", count, 1, file_path);
+      if (options.velocities) {
+        const std::string velocities = type_group(t) + "/Velocities";
+        if (!h5::link_exists(file.get(), velocities))
+          throw Error(file_path, "has no " + velocities + " (velocities are needed to evolve the particles)");
+        check_dataset_shape(file.get(), velocities, count, 3, file_path);
+        const std::string ids = type_group(t) + "/ParticleIDs";
+        const bool with_ids = h5::link_exists(file.get(), ids);
+        if (with_ids) check_dataset_shape(file.get(), ids, count, 1, file_path);
+        if (layout.has_ids == 0) layout.has_ids = with_ids ? 1 : -1;
+        if ((layout.has_ids == 1) != with_ids)
+          throw Error(file_path, "has ParticleIDs for some particle types or pieces but not for others");
+        // Gadget-4 says how its velocities scale with a: v_pec = stored * a^a_scaling (0.5 for u).
+        double a_scaling = 0.5;
+        const h5::Id dataset = h5::open_dataset(file.get(), velocities, file_path);
+        if (h5::has_attribute(dataset.get(), "a_scaling"))
+          a_scaling = h5::read_attribute_double(dataset.get(), "a_scaling", velocities, file_path);
+        const double a = 1.0 / (1.0 + piece.redshift);
+        layout.velocity_to_u = std::pow(a, a_scaling - 0.5) * velocity_unit_in_km_s(file.get(), file_path);
+      }
     }
   }
+  info.has_velocities = options.velocities;
 
   for (std::size_t k = 0; k < n_types; ++k) {
     const int t = options.ptypes[k];
@@ -193,6 +237,8 @@ void pack(const SnapshotLayout& layout, detail::BroadcastBuffer& buffer) {
   detail::pack_snapshot_info(layout.info, buffer);
   buffer.put_vector(layout.counts);
   buffer.put_vector(layout.table_masses);
+  buffer.put(layout.velocity_to_u);
+  buffer.put(layout.has_ids);
 }
 
 SnapshotLayout unpack(detail::BroadcastBuffer& buffer) {
@@ -200,12 +246,15 @@ SnapshotLayout unpack(detail::BroadcastBuffer& buffer) {
   layout.info = detail::unpack_snapshot_info(buffer);
   layout.counts = buffer.get_vector<std::uint64_t>();
   layout.table_masses = buffer.get_vector<double>();
+  layout.velocity_to_u = buffer.get<double>();
+  layout.has_ids = buffer.get<int>();
   return layout;
 }
 
-// Rows [first_row, first_row + rows) of a 1-D or (n, columns) dataset, as doubles.
+// Rows [first_row, first_row + rows) of a 1-D or (n, columns) dataset, as doubles (or as T).
+template <class T = double>
 void read_rows(hid_t file, const std::string& name, std::uint64_t first_row, std::uint64_t rows,
-               hsize_t columns, double* out, const std::string& path) {
+               hsize_t columns, T* out, const std::string& path) {
   const h5::Id dataset = h5::open_dataset(file, name, path);
   const h5::Id file_space(H5Dget_space(dataset.get()), H5Sclose);
   const int rank = columns == 1 ? 1 : 2;
@@ -213,7 +262,7 @@ void read_rows(hid_t file, const std::string& name, std::uint64_t first_row, std
   const h5::Id memory_space(H5Screate_simple(rank, count, nullptr), H5Sclose);
   if (!file_space || !memory_space ||
       H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr) < 0 ||
-      H5Dread(dataset.get(), H5T_NATIVE_DOUBLE, memory_space.get(), file_space.get(), H5P_DEFAULT, out) < 0)
+      H5Dread(dataset.get(), h5::native_type<T>(), memory_space.get(), file_space.get(), H5P_DEFAULT, out) < 0)
     throw Error(path, "cannot read rows " + std::to_string(first_row) + ".." +
                           std::to_string(first_row + rows) + " of dataset " + name);
 }
@@ -231,7 +280,7 @@ LocalRead read_share(const SnapshotLayout& layout, const ParticleReadOptions& op
   const std::uint64_t share = slices.empty() ? 0 : slices.back().offset + slices.back().rows;
   LocalRead local;
   ParticleSet& particles = local.particles;
-  size_for_reading(particles, static_cast<std::size_t>(share), per_particle_mass);
+  size_for_reading(particles, static_cast<std::size_t>(share), per_particle_mass, options.velocities);
 
   for (const detail::ShareSlice& slice : slices) {
     const std::string group = type_group(options.ptypes[slice.segment / n_pieces]);
@@ -243,6 +292,22 @@ LocalRead read_share(const SnapshotLayout& layout, const ParticleReadOptions& op
     local.n_wrapped += detail::to_box_coordinates(
         pos, rows, info.length_to_mpc, info.box, path,
         [&](std::uint64_t i) { return "in " + group + "/Coordinates row " + std::to_string(first_row + i); });
+    if (options.velocities) {
+      double* vel = particles.vel.data() + 3 * slice.offset;
+      read_rows(file.get(), group + "/Velocities", first_row, rows, 3, vel, path);
+      for (std::uint64_t i = 0; i < 3 * rows; ++i) {
+        if (!std::isfinite(vel[i]))
+          throw Error(path, "non-finite velocity in " + group + "/Velocities row " + std::to_string(first_row + i / 3));
+        vel[i] *= layout.velocity_to_u;
+      }
+      std::uint64_t* id = particles.id.data() + slice.offset;
+      if (layout.has_ids == 1) {
+        read_rows(file.get(), group + "/ParticleIDs", first_row, rows, 1, id, path);
+      } else {
+        const std::uint64_t first_global = detail::share_begin(layout.info.n_total, rank, size) + slice.offset;
+        for (std::uint64_t i = 0; i < rows; ++i) id[i] = first_global + i + 1;
+      }
+    }
     if (per_particle_mass) {
       double* mass = particles.mass.data() + slice.offset;
       const double table_mass = layout.table_masses[slice.segment];

@@ -36,6 +36,7 @@ constexpr const char* standard_header_attributes[] = {"BoxSize",
                                                       "NumFilesPerSnapshot",
                                                       "Flag_DoublePrecision",
                                                       "BispecLatticeICs",
+                                                      "BispecLatticeEvolved",
                                                       "fnl",
                                                       "seed",
                                                       "Omega0",
@@ -109,6 +110,7 @@ void write_gadget_header(hid_t file, const GadgetHdf5WriteSpec& spec, std::uint6
   h5::write_attribute(h, "NumFilesPerSnapshot", spec.nfiles, path);
   h5::write_attribute(h, "Flag_DoublePrecision", spec.double_precision ? 1 : 0, path);
   h5::write_attribute(h, "BispecLatticeICs", spec.lattice_ics ? 1 : 0, path);
+  if (spec.lattice_evolved) h5::write_attribute(h, "BispecLatticeEvolved", 1, path);
   if (spec.fnl) h5::write_attribute(h, "fnl", *spec.fnl, path);
   if (spec.seed) h5::write_attribute(h, "seed", *spec.seed, path);
   if (spec.hubble_param > 0) {

@@ -93,6 +93,11 @@ void pack_snapshot_info(const SnapshotInfo& info, BroadcastBuffer& buffer) {
   buffer.put(static_cast<int>(info.lattice_ics));
   buffer.put_optional(info.fnl);
   buffer.put_optional(info.seed);
+  buffer.put(static_cast<int>(info.lattice_evolved));
+  buffer.put_optional(info.omega0);
+  buffer.put_optional(info.omega_lambda);
+  buffer.put_optional(info.hubble_param);
+  buffer.put(static_cast<int>(info.has_velocities));
 }
 
 SnapshotInfo unpack_snapshot_info(BroadcastBuffer& buffer) {
@@ -107,6 +112,11 @@ SnapshotInfo unpack_snapshot_info(BroadcastBuffer& buffer) {
   info.lattice_ics = buffer.get<int>() != 0;
   info.fnl = buffer.get_optional<double>();
   info.seed = buffer.get_optional<long long>();
+  info.lattice_evolved = buffer.get<int>() != 0;
+  info.omega0 = buffer.get_optional<double>();
+  info.omega_lambda = buffer.get_optional<double>();
+  info.hubble_param = buffer.get_optional<double>();
+  info.has_velocities = buffer.get<int>() != 0;
   return info;
 }
 

@@ -106,7 +106,8 @@ double start_run(const Log& log, const MeasureParams& params, MPI_Comm comm) {
 void take_particle_info(Source& source, Measurement& m) {
   const SnapshotInfo& info = source.particles.info;
   source.box = info.box;
-  source.lattice = info.lattice_ics;
+  // PM-evolved lattice ICs keep sub-Poisson discreteness noise too (docs/conventions.md: Evolution).
+  source.lattice = info.lattice_ics || info.lattice_evolved;
   source.n_effective = info.n_effective;
   m.n_particles = info.n_total;
   m.redshift = info.redshift;

@@ -6,6 +6,7 @@
 
 #include "bispec/core/error.hpp"
 #include "bispec/core/format.hpp"
+#include "bispec/core/redshift_list.hpp"
 
 namespace bispec {
 
@@ -19,12 +20,6 @@ std::string fnl_label(double fnl) {
 }
 
 }  // namespace
-
-std::string redshift_label(double z) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%g", z);
-  return text;
-}
 
 std::vector<double> SuiteParams::fnl_values() const {
   std::vector<double> values = {0.0, fnl};
@@ -135,13 +130,7 @@ void SuiteParams::validate() const {
   if (realizations < 1) throw Error("--realizations", "must be >= 1");
   if (first_seed < 0) throw Error("--first-seed", "must be >= 0");
   if (!(fnl != 0) || !std::isfinite(fnl)) throw Error("--fnl", "must be a finite non-zero value (members use 0, +fnl, -fnl)");
-  if (redshifts.empty()) throw Error("--redshifts", "needs at least one redshift");
-  for (std::size_t i = 0; i < redshifts.size(); ++i) {
-    if (!(redshifts[i] > -1) || !std::isfinite(redshifts[i])) throw Error("--redshifts", "must be > -1");
-    for (std::size_t j = 0; j < i; ++j)
-      if (redshift_label(redshifts[i]) == redshift_label(redshifts[j]))
-        throw Error("--redshifts", "lists z = " + redshift_label(redshifts[i]) + " twice");
-  }
+  check_redshift_list(redshifts);
   if (particles < 4 || particles % 2 != 0) throw Error("--particles", "must be an even number >= 4");
   if (ngrid < 4 || ngrid % 2 != 0) throw Error("--ngrid", "must be an even number >= 4");
   if (!(box > 0)) throw Error("--box", "must be > 0");

@@ -40,6 +40,9 @@ class GhostSlab {
   // Collective (one MPI_Alltoallv): adds every ghost plane into its owner's plane of the field, then
   // zeroes the ghosts so that a further deposit starts clean.
   void fold_ghosts();
+  // Collective (two MPI_Alltoallv): the opposite of fold_ghosts, for reading a field at particles
+  // (force interpolation): every ghost plane receives a copy of its owner's plane of the field.
+  void fill_ghosts();
 
  private:
   std::ptrdiff_t ghost_global_plane(int ghost) const;  // ghost in [0, left + right)

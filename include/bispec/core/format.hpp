@@ -1,6 +1,7 @@
 #pragma once
 // Numbers as text: exactly (settings and attributes that are read back) or short (messages, logs).
 #include <charconv>
+#include <cstdio>
 #include <iterator>
 #include <sstream>
 #include <string>
@@ -20,6 +21,13 @@ inline std::string short_number(double value, int digits = 10) {
   out.precision(digits);
   out << value;
   return out.str();
+}
+
+// "0", "1", "0.5": redshifts in file names (%g).
+inline std::string redshift_label(double z) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%g", z);
+  return text;
 }
 
 }  // namespace bispec

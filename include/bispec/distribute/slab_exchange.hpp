@@ -10,10 +10,11 @@
 namespace bispec {
 
 // Sends every particle to the rank owning the x-plane floor(x/H) mod N, H = box / owners.size(),
-// with MPI_Alltoallv (counts first, then positions and, if any rank has them, masses).
+// with MPI_Alltoallv (counts first, then positions and, if any rank has them, masses, velocities
+// and IDs, each column kept with its particle).
 // owners = plane_owners(layout, comm). Particles should already be wrapped into [0, box); others are
 // routed by their periodic image. Collective; a non-finite position, or masses on some ranks but not
-// on others that hold particles, throws bispec::Error on every rank. The result is grouped by x-plane
+// on others that hold particles, throws bispec::Error on every rank (and so do velocities or IDs on some ranks only). The result is grouped by x-plane
 // (one plane-ordered run per sending rank; one run on a single rank), which keeps the deposit's
 // memory access local: assign_mass is much slower on particles in random order.
 ParticleSet exchange_to_slab_owners(ParticleSet local, const std::vector<int>& owners, double box,

@@ -66,6 +66,9 @@ struct GadgetBinaryPiece {
   int pos_value_bytes = 4;  // 4: float, 8: double
   GadgetBinaryBlock mass;   // with_mass_entries() values, type by type; absent if not written
   int mass_value_bytes = 4;
+  GadgetBinaryBlock vel;    // like pos (Gadget's u = a^{1/2} dx/dt in km/s); absent if not written
+  GadgetBinaryBlock ids;    // in_file() IDs, type by type; absent if not written
+  int id_value_bytes = 4;   // 4: uint32, 8: uint64
 };
 
 // Reads `path`'s header and the framing of its records, and checks them: the first marker (256,

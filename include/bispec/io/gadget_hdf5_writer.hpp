@@ -20,6 +20,8 @@ struct GadgetHdf5WriteSpec {
   std::optional<double> fnl;
   std::optional<long long> seed;
   bool lattice_ics = false;  // Header/BispecLatticeICs = 1
+  // Header/BispecLatticeEvolved = 1: evolved from lattice ICs (docs/conventions.md: Evolution)
+  bool lattice_evolved = false;
   double particle_mass = 1.0;  // MassTable entry, 1e10 Msun/h for Gadget
   int ptype = 1;
   // Entries of the Header's per-type arrays (NumPart_ThisFile, NumPart_Total, NumPart_Total_HighWord,
@@ -48,7 +50,8 @@ std::vector<std::string> write_gadget_hdf5(const std::string& stem, const Gadget
 // Collective. Rank r holds particles [first, first + local_pos.size()/3) of the whole snapshot, and
 // the ranks' ranges follow each other in rank order and cover it (checked; ranks may hold none).
 // Positions in Mpc/h; velocities (x y z triplets in km/s, Gadget's u = v_pec/sqrt(a)) may be empty on
-// every rank, and then no Velocities dataset is written. Writes the same pieces, split at the same
+// every rank, and then no Velocities dataset is written. `local_ids` (one per particle) are written
+// as ParticleIDs; empty on every rank, the IDs are the 1-based global order. Writes the same pieces, split at the same
 // near-equal boundaries and with the same Header, as write_gadget_hdf5, plus PartType{t}/Velocities
 // (float): rank 0 creates each piece under a temporary name with its Header and allocated datasets,
 // then every rank writes its overlap with each piece by hyperslab through MPI-IO, and rank 0 renames
@@ -57,6 +60,6 @@ std::vector<std::string> write_gadget_hdf5(const std::string& stem, const Gadget
 std::vector<std::string> write_gadget_hdf5_parallel(const std::string& stem, const GadgetHdf5WriteSpec& spec,
                                                     const std::vector<double>& local_pos,
                                                     const std::vector<float>& local_vel, std::uint64_t first,
-                                                    MPI_Comm comm);
+                                                    MPI_Comm comm, const std::vector<std::uint64_t>& local_ids = {});
 
 }  // namespace bispec

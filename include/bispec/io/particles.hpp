@@ -24,11 +24,22 @@ struct SnapshotInfo {
   // Shot-noise weights: n_effective = (Σm)^2 / Σm^2 (= n_total for equal masses).
   double n_effective = 0;
   std::uint64_t n_wrapped = 0;  // particles that were outside [0, box) and wrapped (docs/conventions.md: Mass assignment)
+  // Particles of a PM run started from a lattice (`bispec evolve` of `bispec ics` output): shot noise
+  // is not Poisson either (docs/conventions.md: Evolution). Not lattice ICs any more.
+  bool lattice_evolved = false;
+  // The header's cosmology where it has one (Gadget's Omega0, OmegaLambda, HubbleParam).
+  std::optional<double> omega0, omega_lambda, hubble_param;
+  bool has_velocities = false;  // the file holds velocities (read when asked, ParticleReadOptions)
 };
 
 struct ParticleSet {
   std::vector<double> pos;     // x0 y0 z0 x1 y1 z1 ... in Mpc/h, wrapped into [0, box)
   std::vector<double> mass;    // empty: all particles weigh the same
+  // Optional, read only when asked (ParticleReadOptions::velocities): velocity triplets in km/s in
+  // Gadget's convention u = a^{1/2} dx/dt, and the particle IDs. Either is empty or one per particle;
+  // the exchange to the slab owners carries them with the positions.
+  std::vector<double> vel;
+  std::vector<std::uint64_t> id;
   std::size_t size() const { return pos.size() / 3; }
 };
 
@@ -37,11 +48,18 @@ struct ParticleSet {
 // more than it read (reserved pages that are never touched cost nothing).
 inline std::size_t with_exchange_slack(std::size_t count) { return count + count / 16 + 4096; }
 
-// A reader's storage for `count` particles (positions, and masses if `with_masses`), zero-filled,
-// with that spare capacity.
-inline void size_for_reading(ParticleSet& particles, std::size_t count, bool with_masses) {
+// A reader's storage for `count` particles (positions, masses if `with_masses`, velocities and IDs
+// if `with_velocities`), zero-filled, with that spare capacity.
+inline void size_for_reading(ParticleSet& particles, std::size_t count, bool with_masses,
+                             bool with_velocities = false) {
   particles.pos.reserve(3 * with_exchange_slack(count));
   resize_populated(particles.pos, 3 * count);
+  if (with_velocities) {
+    particles.vel.reserve(3 * with_exchange_slack(count));
+    resize_populated(particles.vel, 3 * count);
+    particles.id.reserve(with_exchange_slack(count));
+    resize_populated(particles.id, count);
+  }
   if (!with_masses) return;
   particles.mass.reserve(with_exchange_slack(count));
   resize_populated(particles.mass, count);
@@ -51,6 +69,7 @@ struct ParticleReadOptions {
   LengthUnit length_unit = LengthUnit::Auto;  // docs/conventions.md: Command line
   double box_override = 0;                    // Mpc/h; > 0 replaces Header/BoxSize
   std::vector<int> ptypes = {1};              // Gadget particle types read
+  bool velocities = false;                    // also read velocities (Gadget u, km/s) and IDs
 };
 
 struct ParticleInput {

@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "bispec/core/format.hpp"  // redshift_label
 #include "bispec/core/measure_params.hpp"
 #include "bispec/theory/cosmology.hpp"
 
@@ -74,7 +75,5 @@ struct SuiteParams {
   void validate() const;
 };
 
-// "0", "1", "0.5": redshifts in file names (%g).
-std::string redshift_label(double z);
 
 }  // namespace bispec

@@ -1,0 +1,173 @@
+// `bispec evolve`'s PM solver (docs/conventions.md: Evolution) at 1, 2 and 3 ranks: the force of a
+// displaced lattice against linear theory's F = (3/2) Ωm ψ, the same run on every rank count and
+// thread count giving the same particles, and the exchange carrying velocities and IDs.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "bispec/core/threads.hpp"
+#include "bispec/distribute/slab_exchange.hpp"
+#include "bispec/evolve/pm_evolution.hpp"
+#include "bispec/evolve/pm_force.hpp"
+#include "evolve_support.hpp"
+#include "mpi_test_support.hpp"
+
+namespace bispec {
+namespace {
+
+// This rank's planes of an np^3 lattice in `box`, displaced by ψ_x = A sin(k_f n x) along x.
+ParticleSet wave_lattice(int np, double box, int n, double amplitude, MPI_Comm comm) {
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  ParticleSet p;
+  const double cell = box / np, k = 2 * M_PI * n / box;
+  for (int ix = rank; ix < np; ix += size)
+    for (int iy = 0; iy < np; ++iy)
+      for (int iz = 0; iz < np; ++iz) {
+        const double qx = ix * cell;
+        p.pos.insert(p.pos.end(),
+                     {std::fmod(qx + amplitude * std::sin(k * qx) + box, box), iy * cell, iz * cell});
+        p.vel.insert(p.vel.end(), {0.0, 0.0, 0.0});
+        p.id.push_back(static_cast<std::uint64_t>((ix * np + iy) * np + iz) + 1);
+      }
+  return p;
+}
+
+// A lattice displaced by a plane wave at k_f and 2 k_f: the force is (3/2) Ωm ψ (the growing
+// mode's), within (kH)² effects, on a 1x and a 2x mesh.
+TEST(PmForce, DisplacedLatticeFeelsTheLinearForce) {
+  MPI_Comm comm = MPI_COMM_WORLD;
+  const int np = 16;
+  const double box = 400, omega_m = 0.3;
+  for (const int mesh : {16, 32})
+    for (const int n : {1, 2}) {
+      const double amplitude = 0.01 * box / np;
+      ParticleSet p = wave_lattice(np, box, n, amplitude, comm);
+      PmForce force(mesh, box, omega_m, comm);
+      p = exchange_to_slab_owners(std::move(p), force.owners(), box, comm);
+      std::vector<double> acc;
+      force.compute(p, acc);
+      // Fit F_x = c ψ_x over every particle (ψ from the ID's lattice site); expect c = 1.5 Ωm.
+      double num = 0, den = 0, transverse = 0;
+      const double k = 2 * M_PI * n / box, cell = box / np;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        const std::uint64_t site = p.id[i] - 1;
+        const double qx = static_cast<double>(site / (np * np)) * cell;
+        const double psi = amplitude * std::sin(k * qx);
+        num += acc[3 * i] * psi;
+        den += psi * psi;
+        transverse = std::max({transverse, std::abs(acc[3 * i + 1]), std::abs(acc[3 * i + 2])});
+      }
+      double sums[2] = {num, den};
+      MPI_Allreduce(MPI_IN_PLACE, sums, 2, MPI_DOUBLE, MPI_SUM, comm);
+      MPI_Allreduce(MPI_IN_PLACE, &transverse, 1, MPI_DOUBLE, MPI_MAX, comm);
+      const double ratio = sums[0] / sums[1] / (1.5 * omega_m);
+      const double kh = k * box / mesh;
+      // The residual is second order in kH (docs/evolve.md): measured −1.4% and −6.3% on the 1x mesh
+      // (kH = 0.39, 0.79), +1.3% and +4.9% on the 2x mesh (kH = 0.20, 0.39), where the lattice sits
+      // mid-cell; the exact Fourier gradient's trap is 11% at k_f on the 2x mesh.
+      EXPECT_NEAR(ratio, 1.0, 0.35 * kh * kh + 2e-3) << "mesh " << mesh << ", n = " << n;
+      EXPECT_LT(transverse, 1e-9 * 1.5 * omega_m * amplitude) << "mesh " << mesh;
+    }
+}
+
+// Every particle of every rank on world rank 0, by ID: position and velocity.
+std::map<std::uint64_t, std::array<double, 6>> gather_by_id(const ParticleSet& p, const std::vector<float>& u,
+                                                            MPI_Comm comm) {
+  std::vector<double> local;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    local.insert(local.end(), {static_cast<double>(p.id[i]), p.pos[3 * i], p.pos[3 * i + 1], p.pos[3 * i + 2],
+                               u[3 * i], u[3 * i + 1], u[3 * i + 2]});
+  const std::vector<double> all = testing::gather_on_root(local, comm);
+  std::map<std::uint64_t, std::array<double, 6>> out;
+  for (std::size_t i = 0; i + 6 < all.size(); i += 7)
+    out[static_cast<std::uint64_t>(all[i])] = {all[i + 1], all[i + 2], all[i + 3],
+                                               all[i + 4], all[i + 5], all[i + 6]};
+  return out;
+}
+
+std::map<std::uint64_t, std::array<double, 6>> evolve_small(MPI_Comm comm, int threads) {
+  set_threads(threads);
+  const int np = 16;
+  const double box = 400;
+  ParticleSet particles = testing::ics_particles(np, box, 3, 19, comm);
+  PmRun run;
+  run.box = box;
+  run.z_start = 19;
+  run.z_out = {1, 0};
+  run.steps = 5;
+  run.pm_grid = 32;
+  const Log log(comm, true);
+  std::map<std::uint64_t, std::array<double, 6>> at_zero;
+  int outputs = 0;
+  evolve_particles(particles, run, log, comm,
+                   [&](double z, const ParticleSet& p, const std::vector<float>& u) {
+                     ++outputs;
+                     EXPECT_EQ(p.id.size(), p.size());
+                     EXPECT_EQ(u.size(), p.pos.size());
+                     if (z == 0) at_zero = gather_by_id(p, u, comm);
+                   });
+  EXPECT_EQ(outputs, 2);
+  set_threads(1);
+  return at_zero;
+}
+
+TEST(PmEvolution, SameParticlesOnEveryRankCountAndThreadCount) {
+  int rank = 0, size = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  const auto world = evolve_small(MPI_COMM_WORLD, 1);
+  const auto threaded = evolve_small(MPI_COMM_WORLD, 2);
+  MPI_Comm alone = MPI_COMM_NULL;
+  MPI_Comm_split(MPI_COMM_WORLD, rank == 0 ? 0 : MPI_UNDEFINED, 0, &alone);
+  std::map<std::uint64_t, std::array<double, 6>> serial;
+  if (alone != MPI_COMM_NULL) {
+    serial = evolve_small(alone, 1);
+    MPI_Comm_free(&alone);
+  }
+  if (rank != 0) return;
+  ASSERT_EQ(world.size(), 16u * 16 * 16);
+  ASSERT_EQ(serial.size(), world.size());
+  ASSERT_EQ(threaded.size(), world.size());
+  double moved = 0;
+  for (const auto& [id, s] : serial) {
+    const auto& w = world.at(id);
+    const auto& t = threaded.at(id);
+    for (int c = 0; c < 3; ++c) {
+      // Positions to float rounding of the 400 Mpc/h box; velocities (float, km/s) to 1e-4 km/s.
+      EXPECT_NEAR(w[c], s[c], 1e-6) << "id " << id << " at " << size << " ranks";
+      EXPECT_NEAR(t[c], s[c], 1e-6) << "id " << id << " with 2 threads";
+      EXPECT_NEAR(w[3 + c], s[3 + c], 1e-4) << "id " << id;
+      EXPECT_NEAR(t[3 + c], s[3 + c], 1e-4) << "id " << id;
+    }
+    moved = std::max(moved, std::abs(s[3]));
+  }
+  EXPECT_GT(moved, 10.0);  // the particles did move (km/s)
+}
+
+TEST(SlabExchange, CarriesVelocitiesAndIdsWithPositions) {
+  MPI_Comm comm = MPI_COMM_WORLD;
+  ParticleSet p = wave_lattice(8, 100, 1, 3.0, comm);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (int c = 0; c < 3; ++c) p.vel[3 * i + c] = p.pos[3 * i + c] * 10 + c;  // a function of the position
+  const SlabLayout layout = make_slab_layout(16, comm);
+  const ParticleSet out = exchange_to_slab_owners(std::move(p), plane_owners(layout, comm), 100, comm);
+  ASSERT_EQ(out.vel.size(), out.pos.size());
+  ASSERT_EQ(out.id.size(), out.size());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(out.vel[3 * i + c], out.pos[3 * i + c] * 10 + c);
+    const std::uint64_t site = out.id[i] - 1;
+    EXPECT_EQ(out.pos[3 * i + 1], static_cast<double>((site / 8) % 8) * 12.5);
+    EXPECT_TRUE(layout.owns_plane(static_cast<std::ptrdiff_t>(out.pos[3 * i] / (100.0 / 16))));
+  }
+  unsigned long long n = out.size();
+  MPI_Allreduce(MPI_IN_PLACE, &n, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm);
+  EXPECT_EQ(n, 512u);
+}
+
+}  // namespace
+}  // namespace bispec

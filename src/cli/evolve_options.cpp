@@ -1,0 +1,64 @@
+// Option table of `bispec evolve` (docs/conventions.md: Evolution).
+#include "bispec/cli/evolve_options.hpp"
+
+#include "option_table.hpp"
+
+namespace bispec {
+
+namespace {
+
+using namespace cli;
+
+const OptionTable<EvolveParams>& evolve_options() {
+  static const OptionTable<EvolveParams> table = joined<EvolveParams>(
+      {
+          {"input", "ICS",
+           "initial conditions with velocities: `bispec ics` output, Gadget-1/2 binary or Gadget HDF5; "
+           "required",
+           [](EvolveParams& p, const std::string& v) { p.input = v; }},
+          {"format", "auto|gadget-hdf5|gadget", "input format (default auto: detected from the file)",
+           [](EvolveParams& p, const std::string& v) { p.format = parse_input_format(v); }},
+          {"length-unit", "auto|mpc|kpc", "length unit of the input (default auto: from the header)",
+           [](EvolveParams& p, const std::string& v) { p.length_unit = parse_length_unit(v); }},
+          {"ptype", "LIST", "Gadget particle types evolved, all of one mass (default 1)",
+           [](EvolveParams& p, const std::string& v) { p.ptypes = parse_ptypes(v); }},
+          {"output", "STEM", "snapshots STEM_zZ.hdf5, one per redshift; required",
+           [](EvolveParams& p, const std::string& v) { p.output = v; }},
+          {"redshifts", "Z1,Z2,...",
+           "output redshifts, each below the file's and each ending a step (default 0)",
+           [](EvolveParams& p, const std::string& v) {
+             p.redshifts.clear();
+             for (const std::string& item : split_commas(v)) p.redshifts.push_back(parse_double(item));
+           }},
+          {"steps", "N",
+           "kick-drift-kick steps from the file's redshift to the lowest output, uniform in a (default 10)",
+           [](EvolveParams& p, const std::string& v) { p.steps = parse_int(v); }},
+          {"pm-grid", "M", "PM mesh points per side, even (default 0: twice the particle lattice)",
+           [](EvolveParams& p, const std::string& v) { p.pm_grid = parse_int(v); }},
+          {"nfiles", "K", "pieces per snapshot STEM_zZ.0.hdf5 ... (default 1)",
+           [](EvolveParams& p, const std::string& v) { p.nfiles = parse_int(v); }},
+          {"overwrite", nullptr, "replace existing outputs",
+           [](EvolveParams& p, const std::string& v) { p.overwrite = parse_bool(v); }},
+          {"quiet", nullptr, "no log output",
+           [](EvolveParams& p, const std::string& v) { p.quiet = parse_bool(v); }},
+          {"threads", "T", "OpenMP and FFTW threads per rank (default 0: the cores the rank may use)",
+           [](EvolveParams& p, const std::string& v) { p.threads = parse_int(v); }},
+          {"memory-budget", "GB",
+           "peak memory per rank allowed; refused with the amount needed when it is not enough",
+           [](EvolveParams& p, const std::string& v) { p.memory_budget_gb = parse_double(v); }},
+      },
+      joined<EvolveParams>(cosmology_options<EvolveParams>(),
+                           {{"config", "FILE.ini", "read options from an INI file ([evolve] section) first",
+                             [](EvolveParams& p, const std::string& v) { p.config_file = v; }}}));
+  return table;
+}
+
+}  // namespace
+
+EvolveParams parse_evolve_args(const std::vector<std::string>& args) {
+  return parse_options(evolve_options(), "evolve", args);
+}
+
+std::string evolve_options_help() { return options_help(evolve_options()); }
+
+}  // namespace bispec

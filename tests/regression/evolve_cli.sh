@@ -1,0 +1,117 @@
+#!/usr/bin/env bash
+# End-to-end `bispec evolve` (docs/conventions.md: Evolution) at tiny sizes: an `ics` snapshot and a
+# Gadget-1 binary file with the same particles and velocities (written here by an independent writer)
+# both evolve, to the same particles; the snapshots' Header (redshift, cosmology, fnl, seed, no
+# lattice-ICs claim) and IDs; `measure` reads them; and refusals (one `bispec:` line, nothing
+# written): no velocities, a redshift above the file's, steps <= 0, an odd PM grid, an unwritable
+# output, an existing output.
+# Usage: bash evolve_cli.sh BISPEC MPIEXEC "MPIEXEC FLAGS"
+set -u
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+# shellcheck source=../support/regression_harness.bash
+source "$here/../support/regression_harness.bash" "$@"
+run_timeout=120
+
+attribute() { h5dump -a "$2" "$1" 2>/dev/null | awk '/\(0\)/ { sub(/.*\(0\): */, ""); print; exit }'; }
+python=""
+for candidate in python3 /usr/bin/python3; do
+  if "$candidate" -c 'import numpy, h5py' 2>/dev/null; then python=$candidate; break; fi
+done
+
+mkdir ics out
+if ! run 2 ics --particles 16 --box 400 --seed 4 --fnl 100 --redshift 19 --output ics/snap --quiet; then
+  fail "ics: $(cat "$work/logs/stderr")"
+  finish evolve_cli
+fi
+
+# --- an ics file evolves at 2 ranks; the Header says what it is.
+if run 2 evolve --input ics/snap.hdf5 --output out/ev --redshifts 1,0 --steps 6 --pm-grid 32; then
+  z=$(attribute out/ev_z1.hdf5 /Header/Redshift)
+  lattice=$(attribute out/ev_z0.hdf5 /Header/BispecLatticeICs)
+  evolved=$(attribute out/ev_z0.hdf5 /Header/BispecLatticeEvolved)
+  fnl=$(attribute out/ev_z0.hdf5 /Header/fnl)
+  seed=$(attribute out/ev_z0.hdf5 /Header/seed)
+  omega=$(attribute out/ev_z0.hdf5 /Header/Omega0)
+  steps_lines=$(grep -c '^.*step [0-9]*/6: a = ' "$work/logs/stdout")
+  if [ "${z%%.*}" = 1 ] && [ "$lattice" = 0 ] && [ "$evolved" = 1 ] && [ "${fnl%%.*}" = 100 ] && [ "$seed" = 4 ] &&
+     [ "$omega" = 0.279 ] && [ "$steps_lines" = 6 ]; then
+    pass "evolve of an ics file: z=$z BispecLatticeICs=$lattice BispecLatticeEvolved=$evolved fnl=$fnl seed=$seed, 6 step lines"
+  else
+    fail "evolve of an ics file: z=$z lattice=$lattice evolved=$evolved fnl=$fnl seed=$seed Omega0=$omega step lines=$steps_lines"
+  fi
+  grep -q "peak memory per rank" "$work/logs/stdout" && grep -q "memory estimate per rank" "$work/logs/stdout" ||
+    fail "evolve: no memory estimate or peak in the log"
+  if run 2 measure --input out/ev_z0.hdf5 --ngrid 16 --output out/m.h5 --quiet; then
+    shot=$(attribute out/m.h5 /shot_noise)
+    mseed=$(attribute out/m.h5 /seed)
+    [ "$shot" = 0 ] && [ "$mseed" = 4 ] && pass "measure of an evolved snapshot: seed $mseed, shot noise auto = none" ||
+      fail "measure of an evolved snapshot: shot_noise=$shot seed=$mseed"
+  else
+    fail "measure of an evolved snapshot: $(cat "$work/logs/stderr")"
+  fi
+else
+  fail "evolve of an ics file: $(cat "$work/logs/stderr")"
+fi
+run plain evolve --input ics/snap.hdf5 --output out/q --steps 2 --pm-grid 32 --quiet &&
+  [ ! -s "$work/logs/stdout" ] && pass "--quiet prints nothing" || fail "--quiet: $(head -c 300 "$work/logs/stdout")"
+
+# --- the same particles as a Gadget-1 binary file with velocities (written by numpy here) evolve to
+# the same particles, by ID, at 1 rank against the HDF5 run at 2.
+if [ -n "$python" ]; then
+  "$python" - <<'PY'
+import h5py, numpy as np
+with h5py.File("ics/snap.hdf5", "r") as f:
+    h = f["Header"].attrs
+    pos = f["PartType1/Coordinates"][:].astype(np.float32)
+    vel = f["PartType1/Velocities"][:].astype(np.float32)
+    ids = f["PartType1/ParticleIDs"][:].astype(np.uint32)
+    n = len(ids)
+    header = np.zeros(256, np.uint8)
+    npart = np.array([0, n, 0, 0, 0, 0], np.int32)
+    mass = np.array([0, h["MassTable"][1], 0, 0, 0, 0], np.float64)
+    parts = [npart.tobytes(), mass.tobytes(), np.array([h["Time"], h["Redshift"]], np.float64).tobytes(),
+             np.array([0, 0], np.int32).tobytes(), npart.astype(np.uint32).tobytes(), np.array([0, 1], np.int32).tobytes(),
+             np.array([h["BoxSize"], h["Omega0"], h["OmegaLambda"], h["HubbleParam"]], np.float64).tobytes()]
+    raw = b"".join(parts)
+    header[:len(raw)] = np.frombuffer(raw, np.uint8)
+def block(data):
+    size = np.array([len(data)], np.uint32).tobytes()
+    return size + data + size
+with open("ics/snap.gadget", "wb") as out:
+    out.write(block(header.tobytes()) + block(pos.tobytes()) + block(vel.tobytes()) + block(ids.tobytes()))
+PY
+  if run plain evolve --input ics/snap.gadget --output out/bin --redshifts 1,0 --steps 6 --pm-grid 32 --quiet; then
+    "$python" - <<'PY' && pass "a Gadget-1 binary ICs file evolves to the same particles (by ID) as the HDF5 one" || fail "binary vs HDF5 evolution differ"
+import h5py, numpy as np, sys
+def load(name):
+    with h5py.File(name, "r") as f:
+        ids = f["PartType1/ParticleIDs"][:]
+        order = np.argsort(ids)
+        return ids[order], f["PartType1/Coordinates"][:][order], f["PartType1/Velocities"][:][order]
+a, b = load("out/ev_z0.hdf5"), load("out/bin_z0.hdf5")
+moved = np.abs(b[2]).max()
+ok = (a[0] == b[0]).all() and np.abs(a[1] - b[1]).max() < 1e-3 and np.abs(a[2] - b[2]).max() < 1e-2 * max(1, moved) and moved > 1
+print("ids equal", (a[0] == b[0]).all(), "max dx", np.abs(a[1] - b[1]).max(), "max dv", np.abs(a[2] - b[2]).max(), "max |v|", moved)
+sys.exit(0 if ok else 1)
+PY
+  else
+    fail "evolve of a Gadget-1 binary file: $(cat "$work/logs/stderr")"
+  fi
+else
+  echo "SKIP binary comparison: no python3 with numpy and h5py"
+fi
+
+# --- refusals: one line, nothing written.
+run plain example --output ics/novel --particles 8 --quiet
+check_command plain "evolve: file without velocities" "Velocities" evolve --input ics/novel.hdf5 --output out/x
+check_command 2 "evolve: redshift above the file's" "z = 19" evolve --input ics/snap.hdf5 --output out/x --redshifts 30
+check_command plain "evolve: steps 0" "--steps" evolve --input ics/snap.hdf5 --output out/x --steps 0
+check_command plain "evolve: negative steps" "--steps" evolve --input ics/snap.hdf5 --output out/x --steps -3
+check_command plain "evolve: odd PM grid" "--pm-grid" evolve --input ics/snap.hdf5 --output out/x --pm-grid 33
+check_command 2 "evolve: output folder missing" "nofolder" evolve --input ics/snap.hdf5 --output nofolder/x --steps 2
+check_command 2 "evolve: output under a file" "snap.hdf5/x" evolve --input ics/snap.hdf5 --output ics/snap.hdf5/x --steps 2
+check_command 2 "evolve: existing output" "ev_z0.hdf5" evolve --input ics/snap.hdf5 --output out/ev --steps 2
+check_command plain "evolve: memory budget too small" "--memory-budget" evolve --input ics/snap.hdf5 --output out/x --steps 2 --memory-budget 0.001
+check_command plain "evolve: no input" "--input" evolve --output out/x
+
+finish evolve_cli
