@@ -151,3 +151,27 @@ TEST(IcsOptions, RecordedInitialRedshiftIsTheOneUsed) {
 
 }  // namespace
 }  // namespace bispec
+
+namespace bispec {
+namespace {
+
+TEST(SuiteOptions, EvolveKeys) {
+  const SuiteParams p = parse_suite_args({"--evolve", "pm", "--steps", "20", "--pm-grid", "256"});
+  EXPECT_TRUE(p.evolves());
+  EXPECT_EQ(p.steps, 20);
+  EXPECT_EQ(p.resolved_pm_grid(), 256);
+  EXPECT_EQ(parse_suite_args({}).resolved_pm_grid(), 256);  // default: twice the 128^3 lattice
+  EXPECT_EQ(p.fields_made_by(), "PM N-body, 20 steps from z=49, PM grid 256^3, 128^3 particles in 1600 Mpc/h");
+  const SuiteParams none = parse_suite_args({"--evolve", "none"});
+  EXPECT_FALSE(none.evolves());
+  EXPECT_EQ(none.fields_made_by(), "2LPT displacements (no N-body), 128^3 particles in 1600 Mpc/h");
+  EXPECT_EQ(error_of([] { parse_suite_args({"--evolve", "gadget"}).validate(); }).where(), "--evolve");
+  EXPECT_EQ(error_of([] { parse_suite_args({"--steps", "2"}).validate(); }).where(), "--steps");
+  EXPECT_EQ(error_of([] { parse_suite_args({"--pm-grid", "129"}).validate(); }).where(), "--pm-grid");
+  EXPECT_EQ(error_of([] { parse_suite_args({"--redshift-initial", "1.5"}).validate(); }).where(), "--redshifts");
+  // The 2LPT-only suite needs no start below its redshifts.
+  parse_suite_args({"--evolve", "none", "--redshift-initial", "1.5"}).validate();
+}
+
+}  // namespace
+}  // namespace bispec

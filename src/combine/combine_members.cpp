@@ -224,6 +224,7 @@ CombinedMeasurement combine_members(const std::vector<Member>& members) {
   c.n_realizations = static_cast<int>(realizations.size());
   c.fnl = f;
   c.redshift = ref.redshift;
+  c.provenance = ref.provenance;
   for (const Realization& r : realizations) c.seeds.push_back(r.seed);
   c.has_minus = realizations.front().minus >= 0;
   c.box_size = ref.box_size;

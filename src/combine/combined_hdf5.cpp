@@ -5,6 +5,7 @@
 #include "bispec/core/error.hpp"
 #include "bispec/io/atomic_output.hpp"
 #include "bispec/io/hdf5_handle.hpp"
+#include "bispec/io/measurement_writer.hpp"
 #include "bispec/io/triangle_rows_hdf5.hpp"
 
 namespace bispec {
@@ -61,6 +62,7 @@ void write_contents(hid_t file, const CombinedMeasurement& c, const std::string&
   h5::write_attribute(file, "mas", c.mas, path);
   h5::write_attribute(file, "interlacing", c.interlacing ? 1 : 0, path);
   h5::write_attribute(file, "version", c.version, path);
+  write_provenance(file, c.provenance, path);
   h5::write_attribute(file, "inputs", join_lines(c.inputs), path);
 
   const CombinedBispectrum& t = c.bispectrum;

@@ -152,6 +152,9 @@ SnapshotLayout read_layout(const std::string& path, const ParticleReadOptions& o
         info.omega_lambda = h5::read_attribute_double(header.get(), "OmegaLambda", "Header", file_path);
       if (h5::has_attribute(header.get(), "HubbleParam"))
         info.hubble_param = h5::read_attribute_double(header.get(), "HubbleParam", "Header", file_path);
+      if (h5::has_attribute(header.get(), "BispecFieldsMadeBy"))
+        info.provenance.made_by =
+            h5::read_attribute_string(header.get(), "BispecFieldsMadeBy", "Header", file_path);
       if (h5::has_attribute(header.get(), "BispecLatticeEvolved"))
         info.lattice_evolved =
             h5::read_attribute_integer(header.get(), "BispecLatticeEvolved", "Header", file_path) == 1;

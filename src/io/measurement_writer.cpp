@@ -68,6 +68,7 @@ void write_hdf5_contents(hid_t file, const Measurement& m, const std::string& pa
   h5::write_attribute(file, "version", m.version, path);
   if (m.fnl) h5::write_attribute(file, "fnl", *m.fnl, path);
   if (m.seed) h5::write_attribute(file, "seed", *m.seed, path);
+  write_provenance(file, m.provenance, path);
 
   const h5::Id options = h5::create_group(file, "options", path, /*track_attribute_order=*/true);
   for (const auto& [name, value] : m.options) h5::write_attribute(options.get(), name, value, path);
@@ -210,6 +211,7 @@ Measurement read_measurement_hdf5(const std::string& path) {
   m.version = h5::read_attribute_string(root, "version", "", path);
   if (h5::has_attribute(root, "fnl")) m.fnl = h5::read_attribute_double(root, "fnl", "", path);
   if (h5::has_attribute(root, "seed")) m.seed = h5::read_attribute_integer(root, "seed", "", path);
+  m.provenance = read_provenance(root, path);
 
   if (h5::is_group(root, "options")) {
     const h5::Id options = h5::open_group(root, "options", path);
@@ -239,6 +241,22 @@ Measurement read_measurement_hdf5(const std::string& path) {
   t.var_gauss = h5::read_dataset_1d<double>(b, "var_gauss", path);
   check_tables(m, path);
   return m;
+}
+
+void write_provenance(hid_t object, const FieldProvenance& provenance, const std::string& path) {
+  if (!provenance.made_by.empty()) h5::write_attribute(object, "fields_made_by", provenance.made_by, path);
+  for (const auto& [name, value] : provenance.numbers) h5::write_attribute(object, "fields_" + name, value, path);
+}
+
+FieldProvenance read_provenance(hid_t object, const std::string& path) {
+  FieldProvenance provenance;
+  for (const std::string& name : h5::attribute_names(object, path)) {
+    if (name == "fields_made_by")
+      provenance.made_by = h5::read_attribute_string(object, name, "", path);
+    else if (name.rfind("fields_", 0) == 0)
+      provenance.numbers.emplace_back(name.substr(7), h5::read_attribute_double(object, name, "", path));
+  }
+  return provenance;
 }
 
 }  // namespace bispec

@@ -98,6 +98,7 @@ void pack_snapshot_info(const SnapshotInfo& info, BroadcastBuffer& buffer) {
   buffer.put_optional(info.omega_lambda);
   buffer.put_optional(info.hubble_param);
   buffer.put(static_cast<int>(info.has_velocities));
+  buffer.put_string(info.provenance.made_by);
 }
 
 SnapshotInfo unpack_snapshot_info(BroadcastBuffer& buffer) {
@@ -117,6 +118,7 @@ SnapshotInfo unpack_snapshot_info(BroadcastBuffer& buffer) {
   info.omega_lambda = buffer.get_optional<double>();
   info.hubble_param = buffer.get_optional<double>();
   info.has_velocities = buffer.get<int>() != 0;
+  info.provenance.made_by = buffer.get_string();
   return info;
 }
 

@@ -113,6 +113,7 @@ void take_particle_info(Source& source, Measurement& m) {
   m.redshift = info.redshift;
   m.fnl = info.fnl;
   m.seed = info.seed;
+  m.provenance = info.provenance;
 }
 
 Measurement estimate(Source source, Measurement m, const MeasureParams& params, const Log& log, double t_start,

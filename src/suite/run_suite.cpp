@@ -11,6 +11,8 @@
 #include "bispec/core/error.hpp"
 #include "bispec/core/log.hpp"
 #include "bispec/core/threads.hpp"
+#include "bispec/evolve/pm_evolution.hpp"
+#include "bispec/evolve/run_evolve.hpp"
 #include "bispec/ics/run_ics.hpp"
 #include "bispec/io/atomic_output.hpp"
 #include "bispec/io/hdf5_handle.hpp"
@@ -104,6 +106,21 @@ IcsParams ics_params_of(const SuiteParams& params, const SuiteMember& m) {
   return ics;
 }
 
+// How the suite's fields are made, as measurement attributes (docs/conventions.md: Evolution).
+FieldProvenance suite_provenance(const SuiteParams& params) {
+  FieldProvenance p;
+  p.made_by = params.fields_made_by();
+  p.numbers = {{"particles", params.particles}, {"box", params.box}};
+  if (params.evolves()) {
+    p.numbers.push_back({"pm_steps", params.steps});
+    p.numbers.push_back({"pm_grid", params.resolved_pm_grid()});
+    p.numbers.push_back({"redshift_start", params.redshift_initial});
+  } else {
+    p.numbers.push_back({"lpt", params.lpt});
+  }
+  return p;
+}
+
 // Measures the member at every unfinished redshift. Returns the redshifts measured.
 int run_member(const SuiteParams& params, const SuiteMember& m, const std::vector<char>& done,
                const LinearPower& power, MPI_Comm comm) {
@@ -117,24 +134,86 @@ int run_member(const SuiteParams& params, const SuiteMember& m, const std::vecto
   });
   MemberField field = make_member_field(params.particles, params.box, static_cast<std::uint64_t>(m.seed), m.fnl,
                                         params.lpt, power, comm);
+  const FieldProvenance provenance = suite_provenance(params);
+  // What measure takes: this rank's positions, labelled with the member and how they were made.
+  const auto member_input = [&](std::vector<double> pos, std::uint64_t n_total, double z) {
+    ParticleInput input = lattice_input(std::move(pos), n_total, params.box, z, m.fnl, m.seed, params.member_dir(m));
+    input.info.lattice_ics = !params.evolves();
+    input.info.lattice_evolved = params.evolves();  // docs/conventions.md: Evolution (shot noise)
+    input.info.provenance = provenance;
+    return input;
+  };
   int measured = 0;
-  for (std::size_t zi = 0; zi < params.redshifts.size(); ++zi) {
-    if (done[zi]) continue;
-    const double z = params.redshifts[zi];
-    if (params.mesh_out)
-      write_linear_mesh(field, params.box, power, z, m.fnl, m.seed, params.linear_mesh_file(m, z), true, comm);
-    LatticeParticles particles =
-        displace_lattice(field.displacement, params.box, lpt_growth(params.cosmology, z, 0.0));
-    if (params.keep_snapshots) {
-      IcsParams ics = ics_params_of(params, m);
-      ics.redshift = z;
-      write_gadget_hdf5_parallel(params.snapshot_stem(m, z), snapshot_spec(ics, z, power.sigma8(0.0)),
-                                 particles.pos, particles.vel, particles.first, comm);
+  if (!params.evolves()) {
+    for (std::size_t zi = 0; zi < params.redshifts.size(); ++zi) {
+      if (done[zi]) continue;
+      const double z = params.redshifts[zi];
+      if (params.mesh_out)
+        write_linear_mesh(field, params.box, power, z, m.fnl, m.seed, params.linear_mesh_file(m, z), true, comm);
+      LatticeParticles particles =
+          displace_lattice(field.displacement, params.box, lpt_growth(params.cosmology, z, 0.0));
+      if (params.keep_snapshots) {
+        IcsParams ics = ics_params_of(params, m);
+        ics.redshift = z;
+        write_gadget_hdf5_parallel(params.snapshot_stem(m, z), snapshot_spec(ics, z, power.sigma8(0.0)),
+                                   particles.pos, particles.vel, particles.first, comm);
+      }
+      measure_particles(member_input(std::move(particles.pos), particles.n_total, z), params.measure_params(m, zi),
+                        comm);
+      ++measured;
     }
-    measure_particles(lattice_input(std::move(particles.pos), particles.n_total, params.box, z, m.fnl, m.seed, params.member_dir(m)),
-                      params.measure_params(m, zi), comm);
-    ++measured;
+    return measured;
   }
+
+  // evolve = pm: 2LPT ICs at redshift_initial, evolved through every redshift of the suite (the same
+  // steps whatever was finished before, so a resumed member gets the same particles), measured where
+  // not finished yet.
+  for (std::size_t zi = 0; zi < params.redshifts.size(); ++zi)
+    if (!done[zi] && params.mesh_out)
+      write_linear_mesh(field, params.box, power, params.redshifts[zi], m.fnl, m.seed,
+                        params.linear_mesh_file(m, params.redshifts[zi]), true, comm);
+  LatticeParticles lattice =
+      displace_lattice(field.displacement, params.box, lpt_growth(params.cosmology, params.redshift_initial, 0.0));
+  field = MemberField();  // the LPT fields are not needed any more
+  const std::uint64_t n_total = lattice.n_total;
+  ParticleSet particles;
+  particles.pos = std::move(lattice.pos);
+  particles.vel.assign(lattice.vel.begin(), lattice.vel.end());
+  particles.id.resize(particles.size());
+  for (std::size_t i = 0; i < particles.id.size(); ++i) particles.id[i] = lattice.first + i + 1;
+  lattice = LatticeParticles();
+
+  PmRun run;
+  run.box = params.box;
+  run.z_start = params.redshift_initial;
+  run.z_out = params.redshifts;
+  run.steps = params.steps;
+  run.pm_grid = params.resolved_pm_grid();
+  run.cosmology = params.cosmology;
+  run.progress = false;
+  SnapshotInfo ics;
+  ics.box = params.box;
+  ics.redshift = params.redshift_initial;
+  ics.n_total = n_total;
+  ics.fnl = m.fnl;
+  ics.seed = m.seed;
+  ics.lattice_ics = true;
+  const Log quiet(comm, true);
+  evolve_particles(particles, run, quiet, comm, [&](double z, const ParticleSet& evolved, const std::vector<float>& u) {
+    std::size_t zi = 0;
+    while (params.redshifts[zi] != z) ++zi;
+    if (done[zi]) return;
+    if (params.keep_snapshots) {
+      unsigned long long mine = evolved.size(), first = 0;
+      MPI_Exscan(&mine, &first, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm);
+      if (rank == 0) first = 0;
+      write_gadget_hdf5_parallel(params.snapshot_stem(m, z),
+                                 evolved_snapshot_spec(ics, params.cosmology, z, 1, run.steps, run.pm_grid),
+                                 evolved.pos, u, first, comm, evolved.id);
+    }
+    measure_particles(member_input(evolved.pos, n_total, z), params.measure_params(m, zi), comm);
+    ++measured;
+  });
   return measured;
 }
 
@@ -208,7 +287,10 @@ constexpr const char* kSuiteShotNoise =
 
 std::string results_tree_readme(const SuiteParams& params) {
   std::ostringstream out;
-  out << "Results of `bispec suite` (bispec " << version_string << "; docs/conventions.md: Realization suites).\n\n"
+  out << "Results of `bispec suite` (bispec " << version_string << "; docs/conventions.md: Realization suites).\n"
+      << "Fields: " << params.fields_made_by() << " (suite keys evolve, steps, pm-grid, redshift-initial;\n"
+      << "docs/conventions.md: Evolution). Every member and combined file says the same in its root\n"
+      << "attribute fields_made_by, with the numbers in fields_particles, fields_box, fields_pm_steps, ...\n\n"
       << "suite.ini                    the settings of this suite; a rerun into this folder must match them\n"
       << "                             (finished members are skipped, so a killed job resumes)\n"
       << "cache/                       triangle counts and effective triangles, computed once per grid/binning\n"
@@ -262,7 +344,8 @@ void run_suite(const SuiteParams& params, MPI_Comm comm) {
            << params.fnl;
     if (params.minus_fnl) banner << ", " << -params.fnl;
     banner << " x " << params.redshifts.size() << " redshift(s); " << params.particles << "^3 particles in "
-           << params.box << " Mpc/h, " << params.ngrid << "^3 mesh; " << n_ranks << " rank(s); results in "
+           << params.box << " Mpc/h, " << params.ngrid << "^3 mesh; fields: " << params.fields_made_by() << "; "
+           << n_ranks << " rank(s); results in "
            << params.output_dir;
     log.info(banner.str());
     log.info("members measured with no shot noise subtracted: displaced lattices, far less noisy than Poisson "

@@ -78,6 +78,9 @@ std::string SuiteParams::settings_ini() const {
       << "lpt = " << lpt << "\n"
       << "transfer = " << transfer << "\n"
       << "redshift-initial = " << exact_number(redshift_initial) << "\n"
+      << "evolve = " << evolve << "\n"
+      << "steps = " << steps << "\n"
+      << "pm-grid = " << resolved_pm_grid() << "\n"
       << "mas = " << to_string(mas) << "\n"
       << "interlace = " << (interlace ? "yes" : "no") << "\n"
       << "dk = " << exact_number(dk) << "\n"
@@ -89,7 +92,7 @@ std::string SuiteParams::settings_ini() const {
 
 MeasureParams SuiteParams::measure_params(const SuiteMember& m, std::size_t zi) const {
   MeasureParams p;
-  p.input = member_dir(m) + " (bispec ics in memory, z = " + redshift_label(redshifts[zi]) + ")";
+  p.input = member_dir(m) + " (" + fields_made_by() + ", in memory, z = " + redshift_label(redshifts[zi]) + ")";
   p.ngrid = ngrid;
   p.mas = mas;
   p.interlace = interlace;
@@ -103,6 +106,13 @@ MeasureParams SuiteParams::measure_params(const SuiteMember& m, std::size_t zi) 
   p.threads = threads;
   p.cache_dir = resolved_cache_dir();
   return p;
+}
+
+std::string SuiteParams::fields_made_by() const {
+  const std::string sample = ", " + std::to_string(particles) + "^3 particles in " + exact_number(box) + " Mpc/h";
+  if (!evolves()) return std::string(lpt == 2 ? "2LPT" : "Zel'dovich") + " displacements (no N-body)" + sample;
+  return "PM N-body, " + std::to_string(steps) + " steps from z=" + exact_number(redshift_initial) + ", PM grid " +
+         std::to_string(resolved_pm_grid()) + "^3" + sample;
 }
 
 std::string SuiteParams::member_dir(const SuiteMember& m) const { return output_dir + "/members/" + m.name; }
@@ -135,6 +145,18 @@ void SuiteParams::validate() const {
   if (ngrid < 4 || ngrid % 2 != 0) throw Error("--ngrid", "must be an even number >= 4");
   if (!(box > 0)) throw Error("--box", "must be > 0");
   if (lpt != 1 && lpt != 2) throw Error("--lpt", "must be 1 (Zel'dovich) or 2 (2LPT)");
+  if (evolve != "pm" && evolve != "none")
+    throw Error("--evolve", "must be pm (particle-mesh N-body) or none (2LPT fields), got '" + evolve + "'");
+  if (evolves()) {
+    if (steps < static_cast<int>(redshifts.size()))
+      throw Error("--steps", "must be at least the number of redshifts (each ends a step), got " + std::to_string(steps));
+    if (pm_grid != 0 && (pm_grid < 4 || pm_grid % 2 != 0))
+      throw Error("--pm-grid", "must be an even number >= 4 (or 0: twice the particle lattice), got " + std::to_string(pm_grid));
+    for (const double z : redshifts)
+      if (!(z < redshift_initial))
+        throw Error("--redshifts", "z = " + redshift_label(z) + " is not below --redshift-initial " +
+                                       exact_number(redshift_initial) + " (the start of the PM run)");
+  }
   if (!(dk > 0)) throw Error("--dk", "must be > 0");
   if (kmax < 0) throw Error("--kmax", "must be >= 0 (0: the default)");
   if (member && member_index) throw Error("--member", "give --member or --member-index, not both");

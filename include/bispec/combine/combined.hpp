@@ -43,6 +43,7 @@ struct CombinedMeasurement {
   std::string mas;
   bool interlacing = false;
   std::string version;  // of the program that combined them
+  FieldProvenance provenance;  // the first member's (how the fields were made)
   // The member files ordered by seed, then G, +f, −f.
   std::vector<std::string> inputs;
 

@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "bispec/core/provenance.hpp"
+
 namespace bispec {
 
 struct PowerSpectrumTable {
@@ -51,6 +53,7 @@ struct Measurement {
   std::string version;
   std::optional<double> fnl;
   std::optional<long long> seed;
+  FieldProvenance provenance;  // root attributes fields_made_by, fields_* (when known)
   // Every option as used (written as attributes of the group "options").
   std::vector<std::pair<std::string, std::string>> options;
 

@@ -1,5 +1,7 @@
 #pragma once
 // The result file of `bispec measure` (docs/conventions.md: Output file) in HDF5, its text twin, and reading it back.
+#include <hdf5.h>
+
 #include <string>
 
 #include "bispec/estimate/measurement.hpp"
@@ -25,5 +27,10 @@ void write_measurement_text(const Measurement& m, const std::string& path, bool 
 
 // Reads a file written by write_measurement_hdf5. Throws Error naming the file for anything missing.
 Measurement read_measurement_hdf5(const std::string& path);
+
+// Root attributes fields_made_by and fields_NAME of how the fields were made (core/provenance.hpp),
+// written where known and read back (every fields_* attribute but fields_made_by is a number).
+void write_provenance(hid_t object, const FieldProvenance& provenance, const std::string& path);
+FieldProvenance read_provenance(hid_t object, const std::string& path);
 
 }  // namespace bispec

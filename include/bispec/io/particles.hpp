@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bispec/core/measure_params.hpp"
+#include "bispec/core/provenance.hpp"
 #include "bispec/core/memory_reuse.hpp"
 
 namespace bispec {
@@ -30,6 +31,7 @@ struct SnapshotInfo {
   // The header's cosmology where it has one (Gadget's Omega0, OmegaLambda, HubbleParam).
   std::optional<double> omega0, omega_lambda, hubble_param;
   bool has_velocities = false;  // the file holds velocities (read when asked, ParticleReadOptions)
+  FieldProvenance provenance;   // how the particles were made, where known
 };
 
 struct ParticleSet {

@@ -33,7 +33,13 @@ struct SuiteParams {
   int ngrid = 128;
   int lpt = 2;
   std::string transfer = "eh98";
-  double redshift_initial = 99;      // recorded in the snapshots' Header
+  // How the fields are made (docs/conventions.md: Evolution): "pm" evolves 2LPT ICs at
+  // redshift_initial with the PM N-body solver to every redshift; "none" measures the 2LPT
+  // displacements at each redshift directly.
+  std::string evolve = "pm";
+  int steps = 10;                    // PM kick-drift-kick steps from redshift_initial to the lowest z
+  int pm_grid = 0;                   // PM mesh per side; 0: twice the particle lattice (docs/evolve.md)
+  double redshift_initial = 49;      // start of the PM run (and recorded in snapshot Headers)
   MassAssignment mas = MassAssignment::CIC;
   bool interlace = true;
   double dk = 3;
@@ -73,6 +79,10 @@ struct SuiteParams {
 
   // Ranges and consistency; throws bispec::Error naming the option.
   void validate() const;
+  bool evolves() const { return evolve == "pm"; }
+  int resolved_pm_grid() const { return pm_grid > 0 ? pm_grid : 2 * particles; }
+  // "PM N-body, 10 steps from z=49, PM grid 128^3, 128^3 particles in 1600 Mpc/h" or "2LPT ...".
+  std::string fields_made_by() const;
 };
 
 
