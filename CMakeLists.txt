@@ -7,13 +7,15 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 
-option(BISPEC_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
+# Off by default: a build on a login node must run on every compute node (docs/building.md).
+option(BISPEC_NATIVE "Optimise for the build machine's CPU (-march=native); the binaries may then not run on older CPUs" OFF)
 option(BISPEC_BUILD_TESTS "Build the test suites" ON)
 option(BISPEC_BUILD_BENCH "Build the Google Benchmark kernels (needs libbenchmark-dev)" OFF)
 
-set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+include(GNUInstallDirs)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 find_package(MPI REQUIRED COMPONENTS CXX C)
 find_package(FFTW3 REQUIRED)
@@ -22,28 +24,10 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Eigen3 3.3 NO_MODULE)
 
 include(BispecCompilerFlags)
+include(BispecSourceCheck)
 include(BispecTesting)
 
-file(GLOB_RECURSE BISPEC_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-list(REMOVE_ITEM BISPEC_CORE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
-
-configure_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/version.hpp.in
-               ${CMAKE_BINARY_DIR}/generated/bispec/version.hpp @ONLY)
-
-add_library(bispec_core STATIC ${BISPEC_CORE_SOURCES})
-target_include_directories(bispec_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                                              ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(bispec_core PUBLIC MPI::MPI_CXX FFTW3::fftw3_mpi FFTW3::fftw3f_mpi
-                                         FFTW3::fftw3_omp FFTW3::fftw3f_omp HDF5Parallel::hdf5
-                                         OpenMP::OpenMP_CXX)
-if(TARGET Eigen3::Eigen)
-  target_link_libraries(bispec_core PUBLIC Eigen3::Eigen)
-endif()
-bispec_set_warnings(bispec_core)
-
-add_executable(bispec src/main.cpp)
-target_link_libraries(bispec PRIVATE bispec_core)
-bispec_set_warnings(bispec)
+add_subdirectory(src)
 
 if(BISPEC_BUILD_TESTS)
   enable_testing()
@@ -53,3 +37,5 @@ endif()
 if(BISPEC_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+include(BispecInstall)

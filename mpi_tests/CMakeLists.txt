@@ -1,9 +1,32 @@
-# GoogleTest suites under MPI: every mpi_tests/*.cpp goes into one binary, run at 1, 2 and 3 ranks.
+# GoogleTest suites under MPI, in one binary run at 1, 2 and 3 ranks. Every source is listed; an
+# mpi_tests/*.cpp missing from the list fails the configuration.
 find_package(GTest REQUIRED)
-file(GLOB BISPEC_MPI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+set(BISPEC_MPI_TEST_SOURCES
+    main.cpp
+    test_assignment_mpi.cpp
+    test_direct_sum.cpp
+    test_evolve.cpp
+    test_failure_report.cpp
+    test_fft_wisdom.cpp
+    test_gadget_binary_mpi.cpp
+    test_gaussian_variance.cpp
+    test_geometry_cache.cpp
+    test_ics.cpp
+    test_mesh_pipeline.cpp
+    test_parallel_read.cpp
+    test_parallel_writers.cpp
+    test_pruned_shell_fft.cpp
+    test_rank_consistency.cpp
+    test_rank_decisions.cpp
+    test_shell_groups.cpp
+    test_shot_noise_warning.cpp
+    test_slab_layout.cpp
+    test_threads.cpp
+)
+bispec_check_listed(${CMAKE_CURRENT_LIST_FILE} ${CMAKE_CURRENT_SOURCE_DIR} "*.cpp" ${BISPEC_MPI_TEST_SOURCES})
 add_executable(bispec_mpi_tests ${BISPEC_MPI_TEST_SOURCES})
 target_link_libraries(bispec_mpi_tests PRIVATE bispec_core GTest::gtest)
-target_include_directories(bispec_mpi_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+target_include_directories(bispec_mpi_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 bispec_set_warnings(bispec_mpi_tests)
 bispec_add_mpi_test(mpi_tests bispec_mpi_tests RANKS 1 2 3)
 # The report of a failure on rank 1 (a disabled test run on purpose) names the rank and the assertion.

@@ -1,21 +1,58 @@
-# Serial GoogleTest units (no mpirun): every tests/*.cpp goes into one binary.
+# Serial GoogleTest units (no mpirun), in one binary. Every source is listed; a tests/*.cpp missing
+# from the list fails the configuration.
 find_package(GTest REQUIRED)
-file(GLOB BISPEC_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+set(BISPEC_UNIT_TEST_SOURCES
+    main.cpp
+    test_binning.cpp
+    test_cell_folding.cpp
+    test_combine.cpp
+    test_fastpm_steps.cpp
+    test_fftw_plan.cpp
+    test_fuzz_corpus.cpp
+    test_gadget_binary.cpp
+    test_hdf5_io.cpp
+    test_mas.cpp
+    test_memory_estimate.cpp
+    test_memory_reuse.cpp
+    test_one_loop.cpp
+    test_one_loop_bispectrum.cpp
+    test_options.cpp
+    test_redshift_space.cpp
+    test_suite_params.cpp
+    test_theory.cpp
+    test_theory_output.cpp
+)
+bispec_check_listed(${CMAKE_CURRENT_LIST_FILE} ${CMAKE_CURRENT_SOURCE_DIR} "*.cpp" ${BISPEC_UNIT_TEST_SOURCES})
 add_executable(bispec_unit_tests ${BISPEC_UNIT_TEST_SOURCES})
 target_link_libraries(bispec_unit_tests PRIVATE bispec_core GTest::gtest)
 target_include_directories(bispec_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_compile_definitions(bispec_unit_tests PRIVATE BISPEC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(bispec_unit_tests PRIVATE BISPEC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 bispec_set_warnings(bispec_unit_tests)
 # The units still call MPI (one rank), so the binary has its own main that initialises it.
 add_test(NAME unit_tests COMMAND bispec_unit_tests)
 set_tests_properties(unit_tests PROPERTIES LABELS unit TIMEOUT 300)
 
-# End-to-end command-line tests: every tests/regression/*.sh is run with the built program.
-file(GLOB BISPEC_REGRESSION_SCRIPTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/regression/*.sh)
+# End-to-end command-line tests, each run with the built program and the MPI launcher (no extra flags:
+# the launcher adds the configured ones).
+set(BISPEC_REGRESSION_SCRIPTS
+    bad_files.sh
+    cli_errors.sh
+    combine_cli.sh
+    evolve_cli.sh
+    first_run.sh
+    gadget_binary.sh
+    ics_suite.sh
+    jobscripts.sh
+    text_tables.sh
+    theory_cli.sh
+)
+bispec_check_listed(${CMAKE_CURRENT_LIST_FILE} ${CMAKE_CURRENT_SOURCE_DIR}/regression "*.sh"
+                    ${BISPEC_REGRESSION_SCRIPTS})
 foreach(script IN LISTS BISPEC_REGRESSION_SCRIPTS)
   get_filename_component(script_name ${script} NAME_WE)
   add_test(NAME regression_${script_name}
-           COMMAND bash ${script} $<TARGET_FILE:bispec> ${BISPEC_MPIEXEC} "${BISPEC_MPIEXEC_FLAGS}")
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/regression/${script} $<TARGET_FILE:bispec> ${BISPEC_MPI_LAUNCHER} "")
   # A hung run fails after 10 minutes (the longest script takes under a minute on 2 cores).
   set_tests_properties(regression_${script_name} PROPERTIES LABELS regression PROCESSORS 2 TIMEOUT 600)
 endforeach()
+

@@ -1,0 +1,122 @@
+# The core library bispec_core and the thin program bispec. Every source is listed here; the top-level
+# CMakeLists.txt fails the configuration naming any src/**/*.cpp that is missing from the list.
+set(BISPEC_CORE_SOURCES
+    assign/ghost_slab.cpp
+    assign/interlace.cpp
+    assign/mass_assignment.cpp
+    assign/window.cpp
+    cli/combine_options.cpp
+    cli/commands.cpp
+    cli/evolve_options.cpp
+    cli/ics_options.cpp
+    cli/option_table.cpp
+    cli/options.cpp
+    cli/suite_options.cpp
+    cli/theory_options.cpp
+    combine/combine_members.cpp
+    combine/combine_params.cpp
+    combine/combined_hdf5.cpp
+    combine/run_combine.cpp
+    combine/shape_set_text.cpp
+    combine/shape_sets.cpp
+    core/collective.cpp
+    core/log.cpp
+    core/measure_params.cpp
+    core/memory_reuse.cpp
+    core/threads.cpp
+    distribute/slab_exchange.cpp
+    estimate/bispectrum.cpp
+    estimate/power_spectrum.cpp
+    estimate/triangle_geometry.cpp
+    evolve/evolve_params.cpp
+    evolve/fastpm_steps.cpp
+    evolve/pm_evolution.cpp
+    evolve/pm_force.cpp
+    evolve/run_evolve.cpp
+    example/demo_snapshot.cpp
+    fft/fft_wisdom.cpp
+    fft/pruned_shell_fft.cpp
+    fft/slab_fft.cpp
+    grid/slab_field.cpp
+    grid/slab_layout.cpp
+    ics/ics_params.cpp
+    ics/initial_field.cpp
+    ics/lpt.cpp
+    ics/run_ics.cpp
+    io/atomic_output.cpp
+    io/file_status.cpp
+    io/gadget_binary_layout.cpp
+    io/gadget_binary_reader.cpp
+    io/gadget_binary_writer.cpp
+    io/gadget_hdf5_parallel_writer.cpp
+    io/gadget_hdf5_reader.cpp
+    io/gadget_hdf5_writer.cpp
+    io/geometry_cache.cpp
+    io/hdf5_handle.cpp
+    io/input_format.cpp
+    io/measurement_writer.cpp
+    io/mesh_hdf5.cpp
+    io/particle_reader.cpp
+    io/particle_share.cpp
+    io/triangle_rows_hdf5.cpp
+    pipeline/density_field.cpp
+    pipeline/measure.cpp
+    pipeline/memory_estimate.cpp
+    shells/binning.cpp
+    shells/shell_fields.cpp
+    shells/shell_modes.cpp
+    suite/run_suite.cpp
+    suite/suite_params.cpp
+    theory/cosmology.cpp
+    theory/kernels.cpp
+    theory/linear_power.cpp
+    theory/one_loop_bispectrum.cpp
+    theory/one_loop_power.cpp
+    theory/primordial_templates.cpp
+    theory/redshift_space.cpp
+    theory/run_theory.cpp
+    theory/theory_params.cpp
+    theory/transfer.cpp
+    theory/tree_level.cpp
+    theory/triangle_sources.cpp
+    triangles/cell_folding.cpp
+    triangles/shell_groups.cpp
+    triangles/triangle_sums.cpp
+)
+bispec_check_listed(${CMAKE_CURRENT_LIST_FILE} ${CMAKE_CURRENT_SOURCE_DIR} "**/*.cpp" ${BISPEC_CORE_SOURCES} main.cpp
+                    triangles/tile_kernel_avx512.cpp)
+
+configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/bispec/version.hpp
+               @ONLY)
+
+add_library(bispec_core STATIC ${BISPEC_CORE_SOURCES})
+add_library(bispec::core ALIAS bispec_core)
+# Exported as bispec::core (see the top-level install rules). Position-independent so that the Python
+# module, a shared object, can link the same static library.
+set_target_properties(bispec_core PROPERTIES EXPORT_NAME core POSITION_INDEPENDENT_CODE ON)
+target_include_directories(bispec_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                              $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(bispec_core PUBLIC MPI::MPI_CXX FFTW3::fftw3_mpi FFTW3::fftw3f_mpi
+                                         FFTW3::fftw3_omp FFTW3::fftw3f_omp HDF5Parallel::hdf5
+                                         OpenMP::OpenMP_CXX)
+# Eigen (header-only) stays private: no public header includes it, so consumers need not find it.
+if(TARGET Eigen3::Eigen)
+  target_link_libraries(bispec_core PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)
+endif()
+bispec_set_warnings(bispec_core)
+
+# A portable build also compiles the triangle-sum kernel for AVX-512, used at run time on CPUs that
+# have it (docs/building.md: CPU); a native build's kernel is already compiled for its CPU.
+if(NOT BISPEC_NATIVE AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  check_cxx_compiler_flag(-mavx512f BISPEC_HAS_MAVX512F)
+  if(BISPEC_HAS_MAVX512F)
+    target_sources(bispec_core PRIVATE triangles/tile_kernel_avx512.cpp)
+    set_source_files_properties(triangles/tile_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS -mavx512f)
+    target_compile_definitions(bispec_core PRIVATE BISPEC_TILE_KERNEL_AVX512)
+  endif()
+endif()
+
+add_executable(bispec main.cpp)
+target_link_libraries(bispec PRIVATE bispec_core)
+bispec_set_warnings(bispec)
