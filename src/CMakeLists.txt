@@ -55,6 +55,7 @@ set(BISPEC_CORE_SOURCES
     io/hdf5_handle.cpp
     io/input_format.cpp
     io/measurement_writer.cpp
+    io/memory_input.cpp
     io/mesh_hdf5.cpp
     io/particle_reader.cpp
     io/particle_share.cpp

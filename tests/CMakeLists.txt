@@ -56,3 +56,8 @@ foreach(script IN LISTS BISPEC_REGRESSION_SCRIPTS)
   set_tests_properties(regression_${script_name} PROPERTIES LABELS regression PROCESSORS 2 TIMEOUT 600)
 endforeach()
 
+# `cmake --install` into a temporary prefix, then tests/downstream built against it by find_package.
+add_test(NAME downstream_find_package
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run.sh ${PROJECT_BINARY_DIR} ${CMAKE_COMMAND}
+                 ${CMAKE_C_COMPILER} ${CMAKE_CXX_COMPILER})
+set_tests_properties(downstream_find_package PROPERTIES LABELS "python;install" TIMEOUT 600)

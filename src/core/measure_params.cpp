@@ -146,13 +146,28 @@ bool parse_bool(const std::string& text, const std::string& where) {
 }
 
 void MeasureParams::validate() const {
-  const auto require_finite = [](const char* option, double value) {
-    if (!std::isfinite(value)) throw Error(option, "must be a finite number");
-  };
   if (input.empty()) throw Error("--input", "is required (the snapshot or mesh file to measure)");
   if (output.empty())
     throw Error("--output", "is required (the HDF5 result file; --text only adds a text table beside it)");
+  validate_settings();
 
+  check_not_input("--output", output, input);
+  check_writable_output("--output", output, overwrite);
+  if (!text.empty()) {
+    // --text writes two tables: TEXT and its power-spectrum twin (docs/conventions.md: Output file).
+    for (const std::string& table : {text, power_table_path(text)}) {
+      check_not_input("--text", table, input);
+      if (fs::weakly_canonical(table) == fs::weakly_canonical(output))
+        throw Error("--text", "'" + table + "' is also the --output file");
+      check_writable_output("--text", table, overwrite);
+    }
+  }
+}
+
+void MeasureParams::validate_settings() const {
+  const auto require_finite = [](const char* option, double value) {
+    if (!std::isfinite(value)) throw Error(option, "must be a finite number");
+  };
   const bool particle_format = format == InputFormat::GadgetHdf5 || format == InputFormat::Gadget;
   if (ngrid < 0 || (ngrid != 0 && (ngrid < 4 || ngrid % 2 != 0)))
     throw Error("--ngrid", "must be an even number >= 4, got " + std::to_string(ngrid));
@@ -180,18 +195,6 @@ void MeasureParams::validate() const {
   require_finite("--memory-budget", memory_budget_gb);
   if (memory_budget_gb < 0)
     throw Error("--memory-budget", "must be >= 0 GB (0: no limit), got " + format_number(memory_budget_gb));
-
-  check_not_input("--output", output, input);
-  check_writable_output("--output", output, overwrite);
-  if (!text.empty()) {
-    // --text writes two tables: TEXT and its power-spectrum twin (docs/conventions.md: Output file).
-    for (const std::string& table : {text, power_table_path(text)}) {
-      check_not_input("--text", table, input);
-      if (fs::weakly_canonical(table) == fs::weakly_canonical(output))
-        throw Error("--text", "'" + table + "' is also the --output file");
-      check_writable_output("--text", table, overwrite);
-    }
-  }
 }
 
 std::vector<std::pair<std::string, std::string>> MeasureParams::as_attributes() const {

@@ -44,24 +44,43 @@ SlabField<double> density_modes_from_particles(ParticleSet particles, const Slab
   return delta;
 }
 
-SlabField<double> density_modes_from_mesh(const MeshInfo& mesh, const SlabLayout& layout,
-                                          const MeasureParams& params, const Log& log, MPI_Comm comm) {
-  StageTimer timer(log, comm, "read mesh+fft");
-  SlabField<double> field(layout);
-  read_mesh_slab(mesh, field, comm);
+namespace {
+// A mesh's values (this rank's planes of `field`) to δ_k: ρ → δ = ρ/ρ̄ − 1 with ρ̄ the mesh mean if the
+// mesh holds densities, then the transform and (if asked) the window deconvolution.
+void mesh_to_modes(SlabField<double>& field, const std::string& source, const MeasureParams& params,
+                   MPI_Comm comm) {
+  const SlabLayout& layout = field.layout();
   if (params.mesh_kind == MeshKind::Density) {
-    // δ = ρ/ρ̄ − 1 with ρ̄ the mesh mean.
     double local_sum = 0;
     for (std::ptrdiff_t xl = 0; xl < layout.local_n0; ++xl)
       for (std::ptrdiff_t y = 0; y < layout.n; ++y)
         for (std::ptrdiff_t z = 0; z < layout.n; ++z) local_sum += field.real()[layout.real_index(xl, y, z)];
     double total = 0;
     MPI_Allreduce(&local_sum, &total, 1, MPI_DOUBLE, MPI_SUM, comm);
-    if (!(total > 0)) throw Error(mesh.path, "density mesh has a non-positive mean; is it a contrast (--mesh-kind delta)?");
+    if (!(total > 0)) throw Error(source, "density mesh has a non-positive mean; is it a contrast (--mesh-kind delta)?");
     to_density_contrast(field, total);
   }
   forward_transform_normalised(field, comm);
   if (params.deconvolve.value_or(false)) deconvolve_window(field, params.mas);
+}
+}  // namespace
+
+SlabField<double> density_modes_from_mesh(const MeshInfo& mesh, const SlabLayout& layout,
+                                          const MeasureParams& params, const Log& log, MPI_Comm comm) {
+  StageTimer timer(log, comm, "read mesh+fft");
+  SlabField<double> field(layout);
+  read_mesh_slab(mesh, field, comm);
+  mesh_to_modes(field, mesh.path, params, comm);
+  timer.done();
+  return field;
+}
+
+SlabField<double> density_modes_from_array(const MeshArray& mesh, const SlabLayout& layout,
+                                           const MeasureParams& params, const Log& log, MPI_Comm comm) {
+  StageTimer timer(log, comm, "copy mesh+fft");
+  SlabField<double> field(layout);
+  copy_mesh_slab(mesh, field, comm);
+  mesh_to_modes(field, mesh.label, params, comm);
   timer.done();
   return field;
 }

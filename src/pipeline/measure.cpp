@@ -65,6 +65,7 @@ namespace {
 struct Source {
   bool is_mesh = false;
   MeshInfo mesh;
+  const MeshArray* mesh_array = nullptr;  // a mesh in memory instead of `mesh`
   ParticleInput particles;
   int ngrid = 0;
   double box = 0;
@@ -172,8 +173,29 @@ Measurement measure_particles(ParticleInput particles, const MeasureParams& para
   source.ngrid = params.ngrid;
   source.particles = std::move(particles);
   Measurement m = new_measurement(params, comm);
+  if (m.input.empty()) m.input = source.particles.info.path;
   take_particle_info(source, m);
   if (params.box > 0) source.box = params.box;
+  return estimate(std::move(source), std::move(m), params, log, t_start, comm);
+}
+
+Measurement measure_mesh(const MeshArray& mesh, const MeasureParams& params, MPI_Comm comm) {
+  const Log log(comm, params.quiet);
+  const double t_start = start_run(log, params, comm);
+  if (params.ngrid != 0 && params.ngrid != mesh.ngrid)
+    throw Error(mesh.label, "mesh is " + std::to_string(mesh.ngrid) + "^3 but --ngrid " +
+                                std::to_string(params.ngrid) + " was given");
+  Source source;
+  source.is_mesh = true;
+  source.mesh_array = &mesh;
+  source.ngrid = mesh.ngrid;
+  source.box = params.box > 0 ? params.box : mesh.box;
+  if (!(source.box > 0)) throw Error(mesh.label, "needs a box size > 0 (Mpc/h)");
+  Measurement m = new_measurement(params, comm);
+  m.input = mesh.label;
+  m.redshift = mesh.redshift;
+  m.fnl = mesh.fnl;
+  m.seed = mesh.seed;
   return estimate(std::move(source), std::move(m), params, log, t_start, comm);
 }
 
@@ -251,9 +273,10 @@ Measurement estimate(Source source, Measurement m, const MeasureParams& params, 
   }
 
   // Density contrast in Fourier space.
-  SlabField<double> delta = is_mesh ? density_modes_from_mesh(mesh, layout, params, log, comm)
-                                    : density_modes_from_particles(std::move(particles.particles), layout, box,
-                                                                   params, log, comm);
+  SlabField<double> delta =
+      !is_mesh          ? density_modes_from_particles(std::move(particles.particles), layout, box, params, log, comm)
+      : source.mesh_array ? density_modes_from_array(*source.mesh_array, layout, params, log, comm)
+                          : density_modes_from_mesh(mesh, layout, params, log, comm);
 
   const double volume = box * box * box;
   const ShotNoise shot = choose_shot_noise(params.shot_noise, !is_mesh, lattice, n_effective, volume);

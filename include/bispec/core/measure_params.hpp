@@ -48,6 +48,9 @@ struct MeasureParams {
   // Throws bispec::Error naming the option for any invalid or missing value, and for an output
   // that exists without `overwrite`. Looks at the file system only, so every rank agrees.
   void validate() const;
+  // The part of validate() that needs no files: ranges and combinations of the measurement settings
+  // (for inputs already in memory, which have no --input and no --output).
+  void validate_settings() const;
   // (name, value) pairs of every option as given, for the output's attributes and the log. Names
   // are the INI keys (long flag names without "--"); a value parses back through --config, "" means
   // "not given" (deconvolve unset is "auto"). Some names equal docs/conventions.md: Output file root attributes that hold

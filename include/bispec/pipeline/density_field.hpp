@@ -1,11 +1,13 @@
 #pragma once
 // The density contrast in Fourier space, δ_k with docs/conventions.md: Units and Fourier convention normalisation, on this rank's slab: from
-// particles (distribute → assign → FFT → deconvolve, optionally interlaced) or from a mesh file.
+// particles (distribute → assign → FFT → deconvolve, optionally interlaced) or from a mesh (a file, or
+// an array in memory).
 #include <mpi.h>
 
 #include "bispec/core/log.hpp"
 #include "bispec/core/measure_params.hpp"
 #include "bispec/grid/slab_field.hpp"
+#include "bispec/io/memory_input.hpp"
 #include "bispec/io/mesh_hdf5.hpp"
 #include "bispec/io/particles.hpp"
 
@@ -18,5 +20,9 @@ SlabField<double> density_modes_from_particles(ParticleSet particles, const Slab
 // Reads the mesh slab by slab. Collective.
 SlabField<double> density_modes_from_mesh(const MeshInfo& mesh, const SlabLayout& layout,
                                           const MeasureParams& params, const Log& log, MPI_Comm comm);
+
+// The same from a mesh in memory (each rank copies its planes). Collective.
+SlabField<double> density_modes_from_array(const MeshArray& mesh, const SlabLayout& layout,
+                                           const MeasureParams& params, const Log& log, MPI_Comm comm);
 
 }  // namespace bispec

@@ -4,6 +4,7 @@
 
 #include "bispec/core/measure_params.hpp"
 #include "bispec/estimate/measurement.hpp"
+#include "bispec/io/memory_input.hpp"
 #include "bispec/io/particles.hpp"
 
 namespace bispec {
@@ -17,5 +18,10 @@ Measurement run_measure(const MeasureParams& params, MPI_Comm comm);
 // the output, and the metadata (box, redshift, lattice flag, fnl, seed) come from `particles.info`
 // (`params.box`, `--fnl`, `--seed` still override them). Collective.
 Measurement measure_particles(ParticleInput particles, const MeasureParams& params, MPI_Comm comm);
+
+// The same for a whole mesh in memory (the same array on every rank), as from a mesh file: the
+// metadata come from `mesh` (`params.box` still overrides the box), `params.ngrid` must be 0 or the
+// mesh's N. Collective.
+Measurement measure_mesh(const MeshArray& mesh, const MeasureParams& params, MPI_Comm comm);
 
 }  // namespace bispec
