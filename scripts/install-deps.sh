@@ -5,7 +5,8 @@ set -euo pipefail
 packages=(build-essential cmake pkg-config openmpi-bin libopenmpi-dev
           libfftw3-dev libfftw3-mpi-dev libhdf5-openmpi-dev libeigen3-dev
           libgtest-dev libbenchmark-dev hdf5-tools
-          python3 python3-matplotlib python3-h5py)
+          python3 python3-matplotlib python3-h5py
+          python3-dev pybind11-dev python3-numpy python3-pytest python3-mpi4py)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,0 +1,28 @@
+"""bispec: power spectrum and bispectrum of periodic boxes, from numpy arrays.
+
+The same library as the ``bispec`` program, on data in memory::
+
+    import numpy as np, bispec
+    pos = np.random.default_rng(1).uniform(0, 1000, size=(100000, 3))
+    r = bispec.measure(positions=pos, box=1000.0, ngrid=64, mas="tsc", interlace=True)
+    r.power["k_eff"], r.power["P"]           # one row per k-shell
+    r.bispectrum["B"], r.bispectrum["Q"]     # one row per triangle of shells
+    r.attrs["shot_noise"]                    # the output file's root attributes
+    r.to_hdf5("bk.h5")                       # the file `bispec measure` writes
+
+Options are those of ``bispec measure`` with ``_`` for ``-`` (``shot_noise="none"``,
+``open_triangles=True``, ``memory_budget=2``), checked by the program's own parser: a bad one raises
+ValueError with the program's one-line message. ``bispec.read`` reads ``measure`` and ``combine``
+outputs, ``bispec.theory`` gives the ``theory`` subcommand's predictions.
+
+MPI: without ``mpirun`` the module runs as one process (it initialises MPI itself if nobody has).
+Under ``mpirun`` pass ``comm=`` an mpi4py communicator; each rank passes its own particles (or the
+whole mesh), and every rank gets the whole result. Threads per rank follow ``threads=`` (default: the
+cores the rank may use, as for the program). The GIL is released while it computes.
+"""
+from . import _bispec
+from ._result import Result, measure, read
+from . import theory
+
+__version__ = _bispec.version
+__all__ = ["measure", "read", "theory", "Result", "__version__"]

@@ -1,0 +1,380 @@
+// The Python module's native part, bispec._bispec: the library's measurement on numpy arrays, its
+// result files, and `bispec theory`, with the command line's option tables and checks. The pure-Python
+// package (python/bispec/) turns keyword arguments into option pairs and wraps the results.
+#include <mpi.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cstdint>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#if defined(BISPEC_WITH_MPI4PY)
+#include <mpi4py/mpi4py.h>
+#endif
+
+#include "bispec/cli/options.hpp"
+#include "bispec/combine/combined.hpp"
+#include "bispec/core/error.hpp"
+#include "bispec/estimate/measurement.hpp"
+#include "bispec/fft/slab_fft.hpp"
+#include "bispec/io/hdf5_handle.hpp"
+#include "bispec/io/measurement_writer.hpp"
+#include "bispec/io/memory_input.hpp"
+#include "bispec/pipeline/measure.hpp"
+#include "bispec/theory/run_theory.hpp"
+#include "bispec/version.hpp"
+
+namespace py = pybind11;
+
+namespace bispec {
+
+namespace {
+
+using Options = std::vector<std::pair<std::string, std::string>>;
+
+// MPI and FFTW for the life of the interpreter. MPI is initialised here only when nobody (mpi4py, an
+// embedding program) has done it, and then finalised at exit by us alone.
+struct Runtime {
+  bool initialised_mpi = false;
+  std::optional<FftwMpiSession> fftw;
+};
+Runtime& runtime() {
+  static Runtime r;
+  return r;
+}
+
+void start_runtime() {
+  int initialised = 0;
+  MPI_Initialized(&initialised);
+  if (!initialised) {
+    // FUNNELED, as the program: OpenMP threads compute, only the calling thread talks MPI.
+    int provided = 0;
+    MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+    runtime().initialised_mpi = true;
+  }
+  runtime().fftw.emplace();
+}
+
+void stop_runtime() {
+  Runtime& r = runtime();
+  int finalised = 0;
+  MPI_Finalized(&finalised);
+  if (!finalised) r.fftw.reset();  // FFTW-MPI's clean-up needs MPI
+  if (r.initialised_mpi && !finalised) MPI_Finalize();
+  r.initialised_mpi = false;
+}
+
+// One computation at a time: FFTW's planner and the library's thread settings are process-wide.
+std::mutex& compute_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+MPI_Comm to_comm(const py::object& comm) {
+  if (comm.is_none()) return MPI_COMM_WORLD;
+#if defined(BISPEC_WITH_MPI4PY)
+  static bool imported = false;
+  if (!imported) {
+    if (import_mpi4py() < 0) throw py::error_already_set();
+    imported = true;
+  }
+  if (!PyObject_TypeCheck(comm.ptr(), &PyMPIComm_Type))
+    throw py::type_error("comm must be an mpi4py communicator (mpi4py.MPI.Comm), got " +
+                         std::string(py::str(comm.get_type())));
+  MPI_Comm* handle = PyMPIComm_Get(comm.ptr());
+  if (!handle) throw py::error_already_set();
+  if (*handle == MPI_COMM_NULL) throw py::value_error("comm is MPI.COMM_NULL");
+  return *handle;
+#else
+  throw py::value_error("this bispec module was built without mpi4py: comm= cannot be used");
+#endif
+}
+
+// `bispec measure` settings from (name, value) pairs, through the command line's parser and checks:
+// every pair is the flag --name=value, so a bad one raises the command line's message.
+MeasureParams measure_params(const Options& options) {
+  std::vector<std::string> args;
+  for (const auto& [name, value] : options) args.push_back("--" + name + "=" + value);
+  MeasureParams params = parse_measure_args(args);
+  params.validate_settings();
+  return params;
+}
+
+template <class Work>
+Measurement compute(Work work) {
+  std::lock_guard<std::mutex> lock(compute_mutex());
+  py::gil_scoped_release release;
+  return work();
+}
+
+template <class T>
+py::array_t<T> to_numpy(const std::vector<T>& values) {
+  return py::array_t<T>(static_cast<py::ssize_t>(values.size()), values.data());
+}
+
+py::dict power_columns(const PowerSpectrumTable& p) {
+  py::dict d;
+  d["k_lo"] = to_numpy(p.k_lo);
+  d["k_hi"] = to_numpy(p.k_hi);
+  d["k_center"] = to_numpy(p.k_center);
+  d["k_eff"] = to_numpy(p.k_eff);
+  d["P"] = to_numpy(p.P);
+  d["n_modes"] = to_numpy(p.n_modes);
+  return d;
+}
+
+void add_triangle_rows(py::dict& d, const TriangleRows& t) {
+  d["i1"] = to_numpy(t.i1);
+  d["i2"] = to_numpy(t.i2);
+  d["i3"] = to_numpy(t.i3);
+  d["k1"] = to_numpy(t.k1);
+  d["k2"] = to_numpy(t.k2);
+  d["k3"] = to_numpy(t.k3);
+  d["k1_eff"] = to_numpy(t.k1_eff);
+  d["k2_eff"] = to_numpy(t.k2_eff);
+  d["k3_eff"] = to_numpy(t.k3_eff);
+  d["cos12_eff"] = to_numpy(t.cos12_eff);
+  d["ntri"] = to_numpy(t.ntri);
+}
+
+py::dict bispectrum_columns(const BispectrumTable& b) {
+  py::dict d;
+  add_triangle_rows(d, b);
+  d["B"] = to_numpy(b.B);
+  d["B_shot"] = to_numpy(b.B_shot);
+  d["Q"] = to_numpy(b.Q);
+  d["P1"] = to_numpy(b.P1);
+  d["P2"] = to_numpy(b.P2);
+  d["P3"] = to_numpy(b.P3);
+  d["var_gauss"] = to_numpy(b.var_gauss);
+  return d;
+}
+
+// The root attributes of the output file, as the file holds them.
+py::dict measurement_attrs(const Measurement& m) {
+  py::dict a;
+  a["box_size"] = m.box_size;
+  a["ngrid"] = m.ngrid;
+  a["n_particles"] = m.n_particles;
+  a["mas"] = m.mas;
+  a["interlacing"] = m.interlacing ? 1 : 0;
+  a["dk"] = m.dk;
+  a["kmin"] = m.kmin;
+  a["kmax"] = m.kmax;
+  a["shot_noise"] = m.shot_noise;
+  a["shot_noise_mode"] = m.shot_noise_mode;
+  a["redshift"] = m.redshift;
+  a["input"] = m.input;
+  a["n_ranks"] = m.n_ranks;
+  a["version"] = m.version;
+  if (m.fnl) a["fnl"] = *m.fnl;
+  if (m.seed) a["seed"] = *m.seed;
+  return a;
+}
+
+// Mean and error columns as the combined file names them (NAME_mean, NAME_err).
+void add_mean_and_error(py::dict& d, const std::string& name, const MeanAndError& s) {
+  if (s.mean.empty() && s.err.empty()) return;
+  d[py::str(name + "_mean")] = to_numpy(s.mean);
+  d[py::str(name + "_err")] = to_numpy(s.err);
+}
+
+py::dict combined_power_columns(const CombinedPower& p) {
+  py::dict d;
+  d["k_lo"] = to_numpy(p.k_lo);
+  d["k_hi"] = to_numpy(p.k_hi);
+  d["k_center"] = to_numpy(p.k_center);
+  d["k_eff"] = to_numpy(p.k_eff);
+  d["n_modes"] = to_numpy(p.n_modes);
+  add_mean_and_error(d, "P_G", p.P_G);
+  add_mean_and_error(d, "P_NG", p.P_NG);
+  add_mean_and_error(d, "ratio", p.ratio);
+  add_mean_and_error(d, "diff", p.diff);
+  add_mean_and_error(d, "even", p.even);
+  return d;
+}
+
+py::dict combined_bispectrum_columns(const CombinedBispectrum& b) {
+  py::dict d;
+  add_triangle_rows(d, b);
+  add_mean_and_error(d, "B_G", b.B_G);
+  add_mean_and_error(d, "B_NG", b.B_NG);
+  add_mean_and_error(d, "Q_G", b.Q_G);
+  add_mean_and_error(d, "ratio", b.ratio);
+  add_mean_and_error(d, "diff", b.diff);
+  add_mean_and_error(d, "even", b.even);
+  return d;
+}
+
+py::dict combined_attrs(const CombinedMeasurement& c) {
+  py::dict a;
+  a["n_realizations"] = c.n_realizations;
+  a["fnl"] = c.fnl;
+  a["redshift"] = c.redshift;
+  a["seeds"] = to_numpy(c.seeds);
+  a["has_minus"] = c.has_minus;
+  a["box_size"] = c.box_size;
+  a["ngrid"] = c.ngrid;
+  a["dk"] = c.dk;
+  a["kmin"] = c.kmin;
+  a["kmax"] = c.kmax;
+  a["mas"] = c.mas;
+  a["interlacing"] = c.interlacing ? 1 : 0;
+  a["version"] = c.version;
+  a["inputs"] = c.inputs;
+  return a;
+}
+
+// A float32 or float64 C-ordered array's data (the Python layer has converted anything else).
+template <class T>
+const T* data_if(const py::array& a) {
+  if (!a.dtype().is(py::dtype::of<T>())) return nullptr;
+  return static_cast<const T*>(a.data());
+}
+
+void check_floating(const py::array& a, const char* name) {
+  if (!(a.dtype().is(py::dtype::of<double>()) || a.dtype().is(py::dtype::of<float>())))
+    throw py::value_error(std::string(name) + " must be float32 or float64");
+  if (!(a.flags() & py::array::c_style)) throw py::value_error(std::string(name) + " must be C-ordered");
+}
+
+Measurement measure_positions(const py::array& positions, const py::object& weights, double box,
+                              const Options& options, double redshift, const py::object& comm_object) {
+  check_floating(positions, "positions");
+  if (positions.ndim() != 2 || positions.shape(1) != 3)
+    throw py::value_error("positions must have shape (N, 3)");
+  ParticleArrays arrays;
+  arrays.pos = data_if<double>(positions);
+  arrays.pos_single = data_if<float>(positions);
+  arrays.count = static_cast<std::size_t>(positions.shape(0));
+  py::array w;
+  if (!weights.is_none()) {
+    w = weights.cast<py::array>();
+    check_floating(w, "weights");
+    if (w.ndim() != 1 || w.shape(0) != positions.shape(0))
+      throw py::value_error("weights must have shape (N,), one per particle");
+    arrays.weights = data_if<double>(w);
+    arrays.weights_single = data_if<float>(w);
+  }
+  arrays.box = box;
+  arrays.redshift = redshift;
+  const MPI_Comm comm = to_comm(comm_object);
+  const MeasureParams params = measure_params(options);
+  arrays.fnl = params.fnl;
+  arrays.seed = params.seed;
+  return compute([&] { return measure_particles(particles_from_arrays(arrays, comm), params, comm); });
+}
+
+Measurement measure_delta(const py::array& delta, double box, const Options& options, double redshift,
+                          const py::object& comm_object) {
+  check_floating(delta, "delta");
+  if (delta.ndim() != 3 || delta.shape(0) != delta.shape(1) || delta.shape(0) != delta.shape(2))
+    throw py::value_error("delta must be a cube, shape (N, N, N)");
+  MeshArray mesh;
+  mesh.values = data_if<double>(delta);
+  mesh.values_single = data_if<float>(delta);
+  mesh.ngrid = static_cast<int>(delta.shape(0));
+  mesh.box = box;
+  mesh.redshift = redshift;
+  const MPI_Comm comm = to_comm(comm_object);
+  const MeasureParams params = measure_params(options);
+  if (mesh.ngrid < 4 || mesh.ngrid % 2 != 0)
+    throw py::value_error("delta: the mesh side must be even and >= 4, got " + std::to_string(mesh.ngrid));
+  return compute([&] { return measure_mesh(mesh, params, comm); });
+}
+
+// `bispec theory ACTION --name=value ...` on the command line's parser, checks and writer.
+void theory(const std::string& action, const Options& options, const py::object& comm_object) {
+  std::vector<std::string> args = {action};
+  for (const auto& [name, value] : options) args.push_back("--" + name + "=" + value);
+  const TheoryParams params = parse_theory_args(args);
+  params.validate();
+  const MPI_Comm comm = to_comm(comm_object);
+  std::lock_guard<std::mutex> lock(compute_mutex());
+  py::gil_scoped_release release;
+  run_theory(params, comm);
+}
+
+// "measurement" or "combined", from the root attributes a combined file alone has.
+std::string file_kind(const std::string& path) {
+  h5::silence_error_printing();
+  const h5::Id file = h5::open_file(path);
+  return h5::has_attribute(file.get(), "n_realizations") ? "combined" : "measurement";
+}
+
+}  // namespace
+
+}  // namespace bispec
+
+PYBIND11_MODULE(_bispec, m) {
+  using namespace bispec;
+  m.doc() = "Native part of the bispec package (use `import bispec`).";
+  m.attr("version") = version_string;
+
+  start_runtime();
+  py::module_::import("atexit").attr("register")(py::cpp_function([] { stop_runtime(); }));
+
+  // Every error of the library is one line naming the option or file: a ValueError with that line.
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const Error& e) {
+      PyErr_SetString(PyExc_ValueError, e.message().c_str());
+    }
+  });
+
+  py::class_<Measurement>(m, "Measurement")
+      .def_property_readonly("power", [](const Measurement& x) { return power_columns(x.power); })
+      .def_property_readonly("bispectrum",
+                             [](const Measurement& x) { return bispectrum_columns(x.bispectrum); })
+      .def_property_readonly("attrs", &measurement_attrs)
+      .def_property_readonly("options",
+                             [](const Measurement& x) {
+                               py::dict d;
+                               for (const auto& [name, value] : x.options) d[py::str(name)] = value;
+                               return d;
+                             })
+      .def(
+          "to_hdf5",
+          [](const Measurement& x, const std::string& path, bool overwrite) {
+            write_measurement_hdf5(x, path, overwrite);
+          },
+          py::arg("path"), py::arg("overwrite") = false)
+      .def(
+          "to_text",
+          [](const Measurement& x, const std::string& path, bool overwrite) {
+            write_measurement_text(x, path, overwrite);
+          },
+          py::arg("path"), py::arg("overwrite") = false);
+
+  py::class_<CombinedMeasurement>(m, "CombinedMeasurement")
+      .def_property_readonly("power",
+                             [](const CombinedMeasurement& x) { return combined_power_columns(x.power); })
+      .def_property_readonly(
+          "bispectrum",
+          [](const CombinedMeasurement& x) { return combined_bispectrum_columns(x.bispectrum); })
+      .def_property_readonly("attrs", &combined_attrs)
+      .def(
+          "to_hdf5",
+          [](const CombinedMeasurement& x, const std::string& path, bool overwrite) {
+            write_combined_hdf5(x, path, overwrite);
+          },
+          py::arg("path"), py::arg("overwrite") = false);
+
+  m.def("measure_positions", &measure_positions, py::arg("positions"), py::arg("weights"), py::arg("box"),
+        py::arg("options"), py::arg("redshift"), py::arg("comm"));
+  m.def("measure_delta", &measure_delta, py::arg("delta"), py::arg("box"), py::arg("options"),
+        py::arg("redshift"), py::arg("comm"));
+  m.def("theory", &theory, py::arg("action"), py::arg("options"), py::arg("comm"));
+  m.def("file_kind", &file_kind, py::arg("path"));
+  m.def("read_measurement", &read_measurement_hdf5, py::arg("path"));
+  m.def("read_combined", &read_combined_hdf5, py::arg("path"));
+  m.def("measure_help", &measure_options_help);
+  m.def("theory_help",
+        [](const std::string& action) { return theory_options_help(parse_theory_action(action)); });
+}
