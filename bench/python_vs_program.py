@@ -4,7 +4,7 @@ in a file, alternating, warm (triangle counts and FFTW plans cached first). Prin
 from the library's log and the minima. The program's time includes reading the mesh file; Python's
 includes copying the array into the slab.
 
-    PYTHONPATH=build/python /usr/bin/python3 bench/python_vs_program.py [N=128] [REPEAT=7]
+    PYTHONPATH=build/python [THREADS=T] /usr/bin/python3 bench/python_vs_program.py [N=128] [REPEAT=7]
 """
 import os
 import re
@@ -28,7 +28,7 @@ def parse(log):
     return stages, total
 
 
-def captured_python_run(delta, box, cache):
+def captured_python_run(delta, box, cache, threads):
     """bispec.measure with its log (printed by the C++ library on stdout) captured through a pipe."""
     read, write = os.pipe()
     saved = os.dup(1)
@@ -36,7 +36,7 @@ def captured_python_run(delta, box, cache):
     os.dup2(write, 1)
     try:
         start = time.perf_counter()
-        bispec.measure(delta=delta, box=box, cache_dir=cache, quiet=False)
+        bispec.measure(delta=delta, box=box, cache_dir=cache, quiet=False, threads=threads)
         wall = time.perf_counter() - start
     finally:
         sys.stdout.flush()
@@ -52,6 +52,7 @@ def main():
     repeat = int(sys.argv[2]) if len(sys.argv) > 2 else 7
     program = os.environ.get("BISPEC_BIN", "build/bin/bispec")
     box = 1000.0
+    threads = int(os.environ.get("THREADS", "0"))  # 0: as the program's default
     delta = np.random.default_rng(1).normal(size=(n, n, n))
     with tempfile.TemporaryDirectory() as work:
         mesh = os.path.join(work, "mesh.h5")
@@ -60,7 +61,8 @@ def main():
             f["delta"].attrs["BoxSize"] = box
         cache = os.path.join(work, "cache")
         command = [program, "measure", "--input", mesh, "--output", os.path.join(work, "o.h5"), "--overwrite",
-                   "--cache-dir", cache]
+                   "--cache-dir", cache,
+                   "--threads", str(threads)]
         subprocess.run(command, check=True, capture_output=True)  # warm the cache
         totals = {"program": [], "python": [], "python call": [], "program process": []}
         for r in range(repeat):
@@ -72,7 +74,7 @@ def main():
             totals["program process"].append(process)
             print(f"program {r}: total {total:.3f} s (process {process:.3f} s) " +
                   ", ".join(f"{k} {v:.3f}" for k, v in stages.items()))
-            ((stages, total), wall) = captured_python_run(delta, box, cache)
+            ((stages, total), wall) = captured_python_run(delta, box, cache, threads)
             totals["python"].append(total)
             totals["python call"].append(wall)
             print(f"python  {r}: total {total:.3f} s (call {wall:.3f} s) " +
