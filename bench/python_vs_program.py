@@ -65,6 +65,11 @@ def main():
                    "--threads", str(threads)]
         subprocess.run(command, check=True, capture_output=True)  # warm the cache
         totals = {"program": [], "python": [], "python call": [], "program process": []}
+        stage_minima = {"program": {}, "python": {}}
+
+        def keep(who, stages):
+            for k, v in stages.items():
+                stage_minima[who][k] = min(v, stage_minima[who].get(k, v))
         for r in range(repeat):
             start = time.perf_counter()
             out = subprocess.run(command, check=True, capture_output=True, text=True).stdout
@@ -72,13 +77,17 @@ def main():
             (stages, total) = parse(out)
             totals["program"].append(total)
             totals["program process"].append(process)
+            keep("program", stages)
             print(f"program {r}: total {total:.3f} s (process {process:.3f} s) " +
                   ", ".join(f"{k} {v:.3f}" for k, v in stages.items()))
             ((stages, total), wall) = captured_python_run(delta, box, cache, threads)
             totals["python"].append(total)
             totals["python call"].append(wall)
+            keep("python", stages)
             print(f"python  {r}: total {total:.3f} s (call {wall:.3f} s) " +
                   ", ".join(f"{k} {v:.3f}" for k, v in stages.items()))
+        for who, minima in stage_minima.items():
+            print(f"stage minima, {who}: " + ", ".join(f"{k} {v:.3f}" for k, v in minima.items()))
         print("minima: " + ", ".join(f"{k} {min(v):.3f} s" for k, v in totals.items()))
         print(f"python / program (library totals, minima): {min(totals['python']) / min(totals['program']):.3f}; "
               f"python call / program library total: {min(totals['python call']) / min(totals['program']):.3f}")
