@@ -168,6 +168,8 @@ py::dict measurement_attrs(const Measurement& m) {
   a["kmax"] = m.kmax;
   a["shot_noise"] = m.shot_noise;
   a["shot_noise_mode"] = m.shot_noise_mode;
+  a["shot_noise_exceeds_power"] = m.shot_noise_exceeds_power;
+  if (!m.shot_noise_warning.empty()) a["shot_noise_warning"] = m.shot_noise_warning;
   a["redshift"] = m.redshift;
   a["input"] = m.input;
   a["n_ranks"] = m.n_ranks;
