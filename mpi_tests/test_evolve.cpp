@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <random>
 
 #include "bispec/core/threads.hpp"
 #include "bispec/distribute/slab_exchange.hpp"
@@ -73,6 +74,131 @@ TEST(PmForce, DisplacedLatticeFeelsTheLinearForce) {
       EXPECT_NEAR(ratio, 1.0, 0.35 * kh * kh + 2e-3) << "mesh " << mesh << ", n = " << n;
       EXPECT_LT(transverse, 1e-9 * 1.5 * omega_m * amplitude) << "mesh " << mesh;
     }
+}
+
+// The PM force of docs/conventions.md (Evolution) by direct sums on a tiny mesh, with none of the
+// solver's pieces: CIC deposit at x + H/2, δ_k = (1/M³) Σ_x δ(x) e^{−ik·x}, F_d,k = i k_eff,d (3/2) Ωm
+// δ_k / (W k²) with k_eff,d H = [8 sin(k_d H) − sin(2 k_d H)] / 6 and W = Π_d sinc²(k_d H/2),
+// F_d(x) = Σ_k F_d,k e^{ik·x} over the full grid, CIC interpolation at x + H/2. Returns 3 per particle.
+std::vector<double> direct_sum_force(const std::vector<double>& pos, int m, double box, double omega_m) {
+  using cplx = std::complex<double>;
+  const double h = box / m;
+  const std::size_t m3 = static_cast<std::size_t>(m) * m * m;
+  const auto at = [m](int x, int y, int z) {
+    return (static_cast<std::size_t>((x + m) % m) * m + static_cast<std::size_t>((y + m) % m)) * m +
+           static_cast<std::size_t>((z + m) % m);
+  };
+  struct Stencil {
+    int lo[3];
+    double w[3][2];
+  };
+  const auto stencil = [&](std::size_t i) {
+    Stencil s{};
+    for (int d = 0; d < 3; ++d) {
+      const double u = pos[3 * i + static_cast<std::size_t>(d)] / h + 0.5;
+      s.lo[d] = static_cast<int>(std::floor(u));
+      const double t = u - s.lo[d];
+      s.w[d][0] = 1 - t;
+      s.w[d][1] = t;
+    }
+    return s;
+  };
+  const std::size_t count = pos.size() / 3;
+  std::vector<double> rho(m3, 0.0);
+  for (std::size_t i = 0; i < count; ++i) {
+    const Stencil s = stencil(i);
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b)
+        for (int c = 0; c < 2; ++c)
+          rho[at(s.lo[0] + a, s.lo[1] + b, s.lo[2] + c)] += s.w[0][a] * s.w[1][b] * s.w[2][c];
+  }
+  const double mean = static_cast<double>(count) / static_cast<double>(m3);
+  std::vector<cplx> field(m3);
+  for (std::size_t j = 0; j < m3; ++j) field[j] = rho[j] / mean - 1;
+  // One axis of a separable DFT with sign ±1, in place.
+  const auto transform_axis = [&](std::vector<cplx>& f, int axis, int sign) {
+    std::vector<cplx> line(static_cast<std::size_t>(m));
+    for (int p = 0; p < m; ++p)
+      for (int q = 0; q < m; ++q) {
+        const auto index = [&](int r) {
+          return axis == 0 ? at(r, p, q) : axis == 1 ? at(p, r, q) : at(p, q, r);
+        };
+        for (int kk = 0; kk < m; ++kk) {
+          cplx sum = 0;
+          for (int r = 0; r < m; ++r) sum += f[index(r)] * std::polar(1.0, sign * 2 * M_PI * kk * r / m);
+          line[static_cast<std::size_t>(kk)] = sum;
+        }
+        for (int r = 0; r < m; ++r) f[index(r)] = line[static_cast<std::size_t>(r)];
+      }
+  };
+  for (int axis = 0; axis < 3; ++axis) transform_axis(field, axis, -1);
+  for (cplx& v : field) v /= static_cast<double>(m3);
+  const auto signed_index = [m](int i) { return i < m / 2 ? i : i - m; };
+  std::vector<double> force(3 * count, 0.0);
+  for (int d = 0; d < 3; ++d) {
+    std::vector<cplx> f(m3);
+    for (int x = 0; x < m; ++x)
+      for (int y = 0; y < m; ++y)
+        for (int z = 0; z < m; ++z) {
+          const int n[3] = {signed_index(x), signed_index(y), signed_index(z)};
+          double k2 = 0, window = 1;
+          for (int e = 0; e < 3; ++e) {
+            const double k = 2 * M_PI * n[e] / box;
+            k2 += k * k;
+            const double arg = M_PI * n[e] / m;
+            const double sinc = n[e] == 0 ? 1.0 : std::sin(arg) / arg;
+            window *= sinc * sinc;
+          }
+          if (k2 == 0) continue;
+          const double w = 2 * M_PI * n[d] / m;
+          const double k_eff = (8 * std::sin(w) - std::sin(2 * w)) / (6 * h);
+          f[at(x, y, z)] = cplx(0, k_eff) * 1.5 * omega_m * field[at(x, y, z)] / (window * k2);
+        }
+    for (int axis = 0; axis < 3; ++axis) transform_axis(f, axis, +1);
+    for (std::size_t i = 0; i < count; ++i) {
+      const Stencil s = stencil(i);
+      for (int a = 0; a < 2; ++a)
+        for (int b = 0; b < 2; ++b)
+          for (int c = 0; c < 2; ++c)
+            force[3 * i + static_cast<std::size_t>(d)] +=
+                s.w[0][a] * s.w[1][b] * s.w[2][c] * f[at(s.lo[0] + a, s.lo[1] + b, s.lo[2] + c)].real();
+    }
+  }
+  return force;
+}
+
+// Random particles (the same on every rank; this rank takes every size-th): the solver's force at each
+// equals the direct sums' to rounding, on meshes whose slabs at 3 ranks are thinner than the
+// potential's ghost planes (8: 3, 3, 2 planes) and not (12).
+TEST(PmForce, EqualsTheDirectFourierSumOfItsKernel) {
+  MPI_Comm comm = MPI_COMM_WORLD;
+  const int rank = testing::rank_of(comm), size = testing::size_of(comm);
+  const double box = 300, omega_m = 0.3;
+  const std::size_t count = 200;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> uniform(0.0, box);
+  std::vector<double> all(3 * count);
+  for (double& x : all) x = uniform(rng);
+  for (const int mesh : {8, 12}) {
+    ParticleSet p;
+    for (std::size_t i = static_cast<std::size_t>(rank); i < count; i += static_cast<std::size_t>(size)) {
+      p.pos.insert(p.pos.end(), {all[3 * i], all[3 * i + 1], all[3 * i + 2]});
+      p.vel.insert(p.vel.end(), {0.0, 0.0, 0.0});
+      p.id.push_back(i);
+    }
+    PmForce force(mesh, box, omega_m, comm);
+    p = exchange_to_slab_owners(std::move(p), force.owners(), box, comm);
+    std::vector<double> acc;
+    force.compute(p, acc);
+    const std::vector<double> expected = direct_sum_force(all, mesh, box, omega_m);
+    double largest = 0;
+    for (const double f : expected) largest = std::max(largest, std::abs(f));
+    ASSERT_GT(largest, 0.0);
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (std::size_t d = 0; d < 3; ++d)
+        EXPECT_NEAR(acc[3 * i + d], expected[3 * p.id[i] + d], 1e-11 * largest)
+            << "mesh " << mesh << ", particle " << p.id[i] << ", axis " << d;
+  }
 }
 
 // Every particle of every rank on world rank 0, by ID: position and velocity.

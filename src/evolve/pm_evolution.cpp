@@ -127,6 +127,15 @@ void evolve_particles(ParticleSet& particles, const PmRun& run, const Log& log, 
     }
     writing += MPI_Wtime() - t_output;
   }
+  // Where the force's time went (rank 0's wall seconds, the initial force included).
+  const PmForceTimes& f = force.times();
+  std::ostringstream parts;
+  parts << "PM force " << short_number(f.total(), 3) << " s in " << steps + 1 << " calls: deposit "
+        << short_number(f.deposit, 3) << " s, forward FFT " << short_number(f.forward_fft, 3)
+        << " s, potential " << short_number(f.potential, 3) << " s, inverse FFT "
+        << short_number(f.inverse_fft, 3) << " s, ghosts " << short_number(f.ghosts, 3) << " s, gradient "
+        << short_number(f.gradient, 3) << " s, interpolation " << short_number(f.interpolation, 3) << " s";
+  step_log.info(parts.str());
 }
 
 }  // namespace bispec

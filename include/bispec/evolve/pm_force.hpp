@@ -19,6 +19,20 @@ namespace bispec {
 // the Nyquist plane, where the exact gradient i k jumps.
 double fd_gradient_kernel(std::ptrdiff_t n, std::ptrdiff_t m);
 
+// Wall seconds a PmForce spent in each part of compute(), summed over its calls (rank 0's are logged).
+struct PmForceTimes {
+  double deposit = 0;        // CIC assignment, ghost planes folded, δ = ρ/ρ̄ − 1
+  double forward_fft = 0;    // δ(x) → δ_k
+  double potential = 0;      // ψ_k = (3/2) Ωm δ_k / (W k²)
+  double inverse_fft = 0;    // ψ_k → ψ(x)
+  double ghosts = 0;         // ψ's ghost planes from their owners
+  double gradient = 0;       // the three force components on the mesh (four-point stencil)
+  double interpolation = 0;  // CIC interpolation to the particles
+  double total() const {
+    return deposit + forward_fft + potential + inverse_fft + ghosts + gradient + interpolation;
+  }
+};
+
 // Plans once for a mesh and box; then gives the force at any particle set held on the owners of the
 // mesh's x-planes (exchange_to_slab_owners with owners()).
 class PmForce {
@@ -36,8 +50,10 @@ class PmForce {
   // canonical momentum p = a² dx/dt. δ is the CIC density contrast of `particles` (all of equal mass).
   void compute(const ParticleSet& particles, std::vector<double>& acc);
 
-  // Bytes per rank the force holds (two meshes and the ghost plane), for the memory estimate.
+  // Bytes per rank the force holds (two meshes and eight ghost planes), for the memory estimate.
   static double mesh_bytes(const SlabLayout& widest);
+
+  const PmForceTimes& times() const { return times_; }
 
  private:
   MPI_Comm comm_;
@@ -46,6 +62,7 @@ class PmForce {
   std::vector<int> owners_;
   SlabField<double> delta_, component_;
   SlabFft<double> fft_;
+  PmForceTimes times_;
 };
 
 }  // namespace bispec
