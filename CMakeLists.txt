@@ -22,7 +22,7 @@ find_package(MPI REQUIRED COMPONENTS CXX C)
 find_package(FFTW3 REQUIRED)
 find_package(HDF5Parallel REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
-find_package(Eigen3 3.3 NO_MODULE)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 include(BispecCompilerFlags)
 include(BispecSourceCheck)

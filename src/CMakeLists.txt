@@ -19,6 +19,7 @@ set(BISPEC_CORE_SOURCES
     combine/run_combine.cpp
     combine/shape_set_text.cpp
     combine/shape_sets.cpp
+    combine/suite_pairing.cpp
     core/collective.cpp
     core/log.cpp
     core/measure_params.cpp

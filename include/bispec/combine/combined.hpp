@@ -17,6 +17,9 @@ struct MeanAndError {
   std::size_t size() const { return mean.size(); }
 };
 
+// values[r][row] (R realizations of equal length) → mean and error on the mean over r, row by row.
+MeanAndError mean_and_error(const std::vector<std::vector<double>>& values);
+
 struct CombinedBispectrum : TriangleRows {  // the row columns, as in every member (docs/conventions.md: Output file)
   // B_G = B_0, B_NG = B_+, Q_G = Q_0, ratio = B_+/B_0, diff = B_+ − B_0,
   // even = (B_+ + B_− − 2 B_0)/2 (empty unless the suite has −f members).
@@ -51,11 +54,9 @@ struct CombinedMeasurement {
   CombinedPower power;
 };
 
-// Pairs the members (file name, measurement) by seed and splits them by fNL: 0 is Gaussian, +f the
-// non-Gaussian partner, −f the optional "minus" partner (all seeds or none). The result does not
-// depend on the order of `members`. Throws Error naming the offending file for a member without fnl
-// or seed, more than one nonzero |fNL|, a duplicate (seed, fnl), a seed lacking a member, and members
-// whose binning, triangle rows, grid, box, redshift, mass assignment or interlacing differ.
+// Pairs the members (file name, measurement) with pair_suite_members (combine/suite_pairing.hpp,
+// which names every refusal) and averages the per-realization combinations. The result does not
+// depend on the order of `members`.
 CombinedMeasurement combine_members(const std::vector<std::pair<std::string, Measurement>>& members);
 
 // Root only. Same file rules as write_measurement_hdf5: an existing file is refused unless
