@@ -586,6 +586,50 @@ def draw_power_figure(zlist, args):
     return path
 
 
+def draw_fisher_figure(zlist, args):
+    """sigma(fNL) against kmax for P, B and P+B, one panel per redshift, from the forecast tables
+    z*.fisher.txt that `bispec suite` (bispec fisher) writes beside the combined files. None when
+    no redshift has one."""
+    tables = {}
+    for zd in zlist:
+        path = zd.sibling("fisher.txt")
+        if os.path.isfile(path):
+            covariance = "?"
+            with open(path) as f:
+                for text in f:
+                    if text.startswith("#") and text.rstrip().endswith(" covariance"):
+                        covariance = text.rsplit(",", 1)[-1].replace("covariance", "").strip()
+            tables[zd.tag] = (np.loadtxt(path, ndmin=2), covariance)
+    if not tables:
+        return None
+    fig, axes = plt.subplots(1, len(zlist), figsize=(3.6 * len(zlist) + 0.8, 3.4), sharey=True, squeeze=False)
+    fig.suptitle(f"σ(fNL) of one realization: Fisher forecast from {zlist[0].n_real} realizations, "
+                 f"fNL = 0, ±{abs(zlist[0].fnl):g}", fontsize=10)
+    for ax, zd in zip(axes[0], zlist):
+        ax.set_title(f"z = {zd.z:g}", fontsize=10)
+        ax.set_xlabel("kmax [h/Mpc]")
+        if zd.tag not in tables:
+            note(ax, "no forecast table (bispec fisher)")
+            continue
+        data, covariance = tables[zd.tag]
+        for col, label, style in ((1, "P", "C0o-"), (2, "B", "C1s-"), (3, "P + B", "k^-")):
+            finite = np.isfinite(data[:, col])
+            if finite.any():
+                ax.plot(data[finite, 0], data[finite, col], style, ms=3, lw=1, label=label)
+        ax.set_yscale("log")
+        ax.text(0.95, 0.95, f"{covariance} covariance", transform=ax.transAxes, ha="right", va="top",
+                fontsize=8, color="0.4")
+    axes[0][0].set_ylabel("σ(fNL)")
+    h, l = axes[0][0].get_legend_handles_labels()
+    if h:
+        axes[0][0].legend(h, l, fontsize=7, frameon=False, loc="lower left")
+    fixed_layout(fig)
+    path = os.path.join(args.output, f"fisher.{args.format}")
+    fig.savefig(path, dpi=args.dpi)
+    plt.close(fig)
+    return path
+
+
 # --------------------------------------------------------------------------------------------
 
 
@@ -708,6 +752,9 @@ def main():
             continue
         written.append(draw_bispectrum_figure(name, zlist, selections, generic, args))
     written.append(draw_power_figure(zlist, args))
+    fisher = draw_fisher_figure(zlist, args)
+    if fisher is not None:
+        written.append(fisher)
     if not args.quiet:
         seen = set()
         for zd in zlist:

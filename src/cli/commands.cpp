@@ -8,6 +8,7 @@
 
 #include "bispec/cli/evolve_options.hpp"
 #include "bispec/cli/combine_options.hpp"
+#include "bispec/cli/fisher_options.hpp"
 #include "bispec/cli/ics_options.hpp"
 #include "bispec/cli/options.hpp"
 #include "bispec/cli/suite_options.hpp"
@@ -16,6 +17,7 @@
 #include "bispec/core/error.hpp"
 #include "bispec/evolve/run_evolve.hpp"
 #include "bispec/example/demo_snapshot.hpp"
+#include "bispec/fisher/run_fisher.hpp"
 #include "bispec/ics/run_ics.hpp"
 #include "bispec/io/atomic_output.hpp"
 #include "bispec/pipeline/measure.hpp"
@@ -217,12 +219,43 @@ int combine_command(const Args& args, MPI_Comm comm) {
   return 0;
 }
 
+std::string fisher_usage() {
+  return "Usage: [mpirun -np R] bispec fisher --output OUT [options] MEMBER... | SUITE_DIR\n"
+         "\n"
+         "sigma(fNL) = F^(-1/2), F = d^T C^-1 d, from the paired members of a realization suite (docs/fisher.md):\n"
+         "members are paired by seed and split by fnl as in `bispec combine` (0, +f and -f for every seed);\n"
+         "dX/dfNL = [X(+f) - X(-f)] / 2f seed by seed, X the P shells and B triangles; C the Gaussian\n"
+         "prediction, the sample covariance of the fNL = 0 members (with the Hartlap factor) or the sample\n"
+         "one shrunk towards the Gaussian one. Writes OUT.txt, the table `kmax sigma_P sigma_B sigma_PB`\n"
+         "(a point is used when its largest bin centre is <= kmax), and OUT.h5 with the derivatives,\n"
+         "covariances and scan. A folder is a suite's results tree (its members/*/z*.h5) or a folder of\n"
+         "member files (*.h5); members at several redshifts give OUT.zZ.txt and OUT.zZ.h5 for each.\n"
+         "Options:\n"
+         "\n" +
+         fisher_options_help();
+}
+
+int fisher_command(const Args& args, MPI_Comm comm) {
+  if (asks_for_help(args)) {
+    print_on_root(comm, fisher_usage());
+    return 0;
+  }
+  FisherParams params;
+  collective_try(comm, [&] {
+    params = parse_fisher_args(args);
+    params.validate();
+  });
+  run_fisher(params, comm);
+  return 0;
+}
+
 std::string suite_usage() {
   return "Usage: [mpirun -np R] bispec suite [--config suite.ini] [options]\n"
          "\n"
          "The paper's study (docs/conventions.md: Realization suites): realizations x fNL (0, +F, -F) x redshifts of local-fNL initial\n"
          "conditions (bispec ics), each measured in memory (bispec measure), then combined per redshift\n"
-         "(bispec combine) with tree-level theory beside it. Without --config it runs the built-in default:\n"
+         "(bispec combine) with tree-level theory and a sigma(fNL) forecast (bispec fisher) beside it.\n"
+         "Without --config it runs the built-in default:\n"
          "8 realizations x fNL 0, +-100 x z = 0, 1, 2 of 128^3 particles in 1600 Mpc/h on a 128^3 mesh.\n"
          "Finished members are skipped, so a killed job resumes; --member-index I runs one member (array\n"
          "jobs) and --combine-only the last step. Options (also INI keys for --config, section [suite]):\n"
@@ -255,6 +288,7 @@ const Subcommand kSubcommands[] = {
     {"evolve", "particle-mesh N-body from ICs to snapshots at given redshifts", evolve_usage, evolve_command},
     {"suite", "realizations x fNL x redshifts: ICs, measurements, combination", suite_usage, suite_command},
     {"combine", "mean and error of a G / NG realization suite", combine_usage, combine_command},
+    {"fisher", "sigma(fNL) forecast from a suite's paired realizations", fisher_usage, fisher_command},
     {"theory", "predictions: linear and one-loop P, tree-level B, SC01", theory_usage, theory_command},
     {"example", "write the built-in demonstration snapshot", example_usage, example_command},
 };

@@ -3,6 +3,7 @@
 
 #include "bispec/combine/combined.hpp"
 #include "bispec/core/error.hpp"
+#include "bispec/core/format.hpp"
 #include "bispec/io/atomic_output.hpp"
 #include "bispec/io/hdf5_handle.hpp"
 #include "bispec/io/measurement_writer.hpp"
@@ -11,18 +12,6 @@
 namespace bispec {
 
 namespace {
-
-// The h5:: helpers have no signed 64-bit array attribute; seeds may be any long long.
-void write_int64_attribute(hid_t object, const std::string& name, const std::vector<long long>& values,
-                           const std::string& file) {
-  const hsize_t n = values.size();
-  const h5::Id space(H5Screate_simple(1, &n, nullptr), H5Sclose);
-  if (!space) throw Error(file, "cannot create an HDF5 dataspace");
-  const h5::Id attribute(
-      H5Acreate2(object, name.c_str(), H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  if (!attribute || (n > 0 && H5Awrite(attribute.get(), H5T_NATIVE_LLONG, values.data()) < 0))
-    throw Error(file, "cannot write attribute " + name);
-}
 
 void write_stat(hid_t group, const std::string& name, const MeanAndError& stat, const std::string& path) {
   write_column(group, name + "_mean", stat.mean, H5T_IEEE_F64LE, path);
@@ -36,12 +25,6 @@ MeanAndError read_stat(hid_t group, const std::string& name, const std::string& 
   return stat;
 }
 
-std::string join_lines(const std::vector<std::string>& lines) {
-  std::string text;
-  for (const std::string& line : lines) text += (text.empty() ? "" : "\n") + line;
-  return text;
-}
-
 std::vector<std::string> split_lines(const std::string& text) {
   std::vector<std::string> lines;
   std::istringstream in(text);
@@ -53,7 +36,7 @@ void write_contents(hid_t file, const CombinedMeasurement& c, const std::string&
   h5::write_attribute(file, "n_realizations", c.n_realizations, path);
   h5::write_attribute(file, "fnl", c.fnl, path);
   h5::write_attribute(file, "redshift", c.redshift, path);
-  write_int64_attribute(file, "seeds", c.seeds, path);
+  h5::write_attribute(file, "seeds", c.seeds, path);
   h5::write_attribute(file, "box_size", c.box_size, path);
   h5::write_attribute(file, "ngrid", c.ngrid, path);
   h5::write_attribute(file, "dk", c.dk, path);

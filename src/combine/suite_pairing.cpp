@@ -19,7 +19,9 @@ std::string format_number(double value) { return short_number(value, 12); }
 
 bool close(double a, double b, double floor = 0) { return same_setup_value(a, b, floor); }
 
-int any_member(const PairedRealization& r) { return r.gaussian >= 0 ? r.gaussian : r.plus >= 0 ? r.plus : r.minus; }
+int any_member(const PairedRealization& r) {
+  return r.gaussian >= 0 ? r.gaussian : r.plus >= 0 ? r.plus : r.minus;
+}
 
 void check_labels(const std::vector<Member>& members, const std::vector<int>& by_path) {
   for (const int m : by_path) {
@@ -63,8 +65,8 @@ double suite_fnl(const std::vector<Member>& members, const std::vector<int>& by_
   return f;
 }
 
-std::vector<PairedRealization> pair_by_seed(const std::vector<Member>& members, const std::vector<int>& by_path,
-                                      double f) {
+std::vector<PairedRealization> pair_by_seed(const std::vector<Member>& members,
+                                            const std::vector<int>& by_path, double f) {
   std::map<long long, PairedRealization> by_seed;
   for (const int m : by_path) {
     const Measurement& measurement = members[m].second;
@@ -108,7 +110,8 @@ bool same_doubles(const std::vector<double>& a, const std::vector<double>& b) {
   return true;
 }
 
-// Everything that makes two members comparable row by row (docs/conventions.md: Realization suites: binning, grids, boxes, redshifts).
+// Everything that makes two members comparable row by row (docs/conventions.md: Realization suites: binning,
+// grids, boxes, redshifts).
 void check_compatible(const Member& member, const Member& reference) {
   const Measurement& m = member.second;
   const Measurement& ref = reference.second;

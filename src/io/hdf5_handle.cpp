@@ -314,6 +314,12 @@ void write_attribute(hid_t object, const std::string& name, const std::vector<st
                        values.data(), file);
 }
 
+void write_attribute(hid_t object, const std::string& name, const std::vector<long long>& values,
+                     const std::string& file) {
+  write_attribute_data(object, name, H5T_STD_I64LE, H5T_NATIVE_LLONG, vector_space(values.size(), file),
+                       values.data(), file);
+}
+
 void write_attribute(hid_t object, const std::string& name, const std::vector<std::uint32_t>& values,
                      const std::string& file) {
   write_attribute_data(object, name, H5T_STD_U32LE, H5T_NATIVE_UINT32, vector_space(values.size(), file),

@@ -10,9 +10,11 @@
 #include "bispec/core/collective.hpp"
 #include "bispec/core/error.hpp"
 #include "bispec/core/log.hpp"
+#include "bispec/core/format.hpp"
 #include "bispec/core/threads.hpp"
 #include "bispec/evolve/pm_evolution.hpp"
 #include "bispec/evolve/run_evolve.hpp"
+#include "bispec/fisher/run_fisher.hpp"
 #include "bispec/ics/run_ics.hpp"
 #include "bispec/io/atomic_output.hpp"
 #include "bispec/io/hdf5_handle.hpp"
@@ -278,6 +280,33 @@ void combine_all(const SuiteParams& params, const Log& log, MPI_Comm comm) {
   }
 }
 
+// σ(fNL) forecasts beside the combined files (docs/fisher.md), one per redshift, with the Gaussian
+// covariance: a suite of a few realizations cannot support a sample covariance of its hundreds of
+// points. Needs the −f members (the derivative is a central difference).
+void forecast_all(const SuiteParams& params, const Log& log, MPI_Comm comm) {
+  if (!params.minus_fnl) {
+    log.info("no fNL forecast: it needs the -fNL members (the suite has minus-fnl = no)");
+    return;
+  }
+  for (const double z : params.redshifts) {
+    StageTimer timer(log, comm, "fisher z=" + redshift_label(z));
+    FisherParams fisher;
+    for (const SuiteMember& m : params.members()) fisher.inputs.push_back(params.measurement_file(m, z));
+    fisher.output = params.fisher_stem(z);
+    fisher.covariance = CovarianceKind::gaussian;
+    fisher.overwrite = true;  // made anew from the finished members, as the combined files are
+    fisher.quiet = true;
+    const std::vector<FisherResult> results = run_fisher(fisher, comm);
+    std::string detail = fisher.output + ".txt, .h5";
+    if (!results.empty()) {
+      const ForecastStep& last = results.front().forecast.steps.back();
+      detail += "; sigma(fNL) at kmax = " + short_number(last.kmax, 4) + " h/Mpc: P " + short_number(last.sigma[0], 4) +
+                ", B " + short_number(last.sigma[1], 4) + ", P+B " + short_number(last.sigma[2], 4) + " (gaussian covariance)";
+    }
+    timer.done(detail);
+  }
+}
+
 }  // namespace
 
 // What the members' measurements do about shot noise, and why (docs/conventions.md: Estimators).
@@ -306,6 +335,8 @@ std::string results_tree_readme(const SuiteParams& params) {
       << "combined/zZ.theory.txt       `bispec theory bispectrum --from combined/zZ.h5 [--one-loop]`: B0, B112,\n"
       << "                             B_tree, SC01 (and the nine one-loop terms) at each row's effective triangle\n"
       << "combined/zZ.power_theory.txt `bispec theory power --one-loop --fnl F`: P_lin, P22, P13, P12, P_1loop\n"
+      << "combined/zZ.fisher.txt       `bispec fisher --covariance gaussian`: sigma(fNL) of P, B and P+B against kmax\n"
+      << "combined/zZ.fisher.h5        its derivatives dP/dfNL, dB/dfNL, covariances and scan (docs/fisher.md)\n"
       << "plots/                       figures from `python3 scripts/plot_suite.py " << params.output_dir << "`\n";
   return out.str();
 }
@@ -388,6 +419,7 @@ void run_suite(const SuiteParams& params, MPI_Comm comm) {
     return;
   }
   combine_all(params, log, comm);
+  forecast_all(params, log, comm);
   log.info("suite done in " + seconds(MPI_Wtime() - t_start) + "; combined files in " + params.output_dir +
            "/combined (plots: python3 scripts/plot_suite.py " + params.output_dir + ")");
 }

@@ -133,6 +133,10 @@ std::string SuiteParams::combined_file(double z) const {
   return output_dir + "/combined/z" + redshift_label(z) + ".h5";
 }
 
+std::string SuiteParams::fisher_stem(double z) const {
+  return output_dir + "/combined/z" + redshift_label(z) + ".fisher";
+}
+
 std::string SuiteParams::resolved_cache_dir() const { return cache_dir.empty() ? output_dir + "/cache" : cache_dir; }
 
 void SuiteParams::validate() const {

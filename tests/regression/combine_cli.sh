@@ -13,17 +13,10 @@ source "$here/../support/regression_harness.bash" "$@"
 
 
 
-# member NAME SNAPSHOT_SEED FNL SEED [MEASURE OPTIONS...]: NAME.h5 and NAME.txt from the demo
-# snapshot of SNAPSHOT_SEED, labelled fnl = FNL, seed = SEED.
+# member NAME SNAPSHOT_SEED FNL SEED [MEASURE OPTIONS...]: NAME.h5 and NAME.txt on a 32^3 mesh.
 member() {
-  local name=$1 snapshot_seed=$2 fnl=$3 seed=$4
-  shift 4
-  [ -f "snap$snapshot_seed.hdf5" ] ||
-    "$bispec" example --particles 16 --box 200 --seed "$snapshot_seed" --output "snap$snapshot_seed" \
-      --quiet ||
-    return 1
-  "$bispec" measure --input "snap$snapshot_seed.hdf5" --ngrid 32 --fnl "$fnl" --seed "$seed" \
-    --output "$name.h5" --text "$name.txt" --quiet "$@"
+  local name=$1
+  demo_member 32 "$@" --text "$name.txt"
 }
 
 # The suite: G from snapshot seed S, +f from S + 100, -f from S + 200 (all labelled seed S), so that

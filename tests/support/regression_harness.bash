@@ -61,6 +61,20 @@ check_command() {
 }
 
 
+# demo_member NGRID NAME SNAPSHOT_SEED FNL SEED [MEASURE OPTIONS...]: NAME.h5, the demo snapshot of
+# SNAPSHOT_SEED (16^3 particles in 200 Mpc/h, made once as snapSEED.hdf5) measured on an NGRID^3 mesh
+# and labelled fnl = FNL, seed = SEED: a member of a synthetic realization suite.
+demo_member() {
+  local ngrid=$1 name=$2 snapshot_seed=$3 fnl=$4 seed=$5
+  shift 5
+  [ -f "snap$snapshot_seed.hdf5" ] ||
+    "$bispec" example --particles 16 --box 200 --seed "$snapshot_seed" --output "snap$snapshot_seed" \
+      --quiet ||
+    return 1
+  "$bispec" measure --input "snap$snapshot_seed.hdf5" --ngrid "$ngrid" --fnl "$fnl" --seed "$seed" \
+    --output "$name.h5" --quiet "$@"
+}
+
 # check LAUNCH LABEL NEEDLE ARGS... : check_command for `bispec measure ARGS...`.
 check() {
   local launch=$1 label=$2 needle=$3

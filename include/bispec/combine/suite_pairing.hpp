@@ -19,7 +19,7 @@ struct PairedRealization {
 };
 
 struct PairedSuite {
-  double fnl = 0;  // the +f of the suite
+  double fnl = 0;                               // the +f of the suite
   bool has_minus = false;                       // −f members present (then for every seed)
   std::vector<PairedRealization> realizations;  // sorted by seed
 };

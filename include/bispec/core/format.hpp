@@ -5,6 +5,7 @@
 #include <iterator>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace bispec {
 
@@ -27,6 +28,13 @@ inline std::string short_number(double value, int digits = 10) {
 inline std::string redshift_label(double z) {
   char text[64];
   std::snprintf(text, sizeof text, "%g", z);
+  return text;
+}
+
+// The lines joined with '\n' (no trailing one), as multi-line attributes are stored.
+inline std::string join_lines(const std::vector<std::string>& lines) {
+  std::string text;
+  for (const std::string& line : lines) text += (text.empty() ? "" : "\n") + line;
   return text;
 }
 

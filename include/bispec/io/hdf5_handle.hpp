@@ -94,6 +94,9 @@ void write_attribute(hid_t object, const std::string& name, const std::vector<st
                      const std::string& file);
 void write_attribute(hid_t object, const std::string& name, const std::vector<std::uint32_t>& values,
                      const std::string& file);
+// Signed 64-bit (seeds may be any long long).
+void write_attribute(hid_t object, const std::string& name, const std::vector<long long>& values,
+                     const std::string& file);
 // Written as a variable-length UTF-8 string, which h5py returns as `str`.
 void write_attribute(hid_t object, const std::string& name, const std::string& value,
                      const std::string& file);

@@ -75,6 +75,7 @@ struct SuiteParams {
   std::string snapshot_stem(const SuiteMember& member, double z) const;
   std::string linear_mesh_file(const SuiteMember& member, double z) const;
   std::string combined_file(double z) const;  // OUTPUT_DIR/combined/z{z}.h5
+  std::string fisher_stem(double z) const;    // OUTPUT_DIR/combined/z{z}.fisher (.txt and .h5)
   std::string resolved_cache_dir() const;
 
   // Ranges and consistency; throws bispec::Error naming the option.
