@@ -684,7 +684,8 @@ def main():
                     "z = 0, 1, 2, rows: B or Q, B/B_tree_nowiggle, ratio, difference, even "
                     "combination) from a `bispec suite` results directory.",
         epilog="Reads DIR/combined/z*.h5 and the theory (z*.theory.txt, z*.power_theory.txt) and "
-               "shape-set (z*.equilateral.txt, ...) tables beside them. Needs Debian's "
+               "shape-set (z*.equilateral.txt, ...) tables beside them, and draws the sigma(fNL) forecasts "
+               "(z*.fisher.txt, from bispec fisher) as fisher.png. Needs Debian's "
                "python3-numpy, python3-h5py and python3-matplotlib.")
     parser.add_argument("dir", metavar="DIR", help="suite results directory (or its combined/ folder)")
     parser.add_argument("--output", metavar="PLOTDIR", help="where the figures go (default DIR/plots)")
