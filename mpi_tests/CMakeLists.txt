@@ -8,6 +8,7 @@ set(BISPEC_MPI_TEST_SOURCES
     test_evolve.cpp
     test_failure_report.cpp
     test_fft_wisdom.cpp
+    test_fisher.cpp
     test_gadget_binary_mpi.cpp
     test_gaussian_variance.cpp
     test_geometry_cache.cpp

@@ -8,6 +8,7 @@ set(BISPEC_CORE_SOURCES
     cli/combine_options.cpp
     cli/commands.cpp
     cli/evolve_options.cpp
+    cli/fisher_options.cpp
     cli/ics_options.cpp
     cli/option_table.cpp
     cli/options.cpp
@@ -38,6 +39,12 @@ set(BISPEC_CORE_SOURCES
     fft/fft_wisdom.cpp
     fft/pruned_shell_fft.cpp
     fft/slab_fft.cpp
+    fisher/covariance.cpp
+    fisher/fisher_matrix.cpp
+    fisher/fisher_output.cpp
+    fisher/fisher_suite.cpp
+    fisher/forecast.cpp
+    fisher/run_fisher.cpp
     grid/slab_field.cpp
     grid/slab_layout.cpp
     ics/ics_params.cpp
@@ -102,10 +109,8 @@ target_include_directories(bispec_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE
 target_link_libraries(bispec_core PUBLIC MPI::MPI_CXX FFTW3::fftw3_mpi FFTW3::fftw3f_mpi
                                          FFTW3::fftw3_omp FFTW3::fftw3f_omp HDF5Parallel::hdf5
                                          OpenMP::OpenMP_CXX)
-# Eigen (header-only) stays private: no public header includes it, so consumers need not find it.
-if(TARGET Eigen3::Eigen)
-  target_link_libraries(bispec_core PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)
-endif()
+# Eigen (header-only) is public: the Fisher forecast's headers (bispec/fisher/) use its matrices.
+target_link_libraries(bispec_core PUBLIC Eigen3::Eigen)
 bispec_set_warnings(bispec_core)
 
 # A portable build also compiles the triangle-sum kernel for AVX-512, used at run time on CPUs that

@@ -40,6 +40,7 @@ set(BISPEC_REGRESSION_SCRIPTS
     combine_cli.sh
     evolve_cli.sh
     first_run.sh
+    fisher_cli.sh
     gadget_binary.sh
     ics_suite.sh
     jobscripts.sh
