@@ -8,6 +8,8 @@ include(CMakePackageConfigHelpers)
 set(BISPEC_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/bispec)
 
 install(TARGETS bispec RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# BIN/../share/bispec/plot_suite.py is where an installed `bispec suite` looks for it.
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/plot_suite.py DESTINATION ${CMAKE_INSTALL_DATADIR}/bispec)
 install(TARGETS bispec_core EXPORT bispecTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

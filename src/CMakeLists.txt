@@ -12,12 +12,15 @@ set(BISPEC_CORE_SOURCES
     cli/ics_options.cpp
     cli/option_table.cpp
     cli/options.cpp
+    cli/shapes_options.cpp
     cli/suite_options.cpp
     cli/theory_options.cpp
     combine/combine_members.cpp
     combine/combine_params.cpp
     combine/combined_hdf5.cpp
     combine/run_combine.cpp
+    combine/run_shapes.cpp
+    combine/shape_set_tables.cpp
     combine/shape_set_text.cpp
     combine/shape_sets.cpp
     combine/suite_pairing.cpp
@@ -74,6 +77,7 @@ set(BISPEC_CORE_SOURCES
     shells/binning.cpp
     shells/shell_fields.cpp
     shells/shell_modes.cpp
+    suite/plot_command.cpp
     suite/run_suite.cpp
     suite/suite_params.cpp
     theory/cosmology.cpp
@@ -100,6 +104,9 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in ${PROJECT_BINARY_DIR}/
 
 add_library(bispec_core STATIC ${BISPEC_CORE_SOURCES})
 add_library(bispec::core ALIAS bispec_core)
+# The suite's last log line names plot_suite.py in the source tree when the program is not installed.
+set_source_files_properties(suite/plot_command.cpp PROPERTIES
+                            COMPILE_DEFINITIONS BISPEC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Exported as bispec::core (see the top-level install rules). Position-independent so that the Python
 # module, a shared object, can link the same static library.
 set_target_properties(bispec_core PROPERTIES EXPORT_NAME core POSITION_INDEPENDENT_CODE ON)

@@ -17,6 +17,7 @@ set(BISPEC_UNIT_TEST_SOURCES
     test_one_loop.cpp
     test_one_loop_bispectrum.cpp
     test_options.cpp
+    test_plot_command.cpp
     test_redshift_space.cpp
     test_suite_params.cpp
     test_theory.cpp

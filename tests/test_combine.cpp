@@ -17,11 +17,14 @@
 #include <vector>
 
 #include "bispec/cli/combine_options.hpp"
+#include "bispec/cli/shapes_options.hpp"
 #include "bispec/cli/options.hpp"
 #include "bispec/combine/combined.hpp"
 #include "bispec/combine/run_combine.hpp"
+#include "bispec/combine/run_shapes.hpp"
 #include "bispec/combine/shape_sets.hpp"
 #include "bispec/core/error.hpp"
+#include "bispec/core/measure_params.hpp"
 #include "bispec/io/measurement_writer.hpp"
 #include "bispec/shells/binning.hpp"
 #include "error_of.hpp"
@@ -190,8 +193,11 @@ void expect_same(const CombinedMeasurement& a, const CombinedMeasurement& b) {
   EXPECT_EQ(a.fnl, b.fnl);
   EXPECT_EQ(a.redshift, b.redshift);
   EXPECT_EQ(a.seeds, b.seeds);
+  EXPECT_EQ(a.has_ng, b.has_ng);
   EXPECT_EQ(a.has_minus, b.has_minus);
   EXPECT_EQ(a.box_size, b.box_size);
+  EXPECT_EQ(a.n_particles, b.n_particles);
+  EXPECT_EQ(a.provenance.made_by, b.provenance.made_by);
   EXPECT_EQ(a.ngrid, b.ngrid);
   EXPECT_EQ(a.dk, b.dk);
   EXPECT_EQ(a.kmin, b.kmin);
@@ -242,6 +248,13 @@ TEST(CombineMembers, ResultDoesNotDependOnTheOrderOfTheFiles) {
   expect_same(combine_members(shuffled), reference);
 }
 
+std::vector<std::string> lines_of(const std::string& file) {
+  std::ifstream in(file);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
 // The Error combining `members` raises: it must name `file` and say `what`.
 void expect_refused(const Members& members, const std::string& file, const std::string& what) {
   const Error e = error_of([&] { combine_members(members); });
@@ -274,9 +287,56 @@ TEST(CombineMembers, RefusesMoreThanOneNonzeroFnl) {
   expect_refused(members, "p10.h5", "fnl = 30");
 }
 
-TEST(CombineMembers, RefusesASuiteWithoutNonGaussianMembers) {
-  const Members members = {{"b.h5", member(1, 0, 1, 1)}, {"a.h5", member(2, 0, 1, 1)}};
-  expect_refused(members, "a.h5", "every member has fnl = 0");
+// Gaussian only: row 0 of B (and P bin 0) is 1, 2, 4 over three seeds, so the mean is 7/3 and the
+// error on the mean sqrt(var/3), var = sum (x - 7/3)^2 / 2 = 7/3.
+TEST(CombineMembers, AGaussianOnlySetHasMeansAndNoRatios) {
+  const Members members = {{"c.h5", member(30, 0, 4, 4)}, {"a.h5", member(10, 0, 1, 1)}, {"b.h5", member(20, 0, 2, 2)}};
+  const CombinedMeasurement c = combine_members(members);
+  EXPECT_FALSE(c.has_ng);
+  EXPECT_FALSE(c.has_minus);
+  EXPECT_EQ(c.fnl, 0);
+  EXPECT_EQ(c.n_realizations, 3);
+  EXPECT_EQ(c.seeds, (std::vector<long long>{10, 20, 30}));
+  EXPECT_EQ(c.inputs, (std::vector<std::string>{"a.h5", "b.h5", "c.h5"}));
+  EXPECT_NEAR(c.bispectrum.B_G.mean[0], 7.0 / 3, 1e-14);
+  EXPECT_NEAR(c.bispectrum.B_G.err[0], std::sqrt(7.0 / 9), 1e-14);
+  EXPECT_NEAR(c.bispectrum.B_G.mean[1], 70.0 / 3, 1e-13);  // row 1 carries 10 b0
+  EXPECT_NEAR(c.bispectrum.Q_G.mean[0], 7.0 / 30, 1e-14);
+  EXPECT_NEAR(c.power.P_G.mean[1], 700.0 / 3, 1e-12);  // bin 1 carries 100 p0
+  EXPECT_NEAR(c.power.P_G.err[0], std::sqrt(7.0 / 9), 1e-14);
+  for (const MeanAndError* absent : {&c.bispectrum.B_NG, &c.bispectrum.ratio, &c.bispectrum.diff, &c.power.P_NG,
+                                     &c.power.ratio, &c.power.diff})
+    EXPECT_TRUE(absent->mean.empty());
+  EXPECT_EQ(c.n_particles, 4096u);
+}
+
+TEST(CombineMembers, UnlabelledMembersAndASingleFileAreGaussianOnly) {
+  // Snapshots from elsewhere carry neither fnl nor seed: ordered by file name, no seeds recorded.
+  Members members = {{"b.h5", member(1, 0, 2, 2)}, {"a.h5", member(2, 0, 1, 1)}};
+  for (auto& [name, m] : members) m.fnl.reset(), m.seed.reset();
+  members[0].second.provenance.made_by = members[1].second.provenance.made_by = "Gadget-4 N-body";
+  const CombinedMeasurement c = combine_members(members);
+  EXPECT_FALSE(c.has_ng);
+  EXPECT_TRUE(c.seeds.empty());
+  EXPECT_EQ(c.inputs, (std::vector<std::string>{"a.h5", "b.h5"}));
+  EXPECT_NEAR(c.bispectrum.B_G.mean[0], 1.5, 1e-15);
+  EXPECT_NEAR(c.bispectrum.B_G.err[0], 0.5, 1e-15);
+  EXPECT_EQ(c.provenance.made_by, "Gadget-4 N-body");
+  // Members made differently are combined, and the provenance says so.
+  members[0].second.provenance.made_by = "2LPT";
+  EXPECT_EQ(combine_members(members).provenance.made_by, "mixed");
+
+  const CombinedMeasurement one = combine_members({{"only.h5", member(7, 0, 3, 5)}});
+  EXPECT_EQ(one.n_realizations, 1);
+  EXPECT_EQ(one.seeds, (std::vector<long long>{7}));
+  EXPECT_EQ(one.bispectrum.B_G.mean[0], 3);
+  EXPECT_EQ(one.power.P_G.mean[0], 5);
+  EXPECT_TRUE(std::isnan(one.bispectrum.B_G.err[0]));
+}
+
+TEST(CombineMembers, AGaussianOnlySetRefusesOneSeedTwice) {
+  const Members members = {{"b.h5", member(1, 0, 1, 1)}, {"a.h5", member(1, 0, 2, 2)}};
+  expect_refused(members, "b.h5", "seed 1 is also in a.h5");
 }
 
 TEST(CombineMembers, RefusesADuplicateSeedAndFnl) {
@@ -402,6 +462,36 @@ TEST_F(CombineFilesTest, Hdf5RoundTrip) {
   write_combined_hdf5(c, path("c2.h5"), true);
   EXPECT_TRUE(read_combined_hdf5(path("c2.h5")).has_minus);
   EXPECT_EQ(listing(), (std::vector<std::string>{"c.h5", "c2.h5"}));
+}
+
+TEST_F(CombineFilesTest, GaussianOnlyRoundTripAndTableHaveNoRatioColumns) {
+  Members members = {{"a.h5", member(10, 0, 1, 1)}, {"b.h5", member(20, 0, 3, 3)}};
+  for (auto& [name, m] : members) m.provenance.made_by = "2LPT";
+  const CombinedMeasurement c = combine_members(members);
+  write_combined_hdf5(c, path("g.h5"), false);
+  const CombinedMeasurement back = read_combined_hdf5(path("g.h5"));
+  EXPECT_FALSE(back.has_ng);
+  EXPECT_EQ(back.provenance.made_by, "2LPT");
+  expect_same(back, c);
+
+  const ShapeSet set = equilateral_set(c);
+  ASSERT_EQ(set.rows.size(), 1u);  // row {0,0,0}
+  write_shape_set_text(c, set, path("g.equilateral.txt"), "g.equilateral.txt");
+  std::string columns;
+  std::vector<std::string> data;
+  for (const auto& line : lines_of(path("g.equilateral.txt")))
+    if (line.rfind("# columns:", 0) == 0)
+      columns = line;
+    else if (!line.empty() && line[0] != '#')
+      data.push_back(line);
+  EXPECT_EQ(columns,
+            "# columns: i1 i2 i3 k1 k2 k3 k1_eff k2_eff k3_eff cos12_eff ntri B_G_mean B_G_err Q_G_mean Q_G_err");
+  ASSERT_EQ(data.size(), 1u);
+  std::istringstream in(data[0]);
+  const std::vector<std::string> fields{std::istream_iterator<std::string>(in), std::istream_iterator<std::string>()};
+  ASSERT_EQ(fields.size(), 15u);
+  EXPECT_NEAR(std::stod(fields[11]), 2.0, 1e-9);  // B_G_mean of 1 and 3
+  EXPECT_NEAR(std::stod(fields[12]), 1.0, 1e-9);  // B_G_err: std sqrt(2) / sqrt(2)
 }
 
 TEST_F(CombineFilesTest, ReadingAMeasurementFileAsCombinedNamesIt) {
@@ -564,13 +654,6 @@ TEST(ShapeSets, GenericSetHoldsBothBinsOrderedByTheEffectiveAngle) {
   EXPECT_TRUE(contains(low.why_empty, "kmin")) << low.why_empty;
 }
 
-std::vector<std::string> lines_of(const std::string& file) {
-  std::ifstream in(file);
-  std::vector<std::string> lines;
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
 TEST_F(CombineFilesTest, TablesHaveAHeaderAndOneLinePerRow) {
   Binning binning;
   const CombinedMeasurement c = on_real_binning(binning);
@@ -610,6 +693,140 @@ TEST_F(CombineFilesTest, TablesHaveAHeaderAndOneLinePerRow) {
   for (const auto& line : empty_lines) EXPECT_EQ(line[0], '#') << line;
   EXPECT_TRUE(contains(empty_lines.back(), "# no rows:")) << empty_lines.back();
   EXPECT_TRUE(contains(empty_lines.back(), "kmax")) << empty_lines.back();
+}
+
+// The rows of on_real_binning() as one measurement, B = 100 i1 + 10 i2 + i3 so that every row is
+// recognisable in a table, var_gauss = 4.
+Measurement measurement_on_real_binning(Binning& binning) {
+  const CombinedMeasurement c = on_real_binning(binning);
+  Measurement m;
+  m.box_size = c.box_size;
+  m.ngrid = c.ngrid;
+  m.n_particles = 64 * 64 * 64;
+  m.mas = c.mas;
+  m.dk = c.dk;
+  m.kmin = c.kmin;
+  m.kmax = c.kmax;
+  m.shot_noise_mode = "none";
+  m.input = "snap.hdf5";
+  m.version = "test";
+  m.provenance.made_by = "2LPT";
+  static_cast<TriangleRows&>(m.bispectrum) = c.bispectrum;
+  BispectrumTable& b = m.bispectrum;
+  for (std::size_t r = 0; r < b.i1.size(); ++r) {
+    b.B.push_back(100.0 * b.i1[r] + 10.0 * b.i2[r] + b.i3[r]);
+    b.B_shot.push_back(0);
+    b.Q.push_back(0.5);
+    b.P1.push_back(1), b.P2.push_back(2), b.P3.push_back(3);
+    b.var_gauss.push_back(4);
+  }
+  PowerSpectrumTable& p = m.power;
+  p.k_lo = c.power.k_lo, p.k_hi = c.power.k_hi, p.k_center = c.power.k_center, p.k_eff = c.power.k_eff;
+  p.n_modes = c.power.n_modes;
+  p.P.assign(p.k_lo.size(), 1.0);
+  return m;
+}
+
+TEST_F(CombineFilesTest, OneMeasurementHasTheSameSetsAndItsOwnColumns) {
+  Binning binning;
+  const CombinedMeasurement c = on_real_binning(binning);
+  const Measurement m = measurement_on_real_binning(binning);
+  // The same rows as for the combined file, whose selection the tests above check by hand.
+  const auto from_combined = shape_sets(c, paper_generic_pairs());
+  const auto from_measurement = shape_sets(m, paper_generic_pairs());
+  ASSERT_EQ(from_measurement.size(), 5u);
+  for (std::size_t s = 0; s < from_combined.size(); ++s) {
+    EXPECT_EQ(from_measurement[s].name, from_combined[s].name);
+    EXPECT_EQ(from_measurement[s].rows, from_combined[s].rows) << from_combined[s].name;
+    EXPECT_FALSE(from_measurement[s].rows.empty()) << from_combined[s].name;
+  }
+
+  const std::vector<std::string> notes = write_shape_set_tables(m, path("one.h5"), paper_generic_pairs(), false);
+  ASSERT_EQ(notes.size(), 5u);
+  EXPECT_TRUE(contains(notes[0], path("one.equilateral.txt"))) << notes[0];
+  // Squeezed: x = k2_eff, B and its Gaussian error sqrt(var_gauss) per row.
+  std::string columns, x_column;
+  std::vector<std::vector<double>> rows;
+  for (const auto& line : lines_of(path("one.squeezed.txt"))) {
+    if (line.rfind("# columns:", 0) == 0) columns = line;
+    if (line.rfind("# x_column = ", 0) == 0) x_column = line.substr(13);
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream in(line);
+    rows.emplace_back(std::istream_iterator<double>(in), std::istream_iterator<double>());
+  }
+  EXPECT_EQ(columns,
+            "# columns: i1 i2 i3 k1 k2 k3 k1_eff k2_eff k3_eff cos12_eff ntri B B_shot Q P1 P2 P3 var_gauss "
+            "B_err_gauss");
+  EXPECT_EQ(x_column, "k2_eff");
+  ASSERT_EQ(rows.size(), static_cast<std::size_t>(binning.n_bispec));
+  for (std::size_t n = 0; n < rows.size(); ++n) {
+    ASSERT_EQ(rows[n].size(), 19u);
+    EXPECT_EQ(rows[n][0], 0);
+    EXPECT_EQ(rows[n][1], static_cast<double>(n));
+    EXPECT_EQ(rows[n][11], 11.0 * static_cast<double>(n));  // B = 10 b + b for {0, b, b}
+    EXPECT_EQ(rows[n][18], 2.0);                            // sqrt(4)
+  }
+  // The generic table says why its angles stop where they do, with the numbers of the binning.
+  bool explained = false;
+  for (const auto& line : lines_of(path("one.generic1.txt")))
+    if (line.rfind("# theta_range = ", 0) == 0) explained = contains(line, "kmax") && contains(line, "pi");
+  EXPECT_TRUE(explained);
+  // Existing tables are kept without overwrite; nothing new appears.
+  const auto before = listing();
+  const Error e = error_of([&] { write_shape_set_tables(m, path("one.h5"), paper_generic_pairs(), false); });
+  EXPECT_EQ(e.where(), path("one.equilateral.txt"));
+  EXPECT_EQ(listing(), before);
+}
+
+TEST_F(CombineFilesTest, ShapesSubcommandReadsEitherKindOfFile) {
+  Binning binning;
+  write_measurement_hdf5(measurement_on_real_binning(binning), path("meas.h5"), false);
+  ShapesParams params;
+  params.input = path("meas.h5");
+  params.quiet = true;
+  EXPECT_EQ(params.output_files().front(), path("meas.equilateral.txt"));
+  run_shapes(params, MPI_COMM_SELF);
+  for (const std::string& file : params.output_files()) EXPECT_TRUE(fs::exists(file)) << file;
+  EXPECT_TRUE(contains(lines_of(path("meas.isosceles.txt")).front(), "measurement of snap.hdf5"));
+  // Again: refused, then allowed with --overwrite.
+  EXPECT_EQ(error_of([&] { run_shapes(params, MPI_COMM_SELF); }).where(), path("meas.equilateral.txt"));
+  params.overwrite = true;
+  run_shapes(params, MPI_COMM_SELF);
+
+  // A combined file, to another stem, with one generic pair of our own.
+  write_combined_hdf5(on_real_binning(binning), path("comb.h5"), false);
+  ShapesParams combined;
+  combined.input = path("comb.h5");
+  combined.output = path("tables/z0");
+  combined.generic = {{0.1, 0.12}};
+  combined.quiet = true;
+  EXPECT_TRUE(contains(error_of([&] { run_shapes(combined, MPI_COMM_SELF); }).message(), "does not exist"));
+  fs::create_directory(path("tables"));
+  run_shapes(combined, MPI_COMM_SELF);
+  EXPECT_EQ(combined.output_files().size(), 4u);
+  for (const std::string& file : combined.output_files()) EXPECT_TRUE(fs::exists(file)) << file;
+  EXPECT_TRUE(contains(lines_of(path("tables/z0.generic1.txt")).front(), "combine"));
+
+  ShapesParams missing;
+  EXPECT_EQ(error_of([&] { missing.validate(); }).where(), "--input");
+  missing.input = path("nothing.h5");
+  EXPECT_TRUE(contains(error_of([&] { missing.validate(); }).message(), "no such file"));
+  const ShapesParams parsed = parse_shapes_args({"--input", "a.h5", "--generic", "0.1,0.2", "--output", "s"});
+  EXPECT_EQ(parsed.input, "a.h5");
+  EXPECT_EQ(parsed.output, "s");
+  EXPECT_EQ(parsed.generic_pairs(), (std::vector<std::pair<double, double>>{{0.1, 0.2}}));
+  EXPECT_EQ(error_of([] { parse_shapes_args({"--inptu", "a.h5"}); }).where(), "--inptu");
+}
+
+TEST_F(CombineFilesTest, MeasureShapesNamesItsTablesAndRefusesExistingOnes) {
+  MeasureParams params;
+  params.output = path("m.h5");
+  EXPECT_TRUE(params.shape_files().empty());
+  params.shapes = true;
+  EXPECT_EQ(params.shape_files(), shape_set_paths(path("m.h5"), paper_generic_pairs()));
+  EXPECT_EQ(parse_measure_args({"--shapes", "--fields-made-by", "Gadget-4 N-body"}).fields_made_by,
+            std::optional<std::string>("Gadget-4 N-body"));
+  EXPECT_TRUE(parse_measure_args({"--shapes"}).shapes);
 }
 
 TEST(CombineOptions, PositionalFilesAndRepeatedGeneric) {

@@ -10,14 +10,6 @@ namespace {
 
 using namespace cli;
 
-// "K1,K2" in h/Mpc.
-std::pair<double, double> parse_pair(const std::string& text) {
-  const auto comma = text.find(',');
-  if (comma == std::string::npos || text.find(',', comma + 1) != std::string::npos)
-    throw Error("'" + text + "' is not K1,K2 (two wavenumbers in h/Mpc separated by a comma)");
-  return {parse_double(trim(text.substr(0, comma))), parse_double(trim(text.substr(comma + 1)))};
-}
-
 const OptionTable<CombineParams> kCombineOptions = {
     {"output", "OUT.h5", "combined file; the tables go beside it as OUT.SET.txt (required)",
      [](CombineParams& p, const std::string& v) { p.output = v; }},

@@ -10,6 +10,7 @@
 #include "bispec/cli/combine_options.hpp"
 #include "bispec/cli/fisher_options.hpp"
 #include "bispec/cli/ics_options.hpp"
+#include "bispec/cli/shapes_options.hpp"
 #include "bispec/cli/options.hpp"
 #include "bispec/cli/suite_options.hpp"
 #include "bispec/combine/run_combine.hpp"
@@ -201,7 +202,9 @@ std::string combine_usage() {
          "\n"
          "Combines `bispec measure` results of a realization suite (docs/conventions.md: Realization suites): members are paired by seed\n"
          "and split by fnl (0, +f, optionally -f); ratio, difference and even part are formed per\n"
-         "realization, then averaged, with the error on the mean. Writes OUT.h5 and, beside it, the\n"
+         "realization, then averaged, with the error on the mean. When no member has a nonzero fnl\n"
+         "(fnl = 0 or unlabelled), every file is one realization and only the means and errors of B_G,\n"
+         "Q_G and P_G are written; a single file works too (errors NaN). Writes OUT.h5 and, beside it, the\n"
          "shape-set tables OUT.equilateral.txt, OUT.isosceles.txt, OUT.squeezed.txt, OUT.generic1.txt, ...\n"
          "Options:\n"
          "\n" +
@@ -240,12 +243,33 @@ int fisher_command(const Args& args, MPI_Comm comm) {
     print_on_root(comm, fisher_usage());
     return 0;
   }
-  FisherParams params;
-  collective_try(comm, [&] {
-    params = parse_fisher_args(args);
-    params.validate();
-  });
+  const FisherParams params = parsed_on_every_rank(comm, [&] { return parse_fisher_args(args); },
+                                                   [](const FisherParams& p) { p.validate(); });
   run_fisher(params, comm);
+  return 0;
+}
+
+std::string shapes_usage() {
+  return "Usage: [mpirun -np R] bispec shapes --input FILE.h5 [--output STEM] [options]\n"
+         "\n"
+         "Writes the paper's shape sets (docs/conventions.md: Realization suites) of one `bispec measure` or\n"
+         "`bispec combine` output as text tables, one per set: STEM.equilateral.txt B(k,k,k),\n"
+         "STEM.isosceles.txt B(2k,2k,k), STEM.squeezed.txt B(dk,k,k), STEM.generic1.txt, ... B(k1,k2,theta).\n"
+         "Each loads with numpy.loadtxt; its last '#' line names the columns, and `# x_column = ...` the\n"
+         "one to plot against. A measurement's rows carry B, Q, the P's and the Gaussian error\n"
+         "B_err_gauss; a combined file's the means and errors on the mean. Options:\n"
+         "\n" +
+         shapes_options_help();
+}
+
+int shapes_command(const Args& args, MPI_Comm comm) {
+  if (asks_for_help(args)) {
+    print_on_root(comm, shapes_usage());
+    return 0;
+  }
+  ShapesParams params;
+  collective_try(comm, [&] { params = parse_shapes_args(args); });
+  run_shapes(params, comm);  // checks the files on rank 0
   return 0;
 }
 
@@ -287,8 +311,11 @@ const Subcommand kSubcommands[] = {
     {"ics", "local-fNL initial conditions as a Gadget-4 HDF5 snapshot", ics_usage, ics_command},
     {"evolve", "particle-mesh N-body from ICs to snapshots at given redshifts", evolve_usage, evolve_command},
     {"suite", "realizations x fNL x redshifts: ICs, measurements, combination", suite_usage, suite_command},
-    {"combine", "mean and error of a G / NG realization suite", combine_usage, combine_command},
+    {"combine", "mean and error of a realization suite (G / NG, or Gaussian only)", combine_usage,
+     combine_command},
     {"fisher", "sigma(fNL) forecast from a suite's paired realizations", fisher_usage, fisher_command},
+    {"shapes", "shape-set tables (equilateral, isosceles, squeezed, generic) of one output", shapes_usage,
+     shapes_command},
     {"theory", "predictions: linear and one-loop P, tree-level B, SC01", theory_usage, theory_command},
     {"example", "write the built-in demonstration snapshot", example_usage, example_command},
 };

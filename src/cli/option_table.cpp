@@ -89,6 +89,13 @@ double parse_double(const std::string& text) {
   return value;
 }
 
+std::pair<double, double> parse_pair(const std::string& text) {
+  const auto comma = text.find(',');
+  if (comma == std::string::npos || text.find(',', comma + 1) != std::string::npos)
+    throw Error("'" + text + "' is not K1,K2 (two wavenumbers in h/Mpc separated by a comma)");
+  return {parse_double(trim(text.substr(0, comma))), parse_double(trim(text.substr(comma + 1)))};
+}
+
 std::size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
   for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;

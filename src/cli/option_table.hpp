@@ -6,6 +6,7 @@
 #include <cstring>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bispec/cli/options.hpp"
@@ -22,6 +23,8 @@ std::vector<int> parse_ptypes(const std::string& text);
 long long parse_long(const std::string& text);
 int parse_int(const std::string& text);
 double parse_double(const std::string& text);
+// "K1,K2": two wavenumbers in h/Mpc (a generic shape set's sides).
+std::pair<double, double> parse_pair(const std::string& text);
 // Optimal-string-alignment distance: a swapped pair of letters ("ngird") counts as one edit.
 std::size_t edit_distance(const std::string& a, const std::string& b);
 

@@ -1,11 +1,12 @@
 // Pairing the members of a realization suite and averaging the per-realization combinations
-// (docs/conventions.md: Realization suites, paper §4: ratio, difference and even part are formed within each realization, then
-// averaged, so that the shared seed cancels most of the sampling variance).
+// (docs/conventions.md: Realization suites, paper §4: ratio, difference and even part are formed within each
+// realization, then averaged, so that the shared seed cancels most of the sampling variance).
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "bispec/combine/combined.hpp"
@@ -30,7 +31,8 @@ MeanAndError average(const std::vector<Member>& members, const std::vector<Reali
   std::vector<std::vector<double>> values;
   for (const Realization& r : realizations) {
     const std::vector<double>& g = column(members[r.gaussian].second);
-    const std::vector<double>& plus = column(members[r.plus].second);
+    const std::vector<double>& plus =
+        column(members[r.plus >= 0 ? r.plus : r.gaussian].second);  // Gaussian only: unused
     const std::vector<double>* minus = r.minus >= 0 ? &column(members[r.minus].second) : nullptr;
     std::vector<double> row_values(g.size());
     for (std::size_t i = 0; i < g.size(); ++i)
@@ -69,7 +71,7 @@ MeanAndError mean_and_error(const std::vector<std::vector<double>>& values) {
 
 CombinedMeasurement combine_members(const std::vector<Member>& members) {
   if (members.empty()) throw Error("combine", "no member files given");
-  const PairedSuite suite = pair_suite_members(members);
+  const PairedSuite suite = pair_suite_members(members, GaussianOnlySets::accepted);
   const std::vector<Realization>& realizations = suite.realizations;
   const double f = suite.fnl;
 
@@ -84,10 +86,20 @@ CombinedMeasurement combine_members(const std::vector<Member>& members) {
   c.fnl = f;
   c.redshift = ref.redshift;
   c.provenance = ref.provenance;
-  for (const Realization& r : realizations) c.seeds.push_back(r.seed);
+  for (const Realization& r : realizations)
+    if (r.has_seed) c.seeds.push_back(r.seed);
+  if (c.seeds.size() != realizations.size()) c.seeds.clear();  // some members carry none
+  c.has_ng = suite.has_ng;
   c.has_minus = suite.has_minus;
   c.box_size = ref.box_size;
   c.ngrid = ref.ngrid;
+  c.n_particles = ref.n_particles;
+  for (const std::string& input : c.inputs) {
+    const auto member =
+        std::find_if(members.begin(), members.end(), [&](const Member& m) { return m.first == input; });
+    if (member->second.n_particles != ref.n_particles) c.n_particles = 0;
+    if (member->second.provenance.made_by != ref.provenance.made_by) c.provenance = {"mixed", {}};
+  }
   c.dk = ref.dk;
   c.kmin = ref.kmin;
   c.kmax = ref.kmax;
@@ -95,7 +107,8 @@ CombinedMeasurement combine_members(const std::vector<Member>& members) {
   c.interlacing = ref.interlacing;
   c.version = version_string;
 
-  // Counts and effective triangles depend only on grid and binning (docs/conventions.md: Estimators): the reference's.
+  // Counts and effective triangles depend only on grid and binning (docs/conventions.md: Estimators): the
+  // reference's.
   const BispectrumTable& rb = ref.bispectrum;
   CombinedBispectrum& b = c.bispectrum;
   static_cast<TriangleRows&>(b) = rb;
@@ -103,10 +116,12 @@ CombinedMeasurement combine_members(const std::vector<Member>& members) {
   const auto Q = [](const Measurement& m) -> const std::vector<double>& { return m.bispectrum.Q; };
   if (b.size() > 0) {
     b.B_G = average(members, realizations, B, kGaussian);
-    b.B_NG = average(members, realizations, B, kPlus);
     b.Q_G = average(members, realizations, Q, kGaussian);
-    b.ratio = average(members, realizations, B, kRatio);
-    b.diff = average(members, realizations, B, kDifference);
+    if (c.has_ng) {
+      b.B_NG = average(members, realizations, B, kPlus);
+      b.ratio = average(members, realizations, B, kRatio);
+      b.diff = average(members, realizations, B, kDifference);
+    }
     if (c.has_minus) b.even = average(members, realizations, B, kEven);
   }
 
@@ -117,9 +132,11 @@ CombinedMeasurement combine_members(const std::vector<Member>& members) {
   const auto P = [](const Measurement& m) -> const std::vector<double>& { return m.power.P; };
   if (p.size() > 0) {
     p.P_G = average(members, realizations, P, kGaussian);
-    p.P_NG = average(members, realizations, P, kPlus);
-    p.ratio = average(members, realizations, P, kRatio);
-    p.diff = average(members, realizations, P, kDifference);
+    if (c.has_ng) {
+      p.P_NG = average(members, realizations, P, kPlus);
+      p.ratio = average(members, realizations, P, kRatio);
+      p.diff = average(members, realizations, P, kDifference);
+    }
     if (c.has_minus) p.even = average(members, realizations, P, kEven);
   }
   return c;

@@ -1,4 +1,5 @@
-// Checks of `bispec combine` settings (docs/conventions.md: Command line and Realization suites) before anything is read or written.
+// Checks of `bispec combine` settings (docs/conventions.md: Command line and Realization suites) before
+// anything is read or written.
 #include <cmath>
 #include <filesystem>
 #include <system_error>
@@ -20,8 +21,6 @@ std::filesystem::path canonical_name(const std::string& path) {
   return error ? std::filesystem::path(path) : name;
 }
 
-const char* const kShapeSetNames[] = {"equilateral", "isosceles", "squeezed"};
-
 }  // namespace
 
 std::vector<std::pair<double, double>> CombineParams::generic_pairs() const {
@@ -31,9 +30,8 @@ std::vector<std::pair<double, double>> CombineParams::generic_pairs() const {
 std::vector<std::string> CombineParams::output_files() const {
   std::vector<std::string> files = {output};
   if (!tables) return files;
-  for (const char* name : kShapeSetNames) files.push_back(shape_set_path(output, name));
-  for (std::size_t g = 0; g < generic_pairs().size(); ++g)
-    files.push_back(shape_set_path(output, "generic" + std::to_string(g + 1)));
+  const std::vector<std::string> table_files = shape_set_paths(output, generic_pairs());
+  files.insert(files.end(), table_files.begin(), table_files.end());
   return files;
 }
 

@@ -1,4 +1,5 @@
-// The combined file of `bispec combine` (docs/conventions.md: Realization suites) in HDF5, and reading it back.
+// The combined file of `bispec combine` (docs/conventions.md: Realization suites) in HDF5, and reading it
+// back.
 #include <sstream>
 
 #include "bispec/combine/combined.hpp"
@@ -39,6 +40,7 @@ void write_contents(hid_t file, const CombinedMeasurement& c, const std::string&
   h5::write_attribute(file, "seeds", c.seeds, path);
   h5::write_attribute(file, "box_size", c.box_size, path);
   h5::write_attribute(file, "ngrid", c.ngrid, path);
+  h5::write_attribute(file, "n_particles", static_cast<std::uint64_t>(c.n_particles), path);
   h5::write_attribute(file, "dk", c.dk, path);
   h5::write_attribute(file, "kmin", c.kmin, path);
   h5::write_attribute(file, "kmax", c.kmax, path);
@@ -53,10 +55,12 @@ void write_contents(hid_t file, const CombinedMeasurement& c, const std::string&
   const hid_t b = bispectrum.get();
   write_triangle_rows(b, t, path);
   write_stat(b, "B_G", t.B_G, path);
-  write_stat(b, "B_NG", t.B_NG, path);
   write_stat(b, "Q_G", t.Q_G, path);
-  write_stat(b, "ratio", t.ratio, path);
-  write_stat(b, "diff", t.diff, path);
+  if (c.has_ng) {
+    write_stat(b, "B_NG", t.B_NG, path);
+    write_stat(b, "ratio", t.ratio, path);
+    write_stat(b, "diff", t.diff, path);
+  }
   if (c.has_minus) write_stat(b, "even", t.even, path);
 
   const CombinedPower& q = c.power;
@@ -68,9 +72,11 @@ void write_contents(hid_t file, const CombinedMeasurement& c, const std::string&
   write_column(p, "k_eff", q.k_eff, H5T_IEEE_F64LE, path);
   write_column(p, "n_modes", q.n_modes, H5T_STD_I64LE, path);
   write_stat(p, "P_G", q.P_G, path);
-  write_stat(p, "P_NG", q.P_NG, path);
-  write_stat(p, "ratio", q.ratio, path);
-  write_stat(p, "diff", q.diff, path);
+  if (c.has_ng) {
+    write_stat(p, "P_NG", q.P_NG, path);
+    write_stat(p, "ratio", q.ratio, path);
+    write_stat(p, "diff", q.diff, path);
+  }
   if (c.has_minus) write_stat(p, "even", q.even, path);
 }
 
@@ -100,6 +106,8 @@ CombinedMeasurement read_combined_hdf5(const std::string& path) {
   c.seeds = h5::read_attribute_integers(root, "seeds", "", path);
   c.box_size = h5::read_attribute_double(root, "box_size", "", path);
   c.ngrid = static_cast<int>(h5::read_attribute_integer(root, "ngrid", "", path));
+  if (h5::has_attribute(root, "n_particles"))
+    c.n_particles = static_cast<std::uint64_t>(h5::read_attribute_integer(root, "n_particles", "", path));
   c.dk = h5::read_attribute_double(root, "dk", "", path);
   c.kmin = h5::read_attribute_double(root, "kmin", "", path);
   c.kmax = h5::read_attribute_double(root, "kmax", "", path);
@@ -107,20 +115,23 @@ CombinedMeasurement read_combined_hdf5(const std::string& path) {
   c.interlacing = h5::read_attribute_integer(root, "interlacing", "", path) != 0;
   c.version = h5::read_attribute_string(root, "version", "", path);
   c.inputs = split_lines(h5::read_attribute_string(root, "inputs", "", path));
-  if (static_cast<int>(c.seeds.size()) != c.n_realizations)
+  if (!c.seeds.empty() && static_cast<int>(c.seeds.size()) != c.n_realizations)
     throw Error(path, "attribute seeds has " + std::to_string(c.seeds.size()) +
                           " values, but n_realizations is " + std::to_string(c.n_realizations));
 
   const h5::Id bispectrum = h5::open_group(root, "bispectrum", path);
   const hid_t b = bispectrum.get();
+  c.has_ng = h5::link_exists(b, "ratio_mean");
   c.has_minus = h5::link_exists(b, "even_mean");
   CombinedBispectrum& t = c.bispectrum;
   static_cast<TriangleRows&>(t) = read_triangle_rows(b, path);
   t.B_G = read_stat(b, "B_G", path);
-  t.B_NG = read_stat(b, "B_NG", path);
   t.Q_G = read_stat(b, "Q_G", path);
-  t.ratio = read_stat(b, "ratio", path);
-  t.diff = read_stat(b, "diff", path);
+  if (c.has_ng) {
+    t.B_NG = read_stat(b, "B_NG", path);
+    t.ratio = read_stat(b, "ratio", path);
+    t.diff = read_stat(b, "diff", path);
+  }
   if (c.has_minus) t.even = read_stat(b, "even", path);
 
   const h5::Id power = h5::open_group(root, "power", path);
@@ -132,18 +143,20 @@ CombinedMeasurement read_combined_hdf5(const std::string& path) {
   q.k_eff = h5::read_dataset_1d<double>(p, "k_eff", path);
   q.n_modes = h5::read_dataset_1d<std::int64_t>(p, "n_modes", path);
   q.P_G = read_stat(p, "P_G", path);
-  q.P_NG = read_stat(p, "P_NG", path);
-  q.ratio = read_stat(p, "ratio", path);
-  q.diff = read_stat(p, "diff", path);
+  if (c.has_ng) {
+    q.P_NG = read_stat(p, "P_NG", path);
+    q.ratio = read_stat(p, "ratio", path);
+    q.diff = read_stat(p, "diff", path);
+  }
   if (c.has_minus) q.even = read_stat(p, "even", path);
 
   const std::size_t rows = t.i1.size();
   for (const std::size_t n : {t.i2.size(), t.i3.size(), t.k1.size(), t.k3_eff.size(), t.ntri.size(),
-                              t.B_G.mean.size(), t.B_G.err.size(), t.diff.err.size()})
+                              t.B_G.mean.size(), t.B_G.err.size(), c.has_ng ? t.diff.err.size() : rows})
     if (n != rows) throw Error(path, "bispectrum columns have different lengths");
   const std::size_t bins = q.k_center.size();
-  for (const std::size_t n :
-       {q.k_lo.size(), q.k_hi.size(), q.k_eff.size(), q.n_modes.size(), q.P_G.mean.size(), q.diff.err.size()})
+  for (const std::size_t n : {q.k_lo.size(), q.k_hi.size(), q.k_eff.size(), q.n_modes.size(),
+                              q.P_G.mean.size(), c.has_ng ? q.diff.err.size() : bins})
     if (n != bins) throw Error(path, "power columns have different lengths");
   return c;
 }

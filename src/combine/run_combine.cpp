@@ -1,5 +1,5 @@
-// `bispec combine` (docs/conventions.md: Realization suites): the whole subcommand on a communicator. The work is small (a few
-// tables of rows), so rank 0 does it alone and the other ranks only share its outcome.
+// `bispec combine` (docs/conventions.md: Realization suites): the whole subcommand on a communicator. The
+// work is small (a few tables of rows), so rank 0 does it alone and the other ranks only share its outcome.
 #include "bispec/combine/run_combine.hpp"
 
 #include <sstream>
@@ -19,8 +19,13 @@ std::string suite_summary(const CombinedMeasurement& c) {
   std::ostringstream out;
   out << c.n_realizations << " realization(s) (seeds";
   for (const long long seed : c.seeds) out << ' ' << seed;
-  out << "), fnl = 0 and +" << c.fnl;
-  if (c.has_minus) out << " and -" << c.fnl;
+  if (c.seeds.empty()) out << " not recorded";
+  out << "), ";
+  if (c.has_ng) {
+    out << "fnl = 0 and +" << c.fnl;
+    if (c.has_minus) out << " and -" << c.fnl;
+  } else
+    out << "Gaussian only (fnl = 0 or unlabelled: means of B_G, Q_G, P_G; no ratio or difference)";
   out << ", z = " << c.redshift << ", " << c.bispectrum.size() << " triangles, " << c.power.size()
       << " P bins";
   return out.str();

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include "bispec/core/error.hpp"
 #include "bispec/core/format.hpp"
@@ -98,6 +99,34 @@ std::vector<PairedRealization> pair_by_seed(const std::vector<Member>& members,
   return realizations;
 }
 
+// A Gaussian-only set: each member is a realization of its own, ordered by seed where every member
+// has one and by file name otherwise; two members with one seed are the same realization twice.
+std::vector<PairedRealization> gaussian_realizations(const std::vector<Member>& members,
+                                                     const std::vector<int>& by_path) {
+  std::map<long long, int> by_seed;
+  std::vector<PairedRealization> realizations;
+  for (const int m : by_path) {
+    const Measurement& measurement = members[m].second;
+    if (measurement.fnl && !std::isfinite(*measurement.fnl))
+      throw Error(members[m].first, "fnl is not a finite number");
+    PairedRealization r;
+    r.gaussian = m;
+    r.has_seed = measurement.seed.has_value();
+    if (r.has_seed) {
+      r.seed = *measurement.seed;
+      const auto [slot, added] = by_seed.emplace(r.seed, m);
+      if (!added)
+        throw Error(members[m].first, "seed " + std::to_string(r.seed) + " is also in " +
+                                          members[slot->second].first + " (the same realization twice)");
+    }
+    realizations.push_back(r);
+  }
+  if (by_seed.size() == realizations.size())
+    std::stable_sort(realizations.begin(), realizations.end(),
+                     [](const PairedRealization& a, const PairedRealization& b) { return a.seed < b.seed; });
+  return realizations;
+}
+
 template <class T>
 bool same_column(const std::vector<T>& a, const std::vector<T>& b) {
   return a == b;
@@ -150,17 +179,25 @@ bool same_setup_value(double a, double b, double floor) {
   return std::abs(a - b) <= 1e-9 * std::max({std::abs(a), std::abs(b), floor});
 }
 
-PairedSuite pair_suite_members(const std::vector<Member>& members) {
+PairedSuite pair_suite_members(const std::vector<Member>& members, GaussianOnlySets gaussian_only) {
   if (members.empty()) throw Error("suite", "no member files given");
   // Checks run in file-name order, so that the file an error names does not depend on argument order.
   std::vector<int> by_path(members.size());
   for (std::size_t i = 0; i < members.size(); ++i) by_path[i] = static_cast<int>(i);
   std::stable_sort(by_path.begin(), by_path.end(),
                    [&](int a, int b) { return members[a].first < members[b].first; });
-  check_labels(members, by_path);
   PairedSuite suite;
-  suite.fnl = suite_fnl(members, by_path);
-  suite.realizations = pair_by_seed(members, by_path, suite.fnl);
+  suite.has_ng = std::any_of(by_path.begin(), by_path.end(), [&](int m) {
+    const std::optional<double>& fnl = members[m].second.fnl;
+    return fnl && *fnl != 0;
+  });
+  if (!suite.has_ng && gaussian_only == GaussianOnlySets::accepted) {
+    suite.realizations = gaussian_realizations(members, by_path);
+  } else {
+    check_labels(members, by_path);
+    suite.fnl = suite_fnl(members, by_path);
+    suite.realizations = pair_by_seed(members, by_path, suite.fnl);
+  }
   const Member& reference = members[suite.realizations.front().gaussian];
   for (const PairedRealization& r : suite.realizations)
     for (const int m : {r.gaussian, r.plus, r.minus})

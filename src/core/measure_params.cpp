@@ -8,6 +8,7 @@
 #include <iterator>
 #include <system_error>
 
+#include "bispec/combine/shape_sets.hpp"
 #include "bispec/core/error.hpp"
 #include "bispec/core/format.hpp"
 #include "bispec/io/atomic_output.hpp"
@@ -162,6 +163,10 @@ void MeasureParams::validate() const {
       check_writable_output("--text", table, overwrite);
     }
   }
+  for (const std::string& table : shape_files()) {
+    check_not_input("--shapes", table, input);
+    check_writable_output("--shapes", table, overwrite);
+  }
 }
 
 void MeasureParams::validate_settings() const {
@@ -197,6 +202,10 @@ void MeasureParams::validate_settings() const {
     throw Error("--memory-budget", "must be >= 0 GB (0: no limit), got " + format_number(memory_budget_gb));
 }
 
+std::vector<std::string> MeasureParams::shape_files() const {
+  return shapes ? shape_set_paths(output, paper_generic_pairs()) : std::vector<std::string>{};
+}
+
 std::vector<std::pair<std::string, std::string>> MeasureParams::as_attributes() const {
   return {
       {"input", input},
@@ -218,8 +227,10 @@ std::vector<std::pair<std::string, std::string>> MeasureParams::as_attributes() 
       {"ptype", join_ptypes(ptypes)},
       {"fnl", fnl ? format_number(*fnl) : ""},
       {"seed", seed ? std::to_string(*seed) : ""},
+      {"fields-made-by", fields_made_by.value_or("")},
       {"output", output},
       {"text", text},
+      {"shapes", format_bool(shapes)},
       {"overwrite", format_bool(overwrite)},
       {"quiet", format_bool(quiet)},
       {"precision", to_string(precision)},

@@ -7,6 +7,7 @@
 #include <optional>
 #include <sstream>
 
+#include "bispec/combine/shape_sets.hpp"
 #include "bispec/core/collective.hpp"
 #include "bispec/core/error.hpp"
 #include "bispec/core/format.hpp"
@@ -214,6 +215,7 @@ Measurement estimate(Source source, Measurement m, const MeasureParams& params, 
   ParticleInput& particles = source.particles;
   if (params.fnl) m.fnl = params.fnl;
   if (params.seed) m.seed = params.seed;
+  if (params.fields_made_by) m.provenance.made_by = *params.fields_made_by;
 
   const Binning binning =
       make_binning(ngrid, box, params.dk, params.kmin, params.kmax, params.allow_aliasing);
@@ -344,15 +346,19 @@ Measurement estimate(Source source, Measurement m, const MeasureParams& params, 
   m.bispectrum = assemble_bispectrum(triangles, binning, geometry, sums, power, shot);
 
   StageTimer write_timer(log, comm, "write");
+  std::vector<std::string> shape_notes;
   collective_try(comm, [&] {
     if (rank != 0) return;
     // Refuse before writing anything, so that a refused text file cannot leave a new HDF5 file behind.
     if (!params.output.empty()) ensure_can_write(params.output, params.overwrite);
     if (!params.text.empty()) ensure_can_write(params.text, params.overwrite);
     if (!params.text.empty()) ensure_can_write(power_table_path(params.text), params.overwrite);
+    for (const std::string& table : params.shape_files()) ensure_can_write(table, params.overwrite);
     if (!params.output.empty()) write_measurement_hdf5(m, params.output, params.overwrite);
     if (!params.text.empty()) write_measurement_text(m, params.text, params.overwrite);
+    if (params.shapes) shape_notes = write_shape_set_tables(m, params.output, paper_generic_pairs(), params.overwrite);
   });
+  for (const std::string& note : shape_notes) log.info(note);
   write_timer.done(params.output);
 
   double peak = peak_memory_bytes(), peak_max = 0;

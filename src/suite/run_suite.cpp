@@ -19,7 +19,9 @@
 #include "bispec/io/atomic_output.hpp"
 #include "bispec/io/hdf5_handle.hpp"
 #include "bispec/io/measurement_writer.hpp"
+#include "bispec/ics/lpt.hpp"
 #include "bispec/pipeline/measure.hpp"
+#include "bispec/suite/plot_command.hpp"
 #include "bispec/theory/run_theory.hpp"
 #include "bispec/version.hpp"
 
@@ -337,7 +339,7 @@ std::string results_tree_readme(const SuiteParams& params) {
       << "combined/zZ.power_theory.txt `bispec theory power --one-loop --fnl F`: P_lin, P22, P13, P12, P_1loop\n"
       << "combined/zZ.fisher.txt       `bispec fisher --covariance gaussian`: sigma(fNL) of P, B and P+B against kmax\n"
       << "combined/zZ.fisher.h5        its derivatives dP/dfNL, dB/dfNL, covariances and scan (docs/fisher.md)\n"
-      << "plots/                       figures from `python3 scripts/plot_suite.py " << params.output_dir << "`\n";
+      << "plots/                       figures from `" << plot_command(params.output_dir) << "`\n";
   return out.str();
 }
 
@@ -421,7 +423,8 @@ void run_suite(const SuiteParams& params, MPI_Comm comm) {
   combine_all(params, log, comm);
   forecast_all(params, log, comm);
   log.info("suite done in " + seconds(MPI_Wtime() - t_start) + "; combined files in " + params.output_dir +
-           "/combined (plots: python3 scripts/plot_suite.py " + params.output_dir + ")");
+           "/combined");
+  if (log.is_root() && !params.quiet) log.info("plots: " + plot_command(params.output_dir));
 }
 
 }  // namespace bispec

@@ -33,6 +33,7 @@ member tsc 203 -100 3 --mas tsc
 member f50 101 50 1
 member dup 1 0 1
 "$bispec" measure --input snap1.hdf5 --ngrid 32 --output nolabel.h5 --quiet
+member shaped 1 0 1 --shapes
 rm -f snap*.hdf5
 members=(g1.h5 g2.h5 g3.h5 p1.h5 p2.h5 p3.h5 m1.h5 m2.h5 m3.h5)
 
@@ -164,6 +165,63 @@ if run plain combine --output one.h5 --quiet g1.h5 p1.h5 && grep -Eq ' -?nan' on
 else
   fail "[plain] one realization"
 fi
+
+# Gaussian-only sets and single files: means and errors of B_G, Q_G, P_G, no ratio columns.
+gaussian_columns='# columns: i1 i2 i3 k1 k2 k3 k1_eff k2_eff k3_eff cos12_eff ntri B_G_mean B_G_err Q_G_mean Q_G_err'
+for launch in plain 2; do
+  if run "$launch" combine --output "gauss_$launch.h5" g1.h5 g2.h5 g3.h5 &&
+     grep -q 'Gaussian only' "$work/logs/stdout" &&
+     grep -qxF "$gaussian_columns" "gauss_$launch.equilateral.txt"; then
+    pass "[$launch] Gaussian-only combine"
+  else
+    fail "[$launch] Gaussian-only combine"; cat "$work/logs/stdout" "$work/logs/stderr"
+  fi
+done
+# B_G_mean of the Gaussian-only set against the mean of the three members' B, row by row.
+if awk '$1 == "g" { sum[$3 " " $4 " " $5] += $6; n[$3 " " $4 " " $5]++ }
+        END { for (k in sum) printf "%s %.15g\n", k, sum[k] / n[k] }' member_rows.dat | sort > gauss_expected.dat &&
+   awk '!/^#/ && NF { print $1, $2, $3, $12 }' gauss_plain.equilateral.txt | sort > gauss_got.dat &&
+   [ -s gauss_got.dat ] &&
+   join <(awk '{ print $1 "_" $2 "_" $3, $4 }' gauss_expected.dat | sort) \
+        <(awk '{ print $1 "_" $2 "_" $3, $4 }' gauss_got.dat | sort) |
+     awk '{ d = $2 - $3; if (d < 0) d = -d; s = $2 < 0 ? -$2 : $2; if (d > 1e-8 * s + 1e-300) bad = 1; n++ }
+          END { exit !(n > 0 && !bad) }'; then
+  pass "[plain] Gaussian-only B_G_mean equals the members' mean"
+else
+  fail "[plain] Gaussian-only B_G_mean"
+fi
+if run plain combine --output single.h5 --quiet nolabel.h5 && grep -qxF "$gaussian_columns" single.squeezed.txt &&
+   grep -Eq ' -?nan' single.squeezed.txt; then
+  pass "[plain] one unlabelled file: a Gaussian-only set of one"
+else
+  fail "[plain] one unlabelled file"; cat "$work/logs/stderr"
+fi
+
+# Shape sets of one measurement: `measure --shapes` and `bispec shapes` write the same tables, whose B
+# are the member's own rows.
+for launch in plain 2; do
+  if run "$launch" shapes --input shaped.h5 --output "again_$launch" &&
+     for set in equilateral isosceles squeezed generic1 generic2; do
+       diff <(grep -v '^#' "shaped.$set.txt") <(grep -v '^#' "again_$launch.$set.txt") > /dev/null || exit 1
+     done; then
+    pass "[$launch] bispec shapes = measure --shapes"
+  else
+    fail "[$launch] bispec shapes differs from measure --shapes"; cat "$work/logs/stderr"
+  fi
+done
+equilateral_rows=$(awk '/^$/ { exit } !/^#/ && NF && $1 == $2 && $2 == $3 { print $1, $2, $3, $12 }' shaped.txt)
+if [ -n "$equilateral_rows" ] &&
+   [ "$equilateral_rows" = "$(awk '!/^#/ && NF { print $1, $2, $3, $12 }' shaped.equilateral.txt)" ] &&
+   grep -q '^# x_column = k1_eff$' shaped.equilateral.txt; then
+  pass "[plain] measure --shapes: equilateral rows and B as in --text"
+else
+  fail "[plain] measure --shapes equilateral table"
+fi
+check_command plain "shapes: existing table" "again_plain.equilateral.txt" shapes --input shaped.h5 --output again_plain
+check_command 2 "shapes: missing input" "no_such.h5" shapes --input no_such.h5
+printf 'previous table, must survive\n' > kept_m.squeezed.txt
+check_command plain "measure --shapes: existing table" "kept_m.squeezed.txt" measure --input g1.h5 --ngrid 32 \
+  --output kept_m.h5 --shapes
 
 # Refusals: one `bispec:` line naming the offending file, nothing written.
 printf 'previous table, must survive\n' > kept.squeezed.txt

@@ -1,6 +1,7 @@
 #pragma once
-// A realization suite combined (docs/conventions.md: Realization suites, paper §4): members of `bispec measure` paired by seed and
-// split by fNL, the per-realization combinations averaged, with the error on the mean.
+// A realization suite combined (docs/conventions.md: Realization suites, paper §4): members of `bispec
+// measure` paired by seed and split by fNL, the per-realization combinations averaged, with the error on the
+// mean.
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -20,9 +21,10 @@ struct MeanAndError {
 // values[r][row] (R realizations of equal length) → mean and error on the mean over r, row by row.
 MeanAndError mean_and_error(const std::vector<std::vector<double>>& values);
 
-struct CombinedBispectrum : TriangleRows {  // the row columns, as in every member (docs/conventions.md: Output file)
-  // B_G = B_0, B_NG = B_+, Q_G = Q_0, ratio = B_+/B_0, diff = B_+ − B_0,
-  // even = (B_+ + B_− − 2 B_0)/2 (empty unless the suite has −f members).
+struct CombinedBispectrum
+    : TriangleRows {  // the row columns, as in every member (docs/conventions.md: Output file)
+  // B_G = B_0, B_NG = B_+, Q_G = Q_0, ratio = B_+/B_0, diff = B_+ − B_0 (these three empty for a
+  // Gaussian-only set), even = (B_+ + B_− − 2 B_0)/2 (empty unless the suite has −f members).
   MeanAndError B_G, B_NG, Q_G, ratio, diff, even;
 };
 
@@ -35,18 +37,21 @@ struct CombinedPower {
 
 struct CombinedMeasurement {
   int n_realizations = 0;
-  double fnl = 0;  // the +f of the suite
+  double fnl = 0;  // the +f of the suite (0 for a Gaussian-only set)
   double redshift = 0;
-  std::vector<long long> seeds;  // sorted
+  std::vector<long long> seeds;  // sorted; empty for a Gaussian-only set whose members lack seeds
+  bool has_ng = true;            // +f members present, so B_NG, ratio and diff are filled
   bool has_minus = false;        // −f members present, so `even` is filled
   // Shared by every member.
   double box_size = 0;
   int ngrid = 0;
-  double dk = 0, kmin = 0, kmax = 0;  // as in docs/conventions.md: Output file: dk in units of k_f, kmin and kmax in h/Mpc
+  std::uint64_t n_particles = 0;  // 0 for meshes, or when members differ
+  double dk = 0, kmin = 0,
+         kmax = 0;  // as in docs/conventions.md: Output file: dk in units of k_f, kmin and kmax in h/Mpc
   std::string mas;
   bool interlacing = false;
   std::string version;  // of the program that combined them
-  FieldProvenance provenance;  // the first member's (how the fields were made)
+  FieldProvenance provenance;  // the members' (how the fields were made); made_by "mixed" when they differ
   // The member files ordered by seed, then G, +f, −f.
   std::vector<std::string> inputs;
 
@@ -54,9 +59,14 @@ struct CombinedMeasurement {
   CombinedPower power;
 };
 
-// Pairs the members (file name, measurement) with pair_suite_members (combine/suite_pairing.hpp,
-// which names every refusal) and averages the per-realization combinations. The result does not
-// depend on the order of `members`.
+// Pairs the members (file name, measurement) with pair_suite_members (combine/suite_pairing.hpp), by
+// seed and split by fNL: 0 is Gaussian, +f the
+// non-Gaussian partner, −f the optional "minus" partner (all seeds or none). When no member has a
+// nonzero fnl, the set is Gaussian only: every member (fnl = 0 or unlabelled, seed optional) is one
+// realization, and only B_G, Q_G and P_G are averaged; one file is a set of one. The result does not
+// depend on the order of `members`. Throws Error naming the offending file for a member of a fNL suite
+// without fnl or seed, more than one nonzero |fNL|, a duplicate (seed, fnl), a seed lacking a member,
+// and members whose binning, triangle rows, grid, box, redshift, mass assignment or interlacing differ.
 CombinedMeasurement combine_members(const std::vector<std::pair<std::string, Measurement>>& members);
 
 // Root only. Same file rules as write_measurement_hdf5: an existing file is refused unless

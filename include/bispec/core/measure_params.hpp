@@ -35,8 +35,10 @@ struct MeasureParams {
   std::vector<int> ptypes = {1};  // Gadget particle types read
   std::optional<double> fnl;      // label a member (docs/conventions.md: Realization suites); overrides the header
   std::optional<long long> seed;
+  std::optional<std::string> fields_made_by;  // what made the particles, for plots; overrides the input's
   std::string output;         // HDF5 result
   std::string text;           // optional text table
+  bool shapes = false;        // also OUT.equilateral.txt, ... beside OUT.h5 (docs/conventions.md: Realization suites)
   bool overwrite = false;
   bool quiet = false;
   Precision precision = Precision::Single;  // of the shell fields (accumulation is always double)
@@ -51,6 +53,8 @@ struct MeasureParams {
   // The part of validate() that needs no files: ranges and combinations of the measurement settings
   // (for inputs already in memory, which have no --input and no --output).
   void validate_settings() const;
+  // The shape-set tables --shapes writes beside --output (none without it).
+  std::vector<std::string> shape_files() const;
   // (name, value) pairs of every option as given, for the output's attributes and the log. Names
   // are the INI keys (long flag names without "--"); a value parses back through --config, "" means
   // "not given" (deconvolve unset is "auto"). Some names equal docs/conventions.md: Output file root attributes that hold

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "bispec/grid/slab_field.hpp"
@@ -25,6 +26,9 @@ struct LptDisplacement {
 
 // Collective. `delta_modes`: δ_L(k) on the lattice's slab layout (docs/conventions.md: Units and Fourier convention amplitudes); `box` in Mpc/h.
 // Modes on a Nyquist plane get no displacement (an odd derivative has no real counterpart there).
+// How `order` displaces the lattice, for provenance labels: "Zel'dovich (1LPT)" or "2LPT".
+inline std::string lpt_name(int order) { return order == 1 ? "Zel'dovich (1LPT)" : "2LPT"; }
+
 LptDisplacement lpt_displacement(const SlabField<double>& delta_modes, double box, int order, MPI_Comm comm);
 
 struct LatticeParticles {
