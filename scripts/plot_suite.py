@@ -1,11 +1,13 @@
 #!/usr/bin/env python3
 """Draws the figures of Sefusatti, Crocce & Desjacques (2010) from a `bispec suite` results directory.
 
-Reads DIR/combined/z*.h5 (the combined files of SPEC section 9) and, where they exist, the theory
-tables beside them (z{z}.theory.txt from `bispec theory bispectrum --from`, z{z}.power_theory.txt
-from `bispec theory power`) and the suite's shape-set tables (z{z}.equilateral.txt, ...). Writes one
-figure per shape set and one for P(k), laid out as in the paper's figures: one column per redshift
-(sorted), and from top to bottom
+Reads DIR/combined/z*.h5 (the combined files of `bispec combine`), the shape-set tables `combine`
+writes beside them (z{z}.equilateral.txt, z{z}.isosceles.txt, z{z}.squeezed.txt, z{z}.generic1.txt,
+...; `bispec shapes --input z{z}.h5` writes them for any combined file) and, where they exist, the
+theory tables (z{z}.theory.txt from `bispec theory bispectrum --from`, z{z}.power_theory.txt from
+`bispec theory power`). Which triangles make up a set, and in which order, is the program's choice:
+this script only reads it. Writes one figure per shape set and one for P(k), laid out as in the
+paper's figures: one column per redshift (sorted), and from top to bottom
 
   bispectrum (equilateral B(k,k,k), isosceles B(2k,2k,k), squeezed B(dk,k,k), against k):
     1. B_G                      Gaussian initial conditions, mean over realizations
@@ -16,15 +18,25 @@ figure per shape set and one for P(k), laid out as in the paper's figures: one c
   generic sets B(k1, k2, theta): the same with Q_G in the first row, against theta_eff / pi;
   power spectrum: P_G, P_G / P_nowiggle, ratio, difference, even combination, against k_eff.
 
-Points carry the error on the mean (sample standard deviation / sqrt(R), as combined). Theory lines
-(short-dashed: tree level; continuous: one loop, when the tables carry one-loop columns;
-long-dashed green: Scoccimarro & Couchman 2001) are evaluated at the effective triangles. At tree
-level the fNL rows are ratio = 1 + B0/B112, difference = B0 and even = 0 (paper eqs. B0, B112I).
-A theory table computed for another fNL than the combined file is rescaled (B0 and the one-loop
-terms linear in fNL by the ratio of the fNLs, the trispectrum term B112II by its square).
+Points carry the error on the mean (sample standard deviation / sqrt(R), as combined). Every row
+shares one y-scale type (log for B_G and P_G when most points are > 0); each panel's y-range covers the
+bulk of its points and the theory lines, leaving out only noisy outliers (far from the median, with
+an error bar that reaches back towards it), which are drawn as triangles on the edge they pass,
+labelled with value and error. Titles say what made the fields (the combined files' attributes
+fields_made_by, n_particles, box_size, ngrid). Theory lines (short-dashed: tree level; continuous:
+one loop, when the tables carry one-loop columns; long-dashed green: Scoccimarro & Couchman 2001) are
+evaluated at the effective triangles. At tree level the fNL rows are ratio = 1 + B0/B112, difference
+= B0 and even = 0 (paper eqs. B0, B112I). For P, the one-loop expansion (paper eq. Pexp) has P12 as
+its only fNL term, linear in fNL: the even part of P is 0 at that order (drawn, and said so in the
+figure); see docs/plots.md for the terms that make the measured one. A theory table computed for
+another fNL than the combined file is rescaled (B0 and the one-loop terms linear in fNL by the ratio
+of the fNLs, the trispectrum term B112II by its square).
 
-Usage: plot_suite.py DIR [--output PLOTDIR] [--format png] [--bispec PATH] [--generic1 K1,K2]
-                         [--generic2 K1,K2] [--dpi 110] [--quiet]
+Each figure is one function (draw_*_figure) of the redshift list and the options, listed in FIGURES;
+titles come from provenance(), so a new figure or a new kind of simulation is one function or one
+attribute away.
+
+Usage: plot_suite.py DIR [--output PLOTDIR] [--format png] [--bispec PATH] [--dpi 110] [--quiet]
 """
 import argparse
 import glob
@@ -86,7 +98,7 @@ def read_table(path):
             if line.startswith("#"):
                 text = line.lstrip("#").strip()
                 comments.append(text)
-                m = re.match(r"^([A-Za-z_][\w.-]*):\s*(.*)$", text)
+                m = re.match(r"^([A-Za-z_][\w.-]*)(?::|\s+=)\s*(.*)$", text)
                 if m and m.group(1) != "columns":
                     header[m.group(1)] = m.group(2)
                 continue
@@ -139,21 +151,23 @@ class Redshift:
         self.z = float(self.attrs.get("redshift", self.tag))
         self.fnl = float(self.attrs.get("fnl", 0.0))
         self.n_real = self.attrs.get("n_realizations")
-        box = self.attrs.get("box_size")
-        dk = self.attrs.get("dk", 3.0)
-        centres = np.unique(np.concatenate([self.b["k1"], self.b["k2"], self.b["k3"]]))
-        if box:
-            self.width = float(dk) * 2 * math.pi / float(box)
-        elif len(centres) > 1:
-            self.width = float(np.min(np.diff(centres)))
-        else:
-            self.width = float(centres[0]) if len(centres) else 1.0
+        self.has_ng = "ratio_mean" in self.b  # not for a Gaussian-only set
+        self.has_minus = "even_mean" in self.b
+        self.shape_dirs = []  # where compute_shapes() put tables the suite did not write
         self.theory_b = self.theory_p = None
         self.theory_b_path = self.theory_p_path = None
         self.notes = []
 
     def sibling(self, suffix):
         return os.path.join(os.path.dirname(self.path), f"z{self.tag}.{suffix}")
+
+    def table(self, name):
+        """z{tag}.{name}.txt beside the combined file, else the one compute_shapes() wrote."""
+        for directory in [os.path.dirname(self.path)] + self.shape_dirs:
+            path = os.path.join(directory, f"z{self.tag}.{name}.txt")
+            if os.path.exists(path):
+                return path
+        return self.sibling(f"{name}.txt")
 
     def load_theory(self, directories):
         for d in directories:
@@ -181,111 +195,56 @@ class Redshift:
 
 
 # --------------------------------------------------------------------------------------------
-# Shape sets
+# Shape sets: read from the tables `bispec combine` (or `bispec shapes`) wrote
 
 
-def own_selection(zd, name, generic):
-    """Row indices and x values of a shape set, chosen from the bin indices of the combined file."""
-    b = zd.b
-    i1, i2, i3 = b["i1"].astype(int), b["i2"].astype(int), b["i3"].astype(int)
-    tol = 1e-3 * zd.width
-    if name == "equilateral":
-        rows = np.flatnonzero((i1 == i2) & (i2 == i3))
-        return rows, b["k1_eff"][rows]
-    if name == "isosceles":  # B(2k, 2k, k): sorted sides (k, 2k, 2k)
-        rows = np.flatnonzero((i2 == i3) & (np.abs(b["k2"] - 2 * b["k1"]) < tol))
-        return rows, b["k1_eff"][rows]
-    if name == "squeezed":  # B(dk, k, k), dk the first bin
-        rows = np.flatnonzero((i1 == i1.min()) & (i2 == i3)) if len(i1) else np.array([], int)
-        return rows, b["k2_eff"][rows]
-    ka, kb = generic[name]
-    centres = {}
-    for col, idx in (("k1", i1), ("k2", i2), ("k3", i3)):
-        for c, i in zip(b[col], idx):
-            centres[i] = c
-    bins = np.array(sorted(centres))
-    cvals = np.array([centres[i] for i in bins])
-    if not len(bins):
-        return np.array([], int), np.array([])
-    a = int(bins[np.argmin(np.abs(cvals - ka))])
-    bb = int(bins[np.argmin(np.abs(cvals - kb))])
-    if abs(centres[a] - ka) > zd.width or abs(centres[bb] - kb) > zd.width:
-        zd.notes.append(f"{name}: no shells near k1 = {ka:g}, k2 = {kb:g} h/Mpc in z{zd.tag}.h5")
-        return np.array([], int), np.array([])
-    return generic_rows(zd, a, bb)
+SET_NAMES = ("equilateral", "isosceles", "squeezed")
+SET_TITLES = {"equilateral": "equilateral B(k, k, k)", "isosceles": "isosceles B(2k, 2k, k)",
+              "squeezed": "squeezed B(Δk, k, k)"}
 
 
-def generic_rows(zd, a, bb):
-    """Rows holding shells a and bb (the third side free), and theta_eff between sides a and bb."""
-    b = zd.b
-    sides = np.stack([b["i1"], b["i2"], b["i3"]], axis=1).astype(int)
-    keff = np.stack([b["k1_eff"], b["k2_eff"], b["k3_eff"]], axis=1)
-    rows, theta = [], []
-    for r, t in enumerate(sides):
-        t = list(t)
-        if a not in t:
-            continue
-        pa = t.index(a)
-        rest = [p for p in range(3) if p != pa]
-        pb = next((p for p in rest if t[p] == bb), None)
-        if pb is None:
-            continue
-        pc = ({0, 1, 2} - {pa, pb}).pop()
-        if {pa, pb} == {0, 1} and "cos12_eff" in b:
-            c = b["cos12_eff"][r]  # the paper's effective angle, eq. thetaeff
-        else:
-            # Not the (1, 2) pair of the sorted row: the angle of the effective triangle.
-            c = (keff[r, pc] ** 2 - keff[r, pa] ** 2 - keff[r, pb] ** 2) / (2 * keff[r, pa] * keff[r, pb])
-        rows.append(r)
-        theta.append(math.acos(max(-1.0, min(1.0, float(c)))))
-    return np.array(rows, dtype=int), np.array(theta) / math.pi
+class ShapeSetTable:
+    """One shape-set table: rows of the combined file (by i1 i2 i3), x values and the header."""
+
+    def __init__(self, zd, name):
+        self.name, self.path = name, zd.table(name)
+        self.rows, self.x, self.header, self.missing = np.array([], int), np.array([]), {}, None
+        if not os.path.exists(self.path):
+            self.missing = (f"no table {os.path.basename(self.path)} (`bispec shapes --input "
+                            f"{os.path.basename(zd.path)}` writes it)")
+            return
+        self.header, t = read_table(self.path)
+        if not t:
+            self.missing = self.header.get("no rows", "no triangles in this set")
+            return
+        index = {k: r for r, k in enumerate(zip(zd.b["i1"].astype(int), zd.b["i2"].astype(int),
+                                                 zd.b["i3"].astype(int)))}
+        try:
+            self.rows = np.array([index[k] for k in zip(t["i1"].astype(int), t["i2"].astype(int),
+                                                         t["i3"].astype(int))], dtype=int)
+        except KeyError:
+            raise ValueError(f"{self.path}: rows that are not in {zd.path}")
+        x_column = self.header.get("x_column", "k1_eff")
+        if x_column not in t:
+            raise ValueError(f"{self.path}: no column '{x_column}' (its x_column)")
+        self.x = t[x_column]
+
+    @property
+    def generic(self):
+        return self.name.startswith("generic")
 
 
-def table_selection(zd, name, generic):
-    """Rows of the suite's shape-set table z{z}.{name}.txt, if it exists and matches the h5 rows."""
-    path = zd.sibling(f"{name}.txt")
-    if not os.path.exists(path):
-        return None
-    try:
-        _, t = read_table(path)
-    except (ValueError, OSError) as exc:
-        zd.notes.append(f"{exc}; shape set chosen from the combined file")
-        return None
-    if not t:
-        return np.array([], int), np.array([])
-    b = zd.b
-    if all(c in t for c in ("i1", "i2", "i3")):
-        key_h5 = list(zip(b["i1"].astype(int), b["i2"].astype(int), b["i3"].astype(int)))
-        key_t = list(zip(t["i1"].astype(int), t["i2"].astype(int), t["i3"].astype(int)))
-    elif all(c in t for c in ("k1", "k2", "k3")):
-        q = lambda x: int(round(x / zd.width * 1e4))
-        key_h5 = [(q(x), q(y), q(w)) for x, y, w in zip(b["k1"], b["k2"], b["k3"])]
-        key_t = [(q(x), q(y), q(w)) for x, y, w in zip(t["k1"], t["k2"], t["k3"])]
-    else:
-        zd.notes.append(f"{os.path.basename(path)} names no i1 i2 i3 or k1 k2 k3 columns")
-        return None
-    index = {k: r for r, k in enumerate(key_h5)}
-    try:
-        rows = np.array([index[k] for k in key_t], dtype=int)
-    except KeyError:
-        zd.notes.append(f"{os.path.basename(path)} has rows not in z{zd.tag}.h5; shape set chosen "
-                        "from the combined file")
-        return None
-    if name in generic:
-        if "theta_eff" in t:  # radians, from the suite
-            return rows, t["theta_eff"] / math.pi
-        common = set(map(int, b["i1"][rows])) | set(map(int, b["i2"][rows])) | set(map(int, b["i3"][rows]))
-        for r in rows:
-            common &= {int(b["i1"][r]), int(b["i2"][r]), int(b["i3"][r])}
-        if len(common) >= 1:
-            shells = sorted(common)
-            a, bb = shells[0], shells[-1]
-            own_rows, x = generic_rows(zd, a, bb)
-            keep = np.isin(own_rows, rows)
-            return own_rows[keep], x[keep]
-        return None
-    col = "k2_eff" if name == "squeezed" else "k1_eff"
-    return rows, b[col][rows]
+def set_names(zlist):
+    """Equilateral, isosceles, squeezed, then every genericN any redshift has a table for."""
+    generic = set()
+    for zd in zlist:
+        paths = [p for d in [os.path.dirname(zd.path)] + zd.shape_dirs
+                 for p in glob.glob(os.path.join(d, f"z{zd.tag}.generic*.txt"))]
+        for path in paths:
+            m = re.match(rf"^z{re.escape(zd.tag)}\.(generic\d+)\.txt$", os.path.basename(path))
+            if m:
+                generic.add(m.group(1))
+    return list(SET_NAMES) + sorted(generic, key=lambda n: int(n[len("generic"):]))
 
 
 # --------------------------------------------------------------------------------------------
@@ -356,32 +315,12 @@ def interpolate_power(zd, column, k):
 # Drawing
 
 
-def fixed_layout(fig):
+def fixed_layout(fig, bottom=0.5):
     """Margins in inches, the same for every figure (tight_layout would take half the run time)."""
     width, height = fig.get_size_inches()
-    fig.subplots_adjust(left=0.85 / width, right=1 - 0.15 / width, bottom=0.5 / height,
-                        top=1 - 0.75 / height, wspace=0.95 / 3.6, hspace=0.2)
-
-
-def errorbars(ax, x, y, err, **kw):
-    order = np.argsort(x)
-    ax.errorbar(x[order], y[order], yerr=None if err is None else err[order], fmt="o", ms=3,
-                capsize=1.5, lw=0.8, color="C0", **kw)
-
-
-def line(ax, x, y, style, **kw):
-    if y is None:
-        return
-    y = np.broadcast_to(y, np.shape(x))
-    order = np.argsort(x)
-    ax.plot(np.asarray(x)[order], np.asarray(y)[order], style, lw=1.0, **kw)
-
-
-def set_log_if_positive(ax, *arrays):
-    values = np.concatenate([np.ravel(a) for a in arrays if a is not None])
-    values = values[np.isfinite(values)]
-    if len(values) and np.all(values > 0):
-        ax.set_yscale("log")
+    fig.subplots_adjust(left=1.0 / width, right=1 - 0.15 / width, bottom=bottom / height,
+                        top=1 - 0.85 / height, wspace=1.2 / 3.6, hspace=0.22)
+    fig.align_ylabels()
 
 
 def column(data, name, rows=None):
@@ -390,116 +329,177 @@ def column(data, name, rows=None):
     return data[name] if rows is None else data[name][rows]
 
 
-def note(ax, text):
-    ax.text(0.5, 0.5, text, transform=ax.transAxes, ha="center", va="center", fontsize=8, color="0.4")
+def note(ax, text, y=0.5):
+    ax.text(0.5, y, text, transform=ax.transAxes, ha="center", va="center", fontsize=7, color="0.35",
+            wrap=True)
 
 
 def fnl_label(f):
     return f"{f:+g}" if f else "f"
 
 
-def draw_bispectrum_figure(name, zlist, selections, generic, args):
-    n_cols, n_rows = len(zlist), 5
-    fig, axes = plt.subplots(n_rows, n_cols, figsize=(3.6 * n_cols + 0.8, 2.0 * n_rows + 0.8),
+def cube_label(n):
+    """128³ for a perfect cube, else the number."""
+    n = int(n)
+    side = int(round(n ** (1 / 3)))
+    for s_ in (side - 1, side, side + 1):
+        if s_ > 0 and s_ ** 3 == n:
+            return f"{s_}³"
+    return f"{n}"
+
+
+def provenance(zd):
+    """What made the fields, from the combined file's attributes (bispec combine carries them)."""
+    a = zd.attrs
+    made_by = a.get("fields_made_by")
+    if isinstance(made_by, bytes):
+        made_by = made_by.decode()
+    parts = [str(made_by) if made_by else "fields made by: not recorded"]
+    n_particles = a.get("n_particles")
+    if n_particles:
+        parts.append(f"{cube_label(n_particles)} particles")
+    if a.get("box_size"):
+        parts.append(f"L = {float(a['box_size']):g} Mpc/h")
+    if a.get("ngrid"):
+        parts.append(f"{cube_label(int(a['ngrid']) ** 3)} mesh")
+    return ", ".join(parts)
+
+
+def suite_label(zlist):
+    """Realizations and fNL values of the suite, for titles."""
+    zd = zlist[0]
+    f = abs(zd.fnl)
+    if not zd.has_ng:
+        fnls = "fNL = 0 only"
+    else:
+        fnls = f"fNL = 0, +{f:g}" + (f", −{f:g}" if zd.has_minus else "")
+    return f"mean of {zd.n_real} realizations, {fnls}"
+
+
+class Panel:
+    """One axes' points and lines, drawn once its row has chosen the y-scale and range."""
+
+    def __init__(self, ax):
+        self.ax, self.points, self.lines, self.hlines, self.texts = ax, [], [], [], []
+
+    def errorbars(self, x, y, err, **kw):
+        if y is None:
+            return
+        x, y = np.asarray(x, float), np.asarray(y, float)
+        err = None if err is None else np.asarray(err, float)
+        self.points.append((x, y, err, kw))
+
+    def line(self, x, y, style, **kw):
+        if y is None:
+            return
+        y = np.broadcast_to(np.asarray(y, float), np.shape(x))
+        self.lines.append((np.asarray(x, float), y, style, kw))
+
+    def hline(self, value):
+        self.hlines.append(value)
+
+    def note(self, text, y=0.5):
+        self.texts.append((text, y))
+
+    def point_values(self):
+        return np.concatenate([y for _, y, _, _ in self.points]) if self.points else np.array([])
+
+
+def noisy_points(y, err, log):
+    """Points far from the bulk whose own error bar reaches back towards it: they carry little
+    information and should not set the range. Far: more than 5 robust deviations (1.4826 MAD) from
+    the median; noisy: the error is at least a third of that distance. A far point with a small error
+    (a real trend) is kept. In log, the test runs on log10 of the positive values."""
+    y = np.asarray(y, float)
+    e = np.zeros_like(y) if err is None else np.where(np.isfinite(err), np.asarray(err, float), 0.0)
+    good = np.isfinite(y) & ((y > 0) if log else True)
+    noisy = ~good
+    if good.sum() < 3:
+        return noisy
+    v = np.log10(np.where(good, y, 1.0)) if log else y
+    ev = e / (np.where(good, y, 1.0) * math.log(10)) if log else e
+    median = np.median(v[good])
+    scale = max(1.4826 * np.median(np.abs(v[good] - median)), 1e-12 * max(abs(median), 1e-300))
+    distance = np.abs(v - median)
+    return noisy | (good & (distance > 5 * scale) & (ev >= distance / 3))
+
+
+def robust_range(panel, log):
+    """The bulk: the values of the points that are not noisy_points(), and the theory lines, with a
+    margin. Error bars do not widen it; a long one runs off the edge."""
+    kept = []
+    for _, y, err, _ in panel.points:
+        kept.append(y[~noisy_points(y, err, log)])
+    for _, y, _, _ in panel.lines:
+        kept.append(y)
+    values = np.concatenate(kept) if kept else np.array([])
+    values = values[np.isfinite(values) & ((values > 0) if log else True)]
+    if not len(values):
+        return None
+    f = np.log10 if log else (lambda v: v)
+    a, b = float(np.min(f(values))), float(np.max(f(values)))
+    span = b - a if b > a else (abs(a) * 0.1 if a else 1.0)
+    a, b = a - 0.1 * span, b + 0.1 * span
+    return (10 ** a, 10 ** b) if log else (a, b)
+
+
+def render_row(panels, log_row):
+    """Draws a row: one y-scale for all its panels (log when asked and most points are > 0), each
+    panel's range from its bulk, and the points outside it as triangles on the edge."""
+    values = np.concatenate([p.point_values() for p in panels] or [np.array([])])
+    values = values[np.isfinite(values)]
+    log = bool(log_row and len(values) and np.mean(values > 0) >= 0.75)
+    for p in panels:
+        ax = p.ax
+        if log:
+            ax.set_yscale("log")
+        limits = robust_range(p, log)
+        for v in p.hlines:
+            ax.axhline(v, color="0.7", lw=0.6, zorder=0)
+        for x, y, style, kw in p.lines:
+            order = np.argsort(x)
+            ax.plot(x[order], y[order], style, lw=1.0, **kw)
+        for x, y, err, kw in p.points:
+            order = np.argsort(x)
+            x, y = x[order], y[order]
+            err = None if err is None else err[order]
+            ax.errorbar(x, y, yerr=err, fmt="o", ms=3, capsize=1.5, lw=0.8, color="C0", **kw)
+            if limits is None:
+                continue
+            low, high = limits
+            for xi, yi, ei in zip(x, y, err if err is not None else [None] * len(x)):
+                if not np.isfinite(yi):
+                    continue
+                below = yi < low or (log and yi <= 0)
+                if not (below or yi > high):
+                    continue
+                edge = low if below else high
+                # A triangle on the edge the point passes, and its value, so nothing is hidden.
+                ax.plot([xi], [edge], "v" if below else "^", color="C3", ms=6, clip_on=False, zorder=5)
+                text = f"{yi:.2g}" + (f"±{ei:.1g}" if ei is not None and np.isfinite(ei) else "")
+                ax.annotate(text, (xi, edge), xytext=(4, 4 if below else -4), textcoords="offset points",
+                            fontsize=6, color="C3", va="bottom" if below else "top")
+        if limits is not None:
+            ax.set_ylim(*limits)
+        if not log:
+            ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4), useMathText=True)
+        for text, y in p.texts:
+            note(ax, text, y)
+
+
+def new_figure(n_cols, n_rows=5, caption_lines=0):
+    fig, axes = plt.subplots(n_rows, n_cols, figsize=(3.8 * n_cols + 1.0, 2.0 * n_rows + 1.0 + 0.16 * caption_lines),
                              sharex="col", squeeze=False)
-    is_generic = name in generic
-    titles = {"equilateral": "equilateral B(k, k, k)", "isosceles": "isosceles B(2k, 2k, k)",
-              "squeezed": "squeezed B(Δk, k, k)"}
-    if is_generic:
-        ka, kb = generic[name]
-        titles[name] = f"generic B(k1, k2, θ), k1 ≈ {ka:g}, k2 ≈ {kb:g} h/Mpc"
-    f0 = zlist[0].fnl
-    fig.suptitle(f"{titles[name]}: mean over {zlist[0].n_real} realizations, fNL = 0, ±{abs(f0):g}",
-                 fontsize=10)
-    for c, zd in enumerate(zlist):
-        rows, x = selections[zd.tag]
-        ax = axes[:, c]
-        ax[0].set_title(f"z = {zd.z:g}", fontsize=10)
-        if len(rows) == 0:
-            for a in ax:
-                note(a, "no triangles of this set")
-            continue
-        b = zd.b
-        th = bispectrum_theory(zd, rows)
-        fs = fnl_label(zd.fnl)
-        # Row 1: B_G, or Q_G for the generic sets (paper figs. qbsmA, qbsmB).
-        if is_generic:
-            y, e = column(b, "Q_G_mean", rows), column(b, "Q_G_err", rows)
-            if y is None:
-                note(ax[0], "no Q_G_mean in the file")
-            else:
-                errorbars(ax[0], x, y, e, label="measured")
-                k1, k2, k3 = (b[k][rows] for k in ("k1_eff", "k2_eff", "k3_eff"))
-                p1, p2, p3 = (interpolate_power(zd, "P_lin", k) for k in (k1, k2, k3))
-                if th and p1 is not None:
-                    den = p1 * p2 + p1 * p3 + p2 * p3
-                    line(ax[0], x, th["B112"] / den, "k--", label="tree level")
-                    if "B_sc01" in th:
-                        line(ax[0], x, th["B_sc01"] / den, "g-.", dashes=(8, 3), label="SC01")
-                    if "G_1loop" in th:
-                        # Gaussian one-loop Q with the expanded denominator (Sefusatti 2009; docs/theory.md):
-                        # Q = (B112 + B_loop,G)/S - B112 S'/S^2, S' from P22 + P13 at each side.
-                        d1, d2, d3 = (None if interpolate_power(zd, "P22", k) is None else
-                                      interpolate_power(zd, "P22", k) + interpolate_power(zd, "P13", k)
-                                      for k in (k1, k2, k3))
-                        if d1 is None:
-                            zd.notes.append("one-loop Q needs P22, P13 in the power theory table: not drawn")
-                        else:
-                            dden = p1 * d2 + d1 * p2 + p1 * d3 + d1 * p3 + p2 * d3 + d2 * p3
-                            line(ax[0], x, th["G_1loop"] / den - th["B112"] * dden / den ** 2, "k-",
-                                 label="one loop")
-            ax[0].set_ylabel("Q_G")
-        else:
-            y, e = b["B_G_mean"][rows], column(b, "B_G_err", rows)
-            errorbars(ax[0], x, y, e, label="measured")
-            if th:
-                line(ax[0], x, th["B112"], "k--", label="tree level")
-                if "G_1loop" in th:
-                    line(ax[0], x, th["G_1loop"], "k-", label="one loop")
-                if "B_sc01" in th:
-                    line(ax[0], x, th["B_sc01"], "g--", dashes=(8, 3), label="SC01")
-            set_log_if_positive(ax[0], y)
-            ax[0].set_ylabel("B_G [(Mpc/h)⁶]")
-        # Row 2: B_G over the Gaussian no-wiggle tree level.
-        if th:
-            ref = th["B_ref"]
-            errorbars(ax[1], x, b["B_G_mean"][rows] / ref, None if column(b, "B_G_err") is None
-                      else b["B_G_err"][rows] / np.abs(ref))
-            line(ax[1], x, th["B112"] / ref, "k--")
-            if "G_1loop" in th:
-                line(ax[1], x, th["G_1loop"] / ref, "k-")
-            if "B_sc01" in th:
-                line(ax[1], x, th["B_sc01"] / ref, "g--", dashes=(8, 3))
-            ax[1].set_ylabel(f"B_G / {th['ref_label']}")
-        else:
-            note(ax[1], "no theory table")
-            ax[1].set_ylabel("B_G / B_tree,nw")
-        # Rows 3-5: the fNL combinations, per realization then averaged (SPEC section 9).
-        for r, (key, label) in enumerate((("ratio", f"B({fs}) / B(0)"), ("diff", f"B({fs}) − B(0)"),
-                                          ("even", "[B(+f) + B(−f) − 2B(0)] / 2")), start=2):
-            y, e = column(b, f"{key}_mean", rows), column(b, f"{key}_err", rows)
-            ax[r].set_ylabel(label, fontsize=8)
-            if y is None:
-                note(ax[r], "no −fNL members" if key == "even" else f"no {key}_mean in the file")
-                continue
-            errorbars(ax[r], x, y, e)
-            ax[r].axhline(1.0 if key == "ratio" else 0.0, color="0.7", lw=0.6, zorder=0)
-            if not th or "odd_tree" not in th:
-                continue
-            # One loop: B(+f) - B(0) = odd + even (B112II is even in fNL), B(0) = G_1loop.
-            if key == "ratio":
-                line(ax[r], x, 1 + th["odd_tree"] / th["B112"], "k--")
-                if "odd_1loop" in th:
-                    line(ax[r], x, 1 + (th["odd_1loop"] + th["even_1loop"]) / th["G_1loop"], "k-")
-            elif key == "diff":
-                line(ax[r], x, th["odd_tree"], "k--")
-                if "odd_1loop" in th:
-                    line(ax[r], x, th["odd_1loop"] + th["even_1loop"], "k-")
-            else:
-                line(ax[r], x, th["even_tree"], "k--")
-                if "even_1loop" in th:
-                    line(ax[r], x, th["even_1loop"], "k-")
-        ax[-1].set_xlabel("θ_eff / π" if is_generic else "k [h/Mpc]")
+    return fig, axes
+
+
+def caption(fig, lines):
+    """Text under the panels (one string per line), for what a reader must know to read them."""
+    if lines:
+        fig.text(0.01, 0.005, "\n".join(lines), fontsize=7, color="0.25", va="bottom", ha="left")
+
+
+def legend(fig, axes):
     handles, labels = [], []
     for a in axes[0]:
         h, l = a.get_legend_handles_labels()
@@ -509,35 +509,164 @@ def draw_bispectrum_figure(name, zlist, selections, generic, args):
                 labels.append(ll)
     if handles:
         axes[0][0].legend(handles, labels, fontsize=7, frameon=False)
-    fixed_layout(fig)
+
+
+def generic_q_theory(zd, panel, b, rows, x, th):
+    """Row 1 of a generic set: Q_G = B_G / (P1 P2 + P1 P3 + P2 P3) with the linear P."""
+    k1, k2, k3 = (b[k][rows] for k in ("k1_eff", "k2_eff", "k3_eff"))
+    p1, p2, p3 = (interpolate_power(zd, "P_lin", k) for k in (k1, k2, k3))
+    if not th or p1 is None:
+        return
+    den = p1 * p2 + p1 * p3 + p2 * p3
+    panel.line(x, th["B112"] / den, "k--", label="tree level")
+    if "B_sc01" in th:
+        panel.line(x, th["B_sc01"] / den, "g-.", dashes=(8, 3), label="SC01")
+    if "G_1loop" in th:
+        # Gaussian one-loop Q with the expanded denominator (Sefusatti 2009; docs/theory.md):
+        # Q = (B112 + B_loop,G)/S - B112 S'/S^2, S' from P22 + P13 at each side.
+        d1, d2, d3 = (None if interpolate_power(zd, "P22", k) is None else
+                      interpolate_power(zd, "P22", k) + interpolate_power(zd, "P13", k)
+                      for k in (k1, k2, k3))
+        if d1 is None:
+            zd.notes.append("one-loop Q needs P22, P13 in the power theory table: not drawn")
+        else:
+            dden = p1 * d2 + d1 * p2 + p1 * d3 + d1 * p3 + p2 * d3 + d2 * p3
+            panel.line(x, th["G_1loop"] / den - th["B112"] * dden / den ** 2, "k-", label="one loop")
+
+
+B_UNIT, P_UNIT = "[(Mpc/h)⁶]", "[(Mpc/h)³]"
+
+
+def draw_bispectrum_figure(name, zlist, args):
+    """The paper's figure for one shape set: rows B_G (Q_G), B_G / B_tree,nw, ratio, diff, even."""
+    tables = {zd.tag: ShapeSetTable(zd, name) for zd in zlist}
+    if all(len(t.rows) == 0 for t in tables.values()):
+        return None
+    first = next(t for t in tables.values() if len(t.rows))
+    is_generic = first.generic
+    captions = []
+    if is_generic:
+        ka, kb = (header_float(first.header, k) for k in ("generic_k1", "generic_k2"))
+        title = ("generic B(k1, k2, θ)" + (f", k1 = {ka:g}, k2 = {kb:g} h/Mpc" if ka and kb else ""))
+        whys = []
+        for zd in zlist:
+            why = tables[zd.tag].header.get("theta_range")
+            if why and why not in whys:
+                whys.append(why)
+        captions = [f"θ range: {why}" for why in whys]
+    else:
+        title = SET_TITLES.get(name, name)
+    fig, axes = new_figure(len(zlist), caption_lines=len(captions))
+    fig.suptitle(f"{title}: {suite_label(zlist)}\n{provenance(zlist[0])}", fontsize=10)
+    panels = [[Panel(axes[r][c]) for c in range(len(zlist))] for r in range(5)]
+    for c, zd in enumerate(zlist):
+        table = tables[zd.tag]
+        rows, x = table.rows, table.x
+        ax = axes[:, c]
+        ax[0].set_title(f"z = {zd.z:g}", fontsize=10)
+        ax[-1].set_xlabel("θ_eff / π" if is_generic else "k [h/Mpc]")
+        if len(rows) == 0:
+            for r in range(5):
+                panels[r][c].note(table.missing or "no triangles of this set")
+            continue
+        b = zd.b
+        th = bispectrum_theory(zd, rows)
+        fs = fnl_label(zd.fnl)
+        # Row 1: B_G, or Q_G for the generic sets (paper figs. qbsmA, qbsmB).
+        if is_generic:
+            panels[0][c].errorbars(x, column(b, "Q_G_mean", rows), column(b, "Q_G_err", rows), label="measured")
+            generic_q_theory(zd, panels[0][c], b, rows, x, th)
+            ax[0].set_ylabel("Q_G")
+        else:
+            panels[0][c].errorbars(x, b["B_G_mean"][rows], column(b, "B_G_err", rows), label="measured")
+            if th:
+                panels[0][c].line(x, th["B112"], "k--", label="tree level")
+                if "G_1loop" in th:
+                    panels[0][c].line(x, th["G_1loop"], "k-", label="one loop")
+                if "B_sc01" in th:
+                    panels[0][c].line(x, th["B_sc01"], "g--", dashes=(8, 3), label="SC01")
+            ax[0].set_ylabel(f"B_G {B_UNIT}")
+        # Row 2: B_G over the Gaussian no-wiggle tree level.
+        if th:
+            ref = th["B_ref"]
+            err = column(b, "B_G_err", rows)
+            panels[1][c].errorbars(x, b["B_G_mean"][rows] / ref, None if err is None else err / np.abs(ref))
+            panels[1][c].line(x, th["B112"] / ref, "k--")
+            if "G_1loop" in th:
+                panels[1][c].line(x, th["G_1loop"] / ref, "k-")
+            if "B_sc01" in th:
+                panels[1][c].line(x, th["B_sc01"] / ref, "g--", dashes=(8, 3))
+            panels[1][c].hline(1.0)
+            ax[1].set_ylabel(f"B_G / {th['ref_label']}")
+        else:
+            panels[1][c].note("no theory table")
+            ax[1].set_ylabel("B_G / B_tree,nw")
+        # Rows 3-5: the fNL combinations, per realization then averaged (docs/conventions.md: Realization suites).
+        for r, (key, label) in enumerate((("ratio", f"B({fs}) / B(0)"), ("diff", f"B({fs}) − B(0)\n{B_UNIT}"),
+                                          ("even", f"[B(+f) + B(−f) − 2B(0)] / 2\n{B_UNIT}")), start=2):
+            y, e = column(b, f"{key}_mean", rows), column(b, f"{key}_err", rows)
+            ax[r].set_ylabel(label, fontsize=8)
+            panel = panels[r][c]
+            if y is None:
+                panel.note("no −fNL members" if key == "even" else "Gaussian-only set: no fNL members")
+                continue
+            panel.errorbars(x, y, e)
+            panel.hline(1.0 if key == "ratio" else 0.0)
+            if not th or "odd_tree" not in th:
+                continue
+            # One loop: B(+f) - B(0) = odd + even (B112II is even in fNL), B(0) = G_1loop.
+            if key == "ratio":
+                panel.line(x, 1 + th["odd_tree"] / th["B112"], "k--")
+                if "odd_1loop" in th:
+                    panel.line(x, 1 + (th["odd_1loop"] + th["even_1loop"]) / th["G_1loop"], "k-")
+            elif key == "diff":
+                panel.line(x, th["odd_tree"], "k--")
+                if "odd_1loop" in th:
+                    panel.line(x, th["odd_1loop"] + th["even_1loop"], "k-")
+            else:
+                panel.line(x, th["even_tree"], "k--")
+                if "even_1loop" in th:
+                    panel.line(x, th["even_1loop"], "k-")
+    for r in range(5):
+        render_row(panels[r], log_row=(r == 0 and not is_generic))
+    legend(fig, axes)
+    fixed_layout(fig, bottom=0.5 + 0.16 * len(captions))
+    caption(fig, captions)
     path = os.path.join(args.output, f"bispectrum_{name}.{args.format}")
     fig.savefig(path, dpi=args.dpi)
     plt.close(fig)
     return path
 
 
+# Why the even part of P has a zero line (docs/plots.md says more).
+P_EVEN_NOTE = ("even part of P: the one-loop P (paper eq. Pexp) has one fNL term, P12, linear in fNL, so the "
+               "prediction at that order is 0 (dashed). The measured signal, growing as D² at low k, is the "
+               "fNL² part of the initial power, 2 fNL² M² ∫P_φ P_φ of Φ = φ + fNL(φ² − ⟨φ²⟩), plus two-loop "
+               "trispectrum terms: neither is computed by bispec theory.")
+
+
 def draw_power_figure(zlist, args):
-    n_cols, n_rows = len(zlist), 5
-    fig, axes = plt.subplots(n_rows, n_cols, figsize=(3.6 * n_cols + 0.8, 2.0 * n_rows + 0.8),
-                             sharex="col", squeeze=False)
-    fig.suptitle(f"P(k): mean over {zlist[0].n_real} realizations, fNL = 0, ±{abs(zlist[0].fnl):g}",
-                 fontsize=10)
+    """The paper's P(k) figure: rows P_G, P_G / P_nw, ratio, diff, even."""
+    captions = [P_EVEN_NOTE] if zlist[0].has_minus else []
+    fig, axes = new_figure(len(zlist), caption_lines=2 * len(captions))
+    fig.suptitle(f"P(k): {suite_label(zlist)}\n{provenance(zlist[0])}", fontsize=10)
+    panels = [[Panel(axes[r][c]) for c in range(len(zlist))] for r in range(5)]
     for c, zd in enumerate(zlist):
         p = zd.p
         ax = axes[:, c]
         ax[0].set_title(f"z = {zd.z:g}", fontsize=10)
+        ax[-1].set_xlabel("k [h/Mpc]")
         k = column(p, "k_eff")
         if k is None:
             k = column(p, "k_center")
         y = column(p, "P_G_mean")
         if k is None or y is None or len(k) == 0:
-            for a in ax:
-                note(a, "no power spectrum in the file")
+            for r in range(5):
+                panels[r][c].note("no power spectrum in the file")
             continue
         fs = fnl_label(zd.fnl)
-        errorbars(ax[0], k, y, column(p, "P_G_err"), label="measured")
-        set_log_if_positive(ax[0], y)
-        ax[0].set_ylabel("P_G [(Mpc/h)³]")
+        panels[0][c].errorbars(k, y, column(p, "P_G_err"), label="measured")
+        ax[0].set_ylabel(f"P_G {P_UNIT}")
         p_lin, p_nw = interpolate_power(zd, "P_lin", k), interpolate_power(zd, "P_nowiggle", k)
         scale = None
         one_loop = zd.theory_p is not None and all(c_ in zd.theory_p[1] for c_ in ("P22", "P13", "P12"))
@@ -547,39 +676,46 @@ def draw_power_figure(zlist, args):
         if one_loop:
             p_g1 = p_lin + interpolate_power(zd, "P22", k) + interpolate_power(zd, "P13", k)
             p12 = None if scale is None else interpolate_power(zd, "P12", k) * scale
-        line(ax[0], k, p_lin, "k--", label="linear")
-        line(ax[0], k, p_g1, "k-", label="one loop")
+        panels[0][c].line(k, p_lin, "k--", label="linear")
+        panels[0][c].line(k, p_g1, "k-", label="one loop")
         if p_nw is not None:
             err = column(p, "P_G_err")
-            errorbars(ax[1], k, y / p_nw, None if err is None else err / p_nw)
-            line(ax[1], k, p_lin / p_nw, "k--")
-            line(ax[1], k, None if p_g1 is None else p_g1 / p_nw, "k-")
+            panels[1][c].errorbars(k, y / p_nw, None if err is None else err / p_nw)
+            panels[1][c].line(k, p_lin / p_nw, "k--")
+            panels[1][c].line(k, None if p_g1 is None else p_g1 / p_nw, "k-")
+            panels[1][c].hline(1.0)
         else:
-            note(ax[1], "no power theory table")
+            panels[1][c].note("no power theory table")
         ax[1].set_ylabel("P_G / P_nw")
-        for r, (key, label) in enumerate((("ratio", f"P({fs}) / P(0)"), ("diff", f"P({fs}) − P(0)"),
-                                          ("even", "[P(+f) + P(−f) − 2P(0)] / 2")), start=2):
+        for r, (key, label) in enumerate((("ratio", f"P({fs}) / P(0)"), ("diff", f"P({fs}) − P(0)\n{P_UNIT}"),
+                                          ("even", f"[P(+f) + P(−f) − 2P(0)] / 2\n{P_UNIT}")), start=2):
             yy, e = column(p, f"{key}_mean"), column(p, f"{key}_err")
             ax[r].set_ylabel(label, fontsize=8)
+            panel = panels[r][c]
             if yy is None:
-                note(ax[r], "no −fNL members" if key == "even" else f"no {key}_mean in the file")
+                panel.note("no −fNL members" if key == "even" else "Gaussian-only set: no fNL members")
                 continue
-            errorbars(ax[r], k, yy, e)
-            ax[r].axhline(1.0 if key == "ratio" else 0.0, color="0.7", lw=0.6, zorder=0)
+            panel.errorbars(k, yy, e)
+            panel.hline(1.0 if key == "ratio" else 0.0)
             if zd.theory_p is None:
                 continue
-            # P does not depend on fNL at tree level; P12 is its one-loop fNL term (paper eq. Pexp).
-            line(ax[r], k, 1.0 if key == "ratio" else 0.0, "k--")
+            # P does not depend on fNL at tree level; P12 is its one-loop fNL term (paper eq. Pexp),
+            # odd in fNL, so the even part is 0 to that order.
+            panel.line(k, 1.0 if key == "ratio" else 0.0, "k--")
             if p12 is not None:
                 if key == "ratio":
-                    line(ax[r], k, 1 + p12 / p_g1, "k-")
+                    panel.line(k, 1 + p12 / p_g1, "k-")
                 elif key == "diff":
-                    line(ax[r], k, p12, "k-")
-        ax[-1].set_xlabel("k [h/Mpc]")
-    h, l = axes[0][0].get_legend_handles_labels()
-    if h:
-        axes[0][0].legend(h, l, fontsize=7, frameon=False)
-    fixed_layout(fig)
+                    panel.line(k, p12, "k-")
+                else:
+                    panel.line(k, 0.0, "k-")
+    for r in range(5):
+        render_row(panels[r], log_row=(r == 0))
+    legend(fig, axes)
+    fixed_layout(fig, bottom=0.5 + 0.32 * len(captions))
+    if captions:
+        import textwrap
+        caption(fig, textwrap.wrap(P_EVEN_NOTE, 150 + 40 * (len(zlist) - 1)))
     path = os.path.join(args.output, f"power.{args.format}")
     fig.savefig(path, dpi=args.dpi)
     plt.close(fig)
@@ -630,15 +766,41 @@ def draw_fisher_figure(zlist, args):
     return path
 
 
+def bispectrum_figures(zlist, args):
+    """One figure per shape set the tables hold."""
+    written = []
+    for name in set_names(zlist):
+        path = draw_bispectrum_figure(name, zlist, args)
+        if path is None:
+            if not args.quiet:
+                print(f"{PROG}: no {name} triangles at any redshift: no figure")
+            continue
+        written.append(path)
+    return written
+
+
+# Every figure: a function of (redshift list, options) returning the paths it wrote.
+FIGURES = [bispectrum_figures, lambda zlist, args: [draw_power_figure(zlist, args)],
+           lambda zlist, args: [path for path in [draw_fisher_figure(zlist, args)] if path is not None]]
+
+
 # --------------------------------------------------------------------------------------------
 
 
-def parse_pair(text):
-    try:
-        a, b = (float(v) for v in text.split(","))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected K1,K2 in h/Mpc, got '{text}'")
-    return a, b
+def compute_shapes(zd, bispec, directory, quiet):
+    """Runs `bispec shapes` for a combined file that has no shape-set tables beside it."""
+    if os.path.exists(zd.sibling("equilateral.txt")):
+        return
+    os.makedirs(directory, exist_ok=True)
+    log = os.path.join(directory, f"z{zd.tag}.shapes.log")
+    cmd = [bispec, "shapes", "--input", zd.path, "--output", os.path.join(directory, f"z{zd.tag}"), "--overwrite"]
+    with open(log, "w") as out:
+        if subprocess.call(cmd, stdout=out, stderr=out) != 0:
+            zd.notes.append(f"`{' '.join(cmd)}` failed (see {log})")
+            return
+    zd.shape_dirs.append(directory)
+    if not quiet:
+        print(f"{PROG}: shape-set tables for z = {zd.z:g} written into {directory} by bispec shapes")
 
 
 def compute_theory(zd, bispec, directory, quiet):
@@ -683,21 +845,18 @@ def main():
         description="Draws the paper's figures (P and the five bispectrum shape sets, columns "
                     "z = 0, 1, 2, rows: B or Q, B/B_tree_nowiggle, ratio, difference, even "
                     "combination) from a `bispec suite` results directory.",
-        epilog="Reads DIR/combined/z*.h5 and the theory (z*.theory.txt, z*.power_theory.txt) and "
-               "shape-set (z*.equilateral.txt, ...) tables beside them, and draws the sigma(fNL) forecasts "
-               "(z*.fisher.txt, from bispec fisher) as fisher.png. Needs Debian's "
-               "python3-numpy, python3-h5py and python3-matplotlib.")
+        epilog="Reads DIR/combined/z*.h5 and the shape-set (z*.equilateral.txt, ..., written by "
+               "`bispec combine` or `bispec shapes`) and theory (z*.theory.txt, z*.power_theory.txt) "
+               "tables beside them, and draws the sigma(fNL) forecasts (z*.fisher.txt, from "
+               "`bispec fisher`) as fisher.png. Needs numpy, h5py and matplotlib (Debian: python3-numpy, "
+               "python3-h5py, python3-matplotlib).")
     parser.add_argument("dir", metavar="DIR", help="suite results directory (or its combined/ folder)")
     parser.add_argument("--output", metavar="PLOTDIR", help="where the figures go (default DIR/plots)")
     parser.add_argument("--format", default="png", help="file format matplotlib writes: png, pdf, svg ... (default png)")
     parser.add_argument("--dpi", type=float, default=110, help="resolution of raster formats (default 110)")
     parser.add_argument("--bispec", metavar="PATH",
-                        help="compute missing theory tables (or ones for another fNL) with this program "
-                             "into PLOTDIR/theory/")
-    parser.add_argument("--generic1", type=parse_pair, default=(0.094, 1.5 * 0.094), metavar="K1,K2",
-                        help="sides of the first generic set when the suite wrote no table (default 0.094,0.141)")
-    parser.add_argument("--generic2", type=parse_pair, default=(0.14, 0.15), metavar="K1,K2",
-                        help="sides of the second generic set (default 0.14,0.15)")
+                        help="compute missing shape-set tables (bispec shapes, into PLOTDIR/shapes/) and "
+                             "theory tables (or ones for another fNL; into PLOTDIR/theory/) with this program")
     parser.add_argument("--quiet", action="store_true", help="print nothing but errors")
     args = parser.parse_args()
 
@@ -737,25 +896,16 @@ def main():
         except (OSError, ValueError) as exc:
             fail(str(exc))
         if args.bispec:
+            compute_shapes(zd, args.bispec, os.path.join(args.output, "shapes"), args.quiet)
             compute_theory(zd, args.bispec, os.path.join(args.output, "theory"), args.quiet)
 
     os.makedirs(args.output, exist_ok=True)
-    generic = {"generic1": args.generic1, "generic2": args.generic2}
     written = []
-    for name in ("equilateral", "isosceles", "squeezed", "generic1", "generic2"):
-        selections = {}
-        for zd in zlist:
-            chosen = table_selection(zd, name, generic)
-            selections[zd.tag] = chosen if chosen is not None else own_selection(zd, name, generic)
-        if all(len(rows) == 0 for rows, _ in selections.values()):
-            if not args.quiet:
-                print(f"{PROG}: no {name} triangles at any redshift: no figure")
-            continue
-        written.append(draw_bispectrum_figure(name, zlist, selections, generic, args))
-    written.append(draw_power_figure(zlist, args))
-    fisher = draw_fisher_figure(zlist, args)
-    if fisher is not None:
-        written.append(fisher)
+    try:
+        for figure in FIGURES:
+            written.extend(figure(zlist, args))
+    except (OSError, ValueError) as exc:
+        fail(str(exc).splitlines()[0])
     if not args.quiet:
         seen = set()
         for zd in zlist:

@@ -317,11 +317,14 @@ fi
 # ---------------------------------------------------------------- scripts/plot_suite.py
 plot=$repo/scripts/plot_suite.py
 if [ -n "$python" ]; then
-  # The full layout from synthetic data (theory with B_tree_nowiggle and power one-loop columns,
-  # shape-set tables without i1 i2 i3) when the suite did not already draw every figure above.
+  # The full layout from synthetic data (theory with B_tree_nowiggle and power one-loop columns; the
+  # shape-set tables from `bispec shapes`, generic sets inside this grid's kmax = 0.124 h/Mpc) when
+  # the suite did not already draw every figure above.
   if [ -n "${suite_figures:-}" ]; then
     : # the figures of combine.slurm covered it (keeps the test short)
   elif "$python" "$here/support_make_combined.py" synthetic --ngrid 96 --redshifts 1,0 --realizations 4 > "$work/logs/synthetic" 2>&1 &&
+     "$bispec" shapes --input synthetic/combined/z0.h5 --generic 0.06,0.09 --generic 0.1,0.11 --quiet &&
+     "$bispec" shapes --input synthetic/combined/z1.h5 --generic 0.06,0.09 --generic 0.1,0.11 --quiet &&
      timeout 60 "$python" "$plot" synthetic --dpi 40 > "$work/logs/plot" 2>&1; then
     figures=()
     for name in bispectrum_equilateral bispectrum_isosceles bispectrum_squeezed bispectrum_generic1 bispectrum_generic2 power; do
@@ -334,10 +337,12 @@ if [ -n "$python" ]; then
   else
     fail "plot_suite.py on a synthetic suite"; cat "$work/logs/synthetic" "$work/logs/plot"
   fi
-  # Without -fNL members, theory or shape tables, to another folder, as PDF.
-  if "$python" "$here/support_make_combined.py" bare --ngrid 24 --redshifts 2 --realizations 2 --no-minus --no-theory --no-shape-tables > "$work/logs/bare" 2>&1 &&
-     timeout 60 "$python" "$plot" bare/combined --output bare_plots --format pdf --dpi 40 > "$work/logs/plot_bare" 2>&1; then
-    nonempty "plot_suite.py: no -fNL, no theory, PDF into --output" bare_plots/power.pdf bare_plots/bispectrum_equilateral.pdf
+  # Without -fNL members, theory or shape tables, to another folder, as PDF; --bispec makes the shape
+  # tables (bispec shapes) and the theory.
+  if "$python" "$here/support_make_combined.py" bare --ngrid 24 --redshifts 2 --realizations 2 --no-minus --no-theory > "$work/logs/bare" 2>&1 &&
+     timeout 120 "$python" "$plot" bare/combined --output bare_plots --format pdf --dpi 40 --bispec "$bispec" > "$work/logs/plot_bare" 2>&1; then
+    nonempty "plot_suite.py: no -fNL, no theory, PDF into --output" bare_plots/power.pdf bare_plots/bispectrum_equilateral.pdf \
+      bare_plots/shapes/z2.equilateral.txt
   else
     fail "plot_suite.py on a bare suite"; cat "$work/logs/bare" "$work/logs/plot_bare"
   fi

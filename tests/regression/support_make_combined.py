@@ -1,15 +1,15 @@
 #!/usr/bin/env python3
 """Writes a synthetic suite results directory for testing scripts/plot_suite.py.
 
-Produces DIR/combined/z{z}.h5 in the layout of `bispec combine` (SPEC section 9) and, optionally,
-the theory tables (z{z}.theory.txt, z{z}.power_theory.txt) and shape-set tables the suite writes
-beside them. The numbers come from a toy model computed here (a smooth linear P with a power-law
+Produces DIR/combined/z{z}.h5 in the layout of `bispec combine` (docs/conventions.md: Realization
+suites) and, optionally, the theory tables (z{z}.theory.txt, z{z}.power_theory.txt) the suite writes
+beside them. The shape-set tables are left to `bispec shapes`, as the program decides what a set is. The numbers come from a toy model computed here (a smooth linear P with a power-law
 growth, tree-level F2 bispectrum, a local-fNL-like B0 ~ fNL P^(3/2), Gaussian noise of the size of
 the Gaussian error on the mean), not from bispec: the point is realistic shapes and signs for the
 plots, and a layout a plotting script can be checked against, without running a suite.
 
 Usage: support_make_combined.py DIR [--redshifts 0,1,2] [--box 1600] [--ngrid 64] [--dk 3]
-       [--realizations 8] [--fnl 100] [--no-minus] [--no-theory] [--no-shape-tables] [--seed 1]
+       [--realizations 8] [--fnl 100] [--no-minus] [--no-theory] [--seed 1]
 """
 import argparse
 import math
@@ -72,7 +72,6 @@ def main():
     parser.add_argument("--fnl", type=float, default=100.0)
     parser.add_argument("--no-minus", action="store_true", help="no -fNL members: no even_* columns")
     parser.add_argument("--no-theory", action="store_true")
-    parser.add_argument("--no-shape-tables", action="store_true")
     parser.add_argument("--seed", type=int, default=1)
     args = parser.parse_args()
 
@@ -131,7 +130,7 @@ def main():
         b_tree = tree_bispectrum(k1e, k2e, k3e, p_lin)
         b_g = tree_bispectrum(k1e, k2e, k3e, p_nl)
         b0 = toy_b0(k1e, k2e, k3e, p_lin, fnl)
-        # Error on the mean from the Gaussian variance (SPEC section 5) with a toy B/P^2 ~ 1.
+        # Error on the mean from the Gaussian variance (docs/conventions.md: Estimators) with a toy B/P^2 ~ 1.
         b_err = np.sqrt(s_b * p_nl(k1) * p_nl(k2) * p_nl(k3) / ntri / R) * np.sqrt(p_nl(k1))
         b_err = np.maximum(b_err, 1e-3 * np.abs(b_g))
         q_den = p_nl(k1e) * p_nl(k2e) + p_nl(k1e) * p_nl(k3e) + p_nl(k2e) * p_nl(k3e)
@@ -162,6 +161,15 @@ def main():
             f.attrs["dk"] = args.dk
             f.attrs["kmin"] = kmin
             f.attrs["kmax"] = kmin + n_bispec * width
+            # The rest of what `bispec combine` writes, so that `bispec shapes` reads the file.
+            f.attrs["n_particles"] = np.uint64(args.ngrid ** 3)
+            f.attrs["fields_made_by"] = "synthetic"
+            f.attrs["mas"] = "cic"
+            f.attrs["interlacing"] = 1
+            f.attrs["version"] = "synthetic"
+            f.attrs["inputs"] = ""
+            power["k_lo"] = centres - width / 2
+            power["k_hi"] = centres + width / 2
             for name, group in (("power", power), ("bispectrum", bispectrum)):
                 g = f.create_group(name)
                 for column, values in group.items():
@@ -184,39 +192,6 @@ def main():
                         zip(k, pl, p_nw(k), p22, p13, p12t, pl + p22 + p13 + p12t),
                         [("z", tag), ("fnl", f"{fnl:g}")])
 
-        if not args.no_shape_tables:
-            sets = {
-                "equilateral": (i1 == i2) & (i2 == i3),
-                "isosceles": (i2 == i3) & (np.abs(k2 - 2 * k1) < 1e-6 * width),
-                "squeezed": (i1 == 0) & (i2 == i3),
-            }
-            columns = "i1 i2 i3 k1 k2 k3 k1_eff k2_eff k3_eff B_G_mean B_G_err".split()
-            for name, rows_of_set in sets.items():
-                sel = np.flatnonzero(rows_of_set)
-                write_table(os.path.join(combined, f"z{tag}.{name}.txt"), columns,
-                            zip(*(bispectrum[c][sel] for c in columns)))
-            # Generic sets: the two bins nearest the paper's (k1, k2), every third side.
-            for name, (ka, kb) in (("generic1", (0.094, 1.5 * 0.094)), ("generic2", (0.14, 0.15))):
-                a = int(np.argmin(np.abs(centres[:n_bispec] - ka)))
-                b = int(np.argmin(np.abs(centres[:n_bispec] - kb)))
-                sel, theta = [], []
-                for r, t in enumerate(triangles):
-                    rest = list(t)
-                    if a in rest:
-                        rest.remove(a)
-                        if b in rest:
-                            rest.remove(b)
-                            ke = {0: k1e[r], 1: k2e[r], 2: k3e[r]}
-                            pa, pb = t.index(a), (t.index(b) if a != b else t.index(b, t.index(a) + 1))
-                            pc = ({0, 1, 2} - {pa, pb}).pop()
-                            c = (ke[pc] ** 2 - ke[pa] ** 2 - ke[pb] ** 2) / (2 * ke[pa] * ke[pb])
-                            sel.append(r)
-                            theta.append(math.acos(max(-1.0, min(1.0, c))))
-                sel = np.array(sel, dtype=int)
-                cols = "k1 k2 k3 k1_eff k2_eff k3_eff Q_G_mean".split()
-                write_table(os.path.join(combined, f"z{tag}.{name}.txt"), cols + ["theta_eff"],
-                            (list(row) + [th] for row, th in
-                             zip(zip(*(bispectrum[c][sel] for c in cols)), theta)))
 
 
 if __name__ == "__main__":
