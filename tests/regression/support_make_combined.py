@@ -32,7 +32,7 @@ def toy_linear_power(k, z):
 
 
 def f2_kernel(ka, kb, kc):
-    """Tree-level F2 for the pair (ka, kb), cos from the closing side kc (SPEC section 4)."""
+    """Tree-level F2 for the pair (ka, kb), cos from the closing side kc (docs/conventions.md: Triangles)."""
     mu = (kc ** 2 - ka ** 2 - kb ** 2) / (2.0 * ka * kb)
     return 5.0 / 7.0 + 0.5 * mu * (ka / kb + kb / ka) + 2.0 / 7.0 * mu ** 2
 
