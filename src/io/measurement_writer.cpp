@@ -114,7 +114,7 @@ void write_text_header(std::FILE* out, const Measurement& m, const char* table) 
                m.input.c_str(), m.n_ranks, m.version.c_str());
   if (m.fnl) std::fprintf(out, "# fnl = %.17g\n", *m.fnl);
   if (m.seed) std::fprintf(out, "# seed = %lld\n", *m.seed);
-  if (!m.fields_made_by.empty()) std::fprintf(out, "# fields_made_by = %s\n", m.fields_made_by.c_str());
+  if (!m.provenance.made_by.empty()) std::fprintf(out, "# fields_made_by = %s\n", m.provenance.made_by.c_str());
   for (const auto& [name, value] : m.options)
     std::fprintf(out, "# option %s = %s\n", name.c_str(), value.c_str());
 }
