@@ -114,6 +114,7 @@ CombinedMeasurement read_combined_hdf5(const std::string& path) {
   c.mas = h5::read_attribute_string(root, "mas", "", path);
   c.interlacing = h5::read_attribute_integer(root, "interlacing", "", path) != 0;
   c.version = h5::read_attribute_string(root, "version", "", path);
+  c.provenance = read_provenance(root, path);
   c.inputs = split_lines(h5::read_attribute_string(root, "inputs", "", path));
   if (!c.seeds.empty() && static_cast<int>(c.seeds.size()) != c.n_realizations)
     throw Error(path, "attribute seeds has " + std::to_string(c.seeds.size()) +
