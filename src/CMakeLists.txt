@@ -42,6 +42,7 @@ set(BISPEC_CORE_SOURCES
     fft/fft_wisdom.cpp
     fft/pruned_shell_fft.cpp
     fft/slab_fft.cpp
+    fft/transposed_slab_fft.cpp
     fisher/covariance.cpp
     fisher/fisher_matrix.cpp
     fisher/fisher_output.cpp

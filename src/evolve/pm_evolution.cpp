@@ -133,8 +133,8 @@ void evolve_particles(ParticleSet& particles, const PmRun& run, const Log& log, 
   parts << "PM force " << short_number(f.total(), 3) << " s in " << steps + 1 << " calls: deposit "
         << short_number(f.deposit, 3) << " s, forward FFT " << short_number(f.forward_fft, 3)
         << " s, potential " << short_number(f.potential, 3) << " s, inverse FFT "
-        << short_number(f.inverse_fft, 3) << " s, ghosts " << short_number(f.ghosts, 3) << " s, gradient "
-        << short_number(f.gradient, 3) << " s, interpolation " << short_number(f.interpolation, 3) << " s";
+        << short_number(f.inverse_fft, 3) << " s, ghosts " << short_number(f.ghosts, 3)
+        << " s, gradient and interpolation " << short_number(f.interpolation, 3) << " s";
   step_log.info(parts.str());
 }
 

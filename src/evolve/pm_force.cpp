@@ -53,15 +53,14 @@ PmForce::PmForce(int mesh, double box, double omega_m, MPI_Comm comm)
     : comm_(comm),
       box_(box),
       omega_m_(omega_m),
-      layout_(make_slab_layout(mesh, comm)),
+      layout_(make_transposed_slab_layout(mesh, comm)),
       owners_(plane_owners(layout_, comm)),
       delta_(layout_),
-      component_(layout_),
-      fft_(component_, comm, FFTW_ESTIMATE) {}
+      fft_(delta_, comm, FFTW_ESTIMATE) {}
 
 double PmForce::mesh_bytes(const SlabLayout& widest) {
   const double plane = 8.0 * static_cast<double>(widest.n * widest.nz_padded());
-  return 2.0 * 8.0 * static_cast<double>(widest.real_alloc()) + 8 * plane;
+  return 8.0 * static_cast<double>(widest.real_alloc()) + 6 * plane;
 }
 
 void PmForce::compute(const ParticleSet& particles, std::vector<double>& acc) {
@@ -96,15 +95,16 @@ void PmForce::compute(const ParticleSet& particles, std::vector<double>& acc) {
   }
   std::complex<double>* modes = delta_.modes();
   const double source = 1.5 * omega_m_ * norm;
+  const TransposedModesLayout& t_layout = fft_.modes_layout();  // ky slabs, [ky][kx][kz]
 #pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t xl = 0; xl < l.local_n0; ++xl) {
-    const std::ptrdiff_t ix = l.local_0_start + xl;
-    const double kx = kf * static_cast<double>(signed_mode(ix, n));
-    for (std::ptrdiff_t y = 0; y < n; ++y) {
-      const double ky = kf * static_cast<double>(signed_mode(y, n));
-      const double wxy = window[static_cast<std::size_t>(ix)] * window[static_cast<std::size_t>(y)];
-      for (std::ptrdiff_t kz = 0; kz < l.nz_complex(); ++kz) {
-        const std::size_t at = l.complex_index(xl, y, kz);
+  for (std::ptrdiff_t yl = 0; yl < t_layout.local_n1; ++yl) {
+    const std::ptrdiff_t iy = t_layout.local_1_start + yl;
+    const double ky = kf * static_cast<double>(signed_mode(iy, n));
+    for (std::ptrdiff_t x = 0; x < n; ++x) {
+      const double kx = kf * static_cast<double>(signed_mode(x, n));
+      const double wxy = window[static_cast<std::size_t>(x)] * window[static_cast<std::size_t>(iy)];
+      for (std::ptrdiff_t kz = 0; kz < t_layout.nz_complex(); ++kz) {
+        const std::size_t at = t_layout.complex_index(yl, x, kz);
         const double kzv = kf * static_cast<double>(kz);
         const double k2 = kx * kx + ky * ky + kzv * kzv;
         modes[at] = k2 == 0 ? 0.0 : modes[at] * (source / (wxy * window[static_cast<std::size_t>(kz)] * k2));
@@ -118,78 +118,65 @@ void PmForce::compute(const ParticleSet& particles, std::vector<double>& acc) {
   // F = ∇ψ with FastPM's four-point gradient taken in real space: the stencil
   // [8 (ψ(x+H) − ψ(x−H)) − (ψ(x+2H) − ψ(x−2H))] / (12 H) along an axis multiplies ψ_k by exactly
   // i k_eff = i [8 sin(kH) − sin(2kH)] / (6H) (fd_gradient_kernel), so one inverse transform of ψ
-  // gives the same force as three of i k_eff ψ_k, to rounding. The force is needed on the owned planes
-  // and the two above them (the interpolation's reach), so ψ on two planes below and four above.
+  // gives the same force as three of i k_eff ψ_k, to rounding. The force is taken at the eight CIC
+  // nodes of each particle (the owned planes and the one above), so ψ is needed on two planes below
+  // and four above.
   GhostSlab potential(delta_, 2, 4, owners_, comm_);
   potential.fill_ghosts();
-  GhostSlab component(component_, 0, 2, owners_, comm_);
   lap(times_.ghosts);
 
   const std::size_t count = particles.size();
   acc.resize(3 * count);
   const double inv_h = 1.0 / h;
   const double near = 8.0 / (12.0 * h), far = 1.0 / (12.0 * h);
-  const std::ptrdiff_t stride = component.row_stride();
-  const std::ptrdiff_t planes = component.extended_planes();
-  for (int d = 0; d < 3; ++d) {
-#pragma omp parallel for collapse(2) schedule(static)
-    for (std::ptrdiff_t e = 0; e < planes; ++e)
-      for (std::ptrdiff_t y = 0; y < n; ++y) {
-        double* out = component.plane(e) + y * stride;
-        // Force plane e is potential plane e + 2 (two ghosts below).
-        if (d == 0) {
-          const double *m2 = potential.plane(e) + y * stride, *m1 = potential.plane(e + 1) + y * stride,
-                       *p1 = potential.plane(e + 3) + y * stride, *p2 = potential.plane(e + 4) + y * stride;
-          for (std::ptrdiff_t z = 0; z < n; ++z) out[z] = near * (p1[z] - m1[z]) - far * (p2[z] - m2[z]);
-        } else if (d == 1) {
-          const double* plane = potential.plane(e + 2);
-          const auto row = [&](std::ptrdiff_t dy) { return plane + ((y + dy + n) % n) * stride; };
-          const double *m2 = row(-2), *m1 = row(-1), *p1 = row(1), *p2 = row(2);
-          for (std::ptrdiff_t z = 0; z < n; ++z) out[z] = near * (p1[z] - m1[z]) - far * (p2[z] - m2[z]);
-        } else {
-          const double* r = potential.plane(e + 2) + y * stride;
-          const auto at = [&](std::ptrdiff_t z) { return r[(z + n) % n]; };
-          for (std::ptrdiff_t z = 0; z < 2; ++z)
-            out[z] = near * (at(z + 1) - at(z - 1)) - far * (at(z + 2) - at(z - 2));
-          for (std::ptrdiff_t z = 2; z < n - 2; ++z)
-            out[z] = near * (r[z + 1] - r[z - 1]) - far * (r[z + 2] - r[z - 2]);
-          for (std::ptrdiff_t z = n - 2; z < n; ++z)
-            out[z] = near * (at(z + 1) - at(z - 1)) - far * (at(z + 2) - at(z - 2));
-        }
-      }
-    lap(times_.gradient);
-
-    // CIC interpolation, the deposit's own kernel (momentum is conserved: no self-force).
-    const double* pos = particles.pos.data();
-    const std::ptrdiff_t first_extended = component.left() - l.local_0_start;
-    long long misplaced = 0;
+  const std::ptrdiff_t stride = potential.row_stride();
+  const std::ptrdiff_t planes = potential.extended_planes();
+  const std::ptrdiff_t first_extended = potential.left() - l.local_0_start;
+  const double* pos = particles.pos.data();
+  long long misplaced = 0;
 #pragma omp parallel for schedule(static) reduction(+ : misplaced)
-    for (std::size_t i = 0; i < count; ++i) {
-      const CicAxis ax = cic_axis(pos[3 * i] * inv_h, shift, n, false),
-                    ay = cic_axis(pos[3 * i + 1] * inv_h, shift, n, true),
-                    az = cic_axis(pos[3 * i + 2] * inv_h, shift, n, true);
-      const std::ptrdiff_t ex = ax.lo + first_extended;
-      if (ex < 0 || ex + 1 >= planes) {
-        ++misplaced;
-        continue;
-      }
-      const double* p0 = component.plane(ex);
-      const double* p1 = component.plane(ex + 1);
-      const auto bilinear = [&](const double* plane) {
-        const double* r0 = plane + ay.lo * stride;
-        const double* r1 = plane + ay.hi * stride;
-        return ay.w_lo * (az.w_lo * r0[az.lo] + az.w_hi * r0[az.hi]) +
-               ay.w_hi * (az.w_lo * r1[az.lo] + az.w_hi * r1[az.hi]);
-      };
-      acc[3 * i + static_cast<std::size_t>(d)] = ax.w_lo * bilinear(p0) + ax.w_hi * bilinear(p1);
+  for (std::size_t i = 0; i < count; ++i) {
+    const CicAxis ax = cic_axis(pos[3 * i] * inv_h, shift, n, false),
+                  ay = cic_axis(pos[3 * i + 1] * inv_h, shift, n, true),
+                  az = cic_axis(pos[3 * i + 2] * inv_h, shift, n, true);
+    const std::ptrdiff_t ex = ax.lo + first_extended;  // the lower node's plane among ψ's planes
+    if (ex < 2 || ex + 3 >= planes) {
+      ++misplaced;
+      continue;
     }
-    long long any = misplaced;
-    MPI_Allreduce(MPI_IN_PLACE, &any, 1, MPI_LONG_LONG, MPI_SUM, comm_);
-    if (any > 0)
-      throw Error("PM force",
-                  std::to_string(any) + " particle(s) are not on the rank owning their mesh plane");
-    lap(times_.interpolation);
+    // Rows and columns lo − 2 … lo + 3 (wrapped): the nodes lo, lo + 1 and the stencil's reach.
+    std::ptrdiff_t row[6], col[6];
+    for (int k = 0; k < 6; ++k) {
+      row[k] = ((ay.lo + k - 2 + n) % n) * stride;
+      col[k] = (az.lo + k - 2 + n) % n;
+    }
+    // The force at node (ex + a, lo_y + b, lo_z + c), component d.
+    const auto node_force = [&](int a, int b, int c, double out[3]) {
+      const double* at = potential.plane(ex + a);
+      const std::ptrdiff_t r = row[2 + b], z = col[2 + c];
+      out[0] = near * (potential.plane(ex + a + 1)[r + z] - potential.plane(ex + a - 1)[r + z]) -
+               far * (potential.plane(ex + a + 2)[r + z] - potential.plane(ex + a - 2)[r + z]);
+      out[1] = near * (at[row[3 + b] + z] - at[row[1 + b] + z]) - far * (at[row[4 + b] + z] - at[row[b] + z]);
+      out[2] = near * (at[r + col[3 + c]] - at[r + col[1 + c]]) - far * (at[r + col[4 + c]] - at[r + col[c]]);
+    };
+    double f[2][2][2][3];
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b)
+        for (int c = 0; c < 2; ++c) node_force(a, b, c, f[a][b][c]);
+    // CIC interpolation, the deposit's own kernel (momentum is conserved: no self-force).
+    for (int d = 0; d < 3; ++d) {
+      const auto bilinear = [&](int a) {
+        return ay.w_lo * (az.w_lo * f[a][0][0][d] + az.w_hi * f[a][0][1][d]) +
+               ay.w_hi * (az.w_lo * f[a][1][0][d] + az.w_hi * f[a][1][1][d]);
+      };
+      acc[3 * i + static_cast<std::size_t>(d)] = ax.w_lo * bilinear(0) + ax.w_hi * bilinear(1);
+    }
   }
+  long long any = misplaced;
+  MPI_Allreduce(MPI_IN_PLACE, &any, 1, MPI_LONG_LONG, MPI_SUM, comm_);
+  if (any > 0)
+    throw Error("PM force", std::to_string(any) + " particle(s) are not on the rank owning their mesh plane");
+  lap(times_.interpolation);
 }
 
 }  // namespace bispec

@@ -29,7 +29,7 @@ struct PmRun {
 
 // Bytes per rank the run holds at its peak with `local_particles` on the busiest rank and the
 // largest PM slab `widest` (docs/conventions.md: Evolution): per particle 80 B (position, momentum,
-// force, ID) plus the exchange's 56 B in flight; the PM force's two meshes and ghost planes; the
+// force, ID) plus the exchange's 56 B in flight; the PM force's mesh and ghost planes; the
 // deposit's ghost planes.
 double evolve_memory_bytes(std::size_t local_particles, const SlabLayout& widest);
 

@@ -7,7 +7,7 @@
 
 #include <vector>
 
-#include "bispec/fft/slab_fft.hpp"
+#include "bispec/fft/transposed_slab_fft.hpp"
 #include "bispec/grid/slab_field.hpp"
 #include "bispec/io/particles.hpp"
 
@@ -26,11 +26,8 @@ struct PmForceTimes {
   double potential = 0;      // ψ_k = (3/2) Ωm δ_k / (W k²)
   double inverse_fft = 0;    // ψ_k → ψ(x)
   double ghosts = 0;         // ψ's ghost planes from their owners
-  double gradient = 0;       // the three force components on the mesh (four-point stencil)
-  double interpolation = 0;  // CIC interpolation to the particles
-  double total() const {
-    return deposit + forward_fft + potential + inverse_fft + ghosts + gradient + interpolation;
-  }
+  double interpolation = 0;  // the four-point gradient at the CIC nodes, interpolated to the particles
+  double total() const { return deposit + forward_fft + potential + inverse_fft + ghosts + interpolation; }
 };
 
 // Plans once for a mesh and box; then gives the force at any particle set held on the owners of the
@@ -50,7 +47,7 @@ class PmForce {
   // canonical momentum p = a² dx/dt. δ is the CIC density contrast of `particles` (all of equal mass).
   void compute(const ParticleSet& particles, std::vector<double>& acc);
 
-  // Bytes per rank the force holds (two meshes and eight ghost planes), for the memory estimate.
+  // Bytes per rank the force holds (one mesh and six ghost planes), for the memory estimate.
   static double mesh_bytes(const SlabLayout& widest);
 
   const PmForceTimes& times() const { return times_; }
@@ -60,8 +57,8 @@ class PmForce {
   double box_, omega_m_;
   SlabLayout layout_;
   std::vector<int> owners_;
-  SlabField<double> delta_, component_;
-  SlabFft<double> fft_;
+  SlabField<double> delta_;        // δ, then ψ_k, then ψ(x)
+  TransposedSlabFft<double> fft_;  // the modes stay transposed between the two transforms
   PmForceTimes times_;
 };
 
