@@ -42,6 +42,11 @@ inline CicAxis cic_axis(double u, double shift, std::ptrdiff_t n, bool wrap) {
   return a;
 }
 
+// i in [−n, 2n) wrapped into [0, n).
+inline std::ptrdiff_t wrap_index(std::ptrdiff_t i, std::ptrdiff_t n) {
+  return i < 0 ? i + n : (i >= n ? i - n : i);
+}
+
 }  // namespace
 
 double fd_gradient_kernel(std::ptrdiff_t n, std::ptrdiff_t m) {
@@ -56,7 +61,9 @@ PmForce::PmForce(int mesh, double box, double omega_m, MPI_Comm comm)
       layout_(make_transposed_slab_layout(mesh, comm)),
       owners_(plane_owners(layout_, comm)),
       delta_(layout_),
-      fft_(delta_, comm, FFTW_ESTIMATE) {}
+      fft_(delta_, comm, FFTW_ESTIMATE) {
+  if (mesh < 4) throw Error("PM force", "the four-point gradient needs a mesh of at least 4 per side");
+}
 
 double PmForce::mesh_bytes(const SlabLayout& widest) {
   const double plane = 8.0 * static_cast<double>(widest.n * widest.nz_padded());
@@ -144,18 +151,21 @@ void PmForce::compute(const ParticleSet& particles, std::vector<double>& acc) {
       ++misplaced;
       continue;
     }
-    // Rows and columns lo − 2 … lo + 3 (wrapped): the nodes lo, lo + 1 and the stencil's reach.
+    // Planes, rows and columns lo − 2 … lo + 3 (rows and columns wrapped by a compare, not an
+    // integer division): the nodes lo, lo + 1 and the stencil's reach.
+    const double* plane[6];
     std::ptrdiff_t row[6], col[6];
     for (int k = 0; k < 6; ++k) {
-      row[k] = ((ay.lo + k - 2 + n) % n) * stride;
-      col[k] = (az.lo + k - 2 + n) % n;
+      plane[k] = potential.plane(ex + k - 2);
+      row[k] = wrap_index(ay.lo + k - 2, n) * stride;
+      col[k] = wrap_index(az.lo + k - 2, n);
     }
-    // The force at node (ex + a, lo_y + b, lo_z + c), component d.
+    // The force at node (lo_x + a, lo_y + b, lo_z + c).
     const auto node_force = [&](int a, int b, int c, double out[3]) {
-      const double* at = potential.plane(ex + a);
+      const double* at = plane[2 + a];
       const std::ptrdiff_t r = row[2 + b], z = col[2 + c];
-      out[0] = near * (potential.plane(ex + a + 1)[r + z] - potential.plane(ex + a - 1)[r + z]) -
-               far * (potential.plane(ex + a + 2)[r + z] - potential.plane(ex + a - 2)[r + z]);
+      out[0] =
+          near * (plane[3 + a][r + z] - plane[1 + a][r + z]) - far * (plane[4 + a][r + z] - plane[a][r + z]);
       out[1] = near * (at[row[3 + b] + z] - at[row[1 + b] + z]) - far * (at[row[4 + b] + z] - at[row[b] + z]);
       out[2] = near * (at[r + col[3 + c]] - at[r + col[1 + c]]) - far * (at[r + col[4 + c]] - at[r + col[c]]);
     };

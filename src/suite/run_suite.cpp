@@ -125,9 +125,24 @@ FieldProvenance suite_provenance(const SuiteParams& params) {
   return p;
 }
 
-// Measures the member at every unfinished redshift. Returns the redshifts measured.
-int run_member(const SuiteParams& params, const SuiteMember& m, const std::vector<char>& done,
-               const LinearPower& power, MPI_Comm comm) {
+// Where a member's time went (rank 0's wall seconds), for its log line.
+struct MemberWork {
+  int measured = 0;    // redshifts measured
+  double ics = 0;      // the LPT fields and the displaced lattice
+  double evolve = 0;   // the PM run, measurements and snapshots left out
+  double measure = 0;  // measurements (and snapshots written)
+};
+
+// Measures the member at every unfinished redshift.
+MemberWork run_member(const SuiteParams& params, const SuiteMember& m, const std::vector<char>& done,
+                      const LinearPower& power, MPI_Comm comm) {
+  MemberWork work;
+  double t = MPI_Wtime();
+  const auto lap = [&t](double& into) {
+    const double now = MPI_Wtime();
+    into += now - t;
+    t = now;
+  };
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
   collective_try(comm, [&] {
@@ -147,7 +162,6 @@ int run_member(const SuiteParams& params, const SuiteMember& m, const std::vecto
     input.info.provenance = provenance;
     return input;
   };
-  int measured = 0;
   if (!params.evolves()) {
     for (std::size_t zi = 0; zi < params.redshifts.size(); ++zi) {
       if (done[zi]) continue;
@@ -156,6 +170,7 @@ int run_member(const SuiteParams& params, const SuiteMember& m, const std::vecto
         write_linear_mesh(field, params.box, power, z, m.fnl, m.seed, params.linear_mesh_file(m, z), true, comm);
       LatticeParticles particles =
           displace_lattice(field.displacement, params.box, lpt_growth(params.cosmology, z, 0.0));
+      lap(work.ics);
       if (params.keep_snapshots) {
         IcsParams ics = ics_params_of(params, m);
         ics.redshift = z;
@@ -164,9 +179,10 @@ int run_member(const SuiteParams& params, const SuiteMember& m, const std::vecto
       }
       measure_particles(member_input(std::move(particles.pos), particles.n_total, z), params.measure_params(m, zi),
                         comm);
-      ++measured;
+      lap(work.measure);
+      ++work.measured;
     }
-    return measured;
+    return work;
   }
 
   // evolve = pm: 2LPT ICs at redshift_initial, evolved through every redshift of the suite (the same
@@ -186,6 +202,7 @@ int run_member(const SuiteParams& params, const SuiteMember& m, const std::vecto
   particles.id.resize(particles.size());
   for (std::size_t i = 0; i < particles.id.size(); ++i) particles.id[i] = lattice.first + i + 1;
   lattice = LatticeParticles();
+  lap(work.ics);
 
   PmRun run;
   run.box = params.box;
@@ -206,6 +223,7 @@ int run_member(const SuiteParams& params, const SuiteMember& m, const std::vecto
   evolve_particles(particles, run, quiet, comm, [&](double z, const ParticleSet& evolved, const std::vector<float>& u) {
     std::size_t zi = 0;
     while (params.redshifts[zi] != z) ++zi;
+    lap(work.evolve);
     if (done[zi]) return;
     if (params.keep_snapshots) {
       unsigned long long mine = evolved.size(), first = 0;
@@ -216,9 +234,10 @@ int run_member(const SuiteParams& params, const SuiteMember& m, const std::vecto
                                  evolved.pos, u, first, comm, evolved.id);
     }
     measure_particles(member_input(evolved.pos, n_total, z), params.measure_params(m, zi), comm);
-    ++measured;
+    lap(work.measure);
+    ++work.measured;
   });
-  return measured;
+  return work;
 }
 
 void combine_all(const SuiteParams& params, const Log& log, MPI_Comm comm) {
@@ -403,15 +422,17 @@ void run_suite(const SuiteParams& params, MPI_Comm comm) {
         continue;
       }
       const double t0 = MPI_Wtime();
-      const int measured = run_member(params, m, done, *power, comm);
+      const MemberWork work = run_member(params, m, done, *power, comm);
       const double took = MPI_Wtime() - t0;
       busy += took;
       ++n_run;
       // The members left cost about what the ones run so far did.
       const int left = static_cast<int>(selected.size()) - n_done;
       std::ostringstream line;
-      line << tag << " (seed " << m.seed << ", fNL " << m.fnl << "): " << measured << " redshift(s) in "
-           << seconds(took) << "; elapsed " << seconds(MPI_Wtime() - t_start);
+      line << tag << " (seed " << m.seed << ", fNL " << m.fnl << "): " << work.measured << " redshift(s) in "
+           << seconds(took) << " (ICs " << seconds(work.ics);
+      if (params.evolves()) line << ", PM " << seconds(work.evolve);
+      line << ", measured " << seconds(work.measure) << "); elapsed " << seconds(MPI_Wtime() - t_start);
       if (left > 0) line << ", about " << seconds(busy / n_run * left) << " left";
       log.info(line.str());
     }
