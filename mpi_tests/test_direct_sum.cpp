@@ -1,5 +1,6 @@
 // The FFT estimator (shell fields + triangle sums) against a brute-force sum over every pair of
-// modes on a 32^3 mesh, at whatever rank count the binary runs on.
+// modes on a 32^3 mesh, at whatever rank count the binary runs on; and its legs (shells/leg.hpp):
+// cross-spectra of independent fields and weighted legs on a 24^3 mesh.
 #include <gtest/gtest.h>
 #include <mpi.h>
 
@@ -99,6 +100,132 @@ TEST(DirectSum, OpenTrianglesMatchBruteForce) {
   // With --open-triangles there are more bins than closed ones, e.g. (0, 0, 2).
   EXPECT_GT(make_triangles(make_binning(kN, kBox, 3.0, 0.0, 0.0, false), true).size(),
             make_triangles(make_binning(kN, kBox, 3.0, 0.0, 0.0, false), false).size());
+}
+
+// Three independent fields A, B, C on a 24^3 mesh, each a white field with a quadratic term.
+constexpr int kCrossN = 24;
+constexpr std::uint64_t kCrossSeeds[3] = {21, 22, 23};
+
+struct CrossFields {
+  SlabLayout layout = make_slab_layout(kCrossN, MPI_COMM_WORLD);
+  Binning binning = make_binning(kCrossN, kBox, 2.0, 0.0, 0.0, false);  // edges 1, 3, 5, 7 k_f
+  std::vector<Triangle> triangles = make_triangles(binning, false);
+  ShellModes shells = collect_shell_modes(layout, binning);
+  std::vector<SlabField<double>> delta;
+  CrossFields() {
+    for (const std::uint64_t seed : kCrossSeeds) {
+      delta.emplace_back(layout);
+      testing::fill_quadratic_field(delta.back(), seed, kQuadratic);
+      forward_transform_normalised(delta.back(), MPI_COMM_WORLD);
+    }
+  }
+  Leg leg(int input) const { return {&delta[static_cast<std::size_t>(input)], ModeWeight()}; }
+};
+
+const testing::DirectSum& cross_direct(int input) {
+  static const testing::DirectSum d[3] = {
+      {testing::quadratic_field(kCrossSeeds[0], kCrossN, kQuadratic), kCrossN},
+      {testing::quadratic_field(kCrossSeeds[1], kCrossN, kQuadratic), kCrossN},
+      {testing::quadratic_field(kCrossSeeds[2], kCrossN, kQuadratic), kCrossN}};
+  return d[input];
+}
+
+std::vector<testing::DirectMode> shell_of(int bin) { return cross_direct(0).shell(1.0 + 2 * bin, 3.0 + 2 * bin); }
+
+TEST(DirectSum, CrossPowerMatchesModeSum) {
+  const CrossFields f;
+  const double volume = kBox * kBox * kBox;
+  const PowerSpectrumTable p = measure_cross_power(f.delta[0], f.delta[1], f.binning, 0.0, MPI_COMM_WORLD);
+  const PowerSpectrumTable auto_a = measure_power_spectrum(f.delta[0], f.binning, 0.0, MPI_COMM_WORLD);
+  for (int b = 0; b < f.binning.n_power; ++b) {
+    const auto shell = shell_of(b);
+    const double ref = cross_direct(0).cross_power(cross_direct(1), shell, volume);
+    // Independent fields: P_AB scatters around 0, so compare with the scale of P_AA.
+    EXPECT_NEAR(p.P[b], ref, 1e-6 * auto_a.P[b]) << "bin " << b;
+    EXPECT_EQ(p.n_modes[b], static_cast<std::int64_t>(shell.size()));
+    EXPECT_NEAR(auto_a.P[b], cross_direct(0).power(shell, volume), 1e-6 * auto_a.P[b]);
+  }
+}
+
+// B_XYZ for the products listed (legs of i1, i2, i3 from inputs X, Y, Z) against the direct sum
+// over the same mode triples, in both precisions.
+TEST(DirectSum, CrossBispectraMatchModeSums) {
+  const CrossFields f;
+  const std::vector<std::array<int, 3>> combos = {{0, 0, 1}, {0, 1, 0}, {1, 0, 0}, {0, 1, 2}, {0, 0, 0}};
+  std::vector<LegTriple> products;
+  for (const auto& c : combos) products.push_back({f.leg(c[0]), f.leg(c[1]), f.leg(c[2])});
+  const auto sums_double = bispectrum_mode_sums(products, f.layout, f.binning, f.shells, f.triangles,
+                                                Precision::Double, MPI_COMM_WORLD);
+  const auto sums_single = bispectrum_mode_sums(products, f.layout, f.binning, f.shells, f.triangles,
+                                                Precision::Single, MPI_COMM_WORLD);
+  // The auto product through the legs equals the auto-bispectrum's own sums exactly.
+  const std::vector<double> auto_sums = bispectrum_mode_sums(f.delta[0], f.binning, f.shells, f.triangles,
+                                                             Precision::Double, MPI_COMM_WORLD);
+  EXPECT_EQ(sums_double.back(), auto_sums);
+  int checked = 0;
+  for (std::size_t t = 0; t < f.triangles.size(); ++t) {
+    const Triangle& tri = f.triangles[t];
+    for (std::size_t c = 0; c < combos.size(); ++c) {
+      const auto& x = combos[c];
+      const testing::DirectTriangle ref = cross_direct(x[0]).cross_triangle(
+          cross_direct(x[1]), cross_direct(x[2]), shell_of(tri.i), shell_of(tri.j), 1.0 + 2 * tri.l, 3.0 + 2 * tri.l);
+      if (ref.count == 0) continue;
+      // The scale of the sums: a cross sum of independent fields may be near zero.
+      const double scale = std::sqrt(static_cast<double>(ref.count)) * 1e-3 + std::abs(ref.sum_re);
+      SCOPED_TRACE("triangle " + std::to_string(tri.i) + "," + std::to_string(tri.j) + "," + std::to_string(tri.l) +
+                   " combination " + std::to_string(c));
+      EXPECT_NEAR(sums_double[c][t], ref.sum_re, 1e-6 * scale);
+      EXPECT_NEAR(sums_single[c][t], ref.sum_re, 1e-4 * scale);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 10);
+}
+
+// An anisotropic weight on one leg (μ² along z, as a line-of-sight weight would be): the weighted
+// bispectrum sums and the weighted effective triangle, for which cell folding must not be used,
+// against the direct sum with the same weights.
+TEST(DirectSum, WeightedLegsMatchModeSums) {
+  const CrossFields f;
+  const ModeWeight mu2 = ModeWeight::anisotropic(
+      "mu_z^2", [](const ModeVector& n) { return static_cast<double>(n.nz * n.nz) / (n.norm * n.norm); });
+  const ModeWeight k = ModeWeight::k();
+  EXPECT_TRUE(k.is_isotropic());
+  EXPECT_FALSE(mu2.is_isotropic());
+  const Leg weighted{&f.delta[0], mu2}, plain = f.leg(0), other = f.leg(1);
+  const auto sums = bispectrum_mode_sums({{plain, weighted, other}, {weighted, plain, plain}}, f.layout, f.binning,
+                                         f.shells, f.triangles, Precision::Double, MPI_COMM_WORLD);
+  const TriangleGeometry geometry = compute_triangle_geometry(f.layout, f.binning, f.shells, f.triangles,
+                                                              MPI_COMM_WORLD, 0, {ModeWeight(), mu2, k});
+  const TriangleGeometry unit = compute_triangle_geometry(f.layout, f.binning, f.shells, f.triangles, MPI_COMM_WORLD);
+  const testing::DirectWeight none;
+  const testing::DirectWeight mu2_ref = [](int x, int y, int z) {
+    return static_cast<double>(z * z) / static_cast<double>(x * x + y * y + z * z);
+  };
+  const testing::DirectWeight k_ref = [](int x, int y, int z) { return std::sqrt(double(x * x + y * y + z * z)); };
+  int checked = 0;
+  for (std::size_t t = 0; t < f.triangles.size(); ++t) {
+    const Triangle& tri = f.triangles[t];
+    const auto s1 = shell_of(tri.i), s2 = shell_of(tri.j);
+    const double lo3 = 1.0 + 2 * tri.l, hi3 = 3.0 + 2 * tri.l;
+    const auto& a = cross_direct(0);
+    const testing::DirectTriangle r0 = a.cross_triangle(a, cross_direct(1), s1, s2, lo3, hi3, none, mu2_ref);
+    const testing::DirectTriangle r1 = a.cross_triangle(a, a, s1, s2, lo3, hi3, mu2_ref);
+    const testing::DirectTriangle g = a.cross_triangle(a, a, s1, s2, lo3, hi3, none, mu2_ref, k_ref);
+    if (r0.count == 0) continue;
+    SCOPED_TRACE("triangle " + std::to_string(tri.i) + "," + std::to_string(tri.j) + "," + std::to_string(tri.l));
+    const double scale0 = std::sqrt(static_cast<double>(r0.count)) * 1e-3 + std::abs(r0.sum_re);
+    EXPECT_NEAR(sums[0][t], r0.sum_re, 1e-6 * scale0);
+    EXPECT_NEAR(sums[1][t], r1.sum_re, 1e-6 * std::abs(r1.sum_re));
+    EXPECT_EQ(geometry.ntri[t], g.count);
+    EXPECT_NEAR(geometry.k1_eff[t], g.q1 / g.weight, 1e-9 * g.q1 / g.weight);
+    EXPECT_NEAR(geometry.k2_eff[t], g.q2 / g.weight, 1e-9 * g.q2 / g.weight);
+    EXPECT_NEAR(geometry.k3_eff[t], g.q3 / g.weight, 1e-9 * g.q3 / g.weight);
+    EXPECT_NEAR(geometry.cos12_eff[t], g.cos12 / g.weight, 1e-9);
+    // The weights move the effective triangle, so the check sees them.
+    if (std::abs(unit.k3_eff[t] - geometry.k3_eff[t]) > 1e-6) ++checked;
+  }
+  EXPECT_GT(checked, 5);
 }
 
 }  // namespace

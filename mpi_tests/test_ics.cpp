@@ -146,9 +146,9 @@ std::vector<double> bin_averaged_b0(const SlabLayout& layout, const Binning& bin
   std::vector<SlabField<double>> a, c;
   for (int b = 0; b < binning.n_bispec; ++b) {
     a.emplace_back(layout);
-    make_shell_field(a.back(), fft, shells, b, ShellWeight::Delta, &weight_a);
+    make_shell_field(a.back(), fft, shells, b, Leg{&weight_a, ModeWeight()});
     c.emplace_back(layout);
-    make_shell_field(c.back(), fft, shells, b, ShellWeight::Delta, &weight_c);
+    make_shell_field(c.back(), fft, shells, b, Leg{&weight_c, ModeWeight()});
   }
   std::vector<const double*> pa, pc;
   for (int b = 0; b < binning.n_bispec; ++b) pa.push_back(a[b].real()), pc.push_back(c[b].real());

@@ -6,6 +6,7 @@
 
 #include <set>
 
+#include "bispec/core/error.hpp"
 #include "bispec/estimate/bispectrum.hpp"
 #include "bispec/estimate/triangle_geometry.hpp"
 #include "bispec/fft/slab_fft.hpp"
@@ -13,6 +14,7 @@
 #include "bispec/shells/binning.hpp"
 #include "bispec/triangles/shell_groups.hpp"
 #include "bispec/theory/linear_power.hpp"
+#include "mpi_test_support.hpp"
 
 namespace bispec {
 namespace {
@@ -67,6 +69,34 @@ TEST(ShellGroups, GroupedSumsEqualTheAllAtOnceSums) {
       EXPECT_EQ(once, in_groups) << "group size " << size;
     }
   }
+}
+
+// Cell folding is only for legs whose fields depend on |n| alone: a density leg or an anisotropic
+// weight is refused before anything is built, and the folding must be made for the layout the
+// shell transform leaves its fields in (PencilLayout).
+TEST(ShellGroups, FoldedCacheRefusesLegsThatAreNotIsotropic) {
+  const int n = 16;
+  const SlabLayout layout = make_slab_layout(n, MPI_COMM_WORLD);
+  const Binning binning = make_binning(n, 100.0, 2, 0, 0, false);
+  const ShellModes shells = collect_shell_modes(layout, binning);
+  const PrunedShellFft<double> fft(layout, MPI_COMM_WORLD, shells.band);
+  const CellFolding folding(fft.output_layout());
+  ShellFieldCache<double> cache(layout, fft, shells, &folding);
+  SlabField<double> delta(layout);
+  const ModeWeight mu = ModeWeight::anisotropic("nz^2", [](const ModeVector& m) { return double(m.nz * m.nz); });
+  EXPECT_TRUE((Leg{nullptr, ModeWeight::k()}).isotropic());
+  EXPECT_FALSE((Leg{&delta, ModeWeight()}).isotropic());
+  EXPECT_FALSE((Leg{nullptr, mu}).isotropic());
+  EXPECT_FALSE((Leg{nullptr, ModeWeight::k() * mu}).isotropic());
+  EXPECT_THROW(cache.require({Leg{&delta, ModeWeight()}}, {0, 1}), Error);
+  EXPECT_THROW(cache.require({Leg{nullptr, mu}}, {0, 1}), Error);
+  EXPECT_NO_THROW(cache.require({Leg{nullptr, ModeWeight::k()}}, {0, 1}));
+  EXPECT_NE(cache.pointers(Leg{nullptr, ModeWeight::k()}, binning.n_bispec)[1], nullptr);
+  // With one rank the transform leaves x-slabs, with several y-slabs: a folding made for the
+  // other kind of rows does not fit its fields.
+  const CellFolding other(testing::size_of(MPI_COMM_WORLD) == 1 ? PencilLayout::y_slabs(layout)
+                                                                 : PencilLayout::y_slabs(make_slab_layout(n, MPI_COMM_SELF)));
+  EXPECT_THROW(ShellFieldCache<double>(layout, fft, shells, &other), Error);
 }
 
 }  // namespace

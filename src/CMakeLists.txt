@@ -76,6 +76,7 @@ set(BISPEC_CORE_SOURCES
     pipeline/measure.cpp
     pipeline/memory_estimate.cpp
     shells/binning.cpp
+    shells/leg.cpp
     shells/shell_fields.cpp
     shells/shell_modes.cpp
     suite/plot_command.cpp

@@ -15,22 +15,14 @@ namespace {
 
 constexpr double kTwoPi = 6.283185307179586;
 
-// Rows (x, y) for the y values ys, every x of each (the layout PrunedShellFft leaves).
-struct Rows {
-  SlabLayout layout;
-  std::vector<std::ptrdiff_t> ys;
-  std::array<std::ptrdiff_t, 2> operator()(std::ptrdiff_t r) const {
-    return {r % layout.n, ys[static_cast<std::size_t>(r / layout.n)]};
-  }
-};
-
-Rows rows_for(std::ptrdiff_t n, std::vector<std::ptrdiff_t> ys) {
-  Rows rows;
-  rows.layout.n = n;
-  rows.layout.local_n0 = static_cast<std::ptrdiff_t>(ys.size());
-  rows.layout.alloc_complex = rows.layout.local_n0 * n * (n / 2 + 1);
-  rows.ys = std::move(ys);
-  return rows;
+// The slab of `planes` planes from `start` of an n^3 mesh.
+SlabLayout slab_of(std::ptrdiff_t n, std::ptrdiff_t start, std::ptrdiff_t planes) {
+  SlabLayout l;
+  l.n = n;
+  l.local_n0 = planes;
+  l.local_0_start = start;
+  l.alloc_complex = planes * n * (n / 2 + 1);
+  return l;
 }
 
 // A field with the folding's symmetry (and none in y), plus a part without it when `asymmetric`.
@@ -44,17 +36,19 @@ double value(std::ptrdiff_t x, std::ptrdiff_t y, std::ptrdiff_t z, std::ptrdiff_
   return f;
 }
 
-void check_sums(std::ptrdiff_t n, const std::vector<std::ptrdiff_t>& ys) {
-  const Rows rows = rows_for(n, ys);
-  const SlabLayout& l = rows.layout;
-  const CellFolding folding(l, rows);
+// The y-slab of `planes` y values from `start`, every x of each (the layout PrunedShellFft leaves
+// with several ranks), or with one rank the whole mesh in x-slabs.
+void check_sums(std::ptrdiff_t n, std::ptrdiff_t start, std::ptrdiff_t planes, PencilLayout::Kind kind) {
+  const SlabLayout l = slab_of(n, start, planes);
+  const PencilLayout rows = kind == PencilLayout::Kind::XSlabs ? PencilLayout::x_slabs(l) : PencilLayout::y_slabs(l);
+  const CellFolding folding(rows);
   for (const bool asymmetric : {false, true}) {
     std::vector<double> field(static_cast<std::size_t>(l.local_n0 * n * l.nz_padded()),
                               1e30);  // padding never read
     double full = 0;
     for (std::ptrdiff_t r = 0; r < l.local_n0 * n; ++r)
       for (std::ptrdiff_t z = 0; z < n; ++z) {
-        const auto [x, y] = rows(r);
+        const auto [x, y] = rows.pencil_of_row(r);
         field[static_cast<std::size_t>(r * l.nz_padded() + z)] = value(x, y, z, n, asymmetric);
         full += value(x, y, z, n, asymmetric);
       }
@@ -65,7 +59,7 @@ void check_sums(std::ptrdiff_t n, const std::vector<std::ptrdiff_t>& ys) {
       for (std::size_t c = s.begin; c < s.begin + s.length; ++c) sum += s.weight * folded[c];
       cells += s.weight * static_cast<double>(s.length);
     }
-    EXPECT_EQ(cells, static_cast<double>(n * n) * static_cast<double>(ys.size())) << "n " << n;
+    EXPECT_EQ(cells, static_cast<double>(n * n) * static_cast<double>(planes)) << "n " << n;
     if (asymmetric)
       EXPECT_GT(std::abs(sum - full), 1e-3 * std::abs(full))
           << "n " << n << ": the check must see an asymmetric part";
@@ -75,25 +69,24 @@ void check_sums(std::ptrdiff_t n, const std::vector<std::ptrdiff_t>& ys) {
 }
 
 TEST(CellFolding, SymmetricFieldsSumAsOverTheWholeMesh) {
-  check_sums(8, {0, 1, 2, 3, 4, 5, 6, 7});     // one rank: every row
-  check_sums(9, {0, 1, 2, 3, 4, 5, 6, 7, 8});  // odd: no Nyquist plane
-  check_sums(12, {5, 6, 7});                   // one rank's y-slab of several
-  check_sums(2, {1});
+  using K = PencilLayout::Kind;
+  check_sums(8, 0, 8, K::XSlabs);  // one rank: every row
+  check_sums(8, 0, 8, K::YSlabs);
+  check_sums(9, 0, 9, K::XSlabs);  // odd: no Nyquist plane
+  check_sums(12, 5, 3, K::YSlabs);  // one rank's y-slab of several
+  check_sums(2, 1, 1, K::YSlabs);
 }
 
 TEST(CellFolding, KeepsAboutAnEighthOfTheCells) {
-  const Rows rows = rows_for(64, {3, 4});
-  const CellFolding folding(rows.layout, rows);
+  const CellFolding folding(PencilLayout::y_slabs(slab_of(64, 3, 2)));
   EXPECT_EQ(folding.size(), 2u * 33 * 34 / 2);  // 0 <= z <= x <= 32 on each of the 2 planes
   EXPECT_EQ(folding.segments().size(), 4u);     // orbits of 1, 2, 4 and 8 cells
 }
 
 TEST(CellFolding, RefusesRowsThatAreNotWholeXRanges) {
-  SlabLayout l;
-  l.n = 8;
-  l.local_n0 = 4;  // an x-slab of 4 planes with every y, as FFTW-MPI's slab layout holds them
-  const auto slab = [](std::ptrdiff_t r) { return std::array<std::ptrdiff_t, 2>{r / 8, r % 8}; };
-  EXPECT_THROW(CellFolding(l, slab), Error);
+  // An x-slab of 4 planes with every y, as FFTW-MPI's slab layout holds them with two ranks.
+  EXPECT_THROW(CellFolding(PencilLayout::x_slabs(slab_of(8, 4, 4))), Error);
+  EXPECT_NO_THROW(CellFolding(PencilLayout::y_slabs(slab_of(8, 4, 4))));
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "bispec/estimate/bispectrum.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "bispec/shells/shell_fields.hpp"
@@ -9,54 +10,107 @@ namespace bispec {
 
 namespace {
 template <class T>
-std::vector<double> mode_sums_in(const SlabField<double>& delta, const Binning& binning, const ShellModes& shells,
-                                 const std::vector<Triangle>& triangles, int group_size, MPI_Comm comm,
-                                 BispectrumWork* work, const FftPlanning& planning) {
-  const SlabLayout& layout = delta.layout();
+std::vector<std::vector<double>> mode_sums_in(const std::vector<LegTriple>& products, const SlabLayout& layout,
+                                              const Binning& binning, const ShellModes& shells,
+                                              const std::vector<Triangle>& triangles, int group_size, MPI_Comm comm,
+                                              BispectrumWork* work, const FftPlanning& planning) {
   const double plan_start = MPI_Wtime();
   const PrunedShellFft<T> fft(layout, comm, shells.band, planning);
   const double plan_seconds = MPI_Wtime() - plan_start;
-  ShellFieldCache<T> cache(layout, fft, shells, &delta);
+  ShellFieldCache<T> cache(layout, fft, shells);
   const int nb = binning.n_bispec;
   const std::vector<GroupPass> passes = group_passes(triangles, nb, group_size > 0 ? group_size : nb);
   KernelWork kernel;
-  std::vector<double> sums = grouped_triangle_sums(cache, passes, triangles, nb, {ShellWeight::Delta},
-                                                   {{ShellWeight::Delta, ShellWeight::Delta, ShellWeight::Delta}},
-                                                   &kernel)
-                                 .front();
+  std::vector<std::vector<double>> sums = grouped_triangle_sums(cache, passes, triangles, nb, products, &kernel);
   if (work) *work = {plan_seconds, cache.build_seconds(), kernel.seconds, kernel.flops};
-  MPI_Allreduce(MPI_IN_PLACE, sums.data(), static_cast<int>(sums.size()), MPI_DOUBLE, MPI_SUM, comm);
   const double n3 = std::pow(static_cast<double>(layout.n), 3);
-  for (double& s : sums) s /= n3;
+  for (std::vector<double>& s : sums) {
+    MPI_Allreduce(MPI_IN_PLACE, s.data(), static_cast<int>(s.size()), MPI_DOUBLE, MPI_SUM, comm);
+    for (double& v : s) v /= n3;
+  }
   return sums;
 }
 }  // namespace
+
+std::vector<std::vector<double>> bispectrum_mode_sums(const std::vector<LegTriple>& products, const SlabLayout& layout,
+                                                      const Binning& binning, const ShellModes& shells,
+                                                      const std::vector<Triangle>& triangles, Precision precision,
+                                                      MPI_Comm comm, int group_size, BispectrumWork* work,
+                                                      const FftPlanning& planning) {
+  if (precision == Precision::Double)
+    return mode_sums_in<double>(products, layout, binning, shells, triangles, group_size, comm, work, planning);
+  return mode_sums_in<float>(products, layout, binning, shells, triangles, group_size, comm, work, planning);
+}
 
 std::vector<double> bispectrum_mode_sums(const SlabField<double>& delta, const Binning& binning,
                                          const ShellModes& shells, const std::vector<Triangle>& triangles,
                                          Precision precision, MPI_Comm comm, int group_size,
                                          BispectrumWork* work, const FftPlanning& planning) {
-  if (precision == Precision::Double)
-    return mode_sums_in<double>(delta, binning, shells, triangles, group_size, comm, work, planning);
-  return mode_sums_in<float>(delta, binning, shells, triangles, group_size, comm, work, planning);
+  const Leg leg{&delta, ModeWeight()};
+  return bispectrum_mode_sums({{leg, leg, leg}}, delta.layout(), binning, shells, triangles, precision, comm,
+                              group_size, work, planning)
+      .front();
+}
+
+double InputSpectra::pair_shot(int x, int y) const {
+  const ShotNoise& a = shot[static_cast<std::size_t>(x)];
+  const ShotNoise& b = shot[static_cast<std::size_t>(y)];
+  return tracer[static_cast<std::size_t>(x)] == tracer[static_cast<std::size_t>(y)] && a.poisson && b.poisson
+             ? a.p_shot
+             : 0.0;
 }
 
 BispectrumTable assemble_bispectrum(const std::vector<Triangle>& triangles, const Binning& binning,
                                     const TriangleGeometry& geometry, const std::vector<double>& mode_sums,
-                                    const PowerSpectrumTable& power, const ShotNoise& shot) {
+                                    const InputSpectra& inputs, const std::array<int, 3>& legs) {
   const double kf = binning.kf();
   const double volume = binning.box * binning.box * binning.box;
+  // P_{X_a X_b} at bin `bin`, for legs a and b.
+  const auto power = [&](int a, int b, int bin) {
+    return inputs.power[static_cast<std::size_t>(legs[static_cast<std::size_t>(a)])]
+                       [static_cast<std::size_t>(legs[static_cast<std::size_t>(b)])]
+                           .P[static_cast<std::size_t>(bin)];
+  };
+  const auto pair_shot = [&](int a, int b) {
+    return inputs.pair_shot(legs[static_cast<std::size_t>(a)], legs[static_cast<std::size_t>(b)]);
+  };
+  // docs/conventions.md: Estimators: the 1/n̄² term needs all three legs on one Poisson tracer.
+  const ShotNoise& first = inputs.shot[static_cast<std::size_t>(legs[0])];
+  const double triple_shot = pair_shot(0, 1) > 0 && pair_shot(0, 2) > 0 ? 1.0 / (first.nbar * first.nbar) : 0.0;
   BispectrumTable t;
   for (std::size_t r = 0; r < triangles.size(); ++r) {
     const std::int64_t ntri = geometry.ntri[r];
     if (ntri <= 0) continue;
     const Triangle& tri = triangles[r];
-    const double p1 = power.P[static_cast<std::size_t>(tri.i)];
-    const double p2 = power.P[static_cast<std::size_t>(tri.j)];
-    const double p3 = power.P[static_cast<std::size_t>(tri.l)];
-    // docs/conventions.md: Estimators: B_shot = (P_i + P_j + P_l)/n̄ + 1/n̄² with shot-noise-subtracted P's.
-    const double b_shot = shot.poisson ? (p1 + p2 + p3) / shot.nbar + 1.0 / (shot.nbar * shot.nbar) : 0.0;
+    const std::array<int, 3> bins = {tri.i, tri.j, tri.l};
+    const double p1 = power(0, 0, tri.i), p2 = power(1, 1, tri.j), p3 = power(2, 2, tri.l);
+    // docs/conventions.md: Estimators: a term P_{X_a X_c}(k_c) P_shot for every two legs a, b on one
+    // tracer (the same object at both), with shot-noise-subtracted P's; for one input
+    // B_shot = (P_i + P_j + P_l)/n̄ + 1/n̄².
+    double b_shot = triple_shot;
+    for (int c = 0; c < 3; ++c) {
+      const int a = (c + 1) % 3, b = (c + 2) % 3;
+      const double shared = pair_shot(a, b);
+      if (shared > 0) b_shot += shared * power(a, c, bins[static_cast<std::size_t>(c)]);
+    }
     const double b = volume * volume * mode_sums[r] / static_cast<double>(ntri) - b_shot;
+    // Paper eq. Bvariance with V_f/V_B = V/N_tri in our normalisation, and its form for three fields
+    // (docs/conventions.md: Estimators): a product of total (signal + noise) powers
+    // P_{X_a X_σ(a)} for every permutation σ of the legs that maps each leg to one of the same bin
+    // (6, 2, 1 of them: s_B P^3 for one input).
+    double pairings = 0;
+    std::array<int, 3> sigma = {0, 1, 2};
+    do {
+      if (bins[0] != bins[static_cast<std::size_t>(sigma[0])] || bins[1] != bins[static_cast<std::size_t>(sigma[1])] ||
+          bins[2] != bins[static_cast<std::size_t>(sigma[2])])
+        continue;
+      double product = 1;
+      for (int a = 0; a < 3; ++a) {
+        const int s = sigma[static_cast<std::size_t>(a)];
+        product *= power(a, s, bins[static_cast<std::size_t>(a)]) + pair_shot(a, s);
+      }
+      pairings += product;
+    } while (std::next_permutation(sigma.begin(), sigma.end()));
     t.i1.push_back(tri.i);
     t.i2.push_back(tri.j);
     t.i3.push_back(tri.l);
@@ -74,12 +128,19 @@ BispectrumTable assemble_bispectrum(const std::vector<Triangle>& triangles, cons
     t.P1.push_back(p1);
     t.P2.push_back(p2);
     t.P3.push_back(p3);
-    // Paper eq. Bvariance with V_f/V_B = V/N_tri in our normalisation (docs/conventions.md: Estimators).
-    const double ps = shot.poisson ? shot.p_shot : 0.0;
-    t.var_gauss.push_back(symmetry_factor(tri) * volume * (p1 + ps) * (p2 + ps) * (p3 + ps) /
-                          static_cast<double>(ntri));
+    t.var_gauss.push_back(volume * pairings / static_cast<double>(ntri));
   }
   return t;
+}
+
+BispectrumTable assemble_bispectrum(const std::vector<Triangle>& triangles, const Binning& binning,
+                                    const TriangleGeometry& geometry, const std::vector<double>& mode_sums,
+                                    const PowerSpectrumTable& power, const ShotNoise& shot) {
+  InputSpectra one;
+  one.power = {{power}};
+  one.shot = {shot};
+  one.tracer = {0};
+  return assemble_bispectrum(triangles, binning, geometry, mode_sums, one, {0, 0, 0});
 }
 
 }  // namespace bispec

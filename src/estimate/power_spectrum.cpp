@@ -10,12 +10,18 @@ namespace bispec {
 
 PowerSpectrumTable measure_power_spectrum(const SlabField<double>& delta, const Binning& binning, double p_shot,
                                           MPI_Comm comm) {
-  const SlabLayout& layout = delta.layout();
+  return measure_cross_power(delta, delta, binning, p_shot, comm);
+}
+
+PowerSpectrumTable measure_cross_power(const SlabField<double>& field_a, const SlabField<double>& field_b,
+                                       const Binning& binning, double p_shot, MPI_Comm comm) {
+  const SlabLayout& layout = field_a.layout();
+  const bool same = &field_a == &field_b;
   const std::ptrdiff_t n = layout.n;
   const std::size_t nb = static_cast<std::size_t>(binning.n_power);
   // power, Σ|n| and mode count per bin, reduced together.
   std::vector<double> sums(3 * nb, 0.0);
-  const std::complex<double>* modes = delta.modes();
+  const std::complex<double>*modes_a = field_a.modes(), *modes_b = field_b.modes();
   for (std::ptrdiff_t xl = 0; xl < layout.local_n0; ++xl) {
     const std::int64_t nx = signed_mode(layout.local_0_start + xl, n);
     for (std::ptrdiff_t y = 0; y < n; ++y) {
@@ -26,7 +32,8 @@ PowerSpectrumTable measure_power_spectrum(const SlabField<double>& delta, const 
         if (b < 0) continue;
         const double w = mode_multiplicity(kz, n);
         const std::size_t bb = static_cast<std::size_t>(b);
-        sums[bb] += w * std::norm(modes[layout.complex_index(xl, y, kz)]);
+        const std::size_t at = layout.complex_index(xl, y, kz);
+        sums[bb] += w * (same ? std::norm(modes_a[at]) : (modes_a[at] * std::conj(modes_b[at])).real());
         sums[nb + bb] += w * std::sqrt(static_cast<double>(n2));
         sums[2 * nb + bb] += w;
       }

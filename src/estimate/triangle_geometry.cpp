@@ -1,6 +1,7 @@
 #include "bispec/estimate/triangle_geometry.hpp"
 
 #include <cmath>
+#include <optional>
 
 #include "bispec/core/error.hpp"
 #include "bispec/shells/shell_fields.hpp"
@@ -16,34 +17,42 @@ void reduce(std::vector<double>& v, MPI_Comm comm) {
 
 TriangleGeometry compute_triangle_geometry(const SlabLayout& layout, const Binning& binning,
                                            const ShellModes& shells, const std::vector<Triangle>& triangles,
-                                           MPI_Comm comm, int group_size, const FftPlanning& planning) {
+                                           MPI_Comm comm, int group_size, const std::array<ModeWeight, 3>& weights,
+                                           const FftPlanning& planning) {
   const int nb = binning.n_bispec;
   const PrunedShellFft<double> fft(layout, comm, shells.band, planning);
   const double n3 = std::pow(static_cast<double>(layout.n), 3);
   const std::vector<GroupPass> passes = group_passes(triangles, nb, group_size > 0 ? group_size : nb);
-  // Every field here is isotropic: summed over the folded cells only, 1/8 of the mesh.
-  const CellFolding folding(layout, [&fft](std::ptrdiff_t row) { return fft.pencil_of_row(row); });
-  ShellFieldCache<double> cache(layout, fft, shells, nullptr, &folding);
-  using W = ShellWeight;
+  // Per leg a: I_a = Σ w_a e^{ikx}, W_a = Σ w_a |n| e^{ikx}, R_a = Σ w_a |n|^{-1} e^{ikx} and
+  // S_a = Σ w_a |n|^2 e^{ikx}; with w = 1 the three legs' fields are one set.
+  std::array<Leg, 3> I, W, R, S;
+  for (std::size_t a = 0; a < 3; ++a) {
+    I[a] = {nullptr, weights[a]};
+    W[a] = {nullptr, weights[a] * ModeWeight::k()};
+    R[a] = {nullptr, weights[a] * ModeWeight::inverse_k()};
+    S[a] = {nullptr, weights[a] * ModeWeight::k_squared()};
+  }
+  const bool unit = weights[0].is_unit() && weights[1].is_unit() && weights[2].is_unit();
+  std::vector<LegTriple> stage1 = {{I[0], I[1], I[2]}, {W[0], I[1], I[2]}, {I[0], W[1], I[2]},
+                                   {I[0], I[1], W[2]}, {W[0], R[1], I[2]}, {R[0], W[1], I[2]}};
+  if (!unit) stage1.push_back({Leg{}, Leg{}, Leg{}});  // the exact count N_tri beside the weighted one
+  const std::vector<LegTriple> stage2 = {{R[0], R[1], S[2]}};
+  // Isotropic weights: every field is summed over the folded cells only, 1/8 of the mesh.
+  bool isotropic = true;
+  for (const LegTriple& p : stage1) isotropic = isotropic && p.isotropic();
+  for (const LegTriple& p : stage2) isotropic = isotropic && p.isotropic();
+  std::optional<CellFolding> folding;
+  if (isotropic) folding.emplace(fft.output_layout());
+  ShellFieldCache<double> cache(layout, fft, shells, folding ? &*folding : nullptr);
 
-  // Stage 1: I = Σ e^{ikx}, W = Σ |n| e^{ikx}, R = Σ |n|^{-1} e^{ikx} per bin.
-  std::vector<std::vector<double>> first =
-      grouped_triangle_sums(cache, passes, triangles, nb, {W::Unit, W::K, W::InverseK},
-                            {{W::Unit, W::Unit, W::Unit},
-                             {W::K, W::Unit, W::Unit},
-                             {W::Unit, W::K, W::Unit},
-                             {W::Unit, W::Unit, W::K},
-                             {W::K, W::InverseK, W::Unit},
-                             {W::InverseK, W::K, W::Unit}});
-  // Stage 2 needs R and S = Σ |n|^2 e^{ikx}: require() frees I and W first, and keeps the R fields
-  // of the last pass (all of them without groups).
-  std::vector<double> q3sq_over_q1q2 =
-      grouped_triangle_sums(cache, passes, triangles, nb, {W::InverseK, W::KSquared},
-                            {{W::InverseK, W::InverseK, W::KSquared}})
-          .front();
-  std::vector<double>&count = first[0], &q1 = first[1], &q2 = first[2], &q3 = first[3], &q1_over_q2 = first[4],
-                       &q2_over_q1 = first[5];
-  for (auto* v : {&count, &q1, &q2, &q3, &q1_over_q2, &q2_over_q1, &q3sq_over_q1q2}) reduce(*v, comm);
+  std::vector<std::vector<double>> first = grouped_triangle_sums(cache, passes, triangles, nb, stage1);
+  // Stage 2 needs R and S: require() frees I and W first, and keeps the R fields of the last pass
+  // (all of them without groups).
+  std::vector<double> q3sq_over_q1q2 = grouped_triangle_sums(cache, passes, triangles, nb, stage2).front();
+  for (auto& v : first) reduce(v, comm);
+  reduce(q3sq_over_q1q2, comm);
+  const std::vector<double>&weighted = first[0], &q1 = first[1], &q2 = first[2], &q3 = first[3],
+                       &q1_over_q2 = first[4], &q2_over_q1 = first[5], &count = unit ? first[0] : first[6];
 
   TriangleGeometry g;
   for (std::size_t t = 0; t < triangles.size(); ++t) {
@@ -53,7 +62,8 @@ TriangleGeometry compute_triangle_geometry(const SlabLayout& layout, const Binni
     if (std::abs(c - static_cast<double>(exact)) > 0.25 + 1e-9 * std::abs(c))
       throw Error("triangle counts", "round-off too large to give exact triangle counts");
     g.ntri.push_back(exact);
-    const double norm = exact > 0 ? 1.0 / (n3 * static_cast<double>(exact)) : NAN;
+    const double w = unit ? static_cast<double>(exact) : weighted[t] / n3;
+    const double norm = exact > 0 ? 1.0 / (n3 * w) : NAN;
     g.k1_eff.push_back(q1[t] * norm);
     g.k2_eff.push_back(q2[t] * norm);
     g.k3_eff.push_back(q3[t] * norm);

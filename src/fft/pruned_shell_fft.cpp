@@ -213,18 +213,11 @@ void PrunedShellFft<T>::inverse(SlabField<T>& field, int band) const {
       Fftw1d<T>::exec(p.along_x.get(), work);
       // Into the field, whose modes have all been sent or copied: row x * nxl + yl is the pencil
       // (x, y_start + yl). Its kz >= zc were zero and stay so. No all-to-all back to the x-slabs:
-      // the consumers sum products of fields in one layout (pencil_of_row).
+      // the consumers sum products of fields in one layout (output_layout()).
       for (std::ptrdiff_t r = 0; r < n * nxl; ++r) std::memcpy(a + r * nzc, work + r * zc, run);
     }
   }
   if (c2r_plan_) Fftw1d<T>::exec_c2r(c2r_plan_.get(), a);
-}
-
-template <class T>
-std::array<std::ptrdiff_t, 2> PrunedShellFft<T>::pencil_of_row(std::ptrdiff_t row) const {
-  const std::ptrdiff_t n = layout_.n, nxl = layout_.local_n0, start = layout_.local_0_start;
-  if (ranks_ == 1) return {start + row / n, row % n};
-  return {row / nxl, start + row % nxl};
 }
 
 template class PrunedShellFft<float>;

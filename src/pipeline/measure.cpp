@@ -302,7 +302,7 @@ Measurement estimate(Source source, Measurement m, const MeasureParams& params, 
 
   StageTimer geometry_timer(log, comm, "triangle counts");
   const TriangleGeometry geometry =
-      cached ? *cached : compute_triangle_geometry(layout, binning, shells, triangles, comm, groups.counts, planning);
+      cached ? *cached : compute_triangle_geometry(layout, binning, shells, triangles, comm, groups.counts, {}, planning);
   if (!cached && !cache_file.empty() && rank == 0) store_geometry(cache_file, binning, triangles, geometry, log);
   geometry_timer.done(std::to_string(triangles.size()) + " triangle bins, " +
                       (cached ? "from the cache " + cache_file

@@ -1,7 +1,5 @@
 #include "bispec/shells/shell_fields.hpp"
 
-#include "bispec/core/error.hpp"
-
 namespace bispec {
 
 template <class T>
@@ -12,32 +10,43 @@ void zero_padding(SlabField<T>& field) {
     for (std::ptrdiff_t z = l.n; z < l.nz_padded(); ++z) data[row * l.nz_padded() + z] = T(0);
 }
 
+namespace {
+// The mode at complex storage index `at` of this rank's slab.
+ModeVector mode_at(const SlabLayout& l, std::size_t at, double norm) {
+  const auto nzc = static_cast<std::size_t>(l.nz_complex()), n = static_cast<std::size_t>(l.n);
+  ModeVector m;
+  m.nz = static_cast<std::int64_t>(at % nzc);
+  m.ny = signed_mode(static_cast<std::ptrdiff_t>((at / nzc) % n), l.n);
+  m.nx = signed_mode(l.local_0_start + static_cast<std::ptrdiff_t>(at / (nzc * n)), l.n);
+  m.norm = norm;
+  return m;
+}
+}  // namespace
+
 template <class T>
 void make_shell_field(SlabField<T>& out, const PrunedShellFft<T>& fft, const ShellModes& shells, int bin,
-                      ShellWeight weight, const SlabField<double>* delta) {
+                      const Leg& leg) {
   std::complex<T>* modes = out.modes();
   const auto& index = shells.index[static_cast<std::size_t>(bin)];
   const auto& knorm = shells.knorm[static_cast<std::size_t>(bin)];
-  if (weight == ShellWeight::Delta && delta == nullptr) throw Error("make_shell_field needs the density modes");
-  const std::complex<double>* d = delta ? delta->modes() : nullptr;
+  const std::complex<double>* d = leg.field ? leg.field->modes() : nullptr;
+  const ModeWeight& w = leg.weight;
+  const SlabLayout& l = out.layout();
   for (std::size_t m = 0; m < index.size(); ++m) {
     const std::size_t at = index[m];
-    switch (weight) {
-      case ShellWeight::Delta: modes[at] = std::complex<T>(static_cast<T>(d[at].real()), static_cast<T>(d[at].imag())); break;
-      case ShellWeight::Unit: modes[at] = T(1); break;
-      case ShellWeight::K: modes[at] = static_cast<T>(knorm[m]); break;
-      case ShellWeight::InverseK: modes[at] = static_cast<T>(1.0 / knorm[m]); break;
-      case ShellWeight::KSquared: modes[at] = static_cast<T>(knorm[m] * knorm[m]); break;
-    }
+    const std::complex<double> f = d ? d[at] : std::complex<double>(1.0);
+    // w = 1 copies δ untouched (the auto-bispectrum's fields, as before legs had weights).
+    const std::complex<double> value = w.is_unit() ? f : f * w(mode_at(l, at, knorm[m]));
+    modes[at] = std::complex<T>(static_cast<T>(value.real()), static_cast<T>(value.imag()));
   }
   fft.inverse(out, shells.band[static_cast<std::size_t>(bin)]);
   zero_padding(out);
 }
 
 template void make_shell_field<float>(SlabField<float>&, const PrunedShellFft<float>&, const ShellModes&, int,
-                                      ShellWeight, const SlabField<double>*);
+                                      const Leg&);
 template void make_shell_field<double>(SlabField<double>&, const PrunedShellFft<double>&, const ShellModes&, int,
-                                       ShellWeight, const SlabField<double>*);
+                                       const Leg&);
 template void zero_padding<float>(SlabField<float>&);
 template void zero_padding<double>(SlabField<double>&);
 

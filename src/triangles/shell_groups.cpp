@@ -4,6 +4,7 @@
 #include <set>
 #include <tuple>
 
+#include "bispec/core/error.hpp"
 #include "bispec/triangles/triangle_sums.hpp"
 
 namespace bispec {
@@ -38,28 +39,52 @@ std::size_t shell_builds(const std::vector<GroupPass>& passes, int fields_per_bi
 }
 
 template <class T>
-void ShellFieldCache<T>::require(const std::vector<ShellWeight>& weights, const std::vector<int>& bins) {
+ShellFieldCache<T>::ShellFieldCache(const SlabLayout& layout, const PrunedShellFft<T>& fft, const ShellModes& shells,
+                                    const CellFolding* folding)
+    : layout_(layout), fft_(fft), shells_(shells), folding_(folding) {
+  if (folding_ && folding_->rows() != fft_.output_layout())
+    throw Error("shell fields", "the cell folding was made for another layout than the shell transform's output");
+}
+
+template <class T>
+int ShellFieldCache<T>::leg_index(const Leg& leg) const {
+  const auto found = std::find(legs_.begin(), legs_.end(), leg);
+  return found == legs_.end() ? -1 : static_cast<int>(found - legs_.begin());
+}
+
+template <class T>
+void ShellFieldCache<T>::require(const std::vector<Leg>& legs, const std::vector<int>& bins) {
+  if (folding_)
+    for (const Leg& leg : legs)
+      if (!leg.isotropic())
+        throw Error("shell fields", "cell folding needs isotropic legs (no density, weights of |n| only); leg " +
+                                        leg.weight.name() + (leg.field ? " on a density" : "") + " is not");
+  std::vector<int> wanted_legs;
+  for (const Leg& leg : legs) {
+    if (leg_index(leg) < 0) legs_.push_back(leg);
+    wanted_legs.push_back(leg_index(leg));
+  }
   const auto wanted = [&](const std::pair<int, int>& key) {
-    return std::find(weights.begin(), weights.end(), static_cast<ShellWeight>(key.first)) != weights.end() &&
+    return std::find(wanted_legs.begin(), wanted_legs.end(), key.first) != wanted_legs.end() &&
            std::find(bins.begin(), bins.end(), key.second) != bins.end();
   };
   for (auto it = fields_.begin(); it != fields_.end();) it = wanted(it->first) ? std::next(it) : fields_.erase(it);
   for (auto it = folded_.begin(); it != folded_.end();) it = wanted(it->first) ? std::next(it) : folded_.erase(it);
-  for (const ShellWeight weight : weights)
+  for (const int leg : wanted_legs)
     for (const int bin : bins) {
-      const std::pair<int, int> key(static_cast<int>(weight), bin);
+      const std::pair<int, int> key(leg, bin);
       if (fields_.count(key) || folded_.count(key)) continue;
       const double start = MPI_Wtime();
       if (folding_) {
         if (mesh_) mesh_->fill_zero();  // make_shell_field starts from a zero mesh
         else mesh_.emplace(layout_);
-        make_shell_field(*mesh_, fft_, shells_, bin, weight, delta_);
+        make_shell_field(*mesh_, fft_, shells_, bin, legs_[static_cast<std::size_t>(leg)]);
         std::vector<T>& values = folded_[key];
         values.resize(folding_->size());
         folding_->gather(mesh_->real(), values.data());
       } else {
         auto [it, inserted] = fields_.emplace(key, SlabField<T>(layout_));
-        make_shell_field(it->second, fft_, shells_, bin, weight, delta_);
+        make_shell_field(it->second, fft_, shells_, bin, legs_[static_cast<std::size_t>(leg)]);
       }
       build_seconds_ += MPI_Wtime() - start;
     }
@@ -72,23 +97,37 @@ std::vector<CellFolding::Segment> ShellFieldCache<T>::segments() const {
 }
 
 template <class T>
-std::vector<const T*> ShellFieldCache<T>::pointers(ShellWeight weight, int n_bins) const {
+std::vector<const T*> ShellFieldCache<T>::pointers(const Leg& leg, int n_bins) const {
   std::vector<const T*> out(static_cast<std::size_t>(n_bins), nullptr);
+  const int index = leg_index(leg);
   for (const auto& [key, field] : fields_)
-    if (key.first == static_cast<int>(weight)) out[static_cast<std::size_t>(key.second)] = field.real();
+    if (key.first == index) out[static_cast<std::size_t>(key.second)] = field.real();
   for (const auto& [key, values] : folded_)
-    if (key.first == static_cast<int>(weight)) out[static_cast<std::size_t>(key.second)] = values.data();
+    if (key.first == index) out[static_cast<std::size_t>(key.second)] = values.data();
   return out;
+}
+
+std::vector<Leg> distinct_legs(const std::vector<LegTriple>& products) {
+  std::vector<Leg> legs;
+  for (const LegTriple& p : products)
+    for (const Leg* leg : {&p.a, &p.b, &p.c})
+      if (std::find(legs.begin(), legs.end(), *leg) == legs.end()) legs.push_back(*leg);
+  return legs;
 }
 
 template <class T>
 std::vector<std::vector<double>> grouped_triangle_sums(ShellFieldCache<T>& cache, const std::vector<GroupPass>& passes,
                                                        const std::vector<Triangle>& triangles, int n_bins,
-                                                       const std::vector<ShellWeight>& weights,
-                                                       const std::vector<LegWeights>& products,
+                                                       const std::vector<LegTriple>& products,
                                                        KernelWork* work) {
   std::vector<std::vector<double>> result(products.size(), std::vector<double>(triangles.size(), 0.0));
   if (passes.empty()) return result;
+  const std::vector<Leg> legs = distinct_legs(products);
+  // A product listed twice (the same legs, e.g. a cross combination of an input with itself) is
+  // summed once and copied.
+  std::vector<std::size_t> first_of(products.size());
+  for (std::size_t p = 0; p < products.size(); ++p)
+    first_of[p] = static_cast<std::size_t>(std::find(products.begin(), products.end(), products[p]) - products.begin());
   const std::vector<CellFolding::Segment> segments = cache.segments();
   const auto shifted = [](std::vector<const T*> fields, std::size_t by) {
     for (const T*& f : fields)
@@ -96,11 +135,12 @@ std::vector<std::vector<double>> grouped_triangle_sums(ShellFieldCache<T>& cache
     return fields;
   };
   for (const GroupPass& pass : passes) {
-    cache.require(weights, pass.bins);
+    cache.require(legs, pass.bins);
     std::vector<Triangle> subset;
     subset.reserve(pass.triangles.size());
     for (const std::size_t t : pass.triangles) subset.push_back(triangles[t]);
     for (std::size_t p = 0; p < products.size(); ++p) {
+      if (first_of[p] != p) continue;
       const auto a = cache.pointers(products[p].a, n_bins), b = cache.pointers(products[p].b, n_bins);
       const auto c = cache.pointers(products[p].c, n_bins);
       for (const CellFolding::Segment& segment : segments) {
@@ -116,6 +156,8 @@ std::vector<std::vector<double>> grouped_triangle_sums(ShellFieldCache<T>& cache
       }
     }
   }
+  for (std::size_t p = 0; p < products.size(); ++p)
+    if (first_of[p] != p) result[p] = result[first_of[p]];
   return result;
 }
 
@@ -123,9 +165,9 @@ template class ShellFieldCache<float>;
 template class ShellFieldCache<double>;
 template std::vector<std::vector<double>> grouped_triangle_sums<float>(
     ShellFieldCache<float>&, const std::vector<GroupPass>&, const std::vector<Triangle>&, int,
-    const std::vector<ShellWeight>&, const std::vector<LegWeights>&, KernelWork*);
+    const std::vector<LegTriple>&, KernelWork*);
 template std::vector<std::vector<double>> grouped_triangle_sums<double>(
     ShellFieldCache<double>&, const std::vector<GroupPass>&, const std::vector<Triangle>&, int,
-    const std::vector<ShellWeight>&, const std::vector<LegWeights>&, KernelWork*);
+    const std::vector<LegTriple>&, KernelWork*);
 
 }  // namespace bispec

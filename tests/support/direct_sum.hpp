@@ -5,6 +5,7 @@
 #include <cmath>
 #include <complex>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace bispec::testing {
@@ -16,9 +17,13 @@ struct DirectMode {
 
 struct DirectTriangle {
   std::int64_t count = 0;
-  double sum_re = 0;  // Σ Re(δ1 δ2 δ3)
-  double q1 = 0, q2 = 0, q3 = 0, cos12 = 0;  // sums over fundamental triangles
+  double weight = 0;  // Σ w1 w2 w3 (= count without weights)
+  double sum_re = 0;  // Σ w1 w2 w3 Re(δ1 δ2 δ3)
+  double q1 = 0, q2 = 0, q3 = 0, cos12 = 0;  // sums over fundamental triangles, weighted by w1 w2 w3
 };
+
+// A weight on one leg's modes, w(nx, ny, nz).
+using DirectWeight = std::function<double(int, int, int)>;
 
 class DirectSum {
  public:
@@ -63,14 +68,25 @@ class DirectSum {
   }
 
   // Mean power V Σ|δ|^2 / M over a shell, and its mode count.
-  double power(const std::vector<DirectMode>& s, double volume) const {
+  double power(const std::vector<DirectMode>& s, double volume) const { return cross_power(*this, s, volume); }
+  // Mean cross power V Σ Re(δ other^*) / M over a shell.
+  double cross_power(const DirectSum& other, const std::vector<DirectMode>& s, double volume) const {
     double sum = 0;
-    for (const auto& m : s) sum += std::norm(mode(m.nx, m.ny, m.nz));
+    for (const auto& m : s) sum += (mode(m.nx, m.ny, m.nz) * std::conj(other.mode(m.nx, m.ny, m.nz))).real();
     return volume * sum / static_cast<double>(s.size());
   }
 
   DirectTriangle triangle(const std::vector<DirectMode>& s1, const std::vector<DirectMode>& s2, double lo3,
                           double hi3) const {
+    return cross_triangle(*this, *this, s1, s2, lo3, hi3);
+  }
+
+  // The triangles with q1 from this field's shell s1, q2 from `second`'s shell s2 and q3 from
+  // `third`'s shell [lo3, hi3), each leg's modes weighted by w (none: 1).
+  DirectTriangle cross_triangle(const DirectSum& second, const DirectSum& third, const std::vector<DirectMode>& s1,
+                                const std::vector<DirectMode>& s2, double lo3, double hi3,
+                                const DirectWeight& w1 = {}, const DirectWeight& w2 = {},
+                                const DirectWeight& w3 = {}) const {
     DirectTriangle t;
     for (const auto& a : s1)
       for (const auto& b : s2) {
@@ -78,12 +94,14 @@ class DirectSum {
         const std::int64_t n2 = std::int64_t(x) * x + std::int64_t(y) * y + std::int64_t(z) * z;
         if (n2 == 0 || static_cast<double>(n2) < lo3 * lo3 || static_cast<double>(n2) >= hi3 * hi3) continue;
         ++t.count;
-        t.sum_re += (mode(a.nx, a.ny, a.nz) * mode(b.nx, b.ny, b.nz) * mode(x, y, z)).real();
+        const double w = (w1 ? w1(a.nx, a.ny, a.nz) : 1.0) * (w2 ? w2(b.nx, b.ny, b.nz) : 1.0) * (w3 ? w3(x, y, z) : 1.0);
+        t.weight += w;
+        t.sum_re += w * (mode(a.nx, a.ny, a.nz) * second.mode(b.nx, b.ny, b.nz) * third.mode(x, y, z)).real();
         const double q1 = std::sqrt(double(a.n2)), q2 = std::sqrt(double(b.n2)), q3 = std::sqrt(double(n2));
-        t.q1 += q1;
-        t.q2 += q2;
-        t.q3 += q3;
-        t.cos12 += (a.nx * b.nx + a.ny * b.ny + a.nz * b.nz) / (q1 * q2);
+        t.q1 += w * q1;
+        t.q2 += w * q2;
+        t.q3 += w * q3;
+        t.cos12 += w * (a.nx * b.nx + a.ny * b.ny + a.nz * b.nz) / (q1 * q2);
       }
     return t;
   }

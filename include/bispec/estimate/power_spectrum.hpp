@@ -1,5 +1,6 @@
 #pragma once
-// P(k) in shells (docs/conventions.md: Estimators): P_b = V Σ_{n∈b} |δ_n|^2 / M_b − P_shot, k_eff the mean |k| of the modes.
+// P(k) in shells (docs/conventions.md: Estimators): P_b = V Σ_{n∈b} |δ_n|^2 / M_b − P_shot, k_eff the mean |k| of the modes;
+// the cross power of two fields P_ab = V Σ_{n∈b} Re(a_n b_n^*) / M_b − P_shot likewise.
 #include <mpi.h>
 
 #include "bispec/estimate/measurement.hpp"
@@ -11,6 +12,9 @@ namespace bispec {
 // `delta` holds δ_k (docs/conventions.md: Units and Fourier convention normalisation). Collective; the table is complete on every rank.
 PowerSpectrumTable measure_power_spectrum(const SlabField<double>& delta, const Binning& binning, double p_shot,
                                           MPI_Comm comm);
+// The cross power of `a` and `b` (the auto power when they are one field). Collective.
+PowerSpectrumTable measure_cross_power(const SlabField<double>& a, const SlabField<double>& b, const Binning& binning,
+                                       double p_shot, MPI_Comm comm);
 
 // The bins of `table` (measured with `p_shot` subtracted) whose power before the subtraction is below
 // p_shot, and the k_eff of the first of them (0 if none). Bins without modes do not count.

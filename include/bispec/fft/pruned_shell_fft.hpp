@@ -7,8 +7,9 @@
 //      y-slabs by an all-to-all and are transformed there, into the field's storage;
 //   3. c2r along z over every (x, y) row of this rank.
 // The values are SlabFft::inverse's (unnormalised, docs/conventions.md: Units and Fourier convention) to round-off. With one rank they are in
-// its padded slab layout; with several each rank keeps its y-slab of every x (pencil_of_row), which
-// saves the all-to-all back to x-slabs: the triangle sums only need all fields in one layout.
+// its padded slab layout; with several each rank keeps its y-slab of every x (output_layout(), a
+// PencilLayout), which saves the all-to-all back to x-slabs: the triangle sums only need all fields
+// in one layout.
 // The 1-D plans are measured (FFTW_ESTIMATE plans the strided passes up to 6x slower) on scratch
 // memory when the transform is made, with the wisdom kept like the other shell transforms'.
 #include <mpi.h>
@@ -21,6 +22,7 @@
 
 #include "bispec/fft/fft_wisdom.hpp"
 #include "bispec/fft/fftw_plan.hpp"
+#include "bispec/fft/pencil_layout.hpp"
 #include "bispec/grid/slab_field.hpp"
 
 namespace bispec {
@@ -42,10 +44,15 @@ class PrunedShellFft {
   // row r the values at the (x, y) of pencil_of_row(r), z = 0..n-1.
   void inverse(SlabField<T>& field, int band) const;
 
-  // The global (x, y) whose values inverse() leaves in local row r (of layout().local_n0 * n): the
-  // slab's (local_0_start + r / n, r % n) with one rank, (r / local_n0, local_0_start + r % local_n0)
-  // with several (this rank's y-slab, which has as many planes as its x-slab, of every x).
-  std::array<std::ptrdiff_t, 2> pencil_of_row(std::ptrdiff_t row) const;
+  // Where inverse() leaves the rows: x-slabs with one rank, y-slabs with several (this rank's
+  // y-slab, which has as many planes as its x-slab, of every x).
+  PencilLayout output_layout() const {
+    return ranks_ == 1 ? PencilLayout::x_slabs(layout_) : PencilLayout::y_slabs(layout_);
+  }
+  // The global (x, y) whose values inverse() leaves in local row r: output_layout()'s.
+  std::array<std::ptrdiff_t, 2> pencil_of_row(std::ptrdiff_t row) const {
+    return output_layout().pencil_of_row(row);
+  }
 
  private:
   struct Plans;

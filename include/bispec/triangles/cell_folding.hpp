@@ -7,13 +7,13 @@
 // orbit of that group of 8, each weighted by its orbit's size (1, 2, 4 or 8). Those cells are
 // 0 <= z <= x <= N/2, about 1/8 of the mesh, which cuts the counts' memory and kernel work by 8.
 // Only x and z are folded because every rank holds whole x-z planes (its rows cover every x for its
-// own y values, as PrunedShellFft leaves them), so no orbit crosses ranks.
-#include <array>
+// own y values, as PrunedShellFft leaves them: PencilLayout::holds_whole_x_ranges), so no orbit
+// crosses ranks. Only fields whose modes depend on |n| alone may be folded: Leg::isotropic, which
+// ShellFieldCache checks.
 #include <cstddef>
-#include <functional>
 #include <vector>
 
-#include "bispec/grid/slab_layout.hpp"
+#include "bispec/fft/pencil_layout.hpp"
 
 namespace bispec {
 
@@ -25,11 +25,11 @@ class CellFolding {
     double weight = 0;  // the orbit size: the number of mesh cells each folded cell stands for
   };
 
-  // `pencil_of_row(r)` is the global (x, y) of local row r (of layout.local_n0 * n rows of
-  // layout.nz_padded() values). Throws if the rows are not whole x-ranges of their y values.
-  CellFolding(const SlabLayout& layout,
-              const std::function<std::array<std::ptrdiff_t, 2>(std::ptrdiff_t)>& pencil_of_row);
+  // For fields whose rows sit as `rows` says. Throws if they are not whole x ranges of their y values.
+  explicit CellFolding(const PencilLayout& rows);
 
+  // The layout of the fields this folding gathers from.
+  const PencilLayout& rows() const { return rows_; }
   std::size_t size() const { return offsets_.size(); }
   const std::vector<Segment>& segments() const { return segments_; }
 
@@ -40,6 +40,7 @@ class CellFolding {
   }
 
  private:
+  PencilLayout rows_;
   std::vector<std::size_t> offsets_;  // into the padded real storage, ordered by orbit size
   std::vector<Segment> segments_;
 };

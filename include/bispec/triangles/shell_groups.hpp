@@ -13,6 +13,7 @@
 
 #include "bispec/fft/pruned_shell_fft.hpp"
 #include "bispec/shells/binning.hpp"
+#include "bispec/shells/leg.hpp"
 #include "bispec/shells/shell_fields.hpp"
 #include "bispec/shells/shell_modes.hpp"
 #include "bispec/triangles/cell_folding.hpp"
@@ -32,35 +33,38 @@ std::vector<GroupPass> group_passes(const std::vector<Triangle>& triangles, int 
 // pass keeps what it shares with the one before.
 std::size_t shell_builds(const std::vector<GroupPass>& passes, int fields_per_bin);
 
-// Shell fields (weight, bin) held for the current pass. With a CellFolding (isotropic weights only,
-// never the density: cell_folding.hpp) each field is built in one reused mesh and only its folded
-// cells are kept.
+// Shell fields (leg, bin) held for the current pass, all in the pruned transform's output layout.
+// With a CellFolding (isotropic legs only, never a density: cell_folding.hpp) each field is built
+// in one reused mesh and only its folded cells are kept; a leg that is not isotropic is refused.
 template <class T>
 class ShellFieldCache {
  public:
+  // Throws if `folding` was made for another layout than the one `fft` leaves its fields in.
   ShellFieldCache(const SlabLayout& layout, const PrunedShellFft<T>& fft, const ShellModes& shells,
-                  const SlabField<double>* delta, const CellFolding* folding = nullptr)
-      : layout_(layout), fft_(fft), shells_(shells), delta_(delta), folding_(folding) {}
+                  const CellFolding* folding = nullptr);
 
-  // Afterwards exactly the fields `weights` × `bins` are held: others are freed first, missing ones
-  // built.
-  void require(const std::vector<ShellWeight>& weights, const std::vector<int>& bins);
-  // Per bin, the values of field `weight` (nullptr where it is not held): the padded real-space rows,
-  // or the folded cells.
-  std::vector<const T*> pointers(ShellWeight weight, int n_bins) const;
+  // Afterwards exactly the fields `legs` × `bins` are held: others are freed first, missing ones
+  // built. Throws (before building anything) for a leg that cannot be folded when folding.
+  void require(const std::vector<Leg>& legs, const std::vector<int>& bins);
+  // Per bin, the values of the fields of `leg` (nullptr where it is not held): the padded real-space
+  // rows, or the folded cells.
+  std::vector<const T*> pointers(const Leg& leg, int n_bins) const;
   // The stretches of those values to sum over and their weights: the whole padded storage once, or
   // the folding's segments.
   std::vector<CellFolding::Segment> segments() const;
+  // Where the held fields' rows sit.
+  PencilLayout rows() const { return fft_.output_layout(); }
   double build_seconds() const { return build_seconds_; }  // filling and transforming the fields
 
  private:
+  int leg_index(const Leg& leg) const;  // in legs_, -1 if never seen
   const SlabLayout& layout_;
   const PrunedShellFft<T>& fft_;
   const ShellModes& shells_;
-  const SlabField<double>* delta_;
   const CellFolding* folding_;
-  std::map<std::pair<int, int>, SlabField<T>> fields_;     // (weight, bin), without folding
-  std::map<std::pair<int, int>, std::vector<T>> folded_;  // (weight, bin), with folding
+  std::vector<Leg> legs_;                                  // every leg seen, indexed by the keys below
+  std::map<std::pair<int, int>, SlabField<T>> fields_;     // (leg, bin), without folding
+  std::map<std::pair<int, int>, std::vector<T>> folded_;  // (leg, bin), with folding
   std::optional<SlabField<T>> mesh_;                       // where folded fields are built
   double build_seconds_ = 0;
 };
@@ -71,18 +75,16 @@ struct KernelWork {
   double seconds = 0, flops = 0;
 };
 
-// One product per leg: Σ_x A(x) B(x) C(x) with A, B, C the fields of the given weights.
-struct LegWeights {
-  ShellWeight a, b, c;
-};
+// The distinct legs of `products`, in order of first use.
+std::vector<Leg> distinct_legs(const std::vector<LegTriple>& products);
 
-// Collective-free: the local (this rank's) sums of every product in `products` for every triangle,
-// pass by pass, result[p][t]. `weights` lists every weight the products use.
+// Collective-free: the local (this rank's) sums Σ_x A_i(x) B_j(x) C_l(x) of every product (A, B, C)
+// in `products` for every triangle, pass by pass, result[p][t]. Each leg's fields are built once per
+// pass however many products use it, and a product listed twice is summed once.
 template <class T>
 std::vector<std::vector<double>> grouped_triangle_sums(ShellFieldCache<T>& cache, const std::vector<GroupPass>& passes,
                                                        const std::vector<Triangle>& triangles, int n_bins,
-                                                       const std::vector<ShellWeight>& weights,
-                                                       const std::vector<LegWeights>& products,
+                                                       const std::vector<LegTriple>& products,
                                                        KernelWork* work = nullptr);
 
 extern template class ShellFieldCache<float>;
