@@ -73,5 +73,126 @@ TEST(MeshPipeline, MatchesDirectSumAtEveryRankCount) {
   if (rank == 0) std::system(("rm -rf '" + dir + "'").c_str());
 }
 
+// Cross-spectra of three independent mesh files through the whole pipeline, against the direct sum
+// over the same mode triples, and a field crossed with a copy of itself against its auto-spectra.
+constexpr int kCrossN = 24;
+constexpr std::uint64_t kCrossSeeds[3] = {31, 32, 33};
+
+const BispectrumTable& table_of(const Measurement& m, const std::string& letters) {
+  for (const auto& b : m.cross_bispectrum)
+    if (b.letters == letters) return b.table;
+  ADD_FAILURE() << "no bispectrum_" << letters;
+  static const BispectrumTable none;
+  return none;
+}
+
+const PowerSpectrumTable& power_of(const Measurement& m, const std::string& letters) {
+  for (const auto& p : m.cross_power)
+    if (p.letters == letters) return p.table;
+  ADD_FAILURE() << "no power_" << letters;
+  static const PowerSpectrumTable none;
+  return none;
+}
+
+TEST(MeshPipeline, CrossSpectraMatchDirectSumsAtEveryRankCount) {
+  const int rank = testing::rank_of(MPI_COMM_WORLD), size = testing::size_of(MPI_COMM_WORLD);
+  const std::string dir = testing::shared_temp_dir("bispec_cross", MPI_COMM_WORLD);
+  std::vector<std::vector<double>> values;
+  const std::string names[3] = {dir + "/a.h5", dir + "/b.h5", dir + "/c.h5"};
+  for (int k = 0; k < 3; ++k) {
+    values.push_back(testing::quadratic_field(kCrossSeeds[k], kCrossN, 0.5));
+    if (rank == 0) write_mesh_hdf5(names[k], "delta", kCrossN, kBox, values.back(), false, 1.0);
+  }
+  if (rank == 0) write_mesh_hdf5(dir + "/a_copy.h5", "delta", kCrossN, kBox, values[0], false, 1.0);
+  MPI_Barrier(MPI_COMM_WORLD);
+  const testing::DirectSum direct[3] = {{values[0], kCrossN}, {values[1], kCrossN}, {values[2], kCrossN}};
+  const double volume = kBox * kBox * kBox;
+  const auto shell = [&](int b) { return direct[0].shell(1.0 + 2 * b, 3.0 + 2 * b); };
+
+  for (int s = 1; s <= size; ++s) {
+    MPI_Comm sub = MPI_COMM_NULL;
+    MPI_Comm_split(MPI_COMM_WORLD, rank < s ? 0 : MPI_UNDEFINED, rank, &sub);
+    if (sub == MPI_COMM_NULL) continue;
+    MeasureParams p;
+    p.quiet = true;
+    p.cache_dir = "none";
+    p.dk = 2;
+    p.precision = Precision::Double;
+    p.input = names[0];
+    p.more_inputs[0].input = names[1];
+    p.more_inputs[1].input = names[2];
+    p.combinations = {"AAB", "ABA", "BAA", "ABC", "AAA"};
+    p.output = dir + "/abc_" + std::to_string(s) + ".h5";
+    run_measure(p, sub);
+    // A crossed with a copy of itself (another file: another field with the same values), every
+    // combination; and A alone.
+    MeasureParams self = p;
+    self.more_inputs = {};
+    self.combinations.clear();
+    self.more_inputs[0].input = dir + "/a_copy.h5";
+    self.output = dir + "/self_" + std::to_string(s) + ".h5";
+    run_measure(self, sub);
+    MeasureParams alone = self;
+    alone.more_inputs = {};
+    alone.output = dir + "/alone_" + std::to_string(s) + ".h5";
+    run_measure(alone, sub);
+    MPI_Comm_free(&sub);
+    if (rank != 0) continue;
+    SCOPED_TRACE(std::to_string(s) + " ranks");
+
+    const Measurement m = read_measurement_hdf5(p.output);
+    ASSERT_EQ(m.inputs.size(), 3u);
+    EXPECT_EQ(m.inputs[1].input, names[1]);
+    EXPECT_EQ(m.inputs[2].letter, "C");
+    EXPECT_EQ(m.power.size(), 0u);  // no group `power` with several inputs
+    ASSERT_EQ(m.cross_power.size(), 6u);  // AA AB AC BB BC CC
+    const PowerSpectrumTable& pab = power_of(m, "AB");
+    const PowerSpectrumTable& paa = power_of(m, "AA");
+    for (std::size_t b = 0; b < pab.size(); ++b) {
+      const auto modes = shell(static_cast<int>(b));
+      EXPECT_NEAR(pab.P[b], direct[0].cross_power(direct[1], modes, volume), 1e-6 * paa.P[b]) << "bin " << b;
+      EXPECT_NEAR(power_of(m, "BC").P[b], direct[1].cross_power(direct[2], modes, volume), 1e-6 * paa.P[b]);
+    }
+    ASSERT_EQ(m.cross_bispectrum.size(), 5u);
+    int checked = 0;
+    for (const std::string letters : {"AAB", "ABA", "BAA", "ABC", "AAA"}) {
+      const BispectrumTable& t = table_of(m, letters);
+      ASSERT_GT(t.size(), 3u);
+      for (std::size_t r = 0; r < t.size(); ++r) {
+        const int i = t.i1[r], j = t.i2[r], l = t.i3[r];
+        const auto& x = direct[letters[0] - 'A'];
+        const auto ref =
+            x.cross_triangle(direct[letters[1] - 'A'], direct[letters[2] - 'A'], shell(i), shell(j), 1.0 + 2 * l, 3.0 + 2 * l);
+        ASSERT_EQ(t.ntri[r], ref.count);
+        const double b_ref = volume * volume * ref.sum_re / static_cast<double>(ref.count);
+        // Independent fields: a cross B scatters around 0; the scale is the auto B's spread.
+        const double scale = std::abs(b_ref) + std::sqrt(t.var_gauss[r]) * 1e-3;
+        EXPECT_NEAR(t.B[r], b_ref, 1e-6 * scale) << letters << " " << i << j << l;
+        EXPECT_EQ(t.B_shot[r], 0.0);
+        ++checked;
+      }
+    }
+    EXPECT_GT(checked, 20);
+
+    const Measurement one = read_measurement_hdf5(alone.output);
+    const Measurement twice = read_measurement_hdf5(self.output);
+    EXPECT_TRUE(one.inputs.empty());
+    ASSERT_EQ(twice.cross_bispectrum.size(), 8u);  // AAA AAB ABA ABB BAA BAB BBA BBB
+    EXPECT_EQ(twice.cross_bispectrum[1].letters, "AAB");
+    for (const auto& [letters, t] : twice.cross_bispectrum) {
+      ASSERT_EQ(t.size(), one.bispectrum.size());
+      for (std::size_t r = 0; r < t.size(); ++r) {
+        EXPECT_NEAR(t.B[r], one.bispectrum.B[r], 1e-6 * std::abs(one.bispectrum.B[r])) << letters;
+        EXPECT_NEAR(t.var_gauss[r], one.bispectrum.var_gauss[r], 1e-6 * one.bispectrum.var_gauss[r]) << letters;
+        EXPECT_NEAR(t.Q[r], one.bispectrum.Q[r], 1e-6 * std::abs(one.bispectrum.Q[r])) << letters;
+      }
+    }
+    for (std::size_t b = 0; b < one.power.size(); ++b)
+      EXPECT_NEAR(power_of(twice, "AB").P[b], one.power.P[b], 1e-6 * one.power.P[b]);
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+  if (rank == 0) std::system(("rm -rf '" + dir + "'").c_str());
+}
+
 }  // namespace
 }  // namespace bispec

@@ -31,6 +31,7 @@ set(BISPEC_CORE_SOURCES
     core/threads.cpp
     distribute/slab_exchange.cpp
     estimate/bispectrum.cpp
+    estimate/columns.cpp
     estimate/power_spectrum.cpp
     estimate/triangle_geometry.cpp
     evolve/evolve_params.cpp

@@ -416,6 +416,23 @@ const std::vector<std::pair<std::string, std::string>> kOneChangePerOption = {
     {"threads", "4"},
     {"cache-dir", "/c"},
     {"memory-budget", "1.25"},
+    {"input2", "b.hdf5"},
+    {"format2", "mesh-hdf5"},
+    {"dataset2", "rho"},
+    {"mesh-kind2", "density"},
+    {"mas2", "tsc"},
+    {"interlace2", "true"},
+    {"shot-noise2", "none"},
+    {"ptype2", "0"},
+    {"input3", "c.hdf5"},
+    {"format3", "gadget"},
+    {"dataset3", "d"},
+    {"mesh-kind3", "density"},
+    {"mas3", "pcs"},
+    {"interlace3", "true"},
+    {"shot-noise3", "poisson"},
+    {"ptype3", "2,3"},
+    {"combinations", "AAB,ABC"},
 };
 
 TEST_F(OptionsTest, AsAttributesCoversEveryOption) {

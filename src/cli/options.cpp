@@ -15,8 +15,49 @@ namespace {
 
 using namespace cli;
 
+// Comma-separated combination letters: "AAB,ABB", upper-cased.
+std::vector<std::string> parse_combinations(const std::string& text) {
+  std::vector<std::string> combos = split_commas(text);
+  for (std::string& item : combos)
+    std::transform(item.begin(), item.end(), item.begin(), [](unsigned char c) { return std::toupper(c); });
+  return combos;
+}
+
+// The options of input W (2 or 3): --inputW, --formatW, ... (docs/conventions.md: Command line).
+template <int W>
+OptionTable<MeasureParams> more_input_options() {
+  constexpr std::size_t k = W - 2;
+  static const std::string n = std::to_string(W);
+  static const std::string names[] = {"input" + n, "format" + n,     "dataset" + n, "mesh-kind" + n,
+                                      "mas" + n,   "interlace" + n, "shot-noise" + n, "ptype" + n};
+  static const std::string input_help = W == 2 ? "a second input (B): cross-spectra with --input (A)"
+                                               : "a third input (C), with --input2";
+  static const std::string same = "input " + n + "'s; default: as for --input";
+  static const std::string helps[] = {same + " (format)", same + " (mesh dataset)", same + " (mesh kind)",
+                                      same + " (mass assignment)", same + " (interlacing; =false to turn off)",
+                                      same + " (shot noise)", same + " (Gadget particle types)"};
+  return {
+      {names[0].c_str(), "PATH", input_help.c_str(),
+       [](MeasureParams& p, const std::string& v) { p.more_inputs[k].input = v; }},
+      {names[1].c_str(), "FORMAT", helps[0].c_str(),
+       [](MeasureParams& p, const std::string& v) { p.more_inputs[k].format = parse_input_format(v); }},
+      {names[2].c_str(), "NAME", helps[1].c_str(),
+       [](MeasureParams& p, const std::string& v) { p.more_inputs[k].dataset = v; }},
+      {names[3].c_str(), "delta|density", helps[2].c_str(),
+       [](MeasureParams& p, const std::string& v) { p.more_inputs[k].mesh_kind = parse_mesh_kind(v); }},
+      {names[4].c_str(), "ngp|cic|tsc|pcs", helps[3].c_str(),
+       [](MeasureParams& p, const std::string& v) { p.more_inputs[k].mas = parse_mass_assignment(v); }},
+      {names[5].c_str(), nullptr, helps[4].c_str(),
+       [](MeasureParams& p, const std::string& v) { p.more_inputs[k].interlace = parse_bool(v); }},
+      {names[6].c_str(), "auto|poisson|none", helps[5].c_str(),
+       [](MeasureParams& p, const std::string& v) { p.more_inputs[k].shot_noise = parse_shot_noise_mode(v); }},
+      {names[7].c_str(), "LIST", helps[6].c_str(),
+       [](MeasureParams& p, const std::string& v) { p.more_inputs[k].ptypes = parse_ptypes(v); }},
+  };
+}
+
 // The order is the order of `bispec measure --help`.
-const OptionTable<MeasureParams> kMeasureOptions = {
+const OptionTable<MeasureParams> kMeasureOptions = joined(joined(OptionTable<MeasureParams>{
     {"input", "PATH", "snapshot (a piece or the stem of a multi-file one) or mesh; required",
      [](MeasureParams& p, const std::string& v) { p.input = v; }},
     {"format", "auto|gadget-hdf5|gadget|mesh-hdf5", "input format (default auto: detected from the file)",
@@ -89,7 +130,9 @@ const OptionTable<MeasureParams> kMeasureOptions = {
      [](MeasureParams& p, const std::string& v) { p.memory_budget_gb = parse_double(v); }},
     {"config", "FILE.ini", "read options from an INI file first; flags override it",
      [](MeasureParams& p, const std::string& v) { p.config_file = v; }},
-};
+    {"combinations", "LIST", "bispectra of several inputs, e.g. AAB,ABB (default: every one)",
+     [](MeasureParams& p, const std::string& v) { p.combinations = parse_combinations(v); }},
+}, more_input_options<2>()), more_input_options<3>());
 
 const OptionTable<ExampleParams> kExampleOptions = {
     {"output", "STEM", "write STEM.hdf5; required",

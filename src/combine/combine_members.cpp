@@ -127,8 +127,7 @@ CombinedMeasurement combine_members(const std::vector<Member>& members) {
 
   const PowerSpectrumTable& rp = ref.power;
   CombinedPower& p = c.power;
-  p.k_lo = rp.k_lo, p.k_hi = rp.k_hi, p.k_center = rp.k_center, p.k_eff = rp.k_eff;
-  p.n_modes = rp.n_modes;
+  static_cast<PowerRows&>(p) = rp;
   const auto P = [](const Measurement& m) -> const std::vector<double>& { return m.power.P; };
   if (p.size() > 0) {
     p.P_G = average(members, realizations, P, kGaussian);

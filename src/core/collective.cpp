@@ -26,12 +26,19 @@ void broadcast_from_root(std::string& value, MPI_Comm comm) {
   MPI_Bcast(value.data(), static_cast<int>(length), MPI_CHAR, 0, comm);
 }
 
-void broadcast_from_root(std::vector<double>& values, MPI_Comm comm) {
+namespace {
+template <class T>
+void broadcast_vector(std::vector<T>& values, MPI_Datatype type, MPI_Comm comm) {
   unsigned long long length = values.size();
   MPI_Bcast(&length, 1, MPI_UNSIGNED_LONG_LONG, 0, comm);
   values.resize(static_cast<std::size_t>(length));
-  MPI_Bcast(values.data(), static_cast<int>(length), MPI_DOUBLE, 0, comm);
+  MPI_Bcast(values.data(), static_cast<int>(length), type, 0, comm);
 }
+}  // namespace
+
+void broadcast_from_root(std::vector<int>& values, MPI_Comm comm) { broadcast_vector(values, MPI_INT, comm); }
+
+void broadcast_from_root(std::vector<double>& values, MPI_Comm comm) { broadcast_vector(values, MPI_DOUBLE, comm); }
 
 void collective_try(MPI_Comm comm, const std::function<void()>& work) {
   int rank = 0, size = 1;

@@ -152,12 +152,15 @@ void MeasureParams::validate() const {
     throw Error("--output", "is required (the HDF5 result file; --text only adds a text table beside it)");
   validate_settings();
 
-  check_not_input("--output", output, input);
+  const auto input_path = [this](int k) {
+    return k == 0 ? input : more_inputs[static_cast<std::size_t>(k - 1)].input;
+  };
+  for (int k = 0; k < n_inputs(); ++k) check_not_input("--output", output, input_path(k));
   check_writable_output("--output", output, overwrite);
   if (!text.empty()) {
     // --text writes two tables: TEXT and its power-spectrum twin (docs/conventions.md: Output file).
     for (const std::string& table : {text, power_table_path(text)}) {
-      check_not_input("--text", table, input);
+      for (int k = 0; k < n_inputs(); ++k) check_not_input("--text", table, input_path(k));
       if (fs::weakly_canonical(table) == fs::weakly_canonical(output))
         throw Error("--text", "'" + table + "' is also the --output file");
       check_writable_output("--text", table, overwrite);
@@ -200,6 +203,65 @@ void MeasureParams::validate_settings() const {
   require_finite("--memory-budget", memory_budget_gb);
   if (memory_budget_gb < 0)
     throw Error("--memory-budget", "must be >= 0 GB (0: no limit), got " + format_number(memory_budget_gb));
+
+  if (more_inputs[0].input.empty() && !more_inputs[1].input.empty())
+    throw Error("--input3", "needs --input2 (the inputs are A = --input, B = --input2, C = --input3)");
+  for (int k = 0; k < 2; ++k)
+    if (more_inputs[static_cast<std::size_t>(k)].input.empty() &&
+        (more_inputs[static_cast<std::size_t>(k)].format || more_inputs[static_cast<std::size_t>(k)].dataset ||
+         more_inputs[static_cast<std::size_t>(k)].mesh_kind || more_inputs[static_cast<std::size_t>(k)].mas ||
+         more_inputs[static_cast<std::size_t>(k)].interlace || more_inputs[static_cast<std::size_t>(k)].shot_noise ||
+         more_inputs[static_cast<std::size_t>(k)].ptypes))
+      throw Error("--input" + std::to_string(k + 2), "is required by the settings given for input " +
+                                                         std::to_string(k + 2) + " (--mas" + std::to_string(k + 2) +
+                                                         " and the like)");
+  if (!combinations.empty() && n_inputs() == 1)
+    throw Error("--combinations", "needs several inputs (--input2, --input3)");
+  const std::string letters = std::string("ABC").substr(0, static_cast<std::size_t>(n_inputs()));
+  for (std::size_t c = 0; c < combinations.size(); ++c) {
+    const std::string& combo = combinations[c];
+    if (combo.size() != 3)
+      throw Error("--combinations", "'" + combo + "' is not three letters (one input per sorted leg, e.g. AAB)");
+    for (const char letter : combo)
+      if (letters.find(letter) == std::string::npos)
+        throw Error("--combinations", "'" + combo + "' names input '" + std::string(1, letter) + "'; the inputs are " +
+                                          letters);
+    if (std::find(combinations.begin(), combinations.begin() + static_cast<std::ptrdiff_t>(c), combo) !=
+        combinations.begin() + static_cast<std::ptrdiff_t>(c))
+      throw Error("--combinations", "'" + combo + "' is listed twice");
+  }
+}
+
+int MeasureParams::n_inputs() const {
+  if (more_inputs[0].input.empty()) return 1;
+  return more_inputs[1].input.empty() ? 2 : 3;
+}
+
+MeasureParams MeasureParams::for_input(int which) const {
+  MeasureParams p = *this;
+  p.more_inputs = {};
+  p.combinations.clear();
+  if (which == 0) return p;
+  const InputOverrides& o = more_inputs[static_cast<std::size_t>(which - 1)];
+  p.input = o.input;
+  if (o.format) p.format = *o.format;
+  if (o.dataset) p.dataset = *o.dataset;
+  if (o.mesh_kind) p.mesh_kind = *o.mesh_kind;
+  if (o.mas) p.mas = *o.mas;
+  if (o.interlace) p.interlace = *o.interlace;
+  if (o.shot_noise) p.shot_noise = *o.shot_noise;
+  if (o.ptypes) p.ptypes = *o.ptypes;
+  return p;
+}
+
+std::vector<std::string> MeasureParams::combinations_measured() const {
+  if (!combinations.empty()) return combinations;
+  const std::string letters = std::string("ABC").substr(0, static_cast<std::size_t>(n_inputs()));
+  std::vector<std::string> all;
+  for (const char a : letters)
+    for (const char b : letters)
+      for (const char c : letters) all.push_back(std::string{a, b, c});
+  return all;
 }
 
 std::vector<std::string> MeasureParams::shape_files() const {
@@ -207,7 +269,7 @@ std::vector<std::string> MeasureParams::shape_files() const {
 }
 
 std::vector<std::pair<std::string, std::string>> MeasureParams::as_attributes() const {
-  return {
+  std::vector<std::pair<std::string, std::string>> attributes = {
       {"input", input},
       {"format", to_string(format)},
       {"dataset", dataset},
@@ -239,6 +301,26 @@ std::vector<std::pair<std::string, std::string>> MeasureParams::as_attributes() 
       {"memory-budget", format_number(memory_budget_gb)},
       {"config", config_file},
   };
+  // The other inputs' settings before "config", which stays last.
+  std::vector<std::pair<std::string, std::string>> more;
+  for (std::size_t k = 0; k < more_inputs.size(); ++k) {
+    const InputOverrides& o = more_inputs[k];
+    const std::string n = std::to_string(k + 2);
+    more.insert(more.end(),
+                      {{"input" + n, o.input},
+                       {"format" + n, o.format ? to_string(*o.format) : ""},
+                       {"dataset" + n, o.dataset ? *o.dataset : ""},
+                       {"mesh-kind" + n, o.mesh_kind ? to_string(*o.mesh_kind) : ""},
+                       {"mas" + n, o.mas ? to_string(*o.mas) : ""},
+                       {"interlace" + n, o.interlace ? format_bool(*o.interlace) : ""},
+                       {"shot-noise" + n, o.shot_noise ? to_string(*o.shot_noise) : ""},
+                       {"ptype" + n, o.ptypes ? join_ptypes(*o.ptypes) : ""}});
+  }
+  std::string combos;
+  for (const std::string& c : combinations) combos += (combos.empty() ? "" : ",") + c;
+  more.emplace_back("combinations", combos);
+  attributes.insert(attributes.end() - 1, more.begin(), more.end());
+  return attributes;
 }
 
 }  // namespace bispec

@@ -5,48 +5,49 @@
 #include <memory>
 
 #include "bispec/core/error.hpp"
+#include "bispec/estimate/columns.hpp"
 #include "bispec/io/atomic_output.hpp"
 #include "bispec/io/hdf5_handle.hpp"
+#include "bispec/io/table_text.hpp"
 #include "bispec/io/triangle_rows_hdf5.hpp"
 
 namespace bispec {
 
 namespace {
 
-template <class T>
-void check_rows(const std::vector<T>& column, const char* name, std::size_t rows, const std::string& path) {
-  if (column.size() != rows)
-    throw Error(path, std::string("column ") + name + " has " + std::to_string(column.size()) +
-                          " rows, expected " + std::to_string(rows));
+template <class Table>
+void check_rows(const Table& table, const Columns<Table>& columns, const std::string& group,
+                const std::string& path) {
+  const std::size_t rows = table.size();
+  for (const Column<Table>& c : columns)
+    if (column_rows(table, c) != rows)
+      throw Error(path, group + " column " + c.name + " has " + std::to_string(column_rows(table, c)) +
+                            " rows, expected " + std::to_string(rows));
+}
+
+// Calls power(group name, table) and bispectrum(group name, table) for every spectrum, in the file's
+// order: `power` and `bispectrum` for one input, power_XY and bispectrum_XYZ for several.
+template <class PowerFn, class BispectrumFn>
+void for_each_table(const Measurement& m, PowerFn power, BispectrumFn bispectrum) {
+  if (m.inputs.empty()) {
+    power("power", m.power);
+    bispectrum("bispectrum", m.bispectrum);
+    return;
+  }
+  for (const auto& p : m.cross_power) power("power_" + p.letters, p.table);
+  for (const auto& b : m.cross_bispectrum) bispectrum("bispectrum_" + b.letters, b.table);
 }
 
 void check_tables(const Measurement& m, const std::string& path) {
-  const PowerSpectrumTable& p = m.power;
-  const std::size_t np = p.size();
-  check_rows(p.k_lo, "k_lo", np, path);
-  check_rows(p.k_hi, "k_hi", np, path);
-  check_rows(p.k_center, "k_center", np, path);
-  check_rows(p.k_eff, "k_eff", np, path);
-  check_rows(p.n_modes, "n_modes", np, path);
-  const BispectrumTable& b = m.bispectrum;
-  const std::size_t nb = b.size();
-  check_rows(b.i1, "i1", nb, path);
-  check_rows(b.i2, "i2", nb, path);
-  check_rows(b.i3, "i3", nb, path);
-  check_rows(b.k1, "k1", nb, path);
-  check_rows(b.k2, "k2", nb, path);
-  check_rows(b.k3, "k3", nb, path);
-  check_rows(b.k1_eff, "k1_eff", nb, path);
-  check_rows(b.k2_eff, "k2_eff", nb, path);
-  check_rows(b.k3_eff, "k3_eff", nb, path);
-  check_rows(b.cos12_eff, "cos12_eff", nb, path);
-  check_rows(b.ntri, "ntri", nb, path);
-  check_rows(b.B_shot, "B_shot", nb, path);
-  check_rows(b.Q, "Q", nb, path);
-  check_rows(b.P1, "P1", nb, path);
-  check_rows(b.P2, "P2", nb, path);
-  check_rows(b.P3, "P3", nb, path);
-  check_rows(b.var_gauss, "var_gauss", nb, path);
+  for_each_table(
+      m, [&](const std::string& group, const PowerSpectrumTable& p) { check_rows(p, power_columns(), group, path); },
+      [&](const std::string& group, const BispectrumTable& b) { check_rows(b, bispectrum_columns(), group, path); });
+}
+
+std::string joined_letters(const Measurement& m) {
+  std::string list;
+  for (const auto& b : m.cross_bispectrum) list += (list.empty() ? "" : ",") + b.letters;
+  return list;
 }
 
 void write_hdf5_contents(hid_t file, const Measurement& m, const std::string& path) {
@@ -69,35 +70,44 @@ void write_hdf5_contents(hid_t file, const Measurement& m, const std::string& pa
   if (m.fnl) h5::write_attribute(file, "fnl", *m.fnl, path);
   if (m.seed) h5::write_attribute(file, "seed", *m.seed, path);
   write_provenance(file, m.provenance, path);
+  for (const InputSummary& in : m.inputs) {
+    const std::string x = "_" + in.letter;
+    h5::write_attribute(file, "input" + x, in.input, path);
+    h5::write_attribute(file, "n_particles" + x, in.n_particles, path);
+    h5::write_attribute(file, "mas" + x, in.mas, path);
+    h5::write_attribute(file, "interlacing" + x, in.interlacing ? 1 : 0, path);
+    h5::write_attribute(file, "shot_noise" + x, in.shot_noise, path);
+    h5::write_attribute(file, "shot_noise_mode" + x, in.shot_noise_mode, path);
+  }
+  if (!m.inputs.empty()) h5::write_attribute(file, "combinations", joined_letters(m), path);
 
   const h5::Id options = h5::create_group(file, "options", path, /*track_attribute_order=*/true);
   for (const auto& [name, value] : m.options) h5::write_attribute(options.get(), name, value, path);
 
-  const h5::Id power = h5::create_group(file, "power", path);
-  const hid_t p = power.get();
-  write_column(p, "k_lo", m.power.k_lo, H5T_IEEE_F64LE, path);
-  write_column(p, "k_hi", m.power.k_hi, H5T_IEEE_F64LE, path);
-  write_column(p, "k_center", m.power.k_center, H5T_IEEE_F64LE, path);
-  write_column(p, "k_eff", m.power.k_eff, H5T_IEEE_F64LE, path);
-  write_column(p, "P", m.power.P, H5T_IEEE_F64LE, path);
-  write_column(p, "n_modes", m.power.n_modes, H5T_STD_I64LE, path);
-
-  const BispectrumTable& t = m.bispectrum;
-  const h5::Id bispectrum = h5::create_group(file, "bispectrum", path);
-  const hid_t b = bispectrum.get();
-  write_triangle_rows(b, t, path);
-  write_column(b, "B", t.B, H5T_IEEE_F64LE, path);
-  write_column(b, "B_shot", t.B_shot, H5T_IEEE_F64LE, path);
-  write_column(b, "Q", t.Q, H5T_IEEE_F64LE, path);
-  write_column(b, "P1", t.P1, H5T_IEEE_F64LE, path);
-  write_column(b, "P2", t.P2, H5T_IEEE_F64LE, path);
-  write_column(b, "P3", t.P3, H5T_IEEE_F64LE, path);
-  write_column(b, "var_gauss", t.var_gauss, H5T_IEEE_F64LE, path);
+  for_each_table(
+      m,
+      [&](const std::string& name, const PowerSpectrumTable& p) {
+        const h5::Id group = h5::create_group(file, name, path);
+        write_columns(group.get(), p, power_columns(), path);
+      },
+      [&](const std::string& name, const BispectrumTable& b) {
+        const h5::Id group = h5::create_group(file, name, path);
+        write_columns(group.get(), b, bispectrum_columns(), path);
+      });
 }
 
 struct FileCloser {
   void operator()(std::FILE* f) const { std::fclose(f); }
 };
+
+template <class Table>
+void print_table(std::FILE* out, const Table& table, const Columns<Table>& columns) {
+  std::fprintf(out, "# columns: %s\n", column_names(columns).c_str());
+  for (std::size_t r = 0; r < table.size(); ++r) {
+    print_row(out, table, columns, r);
+    std::fprintf(out, "\n");
+  }
+}
 
 // The '#' lines both tables start with: what was measured, and how.
 void write_text_header(std::FILE* out, const Measurement& m, const char* table) {
@@ -115,34 +125,38 @@ void write_text_header(std::FILE* out, const Measurement& m, const char* table) 
   if (m.fnl) std::fprintf(out, "# fnl = %.17g\n", *m.fnl);
   if (m.seed) std::fprintf(out, "# seed = %lld\n", *m.seed);
   if (!m.provenance.made_by.empty()) std::fprintf(out, "# fields_made_by = %s\n", m.provenance.made_by.c_str());
+  for (const InputSummary& in : m.inputs)
+    std::fprintf(out,
+                 "# input_%s = %s\n# n_particles_%s = %" PRIu64
+                 "\n# mas_%s = %s\n# interlacing_%s = %d\n# shot_noise_%s = %.17g\n# shot_noise_mode_%s = %s\n",
+                 in.letter.c_str(), in.input.c_str(), in.letter.c_str(), in.n_particles, in.letter.c_str(),
+                 in.mas.c_str(), in.letter.c_str(), in.interlacing ? 1 : 0, in.letter.c_str(), in.shot_noise,
+                 in.letter.c_str(), in.shot_noise_mode.c_str());
+  if (!m.inputs.empty()) std::fprintf(out, "# combinations = %s\n", joined_letters(m).c_str());
   for (const auto& [name, value] : m.options)
     std::fprintf(out, "# option %s = %s\n", name.c_str(), value.c_str());
 }
 
+// With several inputs each table follows a blank line and its group's name.
 void write_bispectrum_text(std::FILE* out, const Measurement& m) {
   write_text_header(out, m, "bispectrum, one row per triangle bin");
-  const BispectrumTable& b = m.bispectrum;
-  std::fprintf(out,
-               "# columns: i1 i2 i3 k1 k2 k3 k1_eff k2_eff k3_eff cos12_eff ntri B B_shot Q "
-               "P1 P2 P3 var_gauss\n");
-  for (std::size_t r = 0; r < b.size(); ++r) {
-    std::fprintf(out, "%d %d %d", b.i1[r], b.i2[r], b.i3[r]);
-    for (const double v : {b.k1[r], b.k2[r], b.k3[r], b.k1_eff[r], b.k2_eff[r], b.k3_eff[r], b.cos12_eff[r]})
-      std::fprintf(out, " %.10e", v);
-    std::fprintf(out, " %" PRId64, static_cast<std::int64_t>(b.ntri[r]));
-    for (const double v : {b.B[r], b.B_shot[r], b.Q[r], b.P1[r], b.P2[r], b.P3[r], b.var_gauss[r]})
-      std::fprintf(out, " %.10e", v);
-    std::fprintf(out, "\n");
-  }
+  for_each_table(
+      m, [](const std::string&, const PowerSpectrumTable&) {},
+      [&](const std::string& name, const BispectrumTable& b) {
+        if (name != "bispectrum") std::fprintf(out, "\n# %s\n", name.c_str());
+        print_table(out, b, bispectrum_columns());
+      });
 }
 
 void write_power_text(std::FILE* out, const Measurement& m) {
   write_text_header(out, m, "power spectrum, one row per shell");
-  const PowerSpectrumTable& p = m.power;
-  std::fprintf(out, "# columns: k_lo k_hi k_center k_eff P n_modes\n");
-  for (std::size_t r = 0; r < p.size(); ++r)
-    std::fprintf(out, "%.10e %.10e %.10e %.10e %.10e %" PRId64 "\n", p.k_lo[r], p.k_hi[r], p.k_center[r],
-                 p.k_eff[r], p.P[r], static_cast<std::int64_t>(p.n_modes[r]));
+  for_each_table(
+      m,
+      [&](const std::string& name, const PowerSpectrumTable& p) {
+        if (name != "power") std::fprintf(out, "\n# %s\n", name.c_str());
+        print_table(out, p, power_columns());
+      },
+      [](const std::string&, const BispectrumTable&) {});
 }
 
 // One text table under its temporary name; the caller commits.
@@ -187,6 +201,28 @@ void write_measurement_text(const Measurement& m, const std::string& path, bool 
   triangles.commit();
 }
 
+namespace {
+std::vector<std::string> split_commas(const std::string& text) {
+  std::vector<std::string> items;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = text.find(',', start);
+    items.push_back(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return items;
+}
+
+template <class Table>
+Table read_table(hid_t root, const std::string& name, const Columns<Table>& columns, const std::string& path) {
+  const h5::Id group = h5::open_group(root, name, path);
+  Table t;
+  read_columns(group.get(), t, columns, path);
+  return t;
+}
+}  // namespace
+
 Measurement read_measurement_hdf5(const std::string& path) {
   const h5::Id file = h5::open_file(path);
   const hid_t root = file.get();
@@ -220,26 +256,31 @@ Measurement read_measurement_hdf5(const std::string& path) {
       m.options.emplace_back(name, h5::read_attribute_string(options.get(), name, "options", path));
   }
 
-  const h5::Id power = h5::open_group(root, "power", path);
-  const hid_t p = power.get();
-  m.power.k_lo = h5::read_dataset_1d<double>(p, "k_lo", path);
-  m.power.k_hi = h5::read_dataset_1d<double>(p, "k_hi", path);
-  m.power.k_center = h5::read_dataset_1d<double>(p, "k_center", path);
-  m.power.k_eff = h5::read_dataset_1d<double>(p, "k_eff", path);
-  m.power.P = h5::read_dataset_1d<double>(p, "P", path);
-  m.power.n_modes = h5::read_dataset_1d<std::int64_t>(p, "n_modes", path);
-
-  BispectrumTable& t = m.bispectrum;
-  const h5::Id bispectrum = h5::open_group(root, "bispectrum", path);
-  const hid_t b = bispectrum.get();
-  static_cast<TriangleRows&>(t) = read_triangle_rows(b, path);
-  t.B = h5::read_dataset_1d<double>(b, "B", path);
-  t.B_shot = h5::read_dataset_1d<double>(b, "B_shot", path);
-  t.Q = h5::read_dataset_1d<double>(b, "Q", path);
-  t.P1 = h5::read_dataset_1d<double>(b, "P1", path);
-  t.P2 = h5::read_dataset_1d<double>(b, "P2", path);
-  t.P3 = h5::read_dataset_1d<double>(b, "P3", path);
-  t.var_gauss = h5::read_dataset_1d<double>(b, "var_gauss", path);
+  if (!h5::has_attribute(root, "input_A")) {
+    m.power = read_table(root, "power", power_columns(), path);
+    m.bispectrum = read_table(root, "bispectrum", bispectrum_columns(), path);
+  } else {
+    for (const char* letter : {"A", "B", "C"}) {
+      const std::string x = std::string("_") + letter;
+      if (!h5::has_attribute(root, "input" + x)) break;
+      InputSummary in;
+      in.letter = letter;
+      in.input = h5::read_attribute_string(root, "input" + x, "", path);
+      in.n_particles = static_cast<std::uint64_t>(h5::read_attribute_integer(root, "n_particles" + x, "", path));
+      in.mas = h5::read_attribute_string(root, "mas" + x, "", path);
+      in.interlacing = h5::read_attribute_integer(root, "interlacing" + x, "", path) != 0;
+      in.shot_noise = h5::read_attribute_double(root, "shot_noise" + x, "", path);
+      in.shot_noise_mode = h5::read_attribute_string(root, "shot_noise_mode" + x, "", path);
+      m.inputs.push_back(in);
+    }
+    for (std::size_t a = 0; a < m.inputs.size(); ++a)
+      for (std::size_t b = a; b < m.inputs.size(); ++b) {
+        const std::string letters = m.inputs[a].letter + m.inputs[b].letter;
+        m.cross_power.push_back({letters, read_table(root, "power_" + letters, power_columns(), path)});
+      }
+    for (const std::string& letters : split_commas(h5::read_attribute_string(root, "combinations", "", path)))
+      m.cross_bispectrum.push_back({letters, read_table(root, "bispectrum_" + letters, bispectrum_columns(), path)});
+  }
   check_tables(m, path);
   return m;
 }

@@ -3,7 +3,10 @@
 #include <omp.h>
 
 #include <cmath>
+#include <algorithm>
+#include <array>
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 #include <sstream>
 
@@ -62,8 +65,10 @@ InputFormat resolve_format(const MeasureParams& params, MPI_Comm comm) {
 
 namespace {
 
-// What the read stage hands the estimator: a mesh to read slab by slab, or this rank's particles.
+// What the read stage hands the estimator for one input: a mesh to read slab by slab, or this
+// rank's particles.
 struct Source {
+  MeasureParams params;  // this input's settings (MeasureParams::for_input)
   bool is_mesh = false;
   MeshInfo mesh;
   const MeshArray* mesh_array = nullptr;  // a mesh in memory instead of `mesh`
@@ -72,6 +77,14 @@ struct Source {
   double box = 0;
   bool lattice = false;
   double n_effective = 0;
+  std::uint64_t n_particles = 0;
+  double redshift = 0;
+  std::optional<double> fnl;
+  std::optional<long long> seed;
+  FieldProvenance provenance;
+  // Inputs that name the same file are one tracer (they share their objects, and so their shot
+  // noise); with the same settings as well they are one density field, built once.
+  int tracer = 0, field = 0;
 };
 
 Measurement new_measurement(const MeasureParams& params, MPI_Comm comm) {
@@ -105,21 +118,88 @@ double start_run(const Log& log, const MeasureParams& params, MPI_Comm comm) {
 }
 
 // The particle half of the read stage's bookkeeping, shared by files and particles in memory.
-void take_particle_info(Source& source, Measurement& m) {
+void take_particle_info(Source& source) {
   const SnapshotInfo& info = source.particles.info;
   source.box = info.box;
   // PM-evolved lattice ICs keep sub-Poisson discreteness noise too (docs/conventions.md: Evolution).
   source.lattice = info.lattice_ics || info.lattice_evolved;
   source.n_effective = info.n_effective;
-  m.n_particles = info.n_total;
-  m.redshift = info.redshift;
-  m.fnl = info.fnl;
-  m.seed = info.seed;
-  m.provenance = info.provenance;
+  source.n_particles = info.n_total;
+  source.redshift = info.redshift;
+  source.fnl = info.fnl;
+  source.seed = info.seed;
+  source.provenance = info.provenance;
 }
 
-Measurement estimate(Source source, Measurement m, const MeasureParams& params, const Log& log, double t_start,
-                     MPI_Comm comm);
+// The read stage of one input (`label` names it in the log when there are several).
+Source read_source(const MeasureParams& params, const std::string& label, const Log& log, MPI_Comm comm) {
+  Source source;
+  source.params = params;
+  const InputFormat format = resolve_format(params, comm);
+  source.is_mesh = format == InputFormat::MeshHdf5;
+  source.ngrid = params.ngrid;
+  StageTimer timer(log, comm, "read" + label);
+  if (source.is_mesh) {
+    MeshInfo& mesh = source.mesh;
+    mesh = read_mesh_info(params.input, params.dataset, comm);
+    if (source.ngrid != 0 && source.ngrid != mesh.ngrid) {
+      throw Error(params.input, "mesh is " + std::to_string(mesh.ngrid) + "^3 but --ngrid " +
+                                    std::to_string(source.ngrid) + " was given");
+    }
+    source.ngrid = mesh.ngrid;
+    source.box = params.box > 0 ? params.box : mesh.box;
+    source.redshift = mesh.redshift;
+    source.fnl = mesh.fnl;
+    source.seed = mesh.seed;
+    timer.done("mesh " + std::to_string(source.ngrid) + "^3");
+  } else {
+    if (source.ngrid == 0) throw Error("--ngrid", "required for particle input");
+    ParticleReadOptions options;
+    options.length_unit = params.length_unit;
+    options.box_override = params.box;
+    options.ptypes = params.ptypes;
+    source.particles = read_particles(format, params.input, options, comm);
+    take_particle_info(source);
+    const SnapshotInfo& info = source.particles.info;
+    std::ostringstream detail;
+    detail << info.n_total << " particles from " << info.files.size() << " file(s), box " << source.box
+           << " Mpc/h";
+    if (info.n_wrapped > 0) detail << ", " << info.n_wrapped << " wrapped into the box";
+    timer.done(detail.str());
+  }
+  return source;
+}
+
+// Whether two inputs' settings give the same density field from the same file.
+bool same_field_settings(const MeasureParams& a, const MeasureParams& b) {
+  return a.format == b.format && a.dataset == b.dataset && a.mesh_kind == b.mesh_kind && a.mas == b.mas &&
+         a.interlace == b.interlace && a.deconvolve == b.deconvolve && a.length_unit == b.length_unit &&
+         a.ptypes == b.ptypes;
+}
+
+// Which inputs name the same file (decided on rank 0, which looks at the file system, and
+// broadcast): tracer[k] = the first input with k's file.
+std::vector<int> tracers_of(const std::vector<MeasureParams>& inputs, MPI_Comm comm) {
+  return root_decides<std::vector<int>>(comm, [&] {
+    std::vector<int> tracer(inputs.size());
+    for (std::size_t k = 0; k < inputs.size(); ++k) {
+      tracer[k] = static_cast<int>(k);
+      for (std::size_t j = 0; j < k; ++j) {
+        std::error_code ec;
+        const auto a = std::filesystem::weakly_canonical(inputs[j].input, ec);
+        const auto b = std::filesystem::weakly_canonical(inputs[k].input, ec);
+        if (!ec && a == b) {
+          tracer[k] = tracer[j];
+          break;
+        }
+      }
+    }
+    return tracer;
+  });
+}
+
+Measurement estimate(std::vector<Source> sources, Measurement m, const MeasureParams& params, const Log& log,
+                     double t_start, MPI_Comm comm);
 
 }  // namespace
 
@@ -127,43 +207,61 @@ Measurement run_measure(const MeasureParams& params, MPI_Comm comm) {
   const Log log(comm, params.quiet);
   const double t_start = start_run(log, params, comm);
 
-  const InputFormat format = resolve_format(params, comm);
-  Source source;
-  source.is_mesh = format == InputFormat::MeshHdf5;
-  Measurement m = new_measurement(params, comm);
-  source.ngrid = params.ngrid;
-  {
-    StageTimer timer(log, comm, "read");
-    if (source.is_mesh) {
-      MeshInfo& mesh = source.mesh;
-      mesh = read_mesh_info(params.input, params.dataset, comm);
-      if (source.ngrid != 0 && source.ngrid != mesh.ngrid) {
-        throw Error(params.input, "mesh is " + std::to_string(mesh.ngrid) + "^3 but --ngrid " +
-                                      std::to_string(source.ngrid) + " was given");
-      }
-      source.ngrid = mesh.ngrid;
-      source.box = params.box > 0 ? params.box : mesh.box;
-      m.redshift = mesh.redshift;
-      m.fnl = mesh.fnl;
-      m.seed = mesh.seed;
-      timer.done("mesh " + std::to_string(source.ngrid) + "^3");
-    } else {
-      if (source.ngrid == 0) throw Error("--ngrid", "required for particle input");
-      ParticleReadOptions options;
-      options.length_unit = params.length_unit;
-      options.box_override = params.box;
-      options.ptypes = params.ptypes;
-      source.particles = read_particles(format, params.input, options, comm);
-      take_particle_info(source, m);
-      const SnapshotInfo& info = source.particles.info;
-      std::ostringstream detail;
-      detail << info.n_total << " particles from " << info.files.size() << " file(s), box " << source.box
-             << " Mpc/h";
-      if (info.n_wrapped > 0) detail << ", " << info.n_wrapped << " wrapped into the box";
-      timer.done(detail.str());
+  const int n_inputs = params.n_inputs();
+  std::vector<MeasureParams> inputs;
+  for (int k = 0; k < n_inputs; ++k) inputs.push_back(params.for_input(k));
+  const std::vector<int> tracer = tracers_of(inputs, comm);
+  std::vector<Source> sources;
+  for (int k = 0; k < n_inputs; ++k) {
+    const std::size_t kk = static_cast<std::size_t>(k);
+    int field = k;
+    for (int j = 0; j < k; ++j)
+      if (tracer[static_cast<std::size_t>(j)] == tracer[kk] && same_field_settings(inputs[static_cast<std::size_t>(j)], inputs[kk]))
+        field = sources[static_cast<std::size_t>(j)].field;
+    const std::string label = n_inputs > 1 ? std::string(" ") + "ABC"[k] : std::string();
+    if (field != k) {
+      // The same file with the same settings: the same density field, not read again.
+      Source copy;
+      copy.params = inputs[kk];
+      const Source& same = sources[static_cast<std::size_t>(field)];
+      copy.is_mesh = same.is_mesh;
+      copy.ngrid = same.ngrid;
+      copy.box = same.box;
+      copy.lattice = same.lattice;
+      copy.n_effective = same.n_effective;
+      copy.n_particles = same.n_particles;
+      copy.redshift = same.redshift;
+      copy.fnl = same.fnl;
+      copy.seed = same.seed;
+      copy.provenance = same.provenance;
+      copy.field = field;
+      copy.tracer = tracer[kk];
+      log.info("read" + label + ": the same field as input " + "ABC"[field]);
+      sources.push_back(std::move(copy));
+      continue;
     }
+    sources.push_back(read_source(inputs[kk], label, log, comm));
+    sources.back().field = field;
+    sources.back().tracer = tracer[kk];
   }
-  return estimate(std::move(source), std::move(m), params, log, t_start, comm);
+  // Every input on one mesh of one box: the box sides must agree, and so must the sizes of meshes.
+  for (std::size_t k = 1; k < sources.size(); ++k) {
+    const Source& a = sources.front();
+    const Source& b = sources[k];
+    if (std::abs(b.box - a.box) > 1e-9 * std::max(a.box, b.box))
+      throw Error(b.params.input, "box " + short_number(b.box, 12) + " Mpc/h differs from the first input's " +
+                                      short_number(a.box, 12) + " Mpc/h (" + a.params.input + ")");
+    if (b.ngrid != a.ngrid && (a.is_mesh || b.is_mesh))
+      throw Error(b.params.input, "grid " + std::to_string(b.ngrid) + "^3 differs from the first input's " +
+                                      std::to_string(a.ngrid) + "^3 (" + a.params.input +
+                                      "); all inputs are measured on one mesh");
+    if (b.ngrid != a.ngrid) sources[k].ngrid = a.ngrid;
+  }
+  // A particle input takes its grid from a mesh input when --ngrid is not given.
+  for (Source& s : sources)
+    if (s.ngrid == 0) s.ngrid = sources.front().ngrid;
+  Measurement m = new_measurement(params, comm);
+  return estimate(std::move(sources), std::move(m), params, log, t_start, comm);
 }
 
 Measurement measure_particles(ParticleInput particles, const MeasureParams& params, MPI_Comm comm) {
@@ -171,13 +269,16 @@ Measurement measure_particles(ParticleInput particles, const MeasureParams& para
   const double t_start = start_run(log, params, comm);
   if (params.ngrid == 0) throw Error("--ngrid", "required for particle input");
   Source source;
+  source.params = params;
   source.ngrid = params.ngrid;
   source.particles = std::move(particles);
   Measurement m = new_measurement(params, comm);
   if (m.input.empty()) m.input = source.particles.info.path;
-  take_particle_info(source, m);
+  take_particle_info(source);
   if (params.box > 0) source.box = params.box;
-  return estimate(std::move(source), std::move(m), params, log, t_start, comm);
+  std::vector<Source> sources;
+  sources.push_back(std::move(source));
+  return estimate(std::move(sources), std::move(m), params, log, t_start, comm);
 }
 
 Measurement measure_mesh(const MeshArray& mesh, const MeasureParams& params, MPI_Comm comm) {
@@ -187,32 +288,42 @@ Measurement measure_mesh(const MeshArray& mesh, const MeasureParams& params, MPI
     throw Error(mesh.label, "mesh is " + std::to_string(mesh.ngrid) + "^3 but --ngrid " +
                                 std::to_string(params.ngrid) + " was given");
   Source source;
+  source.params = params;
   source.is_mesh = true;
   source.mesh_array = &mesh;
   source.ngrid = mesh.ngrid;
   source.box = params.box > 0 ? params.box : mesh.box;
   if (!(source.box > 0)) throw Error(mesh.label, "needs a box size > 0 (Mpc/h)");
+  source.redshift = mesh.redshift;
+  source.fnl = mesh.fnl;
+  source.seed = mesh.seed;
   Measurement m = new_measurement(params, comm);
   m.input = mesh.label;
-  m.redshift = mesh.redshift;
-  m.fnl = mesh.fnl;
-  m.seed = mesh.seed;
-  return estimate(std::move(source), std::move(m), params, log, t_start, comm);
+  std::vector<Source> sources;
+  sources.push_back(std::move(source));
+  return estimate(std::move(sources), std::move(m), params, log, t_start, comm);
 }
 
 namespace {
 
-Measurement estimate(Source source, Measurement m, const MeasureParams& params, const Log& log, double t_start,
-                     MPI_Comm comm) {
+// The letters of a combination ("AAB") as input indices.
+std::array<int, 3> legs_of(const std::string& letters) {
+  return {letters[0] - 'A', letters[1] - 'A', letters[2] - 'A'};
+}
+
+Measurement estimate(std::vector<Source> sources, Measurement m, const MeasureParams& params, const Log& log,
+                     double t_start, MPI_Comm comm) {
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
-  const bool is_mesh = source.is_mesh;
-  const int ngrid = source.ngrid;
-  const double box = source.box;
-  const bool lattice = source.lattice;
-  const double n_effective = source.n_effective;
-  MeshInfo& mesh = source.mesh;
-  ParticleInput& particles = source.particles;
+  const Source& first = sources.front();
+  const int ngrid = first.ngrid;
+  const double box = first.box;
+  const bool several = sources.size() > 1;
+  m.n_particles = first.n_particles;
+  m.redshift = first.redshift;
+  m.fnl = first.fnl;
+  m.seed = first.seed;
+  m.provenance = first.provenance;
   if (params.fnl) m.fnl = params.fnl;
   if (params.seed) m.seed = params.seed;
   if (params.fields_made_by) m.provenance.made_by = *params.fields_made_by;
@@ -227,6 +338,8 @@ Measurement estimate(Source source, Measurement m, const MeasureParams& params, 
         << " h/Mpc";
     log.info(msg.str());
   }
+  int n_fields = 0;
+  for (const Source& s : sources) n_fields = std::max(n_fields, s.field + 1);
 
   const std::vector<Triangle> triangles = make_triangles(binning, params.open_triangles);
   // Rank 0's cache folder (from the option or its environment) and rank 0's look into it hold for
@@ -244,7 +357,13 @@ Measurement estimate(Source source, Measurement m, const MeasureParams& params, 
   ShellGroupPlan groups;
   {
     // Predicted peak per rank (the largest slab and share), before the large allocations.
-    const std::size_t mine = is_mesh ? 0 : particles.particles.size();
+    std::size_t mine = 0;
+    bool with_masses = false, interlace = false;
+    for (const Source& s : sources) {
+      mine += s.is_mesh ? 0 : s.particles.particles.size();
+      with_masses = with_masses || (!s.is_mesh && !s.particles.particles.mass.empty());
+      interlace = interlace || (s.params.interlace && !s.is_mesh);
+    }
     unsigned long long most_particles = mine, largest_slab = static_cast<unsigned long long>(layout.local_n0);
     MPI_Allreduce(MPI_IN_PLACE, &most_particles, 1, MPI_UNSIGNED_LONG_LONG, MPI_MAX, comm);
     MPI_Allreduce(MPI_IN_PLACE, &largest_slab, 1, MPI_UNSIGNED_LONG_LONG, MPI_MAX, comm);
@@ -252,51 +371,83 @@ Measurement estimate(Source source, Measurement m, const MeasureParams& params, 
     widest.local_n0 = static_cast<std::ptrdiff_t>(largest_slab);
     widest.alloc_complex = widest.local_n0 * widest.n * widest.nz_complex();
     const MemoryEstimate memory =
-        estimate_memory(widest, binning.n_bispec, static_cast<std::size_t>(most_particles),
-                        !is_mesh && !particles.particles.mass.empty(), params.interlace && !is_mesh,
-                        params.precision, cached.has_value());
+        estimate_memory(widest, binning.n_bispec, static_cast<std::size_t>(most_particles), with_masses, interlace,
+                        params.precision, cached.has_value(), n_fields);
     log.info("memory estimate per rank: " + format_memory(memory.peak()) + " (assignment " +
              format_memory(memory.assignment) + ", triangle counts " +
              (cached ? std::string("cached") : format_memory(memory.triangle_counts)) + ", bispectrum " +
              format_memory(memory.bispectrum) + ")");
-    groups = plan_shell_groups(widest, binning.n_bispec, params.precision, memory, params.memory_budget_gb * 1e9);
+    groups = plan_shell_groups(widest, binning.n_bispec, params.precision, memory, params.memory_budget_gb * 1e9,
+                               n_fields);
     // The cost of groups: shell FFTs redone for every pass that does not hold them yet. The counts
     // build 3 fields per shell, then 2 (one of them kept from the first stage without groups).
     const auto describe = [&](const char* stage, int size, double bytes, bool counts) {
       const auto passes = group_passes(triangles, binning.n_bispec, size);
-      const std::size_t ffts = counts ? shell_builds(passes, 3) + shell_builds(passes, 2) : shell_builds(passes, 1);
+      const std::size_t ffts =
+          counts ? shell_builds(passes, 3) + shell_builds(passes, 2) : shell_builds(passes, n_fields);
       log.info(std::string("memory budget ") + format_memory(params.memory_budget_gb * 1e9) + ": " + stage +
                " in shell groups of " + std::to_string(size) + " (" + std::to_string(passes.size()) + " passes, " +
-               std::to_string(ffts) + " shell FFTs instead of " + std::to_string((counts ? 4 : 1) * binning.n_bispec) +
-               "), " + format_memory(bytes) + " per rank");
+               std::to_string(ffts) + " shell FFTs instead of " +
+               std::to_string((counts ? 4 : n_fields) * binning.n_bispec) + "), " + format_memory(bytes) +
+               " per rank");
     };
     if (groups.counts > 0) describe("triangle counts", groups.counts, groups.counts_bytes, true);
     if (groups.bispectrum > 0) describe("bispectrum", groups.bispectrum, groups.bispectrum_bytes, false);
   }
 
-  // Density contrast in Fourier space.
-  SlabField<double> delta =
-      !is_mesh          ? density_modes_from_particles(std::move(particles.particles), layout, box, params, log, comm)
-      : source.mesh_array ? density_modes_from_array(*source.mesh_array, layout, params, log, comm)
-                          : density_modes_from_mesh(mesh, layout, params, log, comm);
+  // Density contrast in Fourier space, one field per distinct input.
+  std::vector<SlabField<double>> fields;
+  for (std::size_t k = 0; k < sources.size(); ++k) {
+    Source& s = sources[k];
+    if (s.field != static_cast<int>(k)) continue;
+    fields.push_back(!s.is_mesh ? density_modes_from_particles(std::move(s.particles.particles), layout, box,
+                                                               s.params, log, comm)
+                     : s.mesh_array ? density_modes_from_array(*s.mesh_array, layout, s.params, log, comm)
+                                    : density_modes_from_mesh(s.mesh, layout, s.params, log, comm));
+    s.field = static_cast<int>(fields.size()) - 1;
+    for (std::size_t j = k + 1; j < sources.size(); ++j)
+      if (sources[j].field == static_cast<int>(k)) sources[j].field = s.field;
+  }
 
   const double volume = box * box * box;
-  const ShotNoise shot = choose_shot_noise(params.shot_noise, !is_mesh, lattice, n_effective, volume);
-
-  StageTimer power_timer(log, comm, "power spectrum");
-  const PowerSpectrumTable power = measure_power_spectrum(delta, binning, shot.p_shot, comm);
-  power_timer.done();
-  const ShotNoiseExcess excess = shot_noise_excess(power, shot.p_shot);
-  if (excess.bins > 0) {
-    std::ostringstream warning;
-    warning << "P_shot = " << short_number(shot.p_shot, 4) << " (Mpc/h)^3 exceeds the measured power in "
-            << excess.bins << " of " << power.size() << " P bins, from k = " << short_number(excess.first_k, 4)
-            << " h/Mpc: these particles are less noisy than a Poisson sample (a displaced or evolved lattice?); "
-               "consider --shot-noise none (docs/conventions.md: Estimators)";
-    log.info("warning: " + warning.str());
-    m.shot_noise_warning = warning.str();
+  InputSpectra spectra;
+  for (const Source& s : sources) {
+    spectra.shot.push_back(choose_shot_noise(s.params.shot_noise, !s.is_mesh, s.lattice, s.n_effective, volume));
+    spectra.tracer.push_back(s.tracer);
   }
-  m.shot_noise_exceeds_power = excess.bins;
+  const auto field_of = [&](std::size_t k) -> const SlabField<double>& {
+    return fields[static_cast<std::size_t>(sources[k].field)];
+  };
+
+  // P_xy of every pair of inputs x <= y (P_xx alone for one input).
+  StageTimer power_timer(log, comm, several ? "power spectra" : "power spectrum");
+  const std::size_t n_inputs = sources.size();
+  spectra.power.assign(n_inputs, std::vector<PowerSpectrumTable>(n_inputs));
+  for (std::size_t x = 0; x < n_inputs; ++x)
+    for (std::size_t y = x; y < n_inputs; ++y) {
+      spectra.power[x][y] = measure_cross_power(field_of(x), field_of(y), binning,
+                                                spectra.pair_shot(static_cast<int>(x), static_cast<int>(y)), comm);
+      spectra.power[y][x] = spectra.power[x][y];
+    }
+  power_timer.done();
+  // Each input's auto power against its own P_shot; the root attributes describe input A.
+  for (std::size_t k = 0; k < n_inputs; ++k) {
+    const ShotNoise& shot = spectra.shot[k];
+    const PowerSpectrumTable& power = spectra.power[k][k];
+    const ShotNoiseExcess excess = shot_noise_excess(power, shot.p_shot);
+    if (excess.bins > 0) {
+      std::ostringstream warning;
+      if (several) warning << "input " << "ABC"[k] << ": ";
+      warning << "P_shot = " << short_number(shot.p_shot, 4) << " (Mpc/h)^3 exceeds the measured power in "
+              << excess.bins << " of " << power.size() << " P bins, from k = " << short_number(excess.first_k, 4)
+              << " h/Mpc: these particles are less noisy than a Poisson sample (a displaced or evolved lattice?); "
+                 "consider --shot-noise"
+              << (several && k > 0 ? std::to_string(k + 1) : std::string()) << " none (docs/conventions.md: Estimators)";
+      log.info("warning: " + warning.str());
+      if (k == 0) m.shot_noise_warning = warning.str();
+    }
+    if (k == 0) m.shot_noise_exceeds_power = excess.bins;
+  }
 
   const ShellModes shells = collect_shell_modes(layout, binning);
 
@@ -312,9 +463,16 @@ Measurement estimate(Source source, Measurement m, const MeasureParams& params, 
 
   StageTimer bispectrum_timer(log, comm, "bispectrum");
   BispectrumWork work;
-  const std::vector<double> sums =
-      bispectrum_mode_sums(delta, binning, shells, triangles, params.precision, comm, groups.bispectrum, &work,
-                           planning);
+  // One product per combination, legs from the inputs its letters name (AAA alone for one input).
+  const std::vector<std::string> combinations = several ? params.combinations_measured() : std::vector<std::string>{"AAA"};
+  std::vector<LegTriple> products;
+  for (const std::string& letters : combinations) {
+    const std::array<int, 3> legs = legs_of(letters);
+    const auto leg = [&](int a) { return Leg{&field_of(static_cast<std::size_t>(legs[static_cast<std::size_t>(a)])), ModeWeight()}; };
+    products.push_back({leg(0), leg(1), leg(2)});
+  }
+  const std::vector<std::vector<double>> sums = bispectrum_mode_sums(
+      products, layout, binning, shells, triangles, params.precision, comm, groups.bispectrum, &work, planning);
   {
     // The slowest rank's split, and the kernel's rate per rank (the stage against its FFTs).
     double slowest[3] = {work.plan_seconds, work.shell_seconds, work.kernel_seconds};
@@ -335,15 +493,39 @@ Measurement estimate(Source source, Measurement m, const MeasureParams& params, 
 
   m.box_size = box;
   m.ngrid = ngrid;
-  m.mas = is_mesh ? "none" : to_string(params.mas);
-  m.interlacing = params.interlace && !is_mesh;
   m.dk = binning.dk_f;
   m.kmin = binning.lo(0) * binning.kf();
   m.kmax = binning.kmax();
-  m.shot_noise = shot.p_shot;
-  m.shot_noise_mode = shot.poisson ? "poisson" : "none";
-  m.power = power;
-  m.bispectrum = assemble_bispectrum(triangles, binning, geometry, sums, power, shot);
+  // The root attributes describe input A; with several inputs each one's are beside them.
+  for (std::size_t k = 0; k < n_inputs; ++k) {
+    const Source& s = sources[k];
+    InputSummary in;
+    in.letter = std::string(1, "ABC"[k]);
+    in.input = s.params.input;
+    in.mas = s.is_mesh ? "none" : to_string(s.params.mas);
+    in.interlacing = s.params.interlace && !s.is_mesh;
+    in.n_particles = s.n_particles;
+    in.shot_noise = spectra.shot[k].p_shot;
+    in.shot_noise_mode = spectra.shot[k].poisson ? "poisson" : "none";
+    if (k == 0) {
+      m.mas = in.mas;
+      m.interlacing = in.interlacing;
+      m.shot_noise = in.shot_noise;
+      m.shot_noise_mode = in.shot_noise_mode;
+    }
+    if (several) m.inputs.push_back(in);
+  }
+  if (!several) {
+    m.power = spectra.power[0][0];
+    m.bispectrum = assemble_bispectrum(triangles, binning, geometry, sums.front(), spectra, {0, 0, 0});
+  } else {
+    for (std::size_t x = 0; x < n_inputs; ++x)
+      for (std::size_t y = x; y < n_inputs; ++y)
+        m.cross_power.push_back({m.inputs[x].letter + m.inputs[y].letter, spectra.power[x][y]});
+    for (std::size_t c = 0; c < combinations.size(); ++c)
+      m.cross_bispectrum.push_back({combinations[c], assemble_bispectrum(triangles, binning, geometry, sums[c],
+                                                                         spectra, legs_of(combinations[c]))});
+  }
 
   StageTimer write_timer(log, comm, "write");
   std::vector<std::string> shape_notes;
@@ -364,7 +546,9 @@ Measurement estimate(Source source, Measurement m, const MeasureParams& params, 
   double peak = peak_memory_bytes(), peak_max = 0;
   MPI_Reduce(&peak, &peak_max, 1, MPI_DOUBLE, MPI_MAX, 0, comm);
   std::ostringstream done;
-  done << "done: " << m.bispectrum.size() << " triangles, " << power.size() << " P bins in "
+  done << "done: " << (several ? m.cross_bispectrum.front().table.size() : m.bispectrum.size()) << " triangles"
+       << (several ? " in each of " + std::to_string(combinations.size()) + " combinations, " : ", ")
+       << binning.n_power << " P bins in "
        << MPI_Wtime() - t_start << " s; peak memory per rank " << format_memory(peak_max);
   log.info(done.str());
   return m;

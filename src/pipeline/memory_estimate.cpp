@@ -16,16 +16,17 @@ double folded_field_bytes(const SlabLayout& slab) {
 }
 
 MemoryEstimate estimate_memory(const SlabLayout& slab, int n_bispec_shells, std::size_t local_particles,
-                               bool with_masses, bool interlace, Precision precision, bool counts_cached) {
+                               bool with_masses, bool interlace, Precision precision, bool counts_cached,
+                               int n_fields) {
   const double mesh_values = static_cast<double>(slab.real_alloc());
   const double field = 8.0 * mesh_values;  // one double mesh
   const double shell_value = precision == Precision::Single ? 4.0 : 8.0;
   const double particle_bytes = (with_masses ? 32.0 : 24.0) * static_cast<double>(local_particles);
   MemoryEstimate e;
   // As read plus the exchanged copy, while the mesh (and its interlaced twin) is filled.
-  e.assignment = 2.0 * particle_bytes + field * (interlace ? 2.0 : 1.0);
-  e.triangle_counts = counts_cached ? 0.0 : 3.0 * field + 3.0 * n_bispec_shells * folded_field_bytes(slab);
-  e.bispectrum = field + shell_value * mesh_values * (n_bispec_shells + 1.0);
+  e.assignment = 2.0 * particle_bytes + field * (interlace ? 2.0 : 1.0) + (n_fields - 1.0) * field;
+  e.triangle_counts = counts_cached ? 0.0 : (n_fields + 2.0) * field + 3.0 * n_bispec_shells * folded_field_bytes(slab);
+  e.bispectrum = n_fields * field + shell_value * mesh_values * (n_fields * n_bispec_shells + 1.0);
   return e;
 }
 
@@ -53,7 +54,7 @@ int group_size(double budget, double fixed, double per_bin, int n_bins, const ch
 }  // namespace
 
 ShellGroupPlan plan_shell_groups(const SlabLayout& slab, int n_bispec_shells, Precision precision,
-                                 const MemoryEstimate& estimate, double budget_bytes) {
+                                 const MemoryEstimate& estimate, double budget_bytes, int n_fields) {
   const double mesh_values = static_cast<double>(slab.real_alloc());
   const double field = 8.0 * mesh_values;
   const double shell_value = precision == Precision::Single ? 4.0 : 8.0;
@@ -65,9 +66,9 @@ ShellGroupPlan plan_shell_groups(const SlabLayout& slab, int n_bispec_shells, Pr
   // they are built in and the pruned FFT's buffers (one field each); the bispectrum 1 field per shell
   // beside the mesh and those buffers in the shells' precision.
   if (estimate.triangle_counts > 0)
-    plan.counts = group_size(budget_bytes, 3.0 * field, 3.0 * folded_field_bytes(slab), n_bispec_shells,
+    plan.counts = group_size(budget_bytes, (n_fields + 2.0) * field, 3.0 * folded_field_bytes(slab), n_bispec_shells,
                              "triangle counts", plan.counts_bytes);
-  plan.bispectrum = group_size(budget_bytes, field + shell_value * mesh_values, shell_value * mesh_values,
+  plan.bispectrum = group_size(budget_bytes, n_fields * field + shell_value * mesh_values, n_fields * shell_value * mesh_values,
                                n_bispec_shells, "bispectrum", plan.bispectrum_bytes);
   return plan;
 }

@@ -30,6 +30,20 @@ for launch in plain 1 2; do
   check "$launch" "valid input, output is the input" "valid.hdf5" --input valid.hdf5 --ngrid 16 --output valid.hdf5 --overwrite
 done
 
+# Cross-spectra: inputs whose boxes differ, a combination naming an input that is not given, and a
+# third input without a second.
+if ! "$bispec" example --particles 16 --box 200 --output other_box > "$work/logs/example" 2>&1; then
+  echo "FAIL: could not write the second example snapshot"; cat "$work/logs/example"; exit 1
+fi
+for launch in plain 1 2; do
+  check "$launch" "inputs whose boxes differ" "other_box.hdf5" \
+    --input valid.hdf5 --input2 other_box.hdf5 --ngrid 16 --output bk.h5
+  check "$launch" "unknown combination letter" "--combinations" \
+    --input valid.hdf5 --input2 valid.hdf5 --combinations AAB,ABX --ngrid 16 --output bk.h5
+  check "$launch" "--input3 without --input2" "--input3" \
+    --input valid.hdf5 --input3 valid.hdf5 --ngrid 16 --output bk.h5
+done
+
 # Positive control: the valid snapshot measures at 1 and 2 ranks to the same rows.
 for ranks in 1 2; do
   if timeout 60 "$mpiexec" "${mpiexec_flags[@]}" -np "$ranks" "$bispec" measure --quiet --input valid.hdf5 \

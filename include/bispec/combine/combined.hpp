@@ -28,11 +28,8 @@ struct CombinedBispectrum
   MeanAndError B_G, B_NG, Q_G, ratio, diff, even;
 };
 
-struct CombinedPower {
-  std::vector<double> k_lo, k_hi, k_center, k_eff;
-  std::vector<std::int64_t> n_modes;
+struct CombinedPower : PowerRows {  // the shells, as in every member
   MeanAndError P_G, P_NG, ratio, diff, even;  // as for B, from P
-  std::size_t size() const { return k_center.size(); }
 };
 
 struct CombinedMeasurement {

@@ -22,6 +22,7 @@ bool any_rank_failed(MPI_Comm comm, bool local_ok);
 void broadcast_from_root(bool& value, MPI_Comm comm);
 void broadcast_from_root(int& value, MPI_Comm comm);
 void broadcast_from_root(std::string& value, MPI_Comm comm);
+void broadcast_from_root(std::vector<int>& values, MPI_Comm comm);
 void broadcast_from_root(std::vector<double>& values, MPI_Comm comm);
 
 // Collective: `decide` runs on rank 0 only and every rank returns its result (an error it throws is

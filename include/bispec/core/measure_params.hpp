@@ -1,6 +1,7 @@
 #pragma once
 // Every option of `bispec measure` (docs/conventions.md: Command line and Performance options) in one typed struct. Flags and an INI file fill
 // the same struct; validate() rejects inconsistent values before any work starts.
+#include <array>
 #include <optional>
 #include <string>
 #include <utility>
@@ -14,6 +15,19 @@ enum class ShotNoiseMode { Auto, Poisson, None };
 enum class LengthUnit { Auto, Mpc, Kpc };
 enum class MeshKind { Delta, Density };
 enum class Precision { Single, Double };
+
+// A second or third input (docs/conventions.md: Command line, cross-spectra): its path, and the
+// per-input settings given for it (--mas2 ...); an unset one is the first input's.
+struct InputOverrides {
+  std::string input;  // empty: no such input
+  std::optional<InputFormat> format;
+  std::optional<std::string> dataset;
+  std::optional<MeshKind> mesh_kind;
+  std::optional<MassAssignment> mas;
+  std::optional<bool> interlace;
+  std::optional<ShotNoiseMode> shot_noise;
+  std::optional<std::vector<int>> ptypes;
+};
 
 struct MeasureParams {
   std::string input;
@@ -46,6 +60,16 @@ struct MeasureParams {
   std::string cache_dir;      // triangle-count cache; empty: under the user's cache folder
   double memory_budget_gb = 0;  // per rank; 0: no limit
   std::string config_file;    // the INI file the values came from, if any
+  std::array<InputOverrides, 2> more_inputs;  // inputs B and C (--input2, --input3 ...)
+  std::vector<std::string> combinations;      // bispectra of several inputs, e.g. "AAB"; empty: all
+
+  // 1, 2 or 3: the inputs given.
+  int n_inputs() const;
+  // The settings of input `which` (0 = A): these with the input's own path and overrides.
+  MeasureParams for_input(int which) const;
+  // The bispectrum combinations measured: `combinations`, or every assignment of the inputs'
+  // letters to the three sorted legs (AAA, AAB, ABA, ABB, BAA, ...) in that order.
+  std::vector<std::string> combinations_measured() const;
 
   // Throws bispec::Error naming the option for any invalid or missing value, and for an output
   // that exists without `overwrite`. Looks at the file system only, so every rank agrees.

@@ -11,9 +11,15 @@
 
 namespace bispec {
 
-struct PowerSpectrumTable {
-  std::vector<double> k_lo, k_hi, k_center, k_eff, P;  // h/Mpc, (Mpc/h)^3
+// What identifies a power-spectrum row (a shell), in measurements and combined files alike.
+struct PowerRows {
+  std::vector<double> k_lo, k_hi, k_center, k_eff;  // h/Mpc
   std::vector<std::int64_t> n_modes;
+  std::size_t size() const { return k_center.size(); }
+};
+
+struct PowerSpectrumTable : PowerRows {
+  std::vector<double> P;  // (Mpc/h)^3
   std::size_t size() const { return P.size(); }
 };
 
@@ -30,6 +36,24 @@ struct TriangleRows {
 struct BispectrumTable : TriangleRows {
   std::vector<double> B, B_shot, Q, P1, P2, P3, var_gauss;
   std::size_t size() const { return B.size(); }
+};
+
+// One input of a measurement of several fields (docs/conventions.md: Output file).
+struct InputSummary {
+  std::string letter;  // "A", "B", "C": the names of the spectra's groups use these
+  std::string input;
+  std::string mas;     // "none" for a mesh
+  bool interlacing = false;
+  std::uint64_t n_particles = 0;
+  double shot_noise = 0;  // P_shot of this input alone
+  std::string shot_noise_mode;
+};
+
+// A spectrum of a measurement of several fields: its letters ("AB", "AAB") and its rows.
+template <class Table>
+struct NamedTable {
+  std::string letters;
+  Table table;
 };
 
 struct Measurement {
@@ -57,8 +81,14 @@ struct Measurement {
   // Every option as used (written as attributes of the group "options").
   std::vector<std::pair<std::string, std::string>> options;
 
+  // One input: its spectra. Several: `power` and `bispectrum` stay empty; the inputs (the root
+  // attributes above are input A's) and every spectrum by its letters, the groups power_AB,
+  // bispectrum_AAB, ... of the file.
   PowerSpectrumTable power;
   BispectrumTable bispectrum;
+  std::vector<InputSummary> inputs;
+  std::vector<NamedTable<PowerSpectrumTable>> cross_power;
+  std::vector<NamedTable<BispectrumTable>> cross_bispectrum;
 };
 
 }  // namespace bispec

@@ -9,7 +9,8 @@
 namespace bispec {
 
 // Root only. Refuses to replace an existing file unless `overwrite` (Error naming the file). Writes
-// PATH.tmp.<pid> and renames it; nothing is left behind on failure.
+// PATH.tmp.<pid> and renames it; nothing is left behind on failure. One input: groups `power` and
+// `bispectrum`; several (m.inputs): power_XY and bispectrum_XYZ, and the inputs' root attributes.
 void write_measurement_hdf5(const Measurement& m, const std::string& path, bool overwrite);
 
 // The power-spectrum table that goes with the triangle table `text_path`: "OUT.txt" -> "OUT.power.txt",
@@ -22,7 +23,9 @@ std::string power_table_path(const std::string& text_path);
 //   # columns: i1 i2 i3 k1 k2 k3 k1_eff k2_eff k3_eff cos12_eff ntri B B_shot Q P1 P2 P3 var_gauss
 // and power_table_path(path) the power-spectrum rows under
 //   # columns: k_lo k_hi k_center k_eff P n_modes
-// each after '#' lines with the attributes and options.
+// each after '#' lines with the attributes and options. With several inputs every bispectrum_XYZ
+// table is in `path` and every power_XY table in the power file, each after a blank line and a
+// '# NAME' line. Columns: estimate/columns.hpp.
 void write_measurement_text(const Measurement& m, const std::string& path, bool overwrite);
 
 // Reads a file written by write_measurement_hdf5. Throws Error naming the file for anything missing.

@@ -7,7 +7,9 @@
 //                    is built in + one field for the pruned shell FFT (its scratch while planning,
 //                    then its two middle-pass buffers of at most 2/3 of a field each at kmax = N/3
 //                    with several ranks);
-//   bispectrum:      1 shell field per shell in the chosen precision + the mesh + that one field.
+//   bispectrum:      1 shell field per shell in the chosen precision + the mesh + that one field,
+//                    and as many fields per shell and meshes as there are density fields (several
+//                    inputs: cross-spectra).
 #include <cstddef>
 
 #include "bispec/core/measure_params.hpp"
@@ -23,7 +25,8 @@ struct MemoryEstimate {
 // `slab` is the largest slab of any rank; `local_particles` the most particles a rank holds (0 for a
 // mesh); `counts_cached` drops the triangle-count stage.
 MemoryEstimate estimate_memory(const SlabLayout& slab, int n_bispec_shells, std::size_t local_particles,
-                               bool with_masses, bool interlace, Precision precision, bool counts_cached);
+                               bool with_masses, bool interlace, Precision precision, bool counts_cached,
+                               int n_fields = 1);
 
 // Bytes of one folded double field of `slab` (CellFolding's cells: 0 <= z <= x <= N/2 of every
 // local x-z plane).
@@ -39,6 +42,6 @@ struct ShellGroupPlan {
   double counts_bytes = 0, bispectrum_bytes = 0;  // the stages' peaks with these groups
 };
 ShellGroupPlan plan_shell_groups(const SlabLayout& slab, int n_bispec_shells, Precision precision,
-                                 const MemoryEstimate& estimate, double budget_bytes);
+                                 const MemoryEstimate& estimate, double budget_bytes, int n_fields = 1);
 
 }  // namespace bispec

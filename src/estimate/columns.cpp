@@ -1,0 +1,48 @@
+#include "bispec/estimate/columns.hpp"
+
+namespace bispec {
+
+const Columns<TriangleRows>& triangle_row_columns() {
+  using T = TriangleRows;
+  static const Columns<T> columns = {{"i1", &T::i1},         {"i2", &T::i2},         {"i3", &T::i3},
+                                     {"k1", &T::k1},         {"k2", &T::k2},         {"k3", &T::k3},
+                                     {"k1_eff", &T::k1_eff}, {"k2_eff", &T::k2_eff}, {"k3_eff", &T::k3_eff},
+                                     {"cos12_eff", &T::cos12_eff}, {"ntri", &T::ntri}};
+  return columns;
+}
+
+const Columns<BispectrumTable>& bispectrum_columns() {
+  using T = BispectrumTable;
+  static const Columns<T> columns = [] {
+    Columns<T> c = columns_of_base<T>(triangle_row_columns());
+    c.insert(c.end(), {{"B", &T::B},
+                       {"B_shot", &T::B_shot},
+                       {"Q", &T::Q},
+                       {"P1", &T::P1},
+                       {"P2", &T::P2},
+                       {"P3", &T::P3},
+                       {"var_gauss", &T::var_gauss}});
+    return c;
+  }();
+  return columns;
+}
+
+const Columns<PowerRows>& power_row_columns() {
+  using T = PowerRows;
+  static const Columns<T> columns = {{"k_lo", &T::k_lo},   {"k_hi", &T::k_hi},      {"k_center", &T::k_center},
+                                     {"k_eff", &T::k_eff}, {"n_modes", &T::n_modes}};
+  return columns;
+}
+
+const Columns<PowerSpectrumTable>& power_columns() {
+  using T = PowerSpectrumTable;
+  // P before n_modes, the order of the text table.
+  static const Columns<T> columns = [] {
+    Columns<T> c = columns_of_base<T>(power_row_columns());
+    c.insert(c.end() - 1, {"P", &T::P});
+    return c;
+  }();
+  return columns;
+}
+
+}  // namespace bispec
