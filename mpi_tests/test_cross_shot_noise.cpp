@@ -44,13 +44,15 @@ double mean_z(std::size_t rows, Value value, Sigma sigma) {
 void expect_consistent_with_zero(const Measurement& m, bool shot_terms_expected, bool twin) {
   ASSERT_FALSE(m.cross_bispectrum.empty());
   for (const auto& [letters, t] : m.cross_bispectrum) {
-    const double z = mean_z(t.size(), [&](std::size_t r) { return t.B[r]; },
-                            [&](std::size_t r) { return std::sqrt(t.var_gauss[r]); });
+    const double z = mean_z(
+        t.size(), [&](std::size_t r) { return t.B[r]; },
+        [&](std::size_t r) { return std::sqrt(t.var_gauss[r]); });
     EXPECT_LT(std::abs(z), 3.0) << "bispectrum_" << letters;
     // The subtracted terms themselves are many σ away from zero where legs share an input.
     const bool mixed = letters != "AAA" && letters != "BBB";
-    const double shot_z = mean_z(t.size(), [&](std::size_t r) { return t.B_shot[r]; },
-                                 [&](std::size_t r) { return std::sqrt(t.var_gauss[r]); });
+    const double shot_z = mean_z(
+        t.size(), [&](std::size_t r) { return t.B_shot[r]; },
+        [&](std::size_t r) { return std::sqrt(t.var_gauss[r]); });
     if (shot_terms_expected || !mixed)
       EXPECT_GT(shot_z, 4.0) << "bispectrum_" << letters;
     else
@@ -74,8 +76,9 @@ void expect_consistent_with_zero(const Measurement& m, bool shot_terms_expected,
     const double z = mean_z(
         p.size(), [&](std::size_t r) { return p.P[r] - expected; },
         [&](std::size_t r) {
-          return std::sqrt(2.0 * (total(std::string(2, xy[0]), r) * total(std::string(2, xy[1]), r) +
-                                  total(xy, r) * total(xy, r)) /
+          return std::sqrt(2.0 *
+                           (total(std::string(2, xy[0]), r) * total(std::string(2, xy[1]), r) +
+                            total(xy, r) * total(xy, r)) /
                            static_cast<double>(p.n_modes[r]));
         });
     EXPECT_LT(std::abs(z), 3.0) << "power_" << xy;

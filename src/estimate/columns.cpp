@@ -4,10 +4,12 @@ namespace bispec {
 
 const Columns<TriangleRows>& triangle_row_columns() {
   using T = TriangleRows;
-  static const Columns<T> columns = {{"i1", &T::i1},         {"i2", &T::i2},         {"i3", &T::i3},
-                                     {"k1", &T::k1},         {"k2", &T::k2},         {"k3", &T::k3},
-                                     {"k1_eff", &T::k1_eff}, {"k2_eff", &T::k2_eff}, {"k3_eff", &T::k3_eff},
-                                     {"cos12_eff", &T::cos12_eff}, {"ntri", &T::ntri}};
+  static const Columns<T> columns = {{"i1", &T::i1},         {"i2", &T::i2},
+                                     {"i3", &T::i3},         {"k1", &T::k1},
+                                     {"k2", &T::k2},         {"k3", &T::k3},
+                                     {"k1_eff", &T::k1_eff}, {"k2_eff", &T::k2_eff},
+                                     {"k3_eff", &T::k3_eff}, {"cos12_eff", &T::cos12_eff},
+                                     {"ntri", &T::ntri}};
   return columns;
 }
 
@@ -29,8 +31,11 @@ const Columns<BispectrumTable>& bispectrum_columns() {
 
 const Columns<PowerRows>& power_row_columns() {
   using T = PowerRows;
-  static const Columns<T> columns = {{"k_lo", &T::k_lo},   {"k_hi", &T::k_hi},      {"k_center", &T::k_center},
-                                     {"k_eff", &T::k_eff}, {"n_modes", &T::n_modes}};
+  static const Columns<T> columns = {{"k_lo", &T::k_lo},
+                                     {"k_hi", &T::k_hi},
+                                     {"k_center", &T::k_center},
+                                     {"k_eff", &T::k_eff},
+                                     {"n_modes", &T::n_modes}};
   return columns;
 }
 

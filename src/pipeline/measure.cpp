@@ -220,21 +220,13 @@ Measurement run_measure(const MeasureParams& params, MPI_Comm comm) {
         field = sources[static_cast<std::size_t>(j)].field;
     const std::string label = n_inputs > 1 ? std::string(" ") + "ABC"[k] : std::string();
     if (field != k) {
-      // The same file with the same settings: the same density field, not read again.
-      Source copy;
+      // The same file with the same settings: the same density field, not read again. Its
+      // metadata are copied; its particles stay with the first input.
+      Source& same = sources[static_cast<std::size_t>(field)];
+      ParticleInput held = std::move(same.particles);
+      Source copy = same;
+      same.particles = std::move(held);
       copy.params = inputs[kk];
-      const Source& same = sources[static_cast<std::size_t>(field)];
-      copy.is_mesh = same.is_mesh;
-      copy.ngrid = same.ngrid;
-      copy.box = same.box;
-      copy.lattice = same.lattice;
-      copy.n_effective = same.n_effective;
-      copy.n_particles = same.n_particles;
-      copy.redshift = same.redshift;
-      copy.fnl = same.fnl;
-      copy.seed = same.seed;
-      copy.provenance = same.provenance;
-      copy.field = field;
       copy.tracer = tracer[kk];
       log.info("read" + label + ": the same field as input " + "ABC"[field]);
       sources.push_back(std::move(copy));

@@ -3,7 +3,8 @@
 namespace bispec {
 
 ModeWeight ModeWeight::isotropic(std::string name, std::function<double(double)> of_norm) {
-  return ModeWeight(std::move(name), [f = std::move(of_norm)](const ModeVector& n) { return f(n.norm); }, true);
+  return ModeWeight(
+      std::move(name), [f = std::move(of_norm)](const ModeVector& n) { return f(n.norm); }, true);
 }
 
 ModeWeight ModeWeight::anisotropic(std::string name, Function of_mode) {
@@ -25,9 +26,10 @@ ModeWeight ModeWeight::k_squared() {
 ModeWeight operator*(const ModeWeight& a, const ModeWeight& b) {
   if (a.is_unit()) return b;
   if (b.is_unit()) return a;
-  return ModeWeight("(" + a.name_ + ")*(" + b.name_ + ")",
-                    [fa = a.of_mode_, fb = b.of_mode_](const ModeVector& n) { return fa(n) * fb(n); },
-                    a.isotropic_ && b.isotropic_);
+  return ModeWeight(
+      "(" + a.name_ + ")*(" + b.name_ + ")",
+      [fa = a.of_mode_, fb = b.of_mode_](const ModeVector& n) { return fa(n) * fb(n); },
+      a.isotropic_ && b.isotropic_);
 }
 
 }  // namespace bispec

@@ -1,7 +1,7 @@
 #pragma once
-// The columns of the output tables (docs/conventions.md: Output file and Realization suites), described once: a name and the
-// member that holds it. The HDF5 writer and reader, the text tables, the row checks and `combine`
-// all walk these lists, so a column is added in one place.
+// The columns of the output tables (docs/conventions.md: Output file and Realization suites), described once:
+// a name and the member that holds it. The HDF5 writer and reader, the text tables, the row checks and
+// `combine` all walk these lists, so a column is added in one place.
 #include <cstdint>
 #include <string>
 #include <variant>
@@ -14,7 +14,8 @@ namespace bispec {
 template <class Table>
 struct Column {
   const char* name;
-  std::variant<std::vector<int> Table::*, std::vector<std::int64_t> Table::*, std::vector<double> Table::*> member;
+  std::variant<std::vector<int> Table::*, std::vector<std::int64_t> Table::*, std::vector<double> Table::*>
+      member;
 };
 template <class Table>
 using Columns = std::vector<Column<Table>>;

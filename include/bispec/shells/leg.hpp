@@ -69,7 +69,9 @@ struct Leg {
 struct LegTriple {
   Leg a, b, c;
   bool isotropic() const { return a.isotropic() && b.isotropic() && c.isotropic(); }
-  friend bool operator==(const LegTriple& x, const LegTriple& y) { return x.a == y.a && x.b == y.b && x.c == y.c; }
+  friend bool operator==(const LegTriple& x, const LegTriple& y) {
+    return x.a == y.a && x.b == y.b && x.c == y.c;
+  }
 };
 
 }  // namespace bispec
