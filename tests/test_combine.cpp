@@ -272,6 +272,12 @@ TEST(CombineMembers, RefusesMembersWithoutLabels) {
   expect_refused(members, "g30.h5", "no seed");
 }
 
+TEST(CombineMembers, RefusesCrossSpectraOfSeveralInputs) {
+  Members members = three_realizations();
+  members[3].second.inputs.resize(2);  // g20.h5 measured with --input2
+  expect_refused(members, "g20.h5", "several inputs");
+}
+
 TEST(CombineMembers, RefusesMoreThanOneNonzeroFnl) {
   Members members = three_realizations();
   members[7].second.fnl = 50;  // p30.h5, the last by name

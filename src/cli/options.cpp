@@ -30,12 +30,15 @@ OptionTable<MeasureParams> more_input_options() {
   static const std::string n = std::to_string(W);
   static const std::string names[] = {"input" + n, "format" + n,     "dataset" + n, "mesh-kind" + n,
                                       "mas" + n,   "interlace" + n, "shot-noise" + n, "ptype" + n};
+  static const std::string letter = W == 2 ? "B" : "C";
   static const std::string input_help = W == 2 ? "a second input (B): cross-spectra with --input (A)"
                                                : "a third input (C), with --input2";
-  static const std::string same = "input " + n + "'s; default: as for --input";
-  static const std::string helps[] = {same + " (format)", same + " (mesh dataset)", same + " (mesh kind)",
-                                      same + " (mass assignment)", same + " (interlacing; =false to turn off)",
-                                      same + " (shot noise)", same + " (Gadget particle types)"};
+  const auto help = [](const char* what) {
+    return std::string(what) + " of input " + letter + " (default: the option without the number)";
+  };
+  static const std::string helps[] = {help("format"),          help("mesh dataset"), help("mesh kind"),
+                                      help("mass assignment"), help("interlacing") + "; =false: off",
+                                      help("shot noise"),      help("Gadget particle types")};
   return {
       {names[0].c_str(), "PATH", input_help.c_str(),
        [](MeasureParams& p, const std::string& v) { p.more_inputs[k].input = v; }},

@@ -27,6 +27,8 @@ int any_member(const PairedRealization& r) {
 void check_labels(const std::vector<Member>& members, const std::vector<int>& by_path) {
   for (const int m : by_path) {
     const auto& [path, measurement] = members[m];
+    if (!measurement.inputs.empty())
+      throw Error(path, "holds the cross-spectra of several inputs; combine takes measurements of one input");
     if (!measurement.fnl)
       throw Error(path, "has no fnl attribute; label the member with `bispec measure --fnl F --seed S`");
     if (!measurement.seed)
