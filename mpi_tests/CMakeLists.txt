@@ -4,6 +4,7 @@ find_package(GTest REQUIRED)
 set(BISPEC_MPI_TEST_SOURCES
     main.cpp
     test_assignment_mpi.cpp
+    test_catalog_readers.cpp
     test_cross_shot_noise.cpp
     test_direct_sum.cpp
     test_evolve.cpp
@@ -12,6 +13,7 @@ set(BISPEC_MPI_TEST_SOURCES
     test_fisher.cpp
     test_gadget_binary_mpi.cpp
     test_gaussian_variance.cpp
+    test_halo_matter_cross.cpp
     test_geometry_cache.cpp
     test_ics.cpp
     test_mesh_pipeline.cpp
@@ -24,6 +26,7 @@ set(BISPEC_MPI_TEST_SOURCES
     test_shot_noise_warning.cpp
     test_slab_layout.cpp
     test_threads.cpp
+    test_weighted_shot_noise.cpp
 )
 bispec_check_listed(${CMAKE_CURRENT_LIST_FILE} ${CMAKE_CURRENT_SOURCE_DIR} "*.cpp" ${BISPEC_MPI_TEST_SOURCES})
 add_executable(bispec_mpi_tests ${BISPEC_MPI_TEST_SOURCES})

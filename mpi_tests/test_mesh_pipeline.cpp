@@ -10,12 +10,16 @@
 #include "bispec/io/measurement_writer.hpp"
 #include "bispec/io/mesh_hdf5.hpp"
 #include "bispec/pipeline/measure.hpp"
+#include "cross_tables.hpp"
 #include "direct_sum.hpp"
 #include "mpi_test_support.hpp"
 #include "test_fields.hpp"
 
 namespace bispec {
 namespace {
+
+using testing::power_of;
+using testing::table_of;
 
 constexpr int kN = 32;
 constexpr double kBox = 250.0;
@@ -77,22 +81,6 @@ TEST(MeshPipeline, MatchesDirectSumAtEveryRankCount) {
 // over the same mode triples, and a field crossed with a copy of itself against its auto-spectra.
 constexpr int kCrossN = 24;
 constexpr std::uint64_t kCrossSeeds[3] = {31, 32, 33};
-
-const BispectrumTable& table_of(const Measurement& m, const std::string& letters) {
-  for (const auto& b : m.cross_bispectrum)
-    if (b.letters == letters) return b.table;
-  ADD_FAILURE() << "no bispectrum_" << letters;
-  static const BispectrumTable none;
-  return none;
-}
-
-const PowerSpectrumTable& power_of(const Measurement& m, const std::string& letters) {
-  for (const auto& p : m.cross_power)
-    if (p.letters == letters) return p.table;
-  ADD_FAILURE() << "no power_" << letters;
-  static const PowerSpectrumTable none;
-  return none;
-}
 
 TEST(MeshPipeline, CrossSpectraMatchDirectSumsAtEveryRankCount) {
   const int rank = testing::rank_of(MPI_COMM_WORLD), size = testing::size_of(MPI_COMM_WORLD);

@@ -112,7 +112,7 @@ TEST_F(ParallelReadTest, PerParticleMassesFollowTheirParticles) {
     sum += mass_of(i);
     sum2 += mass_of(i) * mass_of(i);
   }
-  EXPECT_NEAR(input.info.n_effective, sum * sum / sum2, 1e-12 * n);
+  EXPECT_NEAR(input.info.weights.n_effective(), sum * sum / sum2, 1e-12 * n);
   if (root()) {
     ASSERT_EQ(all_masses.size(), n);
     for (std::size_t i = 0; i < n; ++i) EXPECT_EQ(all_masses[i], mass_of(i)) << i;

@@ -28,7 +28,7 @@ ParticleInput on_rank_zero(const std::vector<double>& pos) {
   input.info.path = "test";
   input.info.box = kBox;
   input.info.n_total = pos.size() / 3;
-  input.info.n_effective = static_cast<double>(pos.size() / 3);
+  input.info.weights = WeightSums::equal(pos.size() / 3);
   if (testing::rank_of(MPI_COMM_WORLD) == 0) input.particles.pos = pos;
   return input;
 }

@@ -57,21 +57,27 @@ set(BISPEC_CORE_SOURCES
     ics/lpt.cpp
     ics/run_ics.cpp
     io/atomic_output.cpp
+    io/catalog_share.cpp
     io/file_status.cpp
     io/gadget_binary_layout.cpp
     io/gadget_binary_reader.cpp
     io/gadget_binary_writer.cpp
+    io/gadget_group_reader.cpp
     io/gadget_hdf5_parallel_writer.cpp
     io/gadget_hdf5_reader.cpp
     io/gadget_hdf5_writer.cpp
     io/geometry_cache.cpp
+    io/hdf5_columns_reader.cpp
     io/hdf5_handle.cpp
+    io/hdf5_header_fields.cpp
     io/input_format.cpp
     io/measurement_writer.cpp
     io/memory_input.cpp
     io/mesh_hdf5.cpp
+    io/npy_reader.cpp
     io/particle_reader.cpp
     io/particle_share.cpp
+    io/text_catalog_reader.cpp
     io/triangle_rows_hdf5.cpp
     pipeline/density_field.cpp
     pipeline/measure.cpp

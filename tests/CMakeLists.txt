@@ -4,6 +4,7 @@ find_package(GTest REQUIRED)
 set(BISPEC_UNIT_TEST_SOURCES
     main.cpp
     test_binning.cpp
+    test_catalog_formats.cpp
     test_cell_folding.cpp
     test_combine.cpp
     test_fastpm_steps.cpp
@@ -37,6 +38,7 @@ set_tests_properties(unit_tests PROPERTIES LABELS unit TIMEOUT 300)
 # the launcher adds the configured ones).
 set(BISPEC_REGRESSION_SCRIPTS
     bad_files.sh
+    catalog_errors.sh
     cli_errors.sh
     combine_cli.sh
     evolve_cli.sh

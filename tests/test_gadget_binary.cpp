@@ -191,7 +191,7 @@ TEST_F(GadgetBinaryTest, EveryLayoutReadsBackTheSameParticles) {
           EXPECT_EQ(input.info.files.size(), static_cast<std::size_t>(nfiles));
           EXPECT_EQ(input.info.box, 80.0);
           EXPECT_EQ(input.info.redshift, 0.5);
-          EXPECT_EQ(input.info.n_effective, 40.0);
+          EXPECT_EQ(input.info.weights.n_effective(), 40.0);
           EXPECT_TRUE(input.particles.mass.empty());
           for (std::size_t i = 0; i < pos.size(); ++i)
             ASSERT_EQ(input.particles.pos[i], dbl ? pos[i] : as_float(pos[i])) << stem << " value " << i;
@@ -258,7 +258,7 @@ TEST_F(GadgetBinaryTest, TypesComeInTheOrderAskedWithTheirMasses) {
     EXPECT_EQ(input.particles.mass, expected_mass);
     double sum = 0, sum2 = 0;
     for (const double m : expected_mass) sum += m, sum2 += m * m;
-    EXPECT_NEAR(input.info.n_effective, sum * sum / sum2, 1e-12);
+    EXPECT_NEAR(input.info.weights.n_effective(), sum * sum / sum2, 1e-12);
 
     options.ptypes = {0};
     const ParticleInput gas_only = read(stem, options);

@@ -127,7 +127,7 @@ TEST_F(Hdf5IoTest, SinglePieceDoubleRoundTripKeepsPositionsAndHeader) {
   EXPECT_DOUBLE_EQ(info.box, 100.0);
   EXPECT_DOUBLE_EQ(info.redshift, 1.5);
   EXPECT_DOUBLE_EQ(info.length_to_mpc, 1.0);
-  EXPECT_DOUBLE_EQ(info.n_effective, 50.0);
+  EXPECT_DOUBLE_EQ(info.weights.n_effective(), 50.0);
   EXPECT_EQ(info.n_wrapped, 0u);
   EXPECT_TRUE(info.lattice_ics);
   ASSERT_TRUE(info.fnl && info.seed);
@@ -266,13 +266,13 @@ TEST_F(Hdf5IoTest, MassesDatasetGivesPerParticleMassesAndEffectiveNumber) {
 
   const ParticleInput input = read(file);
   EXPECT_EQ(input.particles.mass, masses);
-  EXPECT_DOUBLE_EQ(input.info.n_effective, 21.0 * 21.0 / 91.0);  // (Σm)^2 / Σm^2
+  EXPECT_DOUBLE_EQ(input.info.weights.n_effective(), 21.0 * 21.0 / 91.0);  // (Σm)^2 / Σm^2
 
   delete_link(file, "PartType1/Masses");
   add_dataset(file, "PartType1/Masses", std::vector<double>(6, 2.5), {6}, H5T_IEEE_F64LE);
   const ParticleInput equal = read(file);
   EXPECT_TRUE(equal.particles.mass.empty());
-  EXPECT_DOUBLE_EQ(equal.info.n_effective, 6.0);
+  EXPECT_DOUBLE_EQ(equal.info.weights.n_effective(), 6.0);
 }
 
 TEST_F(Hdf5IoTest, TwoTypesAreConcatenatedInTheOrderAskedWithTheirTableMasses) {
@@ -288,7 +288,7 @@ TEST_F(Hdf5IoTest, TwoTypesAreConcatenatedInTheOrderAskedWithTheirTableMasses) {
   const ParticleInput input = read(file, options);
   EXPECT_EQ(input.particles.pos, (std::vector<double>{1, 1, 1, 2, 2, 2, 5, 5, 5}));
   EXPECT_EQ(input.particles.mass, (std::vector<double>{1, 1, 0.5}));
-  EXPECT_DOUBLE_EQ(input.info.n_effective, 2.5 * 2.5 / 2.25);
+  EXPECT_DOUBLE_EQ(input.info.weights.n_effective(), 2.5 * 2.5 / 2.25);
   EXPECT_EQ(input.info.n_total, 3u);
 }
 
@@ -343,12 +343,33 @@ TEST_F(Hdf5IoTest, HighWordAddsToTheTotal) {
   EXPECT_NE(std::string(e.what()).find(std::to_string((1ULL << 32) + 3)), std::string::npos) << e.what();
 }
 
-TEST_F(Hdf5IoTest, MissingHeaderOrAttributeOrWrongShapeIsRefused) {
+TEST_F(Hdf5IoTest, HandMadeSnapshotNeedsOnlyTheBoxSize) {
+  // Every Header attribute but BoxSize removed: the counts come from the datasets, the masses are
+  // equal, the redshift 0, one file.
   write_gadget_hdf5(path("a"), spec_for(10.0), random_positions(4, 10.0, 11));
-  delete_attribute(path("a.hdf5"), "Header", "Redshift");
+  for (const char* name : {"Redshift", "Time", "NumFilesPerSnapshot", "NumPart_ThisFile", "NumPart_Total",
+                           "NumPart_Total_HighWord", "MassTable"})
+    delete_attribute(path("a.hdf5"), "Header", name);
+  ParticleInput input = read(path("a"));
+  EXPECT_EQ(input.info.n_total, 4u);
+  EXPECT_EQ(input.info.box, 10.0);
+  EXPECT_EQ(input.info.redshift, 0.0);
+  EXPECT_TRUE(input.particles.mass.empty());
+
+  // Without BoxSize the one error names it and the way out; with --box the file reads.
+  delete_attribute(path("a.hdf5"), "Header", "BoxSize");
   Error e = error_of([&] { read(path("a")); });
   EXPECT_EQ(e.where(), path("a.hdf5"));
-  EXPECT_STREQ(e.what(), "no attribute Header/Redshift");
+  EXPECT_STREQ(e.what(), "missing Header/BoxSize (or give --box)");
+  ParticleReadOptions options;
+  options.box_override = 10.0;
+  input = read(path("a"), options);
+  EXPECT_EQ(input.info.n_total, 4u);
+  EXPECT_EQ(input.info.box, 10.0);
+}
+
+TEST_F(Hdf5IoTest, MissingHeaderOrAttributeOrWrongShapeIsRefused) {
+  Error e("");
 
   write_gadget_hdf5(path("b"), spec_for(10.0), random_positions(4, 10.0, 11));
   delete_link(path("b.hdf5"), "PartType1/Coordinates");
@@ -429,7 +450,7 @@ TEST_F(Hdf5IoTest, DetectFormatLooksAtTheContent) {
   write_bytes(path("other"), std::string("\x07\x00\x00\x00 more", 9));
   const Error e = error_of([&] { detect_format(path("other")); });
   EXPECT_EQ(e.where(), path("other"));
-  EXPECT_STREQ(e.what(), "not a recognised snapshot or mesh file");
+  EXPECT_STREQ(e.what(), "not a recognised snapshot, catalogue or mesh file");
 
   h5::Id plain = h5::create_file(path("plain.h5"));
   h5::close_file(plain, path("plain.h5"));

@@ -404,6 +404,11 @@ const std::vector<std::pair<std::string, std::string>> kOneChangePerOption = {
     {"length-unit", "mpc"},
     {"shot-noise", "poisson"},
     {"ptype", "0,1"},
+    {"catalog", "subhalo"},
+    {"weight", "mass"},
+    {"mass-min", "1e12"},
+    {"mass-max", "1e14"},
+    {"columns", "position=Pos,weight=Mass"},
     {"fnl", "100"},
     {"seed", "7"},
     {"fields-made-by", "Gadget-4"},
@@ -424,6 +429,11 @@ const std::vector<std::pair<std::string, std::string>> kOneChangePerOption = {
     {"interlace2", "true"},
     {"shot-noise2", "none"},
     {"ptype2", "0"},
+    {"catalog2", "subhalo"},
+    {"weight2", "none"},
+    {"mass-min2", "1e13"},
+    {"mass-max2", "1e15"},
+    {"columns2", "position=P"},
     {"input3", "c.hdf5"},
     {"format3", "gadget"},
     {"dataset3", "d"},
@@ -432,8 +442,41 @@ const std::vector<std::pair<std::string, std::string>> kOneChangePerOption = {
     {"interlace3", "true"},
     {"shot-noise3", "poisson"},
     {"ptype3", "2,3"},
+    {"catalog3", "subhalo"},
+    {"weight3", "mass"},
+    {"mass-min3", "2e12"},
+    {"mass-max3", "2e14"},
+    {"columns3", "position=Q,weight=W"},
     {"combinations", "AAB,ABC"},
 };
+
+// A further input's own settings are checked like input A's, and the error names the numbered
+// option; an input's catalogue options reach it through for_input.
+TEST_F(OptionsTest, FurtherInputSettingsAreValidatedUnderTheirOwnNames) {
+  MeasureParams p = parse_measure_args({"--input", "m.hdf5", "--input2", "fof_tab_001", "--ngrid", "16",
+                                        "--mass-min2", "1e13", "--mass-max2", "1e12"});
+  try {
+    p.validate_settings();
+    ADD_FAILURE() << "an upper mass cut below the lower one was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where(), "--mass-max2");
+  }
+  p.more_inputs[0].mass_max = 1e15;
+  EXPECT_NO_THROW(p.validate_settings());
+  const MeasureParams b = p.for_input(1);
+  EXPECT_EQ(b.mass_min, 1e13);
+  EXPECT_EQ(b.mass_max, 1e15);
+  EXPECT_EQ(p.for_input(0).mass_min, 0.0);
+  // --ngrid is the run's, not input B's: its error keeps its name.
+  MeasureParams odd = p;
+  odd.ngrid = 15;
+  try {
+    odd.validate_settings();
+    ADD_FAILURE() << "an odd --ngrid was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where(), "--ngrid");
+  }
+}
 
 TEST_F(OptionsTest, AsAttributesCoversEveryOption) {
   // Every option of the help text is one of the list above (or --config), so the list is complete.

@@ -29,7 +29,9 @@ OptionTable<MeasureParams> more_input_options() {
   constexpr std::size_t k = W - 2;
   static const std::string n = std::to_string(W);
   static const std::string names[] = {"input" + n, "format" + n,     "dataset" + n, "mesh-kind" + n,
-                                      "mas" + n,   "interlace" + n, "shot-noise" + n, "ptype" + n};
+                                      "mas" + n,   "interlace" + n, "shot-noise" + n, "ptype" + n,
+                                      "catalog" + n, "weight" + n,   "mass-min" + n,   "mass-max" + n,
+                                      "columns" + n};
   static const std::string letter = W == 2 ? "B" : "C";
   static const std::string input_help = W == 2 ? "a second input (B): cross-spectra with --input (A)"
                                                : "a third input (C), with --input2";
@@ -38,7 +40,10 @@ OptionTable<MeasureParams> more_input_options() {
   };
   static const std::string helps[] = {help("format"),          help("mesh dataset"), help("mesh kind"),
                                       help("mass assignment"), help("interlacing") + "; =false: off",
-                                      help("shot noise"),      help("Gadget particle types")};
+                                      help("shot noise"),      help("Gadget particle types"),
+                                      help("group catalogue objects"), help("object weights"),
+                                      help("lower mass cut"),  help("upper mass cut"),
+                                      help("HDF5 catalogue datasets")};
   return {
       {names[0].c_str(), "PATH", input_help.c_str(),
        [](MeasureParams& p, const std::string& v) { p.more_inputs[k].input = v; }},
@@ -56,6 +61,16 @@ OptionTable<MeasureParams> more_input_options() {
        [](MeasureParams& p, const std::string& v) { p.more_inputs[k].shot_noise = parse_shot_noise_mode(v); }},
       {names[7].c_str(), "LIST", helps[6].c_str(),
        [](MeasureParams& p, const std::string& v) { p.more_inputs[k].ptypes = parse_ptypes(v); }},
+      {names[8].c_str(), "group|subhalo", helps[7].c_str(),
+       [](MeasureParams& p, const std::string& v) { p.more_inputs[k].catalog = parse_catalog_kind(v); }},
+      {names[9].c_str(), "auto|none|mass", helps[8].c_str(),
+       [](MeasureParams& p, const std::string& v) { p.more_inputs[k].weight = parse_weight_choice(v); }},
+      {names[10].c_str(), "M", helps[9].c_str(),
+       [](MeasureParams& p, const std::string& v) { p.more_inputs[k].mass_min = parse_double(v); }},
+      {names[11].c_str(), "M", helps[10].c_str(),
+       [](MeasureParams& p, const std::string& v) { p.more_inputs[k].mass_max = parse_double(v); }},
+      {names[12].c_str(), "KEY=NAME,...", helps[11].c_str(),
+       [](MeasureParams& p, const std::string& v) { p.more_inputs[k].columns = parse_catalog_columns(v); }},
   };
 }
 
@@ -63,7 +78,8 @@ OptionTable<MeasureParams> more_input_options() {
 const OptionTable<MeasureParams> kMeasureOptions = joined(joined(OptionTable<MeasureParams>{
     {"input", "PATH", "snapshot (a piece or the stem of a multi-file one) or mesh; required",
      [](MeasureParams& p, const std::string& v) { p.input = v; }},
-    {"format", "auto|gadget-hdf5|gadget|mesh-hdf5", "input format (default auto: detected from the file)",
+    {"format", "auto|gadget-hdf5|gadget|mesh-hdf5|gadget-groups|hdf5-columns|text|npy",
+     "input format (default auto: detected from the file; docs/inputs.md)",
      [](MeasureParams& p, const std::string& v) { p.format = parse_input_format(v); }},
     {"dataset", "NAME", "mesh dataset (default: the file's only 3-D dataset)",
      [](MeasureParams& p, const std::string& v) { p.dataset = v; }},
@@ -102,6 +118,18 @@ const OptionTable<MeasureParams> kMeasureOptions = joined(joined(OptionTable<Mea
      [](MeasureParams& p, const std::string& v) { p.shot_noise = parse_shot_noise_mode(v); }},
     {"ptype", "LIST", "Gadget particle types read: comma list or all (default 1)",
      [](MeasureParams& p, const std::string& v) { p.ptypes = parse_ptypes(v); }},
+    {"catalog", "group|subhalo",
+     "objects of a Gadget-4 group catalogue: FOF groups or SUBFIND subhalos (default group)",
+     [](MeasureParams& p, const std::string& v) { p.catalog = parse_catalog_kind(v); }},
+    {"weight", "auto|none|mass",
+     "object weights (default auto: snapshot masses, a table's weight column, 1 for groups)",
+     [](MeasureParams& p, const std::string& v) { p.weight = parse_weight_choice(v); }},
+    {"mass-min", "M", "keep group catalogue objects with mass >= M in M_sun/h (default 0)",
+     [](MeasureParams& p, const std::string& v) { p.mass_min = parse_double(v); }},
+    {"mass-max", "M", "keep group catalogue objects with mass < M in M_sun/h (default 0: no limit)",
+     [](MeasureParams& p, const std::string& v) { p.mass_max = parse_double(v); }},
+    {"columns", "KEY=NAME,...", "datasets of an HDF5 catalogue: position=NAME (required), weight=, velocity=",
+     [](MeasureParams& p, const std::string& v) { p.columns = parse_catalog_columns(v); }},
     {"fnl", "F", "fNL label of the output (overrides the header)",
      [](MeasureParams& p, const std::string& v) { p.fnl = parse_double(v); }},
     {"seed", "S", "seed label of the output (overrides the header)",

@@ -30,7 +30,11 @@ struct NamedValue {
 constexpr NamedValue<InputFormat> kInputFormats[] = {{InputFormat::Auto, "auto"},
                                                      {InputFormat::GadgetHdf5, "gadget-hdf5"},
                                                      {InputFormat::Gadget, "gadget"},
-                                                     {InputFormat::MeshHdf5, "mesh-hdf5"}};
+                                                     {InputFormat::MeshHdf5, "mesh-hdf5"},
+                                                     {InputFormat::GadgetGroups, "gadget-groups"},
+                                                     {InputFormat::Hdf5Columns, "hdf5-columns"},
+                                                     {InputFormat::Text, "text"},
+                                                     {InputFormat::Npy, "npy"}};
 constexpr NamedValue<MassAssignment> kMassAssignments[] = {{MassAssignment::NGP, "ngp"},
                                                            {MassAssignment::CIC, "cic"},
                                                            {MassAssignment::TSC, "tsc"},
@@ -42,6 +46,10 @@ constexpr NamedValue<LengthUnit> kLengthUnits[] = {
 constexpr NamedValue<MeshKind> kMeshKinds[] = {{MeshKind::Delta, "delta"}, {MeshKind::Density, "density"}};
 constexpr NamedValue<Precision> kPrecisions[] = {{Precision::Single, "single"},
                                                  {Precision::Double, "double"}};
+constexpr NamedValue<CatalogKind> kCatalogKinds[] = {{CatalogKind::Group, "group"},
+                                                     {CatalogKind::Subhalo, "subhalo"}};
+constexpr NamedValue<WeightChoice> kWeightChoices[] = {
+    {WeightChoice::Auto, "auto"}, {WeightChoice::None, "none"}, {WeightChoice::Mass, "mass"}};
 
 template <class E, std::size_t N>
 const char* name_of(const NamedValue<E> (&table)[N], E value) {
@@ -138,6 +146,53 @@ MeshKind parse_mesh_kind(const std::string& name, const std::string& where) {
 Precision parse_precision(const std::string& name, const std::string& where) {
   return value_of(kPrecisions, name, where);
 }
+const char* to_string(CatalogKind k) { return name_of(kCatalogKinds, k); }
+const char* to_string(WeightChoice w) { return name_of(kWeightChoices, w); }
+CatalogKind parse_catalog_kind(const std::string& name, const std::string& where) {
+  return value_of(kCatalogKinds, name, where);
+}
+WeightChoice parse_weight_choice(const std::string& name, const std::string& where) {
+  return value_of(kWeightChoices, name, where);
+}
+
+bool is_particle_format(InputFormat format) {
+  return format != InputFormat::Auto && format != InputFormat::MeshHdf5;
+}
+
+std::string to_string(const CatalogColumns& columns) {
+  std::string text;
+  const auto add = [&](const char* key, const std::string& value) {
+    if (!value.empty()) text += (text.empty() ? "" : ",") + std::string(key) + "=" + value;
+  };
+  add("position", columns.position);
+  add("weight", columns.weight);
+  add("velocity", columns.velocity);
+  return text;
+}
+
+CatalogColumns parse_catalog_columns(const std::string& text, const std::string& where) {
+  CatalogColumns columns;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    const std::string item = text.substr(start, comma - start);
+    const std::size_t equals = item.find('=');
+    if (equals == std::string::npos || equals == 0 || equals + 1 == item.size())
+      throw Error(where, "'" + item + "' is not KEY=DATASET (keys: position, weight, velocity)");
+    const std::string key = lower(item.substr(0, equals)), value = item.substr(equals + 1);
+    std::string* slot = key == "position"   ? &columns.position
+                        : key == "weight"   ? &columns.weight
+                        : key == "velocity" ? &columns.velocity
+                                            : nullptr;
+    if (slot == nullptr)
+      throw Error(where, "unknown column key '" + key + "' (keys: position, weight, velocity)");
+    if (!slot->empty()) throw Error(where, "column key '" + key + "' given twice");
+    *slot = value;
+    start = comma + 1;
+  }
+  if (columns.position.empty()) throw Error(where, "needs position=DATASET");
+  return columns;
+}
 
 bool parse_bool(const std::string& text, const std::string& where) {
   const std::string word = lower(text);
@@ -176,7 +231,7 @@ void MeasureParams::validate_settings() const {
   const auto require_finite = [](const char* option, double value) {
     if (!std::isfinite(value)) throw Error(option, "must be a finite number");
   };
-  const bool particle_format = format == InputFormat::GadgetHdf5 || format == InputFormat::Gadget;
+  const bool particle_format = is_particle_format(format);
   if (ngrid < 0 || (ngrid != 0 && (ngrid < 4 || ngrid % 2 != 0)))
     throw Error("--ngrid", "must be an even number >= 4, got " + std::to_string(ngrid));
   if (ngrid == 0 && particle_format)
@@ -197,6 +252,18 @@ void MeasureParams::validate_settings() const {
   if (ptypes.empty()) throw Error("--ptype", "must name at least one particle type");
   for (int type : ptypes)
     if (type < 0 || type > 5) throw Error("--ptype", "particle types are 0..5, got " + std::to_string(type));
+  require_finite("--mass-min", mass_min);
+  require_finite("--mass-max", mass_max);
+  if (mass_min < 0) throw Error("--mass-min", "must be >= 0 M_sun/h, got " + format_number(mass_min));
+  if (mass_max < 0)
+    throw Error("--mass-max", "must be >= 0 M_sun/h (0: no limit), got " + format_number(mass_max));
+  if (mass_max > 0 && mass_max <= mass_min)
+    throw Error("--mass-max", "must be larger than --mass-min (" + format_number(mass_min) + "), got " +
+                                  format_number(mass_max));
+  if (!columns.empty() && format != InputFormat::Auto && format != InputFormat::Hdf5Columns)
+    throw Error("--columns", std::string("names HDF5 datasets; not for --format ") + to_string(format));
+  if (format == InputFormat::Hdf5Columns && columns.position.empty())
+    throw Error("--columns", "is required for --format hdf5-columns (e.g. position=Pos,weight=Mass)");
   if (fnl) require_finite("--fnl", *fnl);
   if (threads < 0)
     throw Error("--threads", "must be >= 0 (0: all cores available), got " + std::to_string(threads));
@@ -207,11 +274,7 @@ void MeasureParams::validate_settings() const {
   if (more_inputs[0].input.empty() && !more_inputs[1].input.empty())
     throw Error("--input3", "needs --input2 (the inputs are A = --input, B = --input2, C = --input3)");
   for (int k = 0; k < 2; ++k)
-    if (more_inputs[static_cast<std::size_t>(k)].input.empty() &&
-        (more_inputs[static_cast<std::size_t>(k)].format || more_inputs[static_cast<std::size_t>(k)].dataset ||
-         more_inputs[static_cast<std::size_t>(k)].mesh_kind || more_inputs[static_cast<std::size_t>(k)].mas ||
-         more_inputs[static_cast<std::size_t>(k)].interlace || more_inputs[static_cast<std::size_t>(k)].shot_noise ||
-         more_inputs[static_cast<std::size_t>(k)].ptypes))
+    if (more_inputs[static_cast<std::size_t>(k)].input.empty() && more_inputs[static_cast<std::size_t>(k)].any_setting())
       throw Error("--input" + std::to_string(k + 2), "is required by the settings given for input " +
                                                          std::to_string(k + 2) + " (--mas" + std::to_string(k + 2) +
                                                          " and the like)");
@@ -229,6 +292,19 @@ void MeasureParams::validate_settings() const {
     if (std::find(combinations.begin(), combinations.begin() + static_cast<std::ptrdiff_t>(c), combo) !=
         combinations.begin() + static_cast<std::ptrdiff_t>(c))
       throw Error("--combinations", "'" + combo + "' is listed twice");
+  }
+  // Each further input's own settings, named with its number (--mass-min2).
+  for (int k = 1; k < n_inputs(); ++k) {
+    try {
+      for_input(k).validate_settings();
+    } catch (const Error& e) {
+      static const char* const per_input[] = {"--format",     "--dataset", "--mesh-kind", "--mas",
+                                              "--interlace",  "--shot-noise", "--ptype",  "--catalog",
+                                              "--weight",     "--mass-min", "--mass-max", "--columns"};
+      const std::string& where = e.where();
+      const bool own = std::find(std::begin(per_input), std::end(per_input), where) != std::end(per_input);
+      throw Error(own ? where + std::to_string(k + 1) : where, e.what());
+    }
   }
 }
 
@@ -251,6 +327,11 @@ MeasureParams MeasureParams::for_input(int which) const {
   if (o.interlace) p.interlace = *o.interlace;
   if (o.shot_noise) p.shot_noise = *o.shot_noise;
   if (o.ptypes) p.ptypes = *o.ptypes;
+  if (o.catalog) p.catalog = *o.catalog;
+  if (o.weight) p.weight = *o.weight;
+  if (o.mass_min) p.mass_min = *o.mass_min;
+  if (o.mass_max) p.mass_max = *o.mass_max;
+  if (o.columns) p.columns = *o.columns;
   return p;
 }
 
@@ -287,6 +368,11 @@ std::vector<std::pair<std::string, std::string>> MeasureParams::as_attributes() 
       {"length-unit", to_string(length_unit)},
       {"shot-noise", to_string(shot_noise)},
       {"ptype", join_ptypes(ptypes)},
+      {"catalog", to_string(catalog)},
+      {"weight", to_string(weight)},
+      {"mass-min", format_number(mass_min)},
+      {"mass-max", format_number(mass_max)},
+      {"columns", to_string(columns)},
       {"fnl", fnl ? format_number(*fnl) : ""},
       {"seed", seed ? std::to_string(*seed) : ""},
       {"fields-made-by", fields_made_by.value_or("")},
@@ -314,7 +400,12 @@ std::vector<std::pair<std::string, std::string>> MeasureParams::as_attributes() 
                        {"mas" + n, o.mas ? to_string(*o.mas) : ""},
                        {"interlace" + n, o.interlace ? format_bool(*o.interlace) : ""},
                        {"shot-noise" + n, o.shot_noise ? to_string(*o.shot_noise) : ""},
-                       {"ptype" + n, o.ptypes ? join_ptypes(*o.ptypes) : ""}});
+                       {"ptype" + n, o.ptypes ? join_ptypes(*o.ptypes) : ""},
+                       {"catalog" + n, o.catalog ? to_string(*o.catalog) : ""},
+                       {"weight" + n, o.weight ? to_string(*o.weight) : ""},
+                       {"mass-min" + n, o.mass_min ? format_number(*o.mass_min) : ""},
+                       {"mass-max" + n, o.mass_max ? format_number(*o.mass_max) : ""},
+                       {"columns" + n, o.columns ? to_string(*o.columns) : ""}});
   }
   std::string combos;
   for (const std::string& c : combinations) combos += (combos.empty() ? "" : ",") + c;

@@ -76,7 +76,7 @@ BispectrumTable assemble_bispectrum(const std::vector<Triangle>& triangles, cons
   };
   // docs/conventions.md: Estimators: the 1/n̄² term needs all three legs on one Poisson tracer.
   const ShotNoise& first = inputs.shot[static_cast<std::size_t>(legs[0])];
-  const double triple_shot = pair_shot(0, 1) > 0 && pair_shot(0, 2) > 0 ? 1.0 / (first.nbar * first.nbar) : 0.0;
+  const double triple_shot = pair_shot(0, 1) > 0 && pair_shot(0, 2) > 0 ? first.b_shot_constant : 0.0;
   BispectrumTable t;
   for (std::size_t r = 0; r < triangles.size(); ++r) {
     const std::int64_t ntri = geometry.ntri[r];
@@ -85,8 +85,9 @@ BispectrumTable assemble_bispectrum(const std::vector<Triangle>& triangles, cons
     const std::array<int, 3> bins = {tri.i, tri.j, tri.l};
     const double p1 = power(0, 0, tri.i), p2 = power(1, 1, tri.j), p3 = power(2, 2, tri.l);
     // docs/conventions.md: Estimators: a term P_{X_a X_c}(k_c) P_shot for every two legs a, b on one
-    // tracer (the same object at both), with shot-noise-subtracted P's; for one input
-    // B_shot = (P_i + P_j + P_l)/n̄ + 1/n̄².
+    // tracer (the same object at both), with shot-noise-subtracted P's; for one input of weights w
+    // B_shot = V Σw²/(Σw)² (P_i + P_j + P_l) + V² Σw³/(Σw)³ ((P_i + P_j + P_l)/n̄ + 1/n̄² for equal
+    // weights).
     double b_shot = triple_shot;
     for (int c = 0; c < 3; ++c) {
       const int a = (c + 1) % 3, b = (c + 2) % 3;

@@ -100,7 +100,7 @@ ParticleInput lattice_input(std::vector<double> pos, std::uint64_t n_total, doub
   input.info.box = box;
   input.info.redshift = z;
   input.info.n_total = n_total;
-  input.info.n_effective = static_cast<double>(n_total);
+  input.info.weights = WeightSums::equal(n_total);
   input.info.lattice_ics = true;
   input.info.fnl = fnl;
   input.info.seed = seed;

@@ -286,7 +286,8 @@ ParticleInput read_gadget_binary(const std::string& path, const ParticleReadOpti
 
   std::vector<double> table_masses;
   for (const Segment& segment : layout.segments) table_masses.push_back(segment.table_mass);
-  const bool per_particle_mass = !detail::uniform_table_mass(segment_counts(layout), table_masses);
+  const bool per_particle_mass = options.weight != WeightChoice::None &&
+                                 !detail::uniform_table_mass(segment_counts(layout), table_masses);
   LocalRead local;
   collective_try(comm, [&] { local = read_share(layout, options, per_particle_mass, rank, size); });
 

@@ -10,6 +10,7 @@
 #include "bispec/io/hdf5_handle.hpp"
 #include "bispec/io/input_format.hpp"
 #include "broadcast_buffer.hpp"
+#include "hdf5_header_fields.hpp"
 #include "particle_share.hpp"
 
 namespace bispec {
@@ -43,24 +44,53 @@ struct SnapshotLayout {
 
 struct PieceHeader {
   double box = 0, redshift = 0;
-  long long num_files = 0;
-  std::vector<long long> this_file;
-  std::vector<double> mass_table;
+  long long num_files = 1;
+  std::vector<long long> this_file;  // per type
+  std::vector<double> mass_table;    // per type; 0: per-particle Masses
 };
 
-PieceHeader read_piece_header(hid_t header, const std::string& file) {
+constexpr int n_gadget_types = 6;
+
+// Only BoxSize is needed (and not even that with --box): NumPart_ThisFile defaults to the rows of
+// each PartTypeN/Coordinates, MassTable to per-particle Masses where that dataset exists and equal
+// masses elsewhere, Redshift to 1/Time − 1 or 0, NumFilesPerSnapshot to 1 (docs/inputs.md).
+PieceHeader read_piece_header(hid_t file, hid_t header, bool box_given, const std::string& path) {
+  const std::string missing = h5::missing_attributes(header, {"BoxSize"}, "Header");
+  if (!box_given && !missing.empty()) throw Error(path, "missing " + missing + " (or give --box)");
   PieceHeader h;
-  h.box = h5::read_attribute_double(header, "BoxSize", "Header", file);
-  h.redshift = h5::read_attribute_double(header, "Redshift", "Header", file);
-  h.num_files = h5::read_attribute_integer(header, "NumFilesPerSnapshot", "Header", file);
-  h.this_file = h5::read_attribute_integers(header, "NumPart_ThisFile", "Header", file);
-  h.mass_table = h5::read_attribute_doubles(header, "MassTable", "Header", file);
+  if (h5::has_attribute(header, "BoxSize"))
+    h.box = h5::read_attribute_double(header, "BoxSize", "Header", path);
+  h.redshift = detail::read_redshift(header, "Header", path);
+  if (h5::has_attribute(header, "NumFilesPerSnapshot"))
+    h.num_files = h5::read_attribute_integer(header, "NumFilesPerSnapshot", "Header", path);
+  if (h5::has_attribute(header, "NumPart_ThisFile")) {
+    h.this_file = h5::read_attribute_integers(header, "NumPart_ThisFile", "Header", path);
+  } else {
+    for (int t = 0; t < n_gadget_types; ++t) {
+      const std::string coordinates = type_group(t) + "/Coordinates";
+      long long rows = 0;
+      if (h5::link_exists(file, coordinates)) {
+        const h5::Id dataset = h5::open_dataset(file, coordinates, path);
+        const auto dims = h5::dataset_dims(dataset.get(), coordinates, path);
+        rows = dims.empty() ? 0 : static_cast<long long>(dims[0]);
+      }
+      h.this_file.push_back(rows);
+    }
+  }
+  if (h5::has_attribute(header, "MassTable")) {
+    h.mass_table = h5::read_attribute_doubles(header, "MassTable", "Header", path);
+  } else {
+    for (int t = 0; t < n_gadget_types; ++t)
+      h.mass_table.push_back(h5::link_exists(file, type_group(t) + "/Masses") ? 0.0 : 1.0);
+  }
   for (const long long n : h.this_file)
-    if (n < 0) throw Error(file, "negative Header/NumPart_ThisFile");
+    if (n < 0) throw Error(path, "negative Header/NumPart_ThisFile");
   return h;
 }
 
+// Header/NumPart_Total; without it nothing (the counts are then the sum of NumPart_ThisFile).
 std::vector<std::uint64_t> read_totals(hid_t header, const std::string& file) {
+  if (!h5::has_attribute(header, "NumPart_Total")) return {};
   const auto low = h5::read_attribute_integers(header, "NumPart_Total", "Header", file);
   std::vector<long long> high(low.size(), 0);
   if (h5::has_attribute(header, "NumPart_Total_HighWord")) {
@@ -79,17 +109,6 @@ std::vector<std::uint64_t> read_totals(hid_t header, const std::string& file) {
   return totals;
 }
 
-// UnitLength_in_cm from the first of the groups codes keep it in; 0 if none has it.
-double find_unit_length(hid_t file, const std::string& path) {
-  for (const char* group : {"Parameters", "Header", "Units"}) {
-    if (!h5::is_group(file, group)) continue;
-    const h5::Id g = h5::open_group(file, group, path);
-    if (h5::has_attribute(g.get(), "UnitLength_in_cm"))
-      return h5::read_attribute_double(g.get(), "UnitLength_in_cm", group, path);
-  }
-  return 0;
-}
-
 // UnitVelocity_in_cm_per_s (Gadget's Parameters, or Header, or Units) in km/s; 1 when absent.
 double velocity_unit_in_km_s(hid_t file, const std::string& path) {
   for (const char* group : {"Parameters", "Header", "Units"}) {
@@ -99,24 +118,6 @@ double velocity_unit_in_km_s(hid_t file, const std::string& path) {
       return h5::read_attribute_double(g.get(), "UnitVelocity_in_cm_per_s", group, path) / 1e5;
   }
   return 1;
-}
-
-void check_dataset_shape(hid_t file, const std::string& name, std::uint64_t rows, hsize_t columns,
-                         const std::string& path) {
-  const h5::Id dataset = h5::open_dataset(file, name, path);
-  const auto dims = h5::dataset_dims(dataset.get(), name, path);
-  const bool matches = columns == 1 ? (dims.size() == 1 && dims[0] == rows)
-                                    : (dims.size() == 2 && dims[0] == rows && dims[1] == columns);
-  if (!matches) {
-    std::string shape;
-    for (const hsize_t d : dims) shape += (shape.empty() ? "" : ",") + std::to_string(d);
-    throw Error(path, "dataset " + name + " has shape (" + shape + "), expected (" + std::to_string(rows) +
-                          (columns == 1 ? "" : "," + std::to_string(columns)) +
-                          ") from Header/NumPart_ThisFile");
-  }
-  const H5T_class_t type_class = h5::dataset_class(dataset.get(), name, path);
-  if (type_class != H5T_FLOAT && (columns != 1 || type_class != H5T_INTEGER))
-    throw Error(path, "dataset " + name + " is not floating point");
 }
 
 // Root only: every header read and checked against the others.
@@ -142,7 +143,8 @@ SnapshotLayout read_layout(const std::string& path, const ParticleReadOptions& o
     const std::string& file_path = info.files[p];
     const h5::Id file = h5::open_file(file_path);
     const h5::Id header = h5::open_group(file.get(), "Header", file_path);
-    const PieceHeader piece = read_piece_header(header.get(), file_path);
+    const PieceHeader piece =
+        read_piece_header(file.get(), header.get(), options.box_override > 0, file_path);
     if (p == 0) {
       first = piece;
       totals = read_totals(header.get(), file_path);
@@ -158,7 +160,7 @@ SnapshotLayout read_layout(const std::string& path, const ParticleReadOptions& o
       if (h5::has_attribute(header.get(), "BispecLatticeEvolved"))
         info.lattice_evolved =
             h5::read_attribute_integer(header.get(), "BispecLatticeEvolved", "Header", file_path) == 1;
-      unit_length_in_cm = find_unit_length(file.get(), file_path);
+      unit_length_in_cm = detail::find_unit_length(file.get(), file_path);
       if (h5::has_attribute(header.get(), "fnl"))
         info.fnl = h5::read_attribute_double(header.get(), "fnl", "Header", file_path);
       if (h5::has_attribute(header.get(), "seed"))
@@ -167,7 +169,7 @@ SnapshotLayout read_layout(const std::string& path, const ParticleReadOptions& o
         info.lattice_ics =
             h5::read_attribute_integer(header.get(), "BispecLatticeICs", "Header", file_path) == 1;
     } else {
-      if (!nearly_equal(piece.box, first.box, 1e-9))
+      if (options.box_override == 0 && !nearly_equal(piece.box, first.box, 1e-9))
         throw Error(file_path, "Header/BoxSize = " + std::to_string(piece.box) + " differs from " +
                                    std::to_string(first.box) + " in " + info.files[0]);
       if (!nearly_equal(piece.redshift, first.redshift, 1e-9))
@@ -181,7 +183,7 @@ SnapshotLayout read_layout(const std::string& path, const ParticleReadOptions& o
       const int t = options.ptypes[k];
       if (t < 0 || static_cast<std::size_t>(t) >= piece.this_file.size() ||
           static_cast<std::size_t>(t) >= piece.mass_table.size() ||
-          static_cast<std::size_t>(t) >= totals.size())
+          (!totals.empty() && static_cast<std::size_t>(t) >= totals.size()))
         throw Error(file_path, "no particle type " + std::to_string(t) + " in Header/NumPart_ThisFile");
       const auto count = static_cast<std::uint64_t>(piece.this_file[static_cast<std::size_t>(t)]);
       const double table_mass = piece.mass_table[static_cast<std::size_t>(t)];
@@ -190,16 +192,19 @@ SnapshotLayout read_layout(const std::string& path, const ParticleReadOptions& o
       layout.counts[k * n_pieces + p] = count;
       layout.table_masses[k * n_pieces + p] = table_mass;
       if (count == 0) continue;
-      check_dataset_shape(file.get(), type_group(t) + "/Coordinates", count, 3, file_path);
-      if (table_mass == 0) check_dataset_shape(file.get(), type_group(t) + "/Masses", count, 1, file_path);
+      h5::check_dataset_shape(file.get(), type_group(t) + "/Coordinates", count, 3,
+                              "from Header/NumPart_ThisFile", file_path);
+      if (table_mass == 0)
+        h5::check_dataset_shape(file.get(), type_group(t) + "/Masses", count, 1,
+                                "from Header/NumPart_ThisFile", file_path);
       if (options.velocities) {
         const std::string velocities = type_group(t) + "/Velocities";
         if (!h5::link_exists(file.get(), velocities))
           throw Error(file_path, "has no " + velocities + " (velocities are needed to evolve the particles)");
-        check_dataset_shape(file.get(), velocities, count, 3, file_path);
+        h5::check_dataset_shape(file.get(), velocities, count, 3, "from Header/NumPart_ThisFile", file_path);
         const std::string ids = type_group(t) + "/ParticleIDs";
         const bool with_ids = h5::link_exists(file.get(), ids);
-        if (with_ids) check_dataset_shape(file.get(), ids, count, 1, file_path);
+        if (with_ids) h5::check_dataset_shape(file.get(), ids, count, 1, "from Header/NumPart_ThisFile", file_path);
         if (layout.has_ids == 0) layout.has_ids = with_ids ? 1 : -1;
         if ((layout.has_ids == 1) != with_ids)
           throw Error(file_path, "has ParticleIDs for some particle types or pieces but not for others");
@@ -219,7 +224,7 @@ SnapshotLayout read_layout(const std::string& path, const ParticleReadOptions& o
     const int t = options.ptypes[k];
     std::uint64_t sum = 0;
     for (std::size_t p = 0; p < n_pieces; ++p) sum += layout.counts[k * n_pieces + p];
-    if (sum != totals[static_cast<std::size_t>(t)])
+    if (!totals.empty() && sum != totals[static_cast<std::size_t>(t)])
       throw Error(info.files[0], "NumPart_ThisFile[" + std::to_string(t) + "] summed over " +
                                      std::to_string(n_pieces) + " piece(s) is " + std::to_string(sum) +
                                      " but Header/NumPart_Total says " +
@@ -228,9 +233,10 @@ SnapshotLayout read_layout(const std::string& path, const ParticleReadOptions& o
   }
   if (info.n_total == 0) throw Error(path, "no particles of type " + type_list(options.ptypes));
 
-  if (!(first.box > 0) || !std::isfinite(first.box))
+  if (options.box_override == 0 && (!(first.box > 0) || !std::isfinite(first.box)))
     throw Error(info.files[0], "Header/BoxSize = " + std::to_string(first.box) + " is not a positive length");
-  info.length_to_mpc = length_to_mpc_factor(options.length_unit, unit_length_in_cm, first.box);
+  info.length_to_mpc = length_to_mpc_factor(options.length_unit, unit_length_in_cm,
+                                            first.box > 0 ? first.box : options.box_override);
   info.box = options.box_override > 0 ? options.box_override : first.box * info.length_to_mpc;
   info.redshift = first.redshift;
   return layout;
@@ -254,22 +260,6 @@ SnapshotLayout unpack(detail::BroadcastBuffer& buffer) {
   return layout;
 }
 
-// Rows [first_row, first_row + rows) of a 1-D or (n, columns) dataset, as doubles (or as T).
-template <class T = double>
-void read_rows(hid_t file, const std::string& name, std::uint64_t first_row, std::uint64_t rows,
-               hsize_t columns, T* out, const std::string& path) {
-  const h5::Id dataset = h5::open_dataset(file, name, path);
-  const h5::Id file_space(H5Dget_space(dataset.get()), H5Sclose);
-  const int rank = columns == 1 ? 1 : 2;
-  const hsize_t start[2] = {first_row, 0}, count[2] = {rows, columns};
-  const h5::Id memory_space(H5Screate_simple(rank, count, nullptr), H5Sclose);
-  if (!file_space || !memory_space ||
-      H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr) < 0 ||
-      H5Dread(dataset.get(), h5::native_type<T>(), memory_space.get(), file_space.get(), H5P_DEFAULT, out) < 0)
-    throw Error(path, "cannot read rows " + std::to_string(first_row) + ".." +
-                          std::to_string(first_row + rows) + " of dataset " + name);
-}
-
 struct LocalRead {
   ParticleSet particles;
   std::uint64_t n_wrapped = 0;
@@ -291,13 +281,13 @@ LocalRead read_share(const SnapshotLayout& layout, const ParticleReadOptions& op
     const h5::Id file = h5::open_file(path);
     const std::uint64_t first_row = slice.first_row, rows = slice.rows;
     double* pos = particles.pos.data() + 3 * slice.offset;
-    read_rows(file.get(), group + "/Coordinates", first_row, rows, 3, pos, path);
+    h5::read_rows(file.get(), group + "/Coordinates", first_row, rows, 3, pos, path);
     local.n_wrapped += detail::to_box_coordinates(
         pos, rows, info.length_to_mpc, info.box, path,
         [&](std::uint64_t i) { return "in " + group + "/Coordinates row " + std::to_string(first_row + i); });
     if (options.velocities) {
       double* vel = particles.vel.data() + 3 * slice.offset;
-      read_rows(file.get(), group + "/Velocities", first_row, rows, 3, vel, path);
+      h5::read_rows(file.get(), group + "/Velocities", first_row, rows, 3, vel, path);
       for (std::uint64_t i = 0; i < 3 * rows; ++i) {
         if (!std::isfinite(vel[i]))
           throw Error(path, "non-finite velocity in " + group + "/Velocities row " + std::to_string(first_row + i / 3));
@@ -305,7 +295,7 @@ LocalRead read_share(const SnapshotLayout& layout, const ParticleReadOptions& op
       }
       std::uint64_t* id = particles.id.data() + slice.offset;
       if (layout.has_ids == 1) {
-        read_rows(file.get(), group + "/ParticleIDs", first_row, rows, 1, id, path);
+        h5::read_rows(file.get(), group + "/ParticleIDs", first_row, rows, 1, id, path);
       } else {
         const std::uint64_t first_global = detail::share_begin(layout.info.n_total, rank, size) + slice.offset;
         for (std::uint64_t i = 0; i < rows; ++i) id[i] = first_global + i + 1;
@@ -317,7 +307,7 @@ LocalRead read_share(const SnapshotLayout& layout, const ParticleReadOptions& op
       if (table_mass > 0) {
         std::fill(mass, mass + rows, table_mass);
       } else {
-        read_rows(file.get(), group + "/Masses", first_row, rows, 1, mass, path);
+        h5::read_rows(file.get(), group + "/Masses", first_row, rows, 1, mass, path);
         detail::check_masses(mass, rows, path, [&](std::uint64_t i) {
           return "in " + group + "/Masses row " + std::to_string(first_row + i);
         });
@@ -359,7 +349,8 @@ ParticleInput read_gadget_hdf5(const std::string& path, const ParticleReadOption
   buffer.broadcast(0, comm);
   const SnapshotLayout layout = unpack(buffer);
 
-  const bool per_particle_mass = !detail::uniform_table_mass(layout.counts, layout.table_masses);
+  const bool per_particle_mass =
+      options.weight != WeightChoice::None && !detail::uniform_table_mass(layout.counts, layout.table_masses);
   LocalRead local;
   collective_try(comm, [&] { local = read_share(layout, options, per_particle_mass, rank, size); });
 

@@ -219,6 +219,52 @@ H5T_class_t dataset_class(hid_t dataset, const std::string& name, const std::str
 
 bool has_attribute(hid_t object, const std::string& name) { return H5Aexists(object, name.c_str()) > 0; }
 
+std::string missing_attributes(hid_t object, const std::vector<std::string>& names,
+                               const std::string& owner) {
+  std::string missing;
+  for (const std::string& name : names)
+    if (!has_attribute(object, name)) missing += (missing.empty() ? "" : ", ") + owner + "/" + name;
+  return missing;
+}
+
+template <class T>
+void read_rows(hid_t file, const std::string& name, std::uint64_t first_row, std::uint64_t rows,
+               hsize_t columns, T* out, const std::string& path) {
+  const Id dataset = open_dataset(file, name, path);
+  const Id file_space(H5Dget_space(dataset.get()), H5Sclose);
+  const int rank = H5Sget_simple_extent_ndims(file_space.get()) == 2 ? 2 : 1;
+  const hsize_t start[2] = {first_row, 0}, count[2] = {rows, columns};
+  const Id memory_space(H5Screate_simple(rank, count, nullptr), H5Sclose);
+  if (!file_space || !memory_space ||
+      H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr) < 0 ||
+      H5Dread(dataset.get(), native_type<T>(), memory_space.get(), file_space.get(), H5P_DEFAULT, out) < 0)
+    throw Error(path, "cannot read rows " + std::to_string(first_row) + ".." +
+                          std::to_string(first_row + rows) + " of dataset " + name);
+}
+template void read_rows<double>(hid_t, const std::string&, std::uint64_t, std::uint64_t, hsize_t, double*,
+                                const std::string&);
+template void read_rows<std::uint64_t>(hid_t, const std::string&, std::uint64_t, std::uint64_t, hsize_t,
+                                       std::uint64_t*, const std::string&);
+
+void check_dataset_shape(hid_t loc, const std::string& name, std::uint64_t rows, hsize_t columns,
+                         const std::string& reason, const std::string& file) {
+  const Id dataset = open_dataset(loc, name, file);
+  const auto dims = dataset_dims(dataset.get(), name, file);
+  const bool matches = columns == 1 ? ((dims.size() == 1 && dims[0] == rows) ||
+                                       (dims.size() == 2 && dims[0] == rows && dims[1] == 1))
+                                    : (dims.size() == 2 && dims[0] == rows && dims[1] == columns);
+  if (!matches) {
+    std::string shape;
+    for (const hsize_t d : dims) shape += (shape.empty() ? "" : ",") + std::to_string(d);
+    throw Error(file, "dataset " + name + " has shape (" + shape + "), expected (" + std::to_string(rows) +
+                          (columns == 1 ? "" : "," + std::to_string(columns)) + ")" +
+                          (reason.empty() ? "" : " " + reason));
+  }
+  const H5T_class_t type_class = dataset_class(dataset.get(), name, file);
+  if (type_class != H5T_FLOAT && (columns != 1 || type_class != H5T_INTEGER))
+    throw Error(file, "dataset " + name + " is not floating point");
+}
+
 std::vector<std::string> attribute_names(hid_t object, const std::string& file) {
   const auto collect = [](hid_t, const char* name, const H5A_info_t*, void* data) -> herr_t {
     static_cast<std::vector<std::string>*>(data)->emplace_back(name);

@@ -8,7 +8,11 @@
 
 #include "bispec/core/error.hpp"
 #include "bispec/io/file_status.hpp"
+#include "bispec/io/gadget_group_reader.hpp"
 #include "bispec/io/hdf5_handle.hpp"
+#include "bispec/io/npy_reader.hpp"
+#include "bispec/io/text_catalog_reader.hpp"
+#include "hdf5_header_fields.hpp"
 
 namespace bispec {
 
@@ -51,25 +55,16 @@ std::string piece_path(const std::string& stem, long index, const std::string& e
   return stem + "." + std::to_string(index) + extension;
 }
 
-long read_num_files(const std::string& path) {
-  const h5::Id file = h5::open_file(path);
-  const h5::Id header = h5::open_group(file.get(), "Header", path);
-  const long long count = h5::read_attribute_integer(header.get(), "NumFilesPerSnapshot", "Header", path);
-  if (count < 1)
-    throw Error(path, "Header/NumFilesPerSnapshot = " + std::to_string(count) + " (must be >= 1)");
-  return static_cast<long>(count);
-}
-
 std::vector<std::string> pieces_from_existing_file(const std::string& path) {
-  const long count = read_num_files(path);
+  const long count = detail::read_num_files(h5::open_file(path).get(), path);
   if (count == 1) return {path};
   const auto piece = parse_piece_name(path);
   if (!piece)
-    throw Error(path, "Header/NumFilesPerSnapshot = " + std::to_string(count) +
-                          " but the name has no piece number (expected STEM.i.hdf5)");
+    throw Error(path, "Header says " + std::to_string(count) +
+                          " pieces but the name has no piece number (expected STEM.i.hdf5)");
   if (piece->index >= count)
-    throw Error(path, "piece number " + std::to_string(piece->index) +
-                          " but Header/NumFilesPerSnapshot = " + std::to_string(count));
+    throw Error(path, "piece number " + std::to_string(piece->index) + " but the Header says there are " +
+                          std::to_string(count));
   std::vector<std::string> pieces;
   for (long i = 0; i < count; ++i) {
     pieces.push_back(piece_path(piece->stem, i, piece->extension));
@@ -123,7 +118,7 @@ std::vector<std::string> resolve_snapshot_pieces(const std::string& path) {
   throw not_a_file(path, "a snapshot file", " (nor " + path + ".hdf5 or " + path + ".0.hdf5)");
 }
 
-InputFormat detect_format(const std::string& path, const std::string& dataset) {
+InputFormat detect_format(const std::string& path, const std::string& dataset, bool columns_given) {
   h5::silence_error_printing();
   std::string file_path = path;
   if (!h5::file_exists(path)) {
@@ -137,6 +132,8 @@ InputFormat detect_format(const std::string& path, const std::string& dataset) {
   }
   if (H5Fis_hdf5(file_path.c_str()) > 0) {
     const h5::Id file = h5::open_file(file_path);
+    if (columns_given) return InputFormat::Hdf5Columns;
+    if (is_gadget_group_catalog(file.get())) return InputFormat::GadgetGroups;
     if (h5::is_group(file.get(), "Header")) return InputFormat::GadgetHdf5;
     if (!dataset.empty()) {
       if (!h5::link_exists(file.get(), dataset)) throw Error(file_path, "no dataset " + dataset);
@@ -144,11 +141,13 @@ InputFormat detect_format(const std::string& path, const std::string& dataset) {
     }
     if (!h5::datasets_of_rank(file.get(), 3).empty()) return InputFormat::MeshHdf5;
     throw Error(file_path,
-                "HDF5 file with neither a Header group nor a 3-D dataset: "
-                "not a recognised snapshot or mesh file");
+                "HDF5 file with neither a Header group nor a 3-D dataset: not a recognised snapshot or mesh "
+                "file (for a catalogue of named datasets give --columns position=NAME)");
   }
+  if (is_npy_file(file_path)) return InputFormat::Npy;
   if (is_gadget_binary(file_path)) return InputFormat::Gadget;
-  throw Error(file_path, "not a recognised snapshot or mesh file");
+  if (looks_like_text_catalog(file_path)) return InputFormat::Text;
+  throw Error(file_path, "not a recognised snapshot, catalogue or mesh file");
 }
 
 }  // namespace bispec

@@ -28,31 +28,38 @@ std::string type_list(const std::vector<int>& ptypes) {
 }
 
 void finish_particle_input(ParticleInput& input, bool per_particle_mass, std::uint64_t local_wrapped,
-                           const std::string& path, MPI_Comm comm) {
+                           const std::string& path, MPI_Comm comm, const std::string& none_left) {
   SnapshotInfo& info = input.info;
-  MPI_Allreduce(&local_wrapped, &info.n_wrapped, 1, MPI_UINT64_T, MPI_SUM, comm);
-
-  info.n_effective = static_cast<double>(info.n_total);
-  if (!per_particle_mass) return;
   auto& mass = input.particles.mass;
-  double sums[2] = {0, 0}, global_sums[2] = {0, 0};
+  // One reduction: the wrap count, the number of particles and Σw, Σw², Σw³ (docs/conventions.md:
+  // Estimators), then the smallest and largest weight.
+  double sums[5] = {static_cast<double>(local_wrapped), static_cast<double>(input.particles.size()), 0, 0, 0};
   double extremes[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
-  for (const double m : mass) {
-    sums[0] += m;
-    sums[1] += m * m;
-    extremes[0] = std::min(extremes[0], m);
-    extremes[1] = std::min(extremes[1], -m);
+  if (per_particle_mass) {
+    for (const double m : mass) {
+      sums[2] += m;
+      sums[3] += m * m;
+      sums[4] += m * m * m;
+      extremes[0] = std::min(extremes[0], m);
+      extremes[1] = std::min(extremes[1], -m);
+    }
   }
-  double global_extremes[2] = {0, 0};
-  MPI_Allreduce(sums, global_sums, 2, MPI_DOUBLE, MPI_SUM, comm);
+  double global_sums[5] = {0, 0, 0, 0, 0}, global_extremes[2] = {0, 0};
+  MPI_Allreduce(sums, global_sums, 5, MPI_DOUBLE, MPI_SUM, comm);
   MPI_Allreduce(extremes, global_extremes, 2, MPI_DOUBLE, MPI_MIN, comm);
-  // Every rank holds the same reductions, so this throws everywhere or nowhere.
-  if (!(global_sums[0] > 0)) throw Error(path, "total particle mass is zero");
+  // Counts below 2^53 are exact in a double.
+  info.n_wrapped = static_cast<std::uint64_t>(global_sums[0]);
+  info.n_total = static_cast<std::uint64_t>(global_sums[1]);
+  // Every rank holds the same reductions, so these throw everywhere or nowhere.
+  if (info.n_total == 0) throw Error(path, none_left);
+  info.weights = WeightSums::equal(info.n_total);
+  if (!per_particle_mass) return;
+  if (!(global_sums[2] > 0)) throw Error(path, "total particle mass is zero");
   if (global_extremes[0] == -global_extremes[1]) {
     mass.clear();
     mass.shrink_to_fit();
   } else {
-    info.n_effective = global_sums[0] * global_sums[0] / global_sums[1];
+    info.weights = {global_sums[2], global_sums[3], global_sums[4]};
   }
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // What every parallel particle reader does the same way once it knows where the particles are:
-// split them into contiguous rank shares, wrap coordinates into the box (docs/conventions.md: Mass assignment) and turn
-// per-particle masses into the shot-noise weight n_effective (docs/conventions.md: Estimators).
+// split them into contiguous rank shares, wrap coordinates into the box (docs/conventions.md: Mass
+// assignment) and turn per-particle masses into the shot-noise weight sums (docs/conventions.md: Estimators).
 #include <mpi.h>
 
 #include <cmath>
@@ -50,11 +50,18 @@ std::uint64_t to_box_coordinates(double* pos, std::uint64_t rows, double length_
   return n_wrapped;
 }
 
-// Throws Error(path, "negative or non-finite mass " + where(i)) for the first bad mass.
+// Throws Error(path, "negative or non-finite " + what + " " + where(i)) for the first bad weight.
+template <class Where>
+void check_weights(const double* weight, std::uint64_t rows, const std::string& path, const std::string& what,
+                   Where where) {
+  for (std::uint64_t i = 0; i < rows; ++i)
+    if (!std::isfinite(weight[i]) || weight[i] < 0)
+      throw Error(path, "negative or non-finite " + what + " " + where(i));
+}
+
 template <class Where>
 void check_masses(const double* mass, std::uint64_t rows, const std::string& path, Where where) {
-  for (std::uint64_t i = 0; i < rows; ++i)
-    if (!std::isfinite(mass[i]) || mass[i] < 0) throw Error(path, "negative or non-finite mass " + where(i));
+  check_weights(mass, rows, path, "mass", where);
 }
 
 // Equal masses known from the mass table alone: every selected (type, piece) with particles has
@@ -68,11 +75,13 @@ SnapshotInfo unpack_snapshot_info(BroadcastBuffer& buffer);
 // "0, 1, 4": a type selection for messages.
 std::string type_list(const std::vector<int>& ptypes);
 
-// Collective. Sums the wrap counts into info.n_wrapped and sets info.n_effective = (Σm)^2 / Σm^2
-// (n_total when `per_particle_mass` is false). Masses that turn out all equal are dropped, so the
-// pipeline takes its equal-weight path. Throws the same Error(path, ...) on every rank if the total
-// mass is zero.
+// Collective. Sums the wrap counts into info.n_wrapped, the particles held into info.n_total (so a
+// reader that dropped some, as a mass cut does, counts what is left) and the weights into
+// info.weights (all 1 when `per_particle_mass` is false). Masses that turn out all equal are
+// dropped, so the pipeline takes its equal-weight path. Throws the same Error(path, ...) on every
+// rank if no particle is left or the total mass is zero.
 void finish_particle_input(ParticleInput& input, bool per_particle_mass, std::uint64_t local_wrapped,
-                           const std::string& path, MPI_Comm comm);
+                           const std::string& path, MPI_Comm comm,
+                           const std::string& none_left = "no objects to measure");
 
 }  // namespace bispec::detail

@@ -43,13 +43,15 @@ std::string format_memory(double bytes) {
 }
 
 // Decides P_shot (docs/conventions.md: Estimators): none for a mesh or for particles still near a lattice under `auto`.
-ShotNoise choose_shot_noise(ShotNoiseMode mode, bool particles, bool lattice, double n_effective, double volume) {
+// Weighted particles: P_shot = V Σw²/(Σw)², and the constant of B_shot V² Σw³/(Σw)³.
+ShotNoise choose_shot_noise(ShotNoiseMode mode, bool particles, bool lattice, const WeightSums& weights,
+                            double volume) {
   ShotNoise shot;
   shot.poisson = mode == ShotNoiseMode::Poisson || (mode == ShotNoiseMode::Auto && particles && !lattice);
   if (shot.poisson) {
-    if (!(n_effective > 0)) throw Error("--shot-noise", "Poisson shot noise needs particles");
-    shot.nbar = n_effective / volume;
-    shot.p_shot = volume / n_effective;
+    if (!(weights.w > 0 && weights.w2 > 0)) throw Error("--shot-noise", "Poisson shot noise needs particles");
+    shot.p_shot = weights.p_shot(volume);
+    shot.b_shot_constant = weights.b_shot_constant(volume);
   }
   return shot;
 }
@@ -58,7 +60,7 @@ ShotNoise choose_shot_noise(ShotNoiseMode mode, bool particles, bool lattice, do
 InputFormat resolve_format(const MeasureParams& params, MPI_Comm comm) {
   if (params.format != InputFormat::Auto) return params.format;
   return static_cast<InputFormat>(
-      root_decides<int>(comm, [&] { return static_cast<int>(detect_format(params.input)); }));
+      root_decides<int>(comm, [&] { return static_cast<int>(detect_format(params.input, "", !params.columns.empty())); }));
 }
 
 }  // namespace
@@ -76,7 +78,7 @@ struct Source {
   int ngrid = 0;
   double box = 0;
   bool lattice = false;
-  double n_effective = 0;
+  WeightSums weights;
   std::uint64_t n_particles = 0;
   double redshift = 0;
   std::optional<double> fnl;
@@ -123,7 +125,7 @@ void take_particle_info(Source& source) {
   source.box = info.box;
   // PM-evolved lattice ICs keep sub-Poisson discreteness noise too (docs/conventions.md: Evolution).
   source.lattice = info.lattice_ics || info.lattice_evolved;
-  source.n_effective = info.n_effective;
+  source.weights = info.weights;
   source.n_particles = info.n_total;
   source.redshift = info.redshift;
   source.fnl = info.fnl;
@@ -158,6 +160,11 @@ Source read_source(const MeasureParams& params, const std::string& label, const 
     options.length_unit = params.length_unit;
     options.box_override = params.box;
     options.ptypes = params.ptypes;
+    options.catalog = params.catalog;
+    options.weight = params.weight;
+    options.mass_min = params.mass_min;
+    options.mass_max = params.mass_max;
+    options.columns = params.columns;
     source.particles = read_particles(format, params.input, options, comm);
     take_particle_info(source);
     const SnapshotInfo& info = source.particles.info;
@@ -170,15 +177,23 @@ Source read_source(const MeasureParams& params, const std::string& label, const 
   return source;
 }
 
-// Whether two inputs' settings give the same density field from the same file.
-bool same_field_settings(const MeasureParams& a, const MeasureParams& b) {
-  return a.format == b.format && a.dataset == b.dataset && a.mesh_kind == b.mesh_kind && a.mas == b.mas &&
-         a.interlace == b.interlace && a.deconvolve == b.deconvolve && a.length_unit == b.length_unit &&
-         a.ptypes == b.ptypes;
+// Whether two inputs of one file select the same objects with the same weights: then they are
+// one tracer, whose shot noise their cross-spectra share (docs/conventions.md: Estimators).
+bool same_objects(const MeasureParams& a, const MeasureParams& b) {
+  return a.format == b.format && a.dataset == b.dataset && a.length_unit == b.length_unit && a.ptypes == b.ptypes &&
+         a.catalog == b.catalog && a.weight == b.weight && a.mass_min == b.mass_min && a.mass_max == b.mass_max &&
+         to_string(a.columns) == to_string(b.columns);
 }
 
-// Which inputs name the same file (decided on rank 0, which looks at the file system, and
-// broadcast): tracer[k] = the first input with k's file.
+// Whether two inputs' settings give the same density field from the same objects.
+bool same_field_settings(const MeasureParams& a, const MeasureParams& b) {
+  return same_objects(a, b) && a.mesh_kind == b.mesh_kind && a.mas == b.mas && a.interlace == b.interlace &&
+         a.deconvolve == b.deconvolve;
+}
+
+// Which inputs are the same objects (decided on rank 0, which looks at the file system, and
+// broadcast): tracer[k] = the first input with k's file and selection. Inputs of one file that
+// select differently (other mass cuts, weights, types) count as different tracers.
 std::vector<int> tracers_of(const std::vector<MeasureParams>& inputs, MPI_Comm comm) {
   return root_decides<std::vector<int>>(comm, [&] {
     std::vector<int> tracer(inputs.size());
@@ -188,7 +203,7 @@ std::vector<int> tracers_of(const std::vector<MeasureParams>& inputs, MPI_Comm c
         std::error_code ec;
         const auto a = std::filesystem::weakly_canonical(inputs[j].input, ec);
         const auto b = std::filesystem::weakly_canonical(inputs[k].input, ec);
-        if (!ec && a == b) {
+        if (!ec && a == b && same_objects(inputs[j], inputs[k])) {
           tracer[k] = tracer[j];
           break;
         }
@@ -404,7 +419,7 @@ Measurement estimate(std::vector<Source> sources, Measurement m, const MeasurePa
   const double volume = box * box * box;
   InputSpectra spectra;
   for (const Source& s : sources) {
-    spectra.shot.push_back(choose_shot_noise(s.params.shot_noise, !s.is_mesh, s.lattice, s.n_effective, volume));
+    spectra.shot.push_back(choose_shot_noise(s.params.shot_noise, !s.is_mesh, s.lattice, s.weights, volume));
     spectra.tracer.push_back(s.tracer);
   }
   const auto field_of = [&](std::size_t k) -> const SlabField<double>& {

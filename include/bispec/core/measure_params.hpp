@@ -9,12 +9,25 @@
 
 namespace bispec {
 
-enum class InputFormat { Auto, GadgetHdf5, Gadget, MeshHdf5 };
+enum class InputFormat { Auto, GadgetHdf5, Gadget, MeshHdf5, GadgetGroups, Hdf5Columns, Text, Npy };
 enum class MassAssignment { NGP = 1, CIC = 2, TSC = 3, PCS = 4 };  // value = order p (docs/conventions.md: Mass assignment)
 enum class ShotNoiseMode { Auto, Poisson, None };
 enum class LengthUnit { Auto, Mpc, Kpc };
 enum class MeshKind { Delta, Density };
 enum class Precision { Single, Double };
+// Which objects of a Gadget-4 group catalogue are read: FOF groups or SUBFIND subhalos.
+enum class CatalogKind { Group, Subhalo };
+// What each object weighs (docs/conventions.md: Estimators). Auto: the particle masses of a
+// snapshot, the weight column of a table (the 4th column of text or .npy, `weight=` of --columns),
+// 1 for the objects of a group catalogue. None: 1 for everything. Mass: a group catalogue's masses.
+enum class WeightChoice { Auto, None, Mass };
+
+// The datasets of a generic HDF5 catalogue (`--columns position=Pos,weight=Mass,velocity=Vel`):
+// dataset paths inside the file, empty when not given.
+struct CatalogColumns {
+  std::string position, weight, velocity;
+  bool empty() const { return position.empty() && weight.empty() && velocity.empty(); }
+};
 
 // A second or third input (docs/conventions.md: Command line, cross-spectra): its path, and the
 // per-input settings given for it (--mas2 ...); an unset one is the first input's.
@@ -27,6 +40,15 @@ struct InputOverrides {
   std::optional<bool> interlace;
   std::optional<ShotNoiseMode> shot_noise;
   std::optional<std::vector<int>> ptypes;
+  std::optional<CatalogKind> catalog;
+  std::optional<WeightChoice> weight;
+  std::optional<double> mass_min, mass_max;
+  std::optional<CatalogColumns> columns;
+  // Whether any per-input setting is given.
+  bool any_setting() const {
+    return format || dataset || mesh_kind || mas || interlace || shot_noise || ptypes || catalog || weight ||
+           mass_min || mass_max || columns;
+  }
 };
 
 struct MeasureParams {
@@ -47,6 +69,11 @@ struct MeasureParams {
   LengthUnit length_unit = LengthUnit::Auto;
   ShotNoiseMode shot_noise = ShotNoiseMode::Auto;
   std::vector<int> ptypes = {1};  // Gadget particle types read
+  CatalogKind catalog = CatalogKind::Group;
+  WeightChoice weight = WeightChoice::Auto;
+  double mass_min = 0;            // M_sun/h; objects of a group catalogue with mass_min <= M < mass_max
+  double mass_max = 0;            // 0: no upper limit
+  CatalogColumns columns;
   std::optional<double> fnl;      // label a member (docs/conventions.md: Realization suites); overrides the header
   std::optional<long long> seed;
   std::optional<std::string> fields_made_by;  // what made the particles, for plots; overrides the input's
@@ -92,6 +119,10 @@ const char* to_string(ShotNoiseMode s);
 const char* to_string(LengthUnit u);
 const char* to_string(MeshKind k);
 const char* to_string(Precision p);
+const char* to_string(CatalogKind k);
+const char* to_string(WeightChoice w);
+// "position=Pos,weight=Mass": the inverse of parse_catalog_columns.
+std::string to_string(const CatalogColumns& columns);
 
 // Inverses of to_string(), case-insensitive. An unknown name throws bispec::Error(where, ...) whose
 // message lists the allowed names.
@@ -101,6 +132,12 @@ ShotNoiseMode parse_shot_noise_mode(const std::string& name, const std::string& 
 LengthUnit parse_length_unit(const std::string& name, const std::string& where = "");
 MeshKind parse_mesh_kind(const std::string& name, const std::string& where = "");
 Precision parse_precision(const std::string& name, const std::string& where = "");
+CatalogKind parse_catalog_kind(const std::string& name, const std::string& where = "");
+WeightChoice parse_weight_choice(const std::string& name, const std::string& where = "");
+// "position=Pos,weight=Mass,velocity=Vel"; position is required, an unknown or repeated key throws.
+CatalogColumns parse_catalog_columns(const std::string& text, const std::string& where = "");
+// The particle and catalogue formats (every format but Auto and MeshHdf5).
+bool is_particle_format(InputFormat format);
 // true/false, yes/no, 1/0, case-insensitive; anything else throws bispec::Error(where, ...).
 bool parse_bool(const std::string& text, const std::string& where = "");
 

@@ -49,8 +49,8 @@ std::vector<double> bispectrum_mode_sums(const SlabField<double>& delta, const B
 // One input's discreteness noise (docs/conventions.md: Estimators).
 struct ShotNoise {
   bool poisson = false;
-  double p_shot = 0;  // V / N_eff
-  double nbar = 0;    // N_eff / V
+  double p_shot = 0;           // V Σw²/(Σw)² (V / N for equal weights)
+  double b_shot_constant = 0;  // V² Σw³/(Σw)³ (V² / N² for equal weights)
 };
 
 // What the rows of a combination need of the inputs its legs come from (docs/conventions.md:

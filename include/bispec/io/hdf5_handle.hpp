@@ -66,9 +66,23 @@ std::vector<std::string> datasets_of_rank(hid_t loc, int rank);
 std::vector<hsize_t> dataset_dims(hid_t dataset, const std::string& name, const std::string& file);
 H5T_class_t dataset_class(hid_t dataset, const std::string& name, const std::string& file);
 
+// Rows [first_row, first_row + rows) of a 1-D dataset (`columns` = 1) or of an (n, columns) one,
+// converted to T (double, or std::uint64_t for IDs), into `out`. Throws Error(file, ...) naming the
+// rows and the dataset.
+template <class T>
+void read_rows(hid_t file, const std::string& name, std::uint64_t first_row, std::uint64_t rows,
+               hsize_t columns, T* out, const std::string& path);
+// Checks that dataset `name` is numeric with `rows` rows and `columns` columns (1: 1-D, or 2-D with one
+// column); throws Error(file, "dataset NAME has shape (...), expected (...) " + reason) otherwise.
+void check_dataset_shape(hid_t loc, const std::string& name, std::uint64_t rows, hsize_t columns,
+                         const std::string& reason, const std::string& file);
+
 // Attributes. `owner` is the object's path inside the file, used only in messages
 // ("no attribute Header/BoxSize").
 bool has_attribute(hid_t object, const std::string& name);
+// Those of `names` that `object` lacks, joined for a message ("Header/BoxSize, Header/Redshift"),
+// so that one error names every missing attribute; empty if none is missing.
+std::string missing_attributes(hid_t object, const std::vector<std::string>& names, const std::string& owner);
 // In creation order where the object tracks it, else in name order.
 std::vector<std::string> attribute_names(hid_t object, const std::string& file);
 std::vector<double> read_attribute_doubles(hid_t object, const std::string& name, const std::string& owner,

@@ -32,7 +32,7 @@ struct ParticleArrays {
 };
 
 // Collective. This rank's particles as a file reader would give them: positions converted to double
-// and wrapped into [0, box), totals over the ranks, n_effective from the weights (equal weights are
+// and wrapped into [0, box), totals over the ranks, the weight sums Σw, Σw², Σw³ (equal weights are
 // dropped). Throws the same Error(label, ...) on every rank for a non-finite position, a negative or
 // non-finite weight, a zero total weight or a non-positive box.
 ParticleInput particles_from_arrays(const ParticleArrays& arrays, MPI_Comm comm);

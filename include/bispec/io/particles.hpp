@@ -12,6 +12,22 @@
 
 namespace bispec {
 
+// Sums of the particle weights w_i (masses, or 1 each) over all ranks: what the shot noise of a
+// weighted catalogue depends on (docs/conventions.md: Estimators):
+//   P_shot = V Σw²/(Σw)²,  B_shot = P_shot (P1 + P2 + P3) + V² Σw³/(Σw)³.
+struct WeightSums {
+  double w = 0, w2 = 0, w3 = 0;
+  // (Σw)²/Σw²: the number of equal-weight particles with the same P_shot (= N for equal weights).
+  double n_effective() const { return w2 > 0 ? w * w / w2 : 0.0; }
+  double p_shot(double volume) const { return volume * w2 / (w * w); }
+  double b_shot_constant(double volume) const { return volume * volume * w3 / (w * w * w); }
+  // N particles of equal weight.
+  static WeightSums equal(std::uint64_t n) {
+    const auto d = static_cast<double>(n);
+    return {d, d, d};
+  }
+};
+
 struct SnapshotInfo {
   std::string path;            // what the user named
   std::vector<std::string> files;  // every piece read
@@ -22,8 +38,7 @@ struct SnapshotInfo {
   bool lattice_ics = false;    // written by `bispec ics`: shot noise is not Poisson (docs/conventions.md: Estimators)
   std::optional<double> fnl;
   std::optional<long long> seed;
-  // Shot-noise weights: n_effective = (Σm)^2 / Σm^2 (= n_total for equal masses).
-  double n_effective = 0;
+  WeightSums weights;           // Σw, Σw², Σw³ over every rank's particles (all 1: n_total each)
   std::uint64_t n_wrapped = 0;  // particles that were outside [0, box) and wrapped (docs/conventions.md: Mass assignment)
   // Particles of a PM run started from a lattice (`bispec evolve` of `bispec ics` output): shot noise
   // is not Poisson either (docs/conventions.md: Evolution). Not lattice ICs any more.
@@ -72,6 +87,14 @@ struct ParticleReadOptions {
   double box_override = 0;                    // Mpc/h; > 0 replaces Header/BoxSize
   std::vector<int> ptypes = {1};              // Gadget particle types read
   bool velocities = false;                    // also read velocities (Gadget u, km/s) and IDs
+  // Catalogues (docs/inputs.md): which objects, what they weigh, the mass cut (M_sun/h; objects
+  // with mass_min <= M < mass_max are kept, mass_max 0: no upper limit), the datasets of a generic
+  // HDF5 catalogue.
+  CatalogKind catalog = CatalogKind::Group;
+  WeightChoice weight = WeightChoice::Auto;
+  double mass_min = 0, mass_max = 0;
+  CatalogColumns columns;
+  bool mass_cut() const { return mass_min > 0 || mass_max > 0; }
 };
 
 struct ParticleInput {
