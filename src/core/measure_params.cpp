@@ -280,6 +280,8 @@ void MeasureParams::validate_settings() const {
                                                          " and the like)");
   if (!combinations.empty() && n_inputs() == 1)
     throw Error("--combinations", "needs several inputs (--input2, --input3)");
+  if (shapes && n_inputs() > 1)
+    throw Error("--shapes", "writes the shape sets of one input's bispectrum; not with --input2");
   const std::string letters = std::string("ABC").substr(0, static_cast<std::size_t>(n_inputs()));
   for (std::size_t c = 0; c < combinations.size(); ++c) {
     const std::string& combo = combinations[c];

@@ -40,6 +40,8 @@ for launch in plain 1 2; do
     --input valid.hdf5 --input2 other_box.hdf5 --ngrid 16 --output bk.h5
   check "$launch" "unknown combination letter" "--combinations" \
     --input valid.hdf5 --input2 valid.hdf5 --combinations AAB,ABX --ngrid 16 --output bk.h5
+  check "$launch" "--shapes with several inputs" "--shapes" \
+    --input valid.hdf5 --input2 valid.hdf5 --shapes --ngrid 16 --output bk.h5
   check "$launch" "--input3 without --input2" "--input3" \
     --input valid.hdf5 --input3 valid.hdf5 --ngrid 16 --output bk.h5
 done
