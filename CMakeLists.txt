@@ -14,6 +14,7 @@ option(BISPEC_NATIVE "Optimise for the build machine's CPU (-march=native); the 
 option(BISPEC_BUILD_TESTS "Build the test suites" ON)
 option(BISPEC_BUILD_BENCH "Build the Google Benchmark kernels (needs libbenchmark-dev)" OFF)
 option(BISPEC_BUILD_PYTHON "Build the Python module (needs pybind11-dev, python3-dev, python3-numpy)" ON)
+option(BISPEC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (scripts/sanitize.sh)" OFF)
 
 include(GNUInstallDirs)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

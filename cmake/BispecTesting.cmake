@@ -47,13 +47,18 @@ function(bispec_add_mpi_test name target)
   if(NOT ARG_RANKS)
     set(ARG_RANKS 1 2 3)
   endif()
+  # Sanitized builds run several times slower (scripts/sanitize.sh).
+  set(timeout 300)
+  if(BISPEC_SANITIZE)
+    set(timeout 1200)
+  endif()
   foreach(np IN LISTS ARG_RANKS)
     add_test(NAME ${name}_np${np}
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} ${BISPEC_MPIEXEC_PREFLAGS}
                      $<TARGET_FILE:${target}> ${MPIEXEC_POSTFLAGS} ${ARG_ARGS})
     # TIMEOUT: a rank left waiting in a collective (say, after another rank's failed assertion) fails
     # the test after 5 minutes instead of stalling the whole run; each takes 3-7 s on 2 cores.
-    set_tests_properties(${name}_np${np} PROPERTIES LABELS "mpi;${ARG_LABELS}" PROCESSORS ${np} TIMEOUT 300)
+    set_tests_properties(${name}_np${np} PROPERTIES LABELS "mpi;${ARG_LABELS}" PROCESSORS ${np} TIMEOUT ${timeout})
     if(BISPEC_MPI_TEST_ENVIRONMENT)
       set_tests_properties(${name}_np${np} PROPERTIES ENVIRONMENT "${BISPEC_MPI_TEST_ENVIRONMENT}")
     endif()

@@ -32,7 +32,11 @@ target_compile_definitions(bispec_unit_tests PRIVATE BISPEC_SOURCE_DIR="${PROJEC
 bispec_set_warnings(bispec_unit_tests)
 # The units still call MPI (one rank), so the binary has its own main that initialises it.
 add_test(NAME unit_tests COMMAND bispec_unit_tests)
-set_tests_properties(unit_tests PROPERTIES LABELS unit TIMEOUT 300)
+if(BISPEC_SANITIZE)
+  set_tests_properties(unit_tests PROPERTIES LABELS unit TIMEOUT 1200)  # several times slower sanitized
+else()
+  set_tests_properties(unit_tests PROPERTIES LABELS unit TIMEOUT 300)
+endif()
 
 # End-to-end command-line tests, each run with the built program and the MPI launcher (no extra flags:
 # the launcher adds the configured ones).
