@@ -42,9 +42,13 @@ set_tests_properties(mpi_failure_report_np2 PROPERTIES LABELS mpi PROCESSORS 2 T
                      ENVIRONMENT "OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_btl_vader_single_copy_mechanism=none")
 
 # The PM solver's linear-growth regression (tens of PM steps at 128^3): its own binary, at 2 ranks only.
-file(GLOB BISPEC_EVOLVE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/evolve/*.cpp)
+set(BISPEC_EVOLVE_TEST_SOURCES
+    evolve/main.cpp
+    evolve/test_linear_growth.cpp
+)
+bispec_check_listed(${CMAKE_CURRENT_LIST_FILE} ${CMAKE_CURRENT_SOURCE_DIR} "evolve/*.cpp" ${BISPEC_EVOLVE_TEST_SOURCES})
 add_executable(bispec_evolve_tests ${BISPEC_EVOLVE_TEST_SOURCES})
 target_link_libraries(bispec_evolve_tests PRIVATE bispec_core GTest::gtest)
-target_include_directories(bispec_evolve_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+target_include_directories(bispec_evolve_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 bispec_set_warnings(bispec_evolve_tests)
 bispec_add_mpi_test(evolve_growth bispec_evolve_tests RANKS 2 LABELS regression)
