@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds the unit and MPI tests with AddressSanitizer + UndefinedBehaviorSanitizer in build-asan/
-# (-O1 -g, asserts on) and runs them (ctest -L 'unit|mpi'). Any report fails the run. Takes about
-# MEASURED on 2 cores. Usage: bash scripts/sanitize.sh
+# (-O1 -g, asserts on) and runs them (ctest -L 'unit|mpi'). Any report fails the run. The tests took
+# 404 s on a 2-core machine at load 7 (unit 82 s, MPI at 1/2/3 ranks 38/153/130 s); the build is a
+# second full build of the library. Usage: bash scripts/sanitize.sh
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 start=$SECONDS
