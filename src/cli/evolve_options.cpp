@@ -31,7 +31,7 @@ const OptionTable<EvolveParams>& evolve_options() {
              for (const std::string& item : split_commas(v)) p.redshifts.push_back(parse_double(item));
            }},
           {"steps", "N",
-           "kick-drift-kick steps from the file's redshift to the lowest output, uniform in a (default 10)",
+           "kick-drift-kick steps from the file's redshift to the lowest output, uniform in a (default 20)",
            [](EvolveParams& p, const std::string& v) { p.steps = parse_int(v); }},
           {"pm-grid", "M", "PM mesh points per side, even (default 0: twice the particle lattice)",
            [](EvolveParams& p, const std::string& v) { p.pm_grid = parse_int(v); }},

@@ -41,7 +41,7 @@ const OptionTable<SuiteParams>& suite_options() {
            [](SuiteParams& p, const std::string& v) { p.evolve = v; }},
           {"redshift-initial", "ZI", "start of the PM run, where the 2LPT ICs are made (default 49)",
            [](SuiteParams& p, const std::string& v) { p.redshift_initial = parse_double(v); }},
-          {"steps", "N", "PM steps from --redshift-initial to the lowest redshift, uniform in a (default 10)",
+          {"steps", "N", "PM steps from --redshift-initial to the lowest redshift, uniform in a (default 20)",
            [](SuiteParams& p, const std::string& v) { p.steps = parse_int(v); }},
           {"pm-grid", "M", "PM mesh per side, even (default 0: twice the particle lattice)",
            [](SuiteParams& p, const std::string& v) { p.pm_grid = parse_int(v); }},

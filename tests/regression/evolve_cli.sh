@@ -54,6 +54,14 @@ else
 fi
 run plain evolve --input ics/snap.hdf5 --output out/q --steps 2 --pm-grid 32 --quiet &&
   [ ! -s "$work/logs/stdout" ] && pass "--quiet prints nothing" || fail "--quiet: $(head -c 300 "$work/logs/stdout")"
+# Without --steps: the default 20 steps (docs/evolve.md: Convergence).
+if run plain evolve --input ics/snap.hdf5 --output out/d --pm-grid 32; then
+  default_steps=$(grep -c '^.*step [0-9]*/20: a = ' "$work/logs/stdout")
+  [ "$default_steps" = 20 ] && pass "evolve without --steps: 20 step lines" ||
+    fail "evolve without --steps: $default_steps lines of 'step i/20'"
+else
+  fail "evolve without --steps: $(cat "$work/logs/stderr")"
+fi
 
 # --- the same particles as a Gadget-1 binary file with velocities (written by numpy here) evolve to
 # the same particles, by ID, at 1 rank against the HDF5 run at 2.

@@ -17,7 +17,7 @@ struct EvolveParams {
   std::vector<int> ptypes = {1};        // Gadget particle types evolved (all of one mass)
   std::string output;                   // STEM: writes STEM_z{z}.hdf5 per redshift
   std::vector<double> redshifts = {0};  // each ends a step; all below the file's redshift
-  int steps = 10;                       // in total, uniform in a
+  int steps = 20;                       // in total, uniform in a (docs/evolve.md: Convergence)
   int pm_grid = 0;                      // PM mesh per side, even; 0: twice the particle lattice
   int nfiles = 1;                       // pieces per snapshot
   bool overwrite = false;

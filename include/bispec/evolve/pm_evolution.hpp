@@ -20,7 +20,7 @@ struct PmRun {
   double box = 0;             // Mpc/h
   double z_start = 0;         // redshift of the initial particles
   std::vector<double> z_out;  // outputs, each below z_start; each ends a step
-  int steps = 10;
+  int steps = 20;
   int pm_grid = 0;              // even
   CosmologyParams cosmology;    // flat ΛCDM: Ωm sets the force and the growth
   bool progress = true;         // one log line per step

@@ -12,7 +12,7 @@
 namespace bispec {
 
 // How the fields were made, for snapshot Headers, measurement attributes and figure titles:
-// "PM N-body, 10 steps from z=49, PM grid 256^3".
+// "PM N-body, 20 steps from z=49, PM grid 256^3".
 std::string pm_provenance(int steps, double z_start, int pm_grid);
 
 // The Header of an evolved snapshot at z: Gadget's cosmology, mass table and Time, fnl and seed

@@ -37,7 +37,7 @@ struct SuiteParams {
   // redshift_initial with the PM N-body solver to every redshift; "none" measures the 2LPT
   // displacements at each redshift directly.
   std::string evolve = "pm";
-  int steps = 10;                    // PM kick-drift-kick steps from redshift_initial to the lowest z
+  int steps = 20;                    // PM kick-drift-kick steps from redshift_initial to the lowest z
   int pm_grid = 0;                   // PM mesh per side; 0: twice the particle lattice (docs/evolve.md)
   double redshift_initial = 49;      // start of the PM run (and recorded in snapshot Headers)
   MassAssignment mas = MassAssignment::CIC;
@@ -82,7 +82,7 @@ struct SuiteParams {
   void validate() const;
   bool evolves() const { return evolve == "pm"; }
   int resolved_pm_grid() const { return pm_grid > 0 ? pm_grid : 2 * particles; }
-  // "PM N-body, 10 steps from z=49, PM grid 128^3, 128^3 particles in 1600 Mpc/h" or "2LPT ...".
+  // "PM N-body, 20 steps from z=49, PM grid 128^3, 128^3 particles in 1600 Mpc/h" or "2LPT ...".
   std::string fields_made_by() const;
 };
 
