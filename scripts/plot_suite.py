@@ -355,10 +355,13 @@ def provenance(zd):
     if isinstance(made_by, bytes):
         made_by = made_by.decode()
     parts = [str(made_by) if made_by else "fields made by: not recorded"]
+    # The suite's own text already names the particles and the box ("..., 128^3 particles in
+    # 1600 Mpc/h"); a user's --fields-made-by text may not.
+    said = str(made_by or "")
     n_particles = a.get("n_particles")
-    if n_particles:
+    if n_particles and "particles" not in said:
         parts.append(f"{cube_label(n_particles)} particles")
-    if a.get("box_size"):
+    if a.get("box_size") and "Mpc/h" not in said:
         parts.append(f"L = {float(a['box_size']):g} Mpc/h")
     if a.get("ngrid"):
         parts.append(f"{cube_label(int(a['ngrid']) ** 3)} mesh")
