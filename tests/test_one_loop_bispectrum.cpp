@@ -323,6 +323,26 @@ TEST(OneLoopBispectrum, ScalesWithGrowthAndFnl) {
   }
 }
 
+// The suite integrates once and scales to its other redshifts: evaluating at z = 1 from the z = 0
+// integrals scaled by growth_scaled must give what integrating at z = 1 gives, in every column.
+TEST(OneLoopBispectrum, GrowthScaledIntegralsEqualIntegratingAtTheRedshift) {
+  const Background& bg = default_power().background();
+  for (const double z : {1.0, 2.0}) {
+    const OneLoopBispectrumModel m0(default_power(), 0.0, 100.0, 0.16, kKir), mz(default_power(), z, 100.0, 0.16, kKir);
+    const double ratio = bg.growth_factor(z) / bg.growth_factor(0.0);
+    for (const TriangleSides& t : {TriangleSides{0.03, 0.05, 0.06}, TriangleSides{0.1, 0.1, 0.1},
+                                   TriangleSides{0.01, 0.15, 0.155}}) {
+      const OneLoopBispectrumResult direct = mz.evaluate(t);
+      const OneLoopBispectrumResult scaled = mz.evaluate(t, growth_scaled(m0.integrals(t), ratio));
+      const auto d = as_array(direct.loop), s = as_array(scaled.loop);
+      for (int i = 0; i < 9; ++i) EXPECT_NEAR(s[i], d[i], 1e-6 * std::abs(d[i]) + 1e-300) << kNames[i] << " z " << z;
+      EXPECT_NEAR(scaled.B_1loop, direct.B_1loop, 1e-6 * std::abs(direct.B_1loop));
+      EXPECT_NEAR(scaled.Q_1loop, direct.Q_1loop, 1e-6 * std::abs(direct.Q_1loop));
+      EXPECT_EQ(scaled.tree.B_tree, direct.tree.B_tree);
+    }
+  }
+}
+
 TEST(OneLoopBispectrum, SymmetricUnderPermutationsOfTheSides) {
   const OneLoopBispectrumModel model(default_power(), 0.0, 100.0, 0.2, kKir);
   const OneLoopBispectrumResult r = model.evaluate({0.04, 0.07, 0.1});

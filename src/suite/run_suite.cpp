@@ -258,6 +258,7 @@ void combine_all(const SuiteParams& params, const Log& log, MPI_Comm comm) {
                                              " member(s) not measured at z = " + redshift_label(z) + " (" + list +
                                              "); run them first (bispec suite --member-index I)");
   }
+  OneLoopIntegralCache loop_cache;
   for (const double z : params.redshifts) {
     StageTimer timer(log, comm, "combine z=" + redshift_label(z));
     CombineParams combine;
@@ -282,7 +283,9 @@ void combine_all(const SuiteParams& params, const Log& log, MPI_Comm comm) {
     theory.one_loop = params.one_loop;  // the infrared cutoff of B112II defaults to the box's k_f
     theory.output = params.output_dir + "/combined/z" + redshift_label(z) + ".theory.txt";
     theory.overwrite = true;
-    run_theory(validated(theory), comm);
+    // The redshifts share their effective triangles: the one loop is integrated at the first and
+    // scaled by the growth factor at the others (theory/run_theory.hpp).
+    run_theory(validated(theory), comm, &loop_cache);
 
     // One-loop P with the suite's fNL (P12) from k_f to k_Ny, for the power figure.
     TheoryParams power = theory;

@@ -270,10 +270,31 @@ OneLoopBispectrumTerms OneLoopBispectrumModel::integrate(const TriangleSides& t,
   return sum;
 }
 
+OneLoopBispectrumTerms growth_scaled(const OneLoopBispectrumTerms& at_ref, double d_ratio) {
+  const double d4 = std::pow(d_ratio, 4), d5 = d4 * d_ratio, d6 = d5 * d_ratio;
+  OneLoopBispectrumTerms t = at_ref;
+  t.B222 *= d6;
+  t.B123I *= d6;
+  t.B123II *= d6;
+  t.B114 *= d6;
+  t.B112II *= d4;
+  t.B122I *= d5;
+  t.B122II *= d5;
+  t.B113I *= d5;
+  t.B113II *= d5;
+  return t;
+}
+
 OneLoopBispectrumResult OneLoopBispectrumModel::evaluate(const TriangleSides& t) const {
+  return evaluate(t, integrate(t, false));
+}
+
+OneLoopBispectrumResult OneLoopBispectrumModel::evaluate(const TriangleSides& t,
+                                                         const OneLoopBispectrumTerms& integrals) const {
   OneLoopBispectrumResult r;
   r.tree = tree_model_.evaluate(t);
-  r.loop = integrate(t, false);
+  r.loop = integrals;
+  r.loop.B123II = r.loop.B122I = r.loop.B113I = 0;  // the factorised terms, from this model's P below
   const double k[3] = {t.k1, t.k2, t.k3};
   double P13[3], P12[3];
   for (int a = 0; a < 3; ++a) {

@@ -329,14 +329,29 @@ void loop_values(const OneLoopBispectrumResult& r, double* out) {
 // Collective: the one-loop columns of every triangle, rank r evaluating the rows i ≡ r (mod ranks)
 // and rank 0 gathering them (NaN for rows without a triangle). Rank 0 prints a progress line on
 // stderr about every 10 s. `where` names the input in errors.
+bool same_triangles(const std::vector<TriangleSides>& a, const std::vector<TriangleSides>& b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](const TriangleSides& x, const TriangleSides& y) {
+           return x.k1 == y.k1 && x.k2 == y.k2 && x.k3 == y.k3;
+         });
+}
+
 std::vector<double> one_loop_bispectrum_rows(const TheoryParams& params,
                                              const std::vector<TriangleSides>& tri, double z, double fnl,
-                                             double k_ir, const std::string& where, MPI_Comm comm) {
+                                             double k_ir, const std::string& where, MPI_Comm comm,
+                                             OneLoopIntegralCache* cache) {
   int rank = 0, ranks = 1;
   MPI_Comm_rank(comm, &rank);
   MPI_Comm_size(comm, &ranks);
   const std::size_t n = tri.size();
   std::vector<double> local(n * kLoopColumns, 0.0), total(n * kLoopColumns, 0.0);
+  // The same on every rank: the triangles and settings are.
+  const bool reuse = cache && cache->filled && cache->fnl == fnl && cache->k_ir == k_ir &&
+                     cache->resolution == params.loop_resolution && cache->ranks == ranks &&
+                     same_triangles(cache->triangles, tri);
+  if (cache && !reuse) {
+    *cache = OneLoopIntegralCache{false, z, fnl, k_ir, params.loop_resolution, ranks, tri, {}};
+    cache->integrals.resize(n);
+  }
   collective_try(comm, [&] {
     double k_max = 0;
     for (const TriangleSides& t : tri)
@@ -344,6 +359,13 @@ std::vector<double> one_loop_bispectrum_rows(const TheoryParams& params,
     if (k_max == 0) return;
     const LinearPower power = make_power(params);
     const OneLoopBispectrumModel model(power, z, fnl, k_max, k_ir, params.loop_resolution);
+    double d_ratio = 1;
+    if (reuse) {
+      d_ratio = power.background().growth_factor(z) / power.background().growth_factor(cache->z);
+      if (rank == 0)
+        std::fprintf(stderr, "theory bispectrum: one loop, the 3-D integrals of z = %g scaled by (D(z)/D(%g))^n\n",
+                     cache->z, cache->z);
+    }
     const double start = MPI_Wtime();
     double last_report = start;
     std::size_t done = 0;
@@ -355,20 +377,27 @@ std::vector<double> one_loop_bispectrum_rows(const TheoryParams& params,
         for (int j = 0; j < kLoopColumns; ++j) out[j] = std::nan("");
       } else {
         try {
-          loop_values(model.evaluate(tri[i]), out);
+          if (reuse) {
+            loop_values(model.evaluate(tri[i], growth_scaled(cache->integrals[i], d_ratio)), out);
+          } else {
+            const OneLoopBispectrumTerms integrals = model.integrals(tri[i]);
+            if (cache) cache->integrals[i] = integrals;
+            loop_values(model.evaluate(tri[i], integrals), out);
+          }
         } catch (const Error& e) {
           throw Error(where, "triangle " + std::to_string(i) + ": " + e.what());
         }
       }
       ++done;
       const double now = MPI_Wtime();
-      if (rank == 0 && (now - last_report > 10 || done == mine)) {
+      if (rank == 0 && !reuse && (now - last_report > 10 || done == mine)) {
         last_report = now;
         std::fprintf(stderr, "theory bispectrum: one loop, %zu/%zu triangles on rank 0 (%d ranks), %.1f s\n",
                      done, mine, ranks, now - start);
       }
     }
   });
+  if (cache && !reuse) cache->filled = true;
   MPI_Reduce(local.data(), total.data(), static_cast<int>(total.size()), MPI_DOUBLE, MPI_SUM, 0, comm);
   return total;
 }
@@ -395,7 +424,7 @@ void add_loop_header(const TheoryParams& params, Table& table, double k_ir, cons
 }
 
 // Collective: every rank reads the triangles; the one-loop columns are shared out, rank 0 writes.
-void run_bispectrum(const TheoryParams& params, MPI_Comm comm) {
+void run_bispectrum(const TheoryParams& params, MPI_Comm comm, OneLoopIntegralCache* loop_cache) {
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
   Table table{"bispectrum", "tree level", {}, {}};
@@ -433,7 +462,7 @@ void run_bispectrum(const TheoryParams& params, MPI_Comm comm) {
   std::vector<double> loop;
   if (params.one_loop)
     loop = one_loop_bispectrum_rows(params, tri, z, fnl, k_ir,
-                                    params.from.empty() ? params.triangles : params.from, comm);
+                                    params.from.empty() ? params.triangles : params.from, comm, loop_cache);
   collective_try(comm, [&] {
     if (rank != 0) return;
     const LinearPower power = make_power(params);
@@ -499,7 +528,7 @@ void run_bispectrum(const TheoryParams& params, MPI_Comm comm) {
 
 }  // namespace
 
-void run_theory(const TheoryParams& params, MPI_Comm comm) {
+void run_theory(const TheoryParams& params, MPI_Comm comm, OneLoopIntegralCache* loop_cache) {
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
   if (params.action == TheoryAction::power) {
@@ -507,7 +536,7 @@ void run_theory(const TheoryParams& params, MPI_Comm comm) {
     return;
   }
   if (params.action == TheoryAction::bispectrum) {
-    run_bispectrum(params, comm);
+    run_bispectrum(params, comm, loop_cache);
     return;
   }
   // Rank 0 does the (sub-second) tree-level work; collective_try turns its failure into everyone's.

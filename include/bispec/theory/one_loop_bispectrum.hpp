@@ -52,6 +52,12 @@ struct OneLoopBispectrumResult {
 // ΔP = P22 + P13 + P12.
 void reduce_one_loop(OneLoopBispectrumResult& r);
 
+// The 3-D integrals of one triangle at z from those at z_ref, `d_ratio` = D(z)/D(z_ref). With the
+// EdS kernels every linear field carries one power of D: P ∝ D², B0 ∝ D³ and T0 ∝ D⁴, so the
+// Gaussian terms scale as d_ratio⁶, B112^II as d_ratio⁴, and B122^II, B113^II as d_ratio⁵. The
+// quadrature nodes do not depend on z, so this equals integrating at z to rounding (docs/theory.md).
+OneLoopBispectrumTerms growth_scaled(const OneLoopBispectrumTerms& at_ref, double d_ratio);
+
 class OneLoopBispectrumModel {
  public:
   // Local template only (T0, paper eq. Tlc). `k_max`: the largest side that will be evaluated;
@@ -62,6 +68,12 @@ class OneLoopBispectrumModel {
 
   // Every term; B123^II, B122^I and B113^I in their factorised forms (P13, P12).
   OneLoopBispectrumResult evaluate(const TriangleSides& t) const;
+  // The same from given 3-D integrals (those of `integrals`, e.g. another redshift's scaled by
+  // growth_scaled); the tree level, P_lin and the one-loop P at the sides are this model's.
+  OneLoopBispectrumResult evaluate(const TriangleSides& t, const OneLoopBispectrumTerms& integrals) const;
+  // The terms that are 3-D integrals, B222 B123^I B114^I B112^II B122^II B113^II (the others 0): all
+  // but a few per cent of a triangle's cost.
+  OneLoopBispectrumTerms integrals(const TriangleSides& t) const { return integrate(t, false); }
   // The nine terms with B123^II and B122^I from their 3-D integral forms instead (for tests).
   OneLoopBispectrumTerms integral_forms(const TriangleSides& t) const;
 
