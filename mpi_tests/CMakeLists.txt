@@ -25,6 +25,7 @@ set(BISPEC_MPI_TEST_SOURCES
     test_shell_groups.cpp
     test_shot_noise_warning.cpp
     test_slab_layout.cpp
+    test_streamed_particles.cpp
     test_threads.cpp
     test_weighted_shot_noise.cpp
 )

@@ -164,7 +164,9 @@ void expect_every_rank_refuses(const std::string& input, InputFormat format, con
   MeasureParams p;
   p.input = input;
   p.format = format;
-  p.ngrid = 8;
+  // 16: one bispectrum bin fits below N k_f / 3, so that the run gets as far as reading the
+  // particles (streamed with the assignment, after the binning is checked).
+  p.ngrid = 16;
   p.quiet = true;
   p.output = output;
   int threw = 0;

@@ -77,6 +77,7 @@ set(BISPEC_CORE_SOURCES
     io/npy_reader.cpp
     io/particle_reader.cpp
     io/particle_share.cpp
+    io/particle_stream.cpp
     io/text_catalog_reader.cpp
     io/triangle_rows_hdf5.cpp
     pipeline/density_field.cpp

@@ -2,6 +2,9 @@
 // formula worked out by hand.
 #include <gtest/gtest.h>
 
+#include <string>
+
+#include "bispec/core/error.hpp"
 #include "bispec/pipeline/memory_estimate.hpp"
 
 // The memory model of the README against the numbers worked out by hand for 256^3 on 2 ranks.
@@ -25,6 +28,28 @@ TEST(MemoryEstimate, MatchesTheReadmeModel) {
   EXPECT_EQ(warm.triangle_counts, 0.0);
   EXPECT_DOUBLE_EQ(warm.bispectrum, (8.0 + 8.0 * 28) * points);
   EXPECT_DOUBLE_EQ(warm.assignment, 2 * 24.0 * 8388608 + 16 * points);
+}
+// Streamed particles: the chunk that fits the budget beside the meshes, two copies of each particle.
+TEST(MemoryEstimate, ChunksFitTheBudgetBesideTheMeshes) {
+  const double mesh = 1e9, per_particle = 12;  // float positions, no masses
+  // 2 GB: 1 GB of room for two copies of 12 bytes.
+  EXPECT_EQ(choose_chunk_particles(0, 2e9, mesh, per_particle, 1u << 30), static_cast<std::uint64_t>(1e9 / 24));
+  // A share that fits is one chunk; no budget: the default chunk, or the share if smaller.
+  EXPECT_EQ(choose_chunk_particles(0, 2e9, mesh, per_particle, 1000), 1000u);
+  EXPECT_EQ(choose_chunk_particles(0, 0, mesh, per_particle, 1u << 30), default_chunk_particles);
+  EXPECT_EQ(choose_chunk_particles(0, 0, mesh, per_particle, 5000), 5000u);
+  // --chunk-particles wins over the budget, but never beyond the share.
+  EXPECT_EQ(choose_chunk_particles(300, 2e9, mesh, per_particle, 1u << 30), 300u);
+  EXPECT_EQ(choose_chunk_particles(300, 0, mesh, per_particle, 100), 100u);
+  // A budget with no room beside the meshes is an error naming the option.
+  try {
+    choose_chunk_particles(0, 1.0001e9, mesh, per_particle, 1u << 30);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where(), "--memory-budget") << e.message();
+  }
+  EXPECT_DOUBLE_EQ(particle_bytes(10, true, 4), 200.0);
+  EXPECT_DOUBLE_EQ(particle_bytes(10, false, 8), 240.0);
 }
 }  // namespace
 }  // namespace bispec

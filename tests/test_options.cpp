@@ -421,6 +421,7 @@ const std::vector<std::pair<std::string, std::string>> kOneChangePerOption = {
     {"threads", "4"},
     {"cache-dir", "/c"},
     {"memory-budget", "1.25"},
+    {"chunk-particles", "65536"},
     {"input2", "b.hdf5"},
     {"format2", "mesh-hdf5"},
     {"dataset2", "rho"},

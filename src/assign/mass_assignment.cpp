@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -31,8 +32,8 @@ inline std::ptrdiff_t wrap_once(std::ptrdiff_t i, std::ptrdiff_t n) {
 
 // The deposit loop over particles [begin, end), with the MAS order a compile-time constant so the
 // stencil loops unroll.
-template <int P>
-DepositTally deposit(const ParticleSet& particles, double inv_h, double shift, GhostSlab& slab,
+template <int P, class Real>
+DepositTally deposit(const BasicParticleSet<Real>& particles, double inv_h, double shift, GhostSlab& slab,
                      std::size_t begin, std::size_t end) {
   const SlabLayout& layout = slab.layout();
   const std::ptrdiff_t n = layout.n;
@@ -40,7 +41,7 @@ DepositTally deposit(const ParticleSet& particles, double inv_h, double shift, G
   const std::ptrdiff_t extended = slab.extended_planes();
   const std::ptrdiff_t first_extended = slab.left() - layout.local_0_start;  // extended index of base plane 0
   const bool has_mass = !particles.mass.empty();
-  const double* pos = particles.pos.data();
+  const Real* pos = particles.pos.data();
 
   DepositTally tally;
   for (std::size_t i = begin; i < end; ++i) {
@@ -48,9 +49,9 @@ DepositTally deposit(const ParticleSet& particles, double inv_h, double shift, G
     // offsets stay small and wrapping needs one comparison.
     std::ptrdiff_t base[3];
     double offset[3];
-    if (!split_grid_coordinate(pos[3 * i] * inv_h, n, base[0], offset[0]) ||
-        !split_grid_coordinate(pos[3 * i + 1] * inv_h, n, base[1], offset[1]) ||
-        !split_grid_coordinate(pos[3 * i + 2] * inv_h, n, base[2], offset[2])) {
+    if (!split_grid_coordinate(static_cast<double>(pos[3 * i]) * inv_h, n, base[0], offset[0]) ||
+        !split_grid_coordinate(static_cast<double>(pos[3 * i + 1]) * inv_h, n, base[1], offset[1]) ||
+        !split_grid_coordinate(static_cast<double>(pos[3 * i + 2]) * inv_h, n, base[2], offset[2])) {
       tally.misplaced += 1;
       continue;
     }
@@ -95,20 +96,21 @@ DepositTally deposit(const ParticleSet& particles, double inv_h, double shift, G
 // delivers the particles as a few runs sorted by base plane (one per source rank), so each chunk is
 // a few index ranges found by bisection; other input is deposited serially. Within a chunk the
 // particles keep their order, so a given thread count always gives the same mesh.
-template <int P>
-DepositTally deposit_parallel(const ParticleSet& particles, double inv_h, double shift, GhostSlab& slab) {
+template <int P, class Real>
+DepositTally deposit_parallel(const BasicParticleSet<Real>& particles, double inv_h, double shift, GhostSlab& slab) {
   const SlabLayout& layout = slab.layout();
   const std::size_t count = particles.size();
   const int threads = omp_get_max_threads();
   const std::ptrdiff_t chunks = std::min<std::ptrdiff_t>(2 * threads, layout.local_n0 / (P + 2)) / 2 * 2;
   const auto serial = [&] { return deposit<P>(particles, inv_h, shift, slab, 0, count); };
   if (threads < 2 || chunks < 2) return serial();
-  const double* pos = particles.pos.data();
+  const Real* pos = particles.pos.data();
   // This rank's plane of particle i, or -1 if it has none (then the serial deposit reports it).
   const auto plane = [&](std::size_t i) {
     std::ptrdiff_t base = 0;
     double offset = 0;
-    if (!split_grid_coordinate(pos[3 * i] * inv_h, layout.n, base, offset)) return std::ptrdiff_t(-1);
+    if (!split_grid_coordinate(static_cast<double>(pos[3 * i]) * inv_h, layout.n, base, offset))
+      return std::ptrdiff_t(-1);
     const std::ptrdiff_t local = base - layout.local_0_start;
     return local >= 0 && local < layout.local_n0 ? local : std::ptrdiff_t(-1);
   };
@@ -169,50 +171,72 @@ DepositTally deposit_parallel(const ParticleSet& particles, double inv_h, double
 
 }  // namespace
 
-double assign_mass(const ParticleSet& particles, double box, MassAssignment mas, double shift_cells,
-                   SlabField<double>& field, const std::vector<int>& owners, MPI_Comm comm) {
-  const SlabLayout& layout = field.layout();
+MeshDeposit::MeshDeposit(SlabField<double>& field, double box, MassAssignment mas, double shift_cells,
+                         const std::vector<int>& owners, MPI_Comm comm)
+    : layout_(field.layout()), mas_(mas), shift_(shift_cells), comm_(comm) {
   // Checks on values every rank shares, so every rank throws alike.
-  if (layout.n < 4) throw Error("mass assignment", "the mesh needs at least 4 points per side");
+  if (layout_.n < 4) throw Error("mass assignment", "the mesh needs at least 4 points per side");
   if (!(box > 0)) throw Error("mass assignment", "the box size must be positive");
   if (!(shift_cells >= 0 && shift_cells <= 0.5))
     throw Error("mass assignment", "the shift must lie in [0, 1/2] cells");
-
+  inv_h_ = static_cast<double>(layout_.n) / box;
   field.fill_zero();
-  GhostSlab slab(field, mas, owners, comm);
-  const double inv_h = static_cast<double>(layout.n) / box;
-  DepositTally tally;
+  slab_ = std::make_unique<GhostSlab>(field, mas, owners, comm);
+}
+
+MeshDeposit::~MeshDeposit() = default;
+MeshDeposit::MeshDeposit(MeshDeposit&&) noexcept = default;
+
+template <class Real>
+void MeshDeposit::add(const BasicParticleSet<Real>& particles) {
   const bool shape_ok =
       particles.pos.size() % 3 == 0 && (particles.mass.empty() || particles.mass.size() == particles.size());
-  if (!shape_ok)
-    tally.misplaced = 1;
-  else if (layout.local_n0 == 0)
-    tally.misplaced = static_cast<double>(particles.size());
-  else
-    switch (mas) {
-      case MassAssignment::NGP:
-        tally = deposit_parallel<1>(particles, inv_h, shift_cells, slab);
-        break;
-      case MassAssignment::CIC:
-        tally = deposit_parallel<2>(particles, inv_h, shift_cells, slab);
-        break;
-      case MassAssignment::TSC:
-        tally = deposit_parallel<3>(particles, inv_h, shift_cells, slab);
-        break;
-      case MassAssignment::PCS:
-        tally = deposit_parallel<4>(particles, inv_h, shift_cells, slab);
-        break;
-    }
+  if (!shape_ok) {
+    misplaced_ += 1;
+    return;
+  }
+  if (layout_.local_n0 == 0) {
+    misplaced_ += static_cast<double>(particles.size());
+    return;
+  }
+  DepositTally tally;
+  switch (mas_) {
+    case MassAssignment::NGP:
+      tally += deposit_parallel<1>(particles, inv_h_, shift_, *slab_);
+      break;
+    case MassAssignment::CIC:
+      tally += deposit_parallel<2>(particles, inv_h_, shift_, *slab_);
+      break;
+    case MassAssignment::TSC:
+      tally += deposit_parallel<3>(particles, inv_h_, shift_, *slab_);
+      break;
+    case MassAssignment::PCS:
+      tally += deposit_parallel<4>(particles, inv_h_, shift_, *slab_);
+      break;
+  }
+  weight_ += tally.weight;
+  misplaced_ += tally.misplaced;
+}
+template void MeshDeposit::add(const BasicParticleSet<float>&);
+template void MeshDeposit::add(const BasicParticleSet<double>&);
 
-  double sums[2] = {tally.weight, tally.misplaced};
-  MPI_Allreduce(MPI_IN_PLACE, sums, 2, MPI_DOUBLE, MPI_SUM, comm);
+double MeshDeposit::finish() {
+  double sums[2] = {weight_, misplaced_};
+  MPI_Allreduce(MPI_IN_PLACE, sums, 2, MPI_DOUBLE, MPI_SUM, comm_);
   if (sums[1] > 0)
     throw Error("mass assignment",
                 std::to_string(static_cast<long long>(sums[1])) +
                     " particle(s) could not be deposited: not on the rank owning their base plane, a "
                     "non-finite position, or masses not matching positions");
-  slab.fold_ghosts();
+  slab_->fold_ghosts();
   return sums[0];
+}
+
+double assign_mass(const ParticleSet& particles, double box, MassAssignment mas, double shift_cells,
+                   SlabField<double>& field, const std::vector<int>& owners, MPI_Comm comm) {
+  MeshDeposit deposit(field, box, mas, shift_cells, owners, comm);
+  deposit.add(particles);
+  return deposit.finish();
 }
 
 void to_density_contrast(SlabField<double>& field, double total_weight) {

@@ -159,6 +159,10 @@ const OptionTable<MeasureParams> kMeasureOptions = joined(joined(OptionTable<Mea
      [](MeasureParams& p, const std::string& v) { p.cache_dir = v; }},
     {"memory-budget", "GB", "memory per rank in GB (default 0: no limit)",
      [](MeasureParams& p, const std::string& v) { p.memory_budget_gb = parse_double(v); }},
+    {"chunk-particles", "N",
+     "particles per rank read, distributed and assigned at once from a Gadget snapshot (default 0: as"
+     " many as --memory-budget leaves room for, at most 16777216)",
+     [](MeasureParams& p, const std::string& v) { p.chunk_particles = parse_long(v); }},
     {"config", "FILE.ini", "read options from an INI file first; flags override it",
      [](MeasureParams& p, const std::string& v) { p.config_file = v; }},
     {"combinations", "LIST", "bispectra of several inputs, e.g. AAB,ABB (default: every one)",

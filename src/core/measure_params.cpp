@@ -270,6 +270,8 @@ void MeasureParams::validate_settings() const {
   require_finite("--memory-budget", memory_budget_gb);
   if (memory_budget_gb < 0)
     throw Error("--memory-budget", "must be >= 0 GB (0: no limit), got " + format_number(memory_budget_gb));
+  if (chunk_particles < 0)
+    throw Error("--chunk-particles", "must be >= 0 (0: sized by --memory-budget), got " + std::to_string(chunk_particles));
 
   if (more_inputs[0].input.empty() && !more_inputs[1].input.empty())
     throw Error("--input3", "needs --input2 (the inputs are A = --input, B = --input2, C = --input3)");
@@ -387,6 +389,7 @@ std::vector<std::pair<std::string, std::string>> MeasureParams::as_attributes() 
       {"threads", std::to_string(threads)},
       {"cache-dir", cache_dir},
       {"memory-budget", format_number(memory_budget_gb)},
+      {"chunk-particles", std::to_string(chunk_particles)},
       {"config", config_file},
   };
   // The other inputs' settings before "config", which stays last.

@@ -18,19 +18,21 @@ namespace bispec {
 namespace {
 
 // Base x-plane of a particle, or -1 if its position cannot be located.
-inline std::ptrdiff_t base_plane(const double* xyz, double inv_h, std::ptrdiff_t n) {
+template <class Real>
+inline std::ptrdiff_t base_plane(const Real* xyz, double inv_h, std::ptrdiff_t n) {
   std::ptrdiff_t base = 0;
   double offset = 0;
   for (int d = 0; d < 3; ++d)  // the deposit needs every axis finite, not only x
     if (!std::isfinite(xyz[d])) return -1;
-  if (!split_grid_coordinate(xyz[0] * inv_h, n, base, offset)) return -1;
+  if (!split_grid_coordinate(static_cast<double>(xyz[0]) * inv_h, n, base, offset)) return -1;
   return base;
 }
 
 }  // namespace
 
-ParticleSet exchange_to_slab_owners(ParticleSet local, const std::vector<int>& owners, double box,
-                                    MPI_Comm comm) {
+template <class Real>
+BasicParticleSet<Real> exchange_to_slab_owners(BasicParticleSet<Real> local, const std::vector<int>& owners,
+                                               double box, MPI_Comm comm) {
   int nranks = 1;
   MPI_Comm_size(comm, &nranks);
   const auto n = static_cast<std::ptrdiff_t>(owners.size());
@@ -152,13 +154,19 @@ ParticleSet exchange_to_slab_owners(ParticleSet local, const std::vector<int>& o
     MPI_Alltoallv(send.data(), send_n.data(), send_displs.data(), record.get(), column.data(), recv_n.data(),
                   recv_displs.data(), record.get(), comm);
   };
-  ParticleSet received = std::move(local);
-  local = ParticleSet();
-  exchange_column(received.pos, 3, MPI_DOUBLE);
+  const MPI_Datatype real_type = sizeof(Real) == sizeof(float) ? MPI_FLOAT : MPI_DOUBLE;
+  BasicParticleSet<Real> received = std::move(local);
+  local = BasicParticleSet<Real>();
+  exchange_column(received.pos, 3, real_type);
   if (send_mass) exchange_column(received.mass, 1, MPI_DOUBLE);
-  if (send_vel) exchange_column(received.vel, 3, MPI_DOUBLE);
+  if (send_vel) exchange_column(received.vel, 3, real_type);
   if (send_id) exchange_column(received.id, 1, MPI_UINT64_T);
   return received;
 }
+
+template BasicParticleSet<float> exchange_to_slab_owners(BasicParticleSet<float>, const std::vector<int>&, double,
+                                                         MPI_Comm);
+template BasicParticleSet<double> exchange_to_slab_owners(BasicParticleSet<double>, const std::vector<int>&,
+                                                          double, MPI_Comm);
 
 }  // namespace bispec

@@ -161,9 +161,10 @@ SnapshotLayout unpack(detail::BroadcastBuffer& buffer) {
   return layout;
 }
 
-// `count` float or double values at byte `offset` of `path`, converted to double into `out`.
+// `count` float or double values at byte `offset` of `path`, converted to `Real` into `out`.
+template <class Real>
 void read_values(std::ifstream& in, const std::string& path, std::uint64_t offset, std::uint64_t count,
-                 int value_bytes, bool swap, std::vector<unsigned char>& staging, double* out) {
+                 int value_bytes, bool swap, std::vector<unsigned char>& staging, Real* out) {
   const std::uint64_t bytes = count * static_cast<std::uint64_t>(value_bytes);
   staging.resize(static_cast<std::size_t>(bytes));
   in.seekg(static_cast<std::streamoff>(offset));
@@ -173,9 +174,9 @@ void read_values(std::ifstream& in, const std::string& path, std::uint64_t offse
   const unsigned char* at = staging.data();
   if (value_bytes == 4) {
     for (std::uint64_t i = 0; i < count; ++i, at += 4)
-      out[i] = static_cast<double>(detail::load<float>(at, swap));
+      out[i] = static_cast<Real>(detail::load<float>(at, swap));
   } else {
-    for (std::uint64_t i = 0; i < count; ++i, at += 8) out[i] = detail::load<double>(at, swap);
+    for (std::uint64_t i = 0; i < count; ++i, at += 8) out[i] = static_cast<Real>(detail::load<double>(at, swap));
   }
 }
 
@@ -192,26 +193,25 @@ void read_ids(std::ifstream& in, const std::string& path, std::uint64_t offset, 
     out[i] = value_bytes == 4 ? detail::load<std::uint32_t>(at, swap) : detail::load<std::uint64_t>(at, swap);
 }
 
-struct LocalRead {
-  ParticleSet particles;
-  std::uint64_t n_wrapped = 0;
-};
-
 std::vector<std::uint64_t> segment_counts(const SnapshotLayout& layout) {
   std::vector<std::uint64_t> counts;
   for (const Segment& segment : layout.segments) counts.push_back(segment.count);
   return counts;
 }
 
-LocalRead read_share(const SnapshotLayout& layout, const ParticleReadOptions& options, bool per_particle_mass,
-                     int rank, int size) {
+// Particles [begin, begin + count) of this rank's share into `particles`; returns how many were
+// wrapped into the box.
+template <class Real>
+std::uint64_t read_share_range(const SnapshotLayout& layout, const ParticleReadOptions& options,
+                               bool per_particle_mass, int rank, int size, std::uint64_t begin, std::uint64_t count,
+                               BasicParticleSet<Real>& particles) {
   const SnapshotInfo& info = layout.info;
   const std::size_t n_pieces = info.files.size();
-  const std::vector<detail::ShareSlice> slices = detail::share_slices(segment_counts(layout), rank, size);
-  const std::uint64_t share = slices.empty() ? 0 : slices.back().offset + slices.back().rows;
-  LocalRead local;
-  ParticleSet& particles = local.particles;
-  size_for_reading(particles, static_cast<std::size_t>(share), per_particle_mass, options.velocities);
+  const std::vector<detail::ShareSlice> slices =
+      detail::slices_in_range(detail::share_slices(segment_counts(layout), rank, size), begin, count);
+  const std::uint64_t rows_read = slices.empty() ? 0 : slices.back().offset + slices.back().rows;
+  size_for_reading(particles, static_cast<std::size_t>(rows_read), per_particle_mass, options.velocities);
+  std::uint64_t n_wrapped = 0;
 
   std::vector<unsigned char> staging;
   for (const detail::ShareSlice& slice : slices) {
@@ -226,16 +226,16 @@ LocalRead read_share(const SnapshotLayout& layout, const ParticleReadOptions& op
     for (std::uint64_t row = slice.first_row; row < last_row; row += particles_per_chunk) {
       const std::uint64_t rows = std::min(particles_per_chunk, last_row - row);
       const std::uint64_t filled = slice.offset + (row - slice.first_row);
-      double* pos = particles.pos.data() + 3 * filled;
+      Real* pos = particles.pos.data() + 3 * filled;
       read_values(in, path, piece.pos_offset + (segment.pos_first + row) * pos_row_bytes, 3 * rows,
                   piece.pos_value_bytes, piece.swap != 0, staging, pos);
-      local.n_wrapped +=
+      n_wrapped +=
           detail::to_box_coordinates(pos, rows, info.length_to_mpc, info.box, path, [&](std::uint64_t i) {
             return "of type " + std::to_string(ptype) + " particle " + std::to_string(row + i) +
                    " in the POS block";
           });
       if (options.velocities) {
-        double* vel = particles.vel.data() + 3 * filled;
+        Real* vel = particles.vel.data() + 3 * filled;
         read_values(in, path, piece.vel_offset + (segment.pos_first + row) * pos_row_bytes, 3 * rows,
                     piece.pos_value_bytes, piece.swap != 0, staging, vel);
         for (std::uint64_t i = 0; i < 3 * rows; ++i)
@@ -247,7 +247,7 @@ LocalRead read_share(const SnapshotLayout& layout, const ParticleReadOptions& op
           read_ids(in, path, piece.id_offset + (segment.pos_first + row) * piece.id_value_bytes, rows,
                    piece.id_value_bytes, piece.swap != 0, staging, id);
         } else {
-          const std::uint64_t first_global = detail::share_begin(info.n_total, rank, size) + filled;
+          const std::uint64_t first_global = detail::share_begin(info.n_total, rank, size) + begin + filled;
           for (std::uint64_t i = 0; i < rows; ++i) id[i] = first_global + i + 1;
         }
       }
@@ -267,33 +267,49 @@ LocalRead read_share(const SnapshotLayout& layout, const ParticleReadOptions& op
       }
     }
   }
-  return local;
+  return n_wrapped;
 }
+
+class GadgetBinaryStream final : public detail::TemplatedStream<GadgetBinaryStream> {
+ public:
+  GadgetBinaryStream(const std::string& path, const ParticleReadOptions& options, MPI_Comm comm)
+      : options_(options) {
+    int rank = 0;
+    MPI_Comm_rank(comm, &rank);
+    detail::BroadcastBuffer buffer;
+    collective_try(comm, [&] {
+      if (rank == 0) pack(read_layout(path, options), buffer);
+    });
+    buffer.broadcast(0, comm);
+    layout_ = unpack(buffer);
+    take_info(layout_.info, comm);
+    std::vector<double> table_masses;
+    for (const Segment& segment : layout_.segments) table_masses.push_back(segment.table_mass);
+    per_particle_mass_ = options.weight != WeightChoice::None &&
+                         !detail::uniform_table_mass(segment_counts(layout_), table_masses);
+    float_positions_ = std::all_of(layout_.pieces.begin(), layout_.pieces.end(),
+                                   [](const PieceAccess& piece) { return piece.pos_value_bytes == 4; });
+  }
+
+  template <class Real>
+  std::uint64_t read_chunk(std::uint64_t begin, std::uint64_t count, BasicParticleSet<Real>& out) const {
+    return read_share_range(layout_, options_, per_particle_mass_, rank_, size_, begin, count, out);
+  }
+
+ private:
+  SnapshotLayout layout_;
+  ParticleReadOptions options_;
+};
 
 }  // namespace
 
+std::unique_ptr<ParticleStream> open_gadget_binary_stream(const std::string& path,
+                                                          const ParticleReadOptions& options, MPI_Comm comm) {
+  return std::make_unique<GadgetBinaryStream>(path, options, comm);
+}
+
 ParticleInput read_gadget_binary(const std::string& path, const ParticleReadOptions& options, MPI_Comm comm) {
-  int rank = 0, size = 1;
-  MPI_Comm_rank(comm, &rank);
-  MPI_Comm_size(comm, &size);
-
-  detail::BroadcastBuffer buffer;
-  collective_try(comm, [&] {
-    if (rank == 0) pack(read_layout(path, options), buffer);
-  });
-  buffer.broadcast(0, comm);
-  const SnapshotLayout layout = unpack(buffer);
-
-  std::vector<double> table_masses;
-  for (const Segment& segment : layout.segments) table_masses.push_back(segment.table_mass);
-  const bool per_particle_mass = options.weight != WeightChoice::None &&
-                                 !detail::uniform_table_mass(segment_counts(layout), table_masses);
-  LocalRead local;
-  collective_try(comm, [&] { local = read_share(layout, options, per_particle_mass, rank, size); });
-
-  ParticleInput input{layout.info, std::move(local.particles)};
-  detail::finish_particle_input(input, per_particle_mass, local.n_wrapped, path, comm);
-  return input;
+  return read_whole_stream(*open_gadget_binary_stream(path, options, comm), comm);
 }
 
 }  // namespace bispec

@@ -40,6 +40,7 @@ struct SnapshotLayout {
   // km/s, and whether ParticleIDs exist (else IDs are the 1-based reading order).
   double velocity_to_u = 1;
   int has_ids = 0;
+  int float_coordinates = 1;  // every piece's Coordinates of the selected types are float
 };
 
 struct PieceHeader {
@@ -194,6 +195,8 @@ SnapshotLayout read_layout(const std::string& path, const ParticleReadOptions& o
       if (count == 0) continue;
       h5::check_dataset_shape(file.get(), type_group(t) + "/Coordinates", count, 3,
                               "from Header/NumPart_ThisFile", file_path);
+      if (!h5::stores_single_float(file.get(), type_group(t) + "/Coordinates", file_path))
+        layout.float_coordinates = 0;
       if (table_mass == 0)
         h5::check_dataset_shape(file.get(), type_group(t) + "/Masses", count, 1,
                                 "from Header/NumPart_ThisFile", file_path);
@@ -248,6 +251,7 @@ void pack(const SnapshotLayout& layout, detail::BroadcastBuffer& buffer) {
   buffer.put_vector(layout.table_masses);
   buffer.put(layout.velocity_to_u);
   buffer.put(layout.has_ids);
+  buffer.put(layout.float_coordinates);
 }
 
 SnapshotLayout unpack(detail::BroadcastBuffer& buffer) {
@@ -257,47 +261,48 @@ SnapshotLayout unpack(detail::BroadcastBuffer& buffer) {
   layout.table_masses = buffer.get_vector<double>();
   layout.velocity_to_u = buffer.get<double>();
   layout.has_ids = buffer.get<int>();
+  layout.float_coordinates = buffer.get<int>();
   return layout;
 }
 
-struct LocalRead {
-  ParticleSet particles;
-  std::uint64_t n_wrapped = 0;
-};
-
-LocalRead read_share(const SnapshotLayout& layout, const ParticleReadOptions& options, bool per_particle_mass,
-                     int rank, int size) {
+// Particles [begin, begin + count) of this rank's share into `particles`; returns how many were
+// wrapped into the box.
+template <class Real>
+std::uint64_t read_share_range(const SnapshotLayout& layout, const ParticleReadOptions& options,
+                               bool per_particle_mass, int rank, int size, std::uint64_t begin, std::uint64_t count,
+                               BasicParticleSet<Real>& particles) {
   const SnapshotInfo& info = layout.info;
   const std::size_t n_pieces = info.files.size();
-  const std::vector<detail::ShareSlice> slices = detail::share_slices(layout.counts, rank, size);
-  const std::uint64_t share = slices.empty() ? 0 : slices.back().offset + slices.back().rows;
-  LocalRead local;
-  ParticleSet& particles = local.particles;
-  size_for_reading(particles, static_cast<std::size_t>(share), per_particle_mass, options.velocities);
+  const std::vector<detail::ShareSlice> slices =
+      detail::slices_in_range(detail::share_slices(layout.counts, rank, size), begin, count);
+  const std::uint64_t rows_read = slices.empty() ? 0 : slices.back().offset + slices.back().rows;
+  size_for_reading(particles, static_cast<std::size_t>(rows_read), per_particle_mass, options.velocities);
 
+  std::uint64_t n_wrapped = 0;
   for (const detail::ShareSlice& slice : slices) {
     const std::string group = type_group(options.ptypes[slice.segment / n_pieces]);
     const std::string& path = info.files[slice.segment % n_pieces];
     const h5::Id file = h5::open_file(path);
     const std::uint64_t first_row = slice.first_row, rows = slice.rows;
-    double* pos = particles.pos.data() + 3 * slice.offset;
+    Real* pos = particles.pos.data() + 3 * slice.offset;
     h5::read_rows(file.get(), group + "/Coordinates", first_row, rows, 3, pos, path);
-    local.n_wrapped += detail::to_box_coordinates(
+    n_wrapped += detail::to_box_coordinates(
         pos, rows, info.length_to_mpc, info.box, path,
         [&](std::uint64_t i) { return "in " + group + "/Coordinates row " + std::to_string(first_row + i); });
     if (options.velocities) {
-      double* vel = particles.vel.data() + 3 * slice.offset;
+      Real* vel = particles.vel.data() + 3 * slice.offset;
       h5::read_rows(file.get(), group + "/Velocities", first_row, rows, 3, vel, path);
       for (std::uint64_t i = 0; i < 3 * rows; ++i) {
         if (!std::isfinite(vel[i]))
           throw Error(path, "non-finite velocity in " + group + "/Velocities row " + std::to_string(first_row + i / 3));
-        vel[i] *= layout.velocity_to_u;
+        vel[i] = static_cast<Real>(vel[i] * layout.velocity_to_u);
       }
       std::uint64_t* id = particles.id.data() + slice.offset;
       if (layout.has_ids == 1) {
         h5::read_rows(file.get(), group + "/ParticleIDs", first_row, rows, 1, id, path);
       } else {
-        const std::uint64_t first_global = detail::share_begin(layout.info.n_total, rank, size) + slice.offset;
+        const std::uint64_t first_global =
+            detail::share_begin(layout.info.n_total, rank, size) + begin + slice.offset;
         for (std::uint64_t i = 0; i < rows; ++i) id[i] = first_global + i + 1;
       }
     }
@@ -314,8 +319,36 @@ LocalRead read_share(const SnapshotLayout& layout, const ParticleReadOptions& op
       }
     }
   }
-  return local;
+  return n_wrapped;
 }
+
+class GadgetHdf5Stream final : public detail::TemplatedStream<GadgetHdf5Stream> {
+ public:
+  GadgetHdf5Stream(const std::string& path, const ParticleReadOptions& options, MPI_Comm comm) : options_(options) {
+    h5::silence_error_printing();
+    int rank = 0;
+    MPI_Comm_rank(comm, &rank);
+    detail::BroadcastBuffer buffer;
+    collective_try(comm, [&] {
+      if (rank == 0) pack(read_layout(path, options), buffer);
+    });
+    buffer.broadcast(0, comm);
+    layout_ = unpack(buffer);
+    take_info(layout_.info, comm);
+    per_particle_mass_ = options.weight != WeightChoice::None &&
+                         !detail::uniform_table_mass(layout_.counts, layout_.table_masses);
+    float_positions_ = layout_.float_coordinates != 0;
+  }
+
+  template <class Real>
+  std::uint64_t read_chunk(std::uint64_t begin, std::uint64_t count, BasicParticleSet<Real>& out) const {
+    return read_share_range(layout_, options_, per_particle_mass_, rank_, size_, begin, count, out);
+  }
+
+ private:
+  SnapshotLayout layout_;
+  ParticleReadOptions options_;
+};
 
 }  // namespace
 
@@ -336,27 +369,13 @@ double length_to_mpc_factor(LengthUnit requested, double unit_length_in_cm, doub
   return header_box > kpc_box_threshold ? 1e-3 : 1.0;
 }
 
+std::unique_ptr<ParticleStream> open_gadget_hdf5_stream(const std::string& path, const ParticleReadOptions& options,
+                                                        MPI_Comm comm) {
+  return std::make_unique<GadgetHdf5Stream>(path, options, comm);
+}
+
 ParticleInput read_gadget_hdf5(const std::string& path, const ParticleReadOptions& options, MPI_Comm comm) {
-  h5::silence_error_printing();
-  int rank = 0, size = 1;
-  MPI_Comm_rank(comm, &rank);
-  MPI_Comm_size(comm, &size);
-
-  detail::BroadcastBuffer buffer;
-  collective_try(comm, [&] {
-    if (rank == 0) pack(read_layout(path, options), buffer);
-  });
-  buffer.broadcast(0, comm);
-  const SnapshotLayout layout = unpack(buffer);
-
-  const bool per_particle_mass =
-      options.weight != WeightChoice::None && !detail::uniform_table_mass(layout.counts, layout.table_masses);
-  LocalRead local;
-  collective_try(comm, [&] { local = read_share(layout, options, per_particle_mass, rank, size); });
-
-  ParticleInput input{layout.info, std::move(local.particles)};
-  detail::finish_particle_input(input, per_particle_mass, local.n_wrapped, path, comm);
-  return input;
+  return read_whole_stream(*open_gadget_hdf5_stream(path, options, comm), comm);
 }
 
 }  // namespace bispec

@@ -243,6 +243,14 @@ void read_rows(hid_t file, const std::string& name, std::uint64_t first_row, std
 }
 template void read_rows<double>(hid_t, const std::string&, std::uint64_t, std::uint64_t, hsize_t, double*,
                                 const std::string&);
+template void read_rows<float>(hid_t, const std::string&, std::uint64_t, std::uint64_t, hsize_t, float*,
+                               const std::string&);
+
+bool stores_single_float(hid_t loc, const std::string& name, const std::string& file) {
+  const Id dataset = open_dataset(loc, name, file);
+  const Id type = checked(H5Dget_type(dataset.get()), H5Tclose, file, "cannot read the type of dataset " + name);
+  return H5Tget_class(type.get()) == H5T_FLOAT && H5Tget_size(type.get()) <= sizeof(float);
+}
 template void read_rows<std::uint64_t>(hid_t, const std::string&, std::uint64_t, std::uint64_t, hsize_t,
                                        std::uint64_t*, const std::string&);
 

@@ -23,6 +23,20 @@ void check_snapshot_options(const std::string& path, const ParticleReadOptions& 
 
 }  // namespace
 
+std::unique_ptr<ParticleStream> open_particle_stream(InputFormat format, const std::string& path,
+                                                     const ParticleReadOptions& options, MPI_Comm comm) {
+  switch (format) {
+    case InputFormat::GadgetHdf5:
+      check_snapshot_options(path, options);
+      return open_gadget_hdf5_stream(path, options, comm);
+    case InputFormat::Gadget:
+      check_snapshot_options(path, options);
+      return open_gadget_binary_stream(path, options, comm);
+    default:
+      return nullptr;
+  }
+}
+
 ParticleInput read_particles(InputFormat format, const std::string& path, const ParticleReadOptions& options,
                              MPI_Comm comm) {
   switch (format) {

@@ -27,40 +27,57 @@ std::string type_list(const std::vector<int>& ptypes) {
   return list;
 }
 
-void finish_particle_input(ParticleInput& input, bool per_particle_mass, std::uint64_t local_wrapped,
-                           const std::string& path, MPI_Comm comm, const std::string& none_left) {
-  SnapshotInfo& info = input.info;
-  auto& mass = input.particles.mass;
+SnapshotInfo finish_tally(const ParticleTally& tally, SnapshotInfo info, bool per_particle_mass, bool* masses_equal,
+                          const std::string& path, MPI_Comm comm, const std::string& none_left) {
   // One reduction: the wrap count, the number of particles and Σw, Σw², Σw³ (docs/conventions.md:
   // Estimators), then the smallest and largest weight.
-  double sums[5] = {static_cast<double>(local_wrapped), static_cast<double>(input.particles.size()), 0, 0, 0};
-  double extremes[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
-  if (per_particle_mass) {
-    for (const double m : mass) {
-      sums[2] += m;
-      sums[3] += m * m;
-      sums[4] += m * m * m;
-      extremes[0] = std::min(extremes[0], m);
-      extremes[1] = std::min(extremes[1], -m);
-    }
-  }
+  double sums[5] = {static_cast<double>(tally.wrapped), static_cast<double>(tally.count), tally.w, tally.w2,
+                    tally.w3};
+  double extremes[2] = {tally.lightest, tally.minus_heaviest};
   double global_sums[5] = {0, 0, 0, 0, 0}, global_extremes[2] = {0, 0};
   MPI_Allreduce(sums, global_sums, 5, MPI_DOUBLE, MPI_SUM, comm);
   MPI_Allreduce(extremes, global_extremes, 2, MPI_DOUBLE, MPI_MIN, comm);
   // Counts below 2^53 are exact in a double.
   info.n_wrapped = static_cast<std::uint64_t>(global_sums[0]);
   info.n_total = static_cast<std::uint64_t>(global_sums[1]);
+  if (masses_equal) *masses_equal = false;
   // Every rank holds the same reductions, so these throw everywhere or nowhere.
   if (info.n_total == 0) throw Error(path, none_left);
   info.weights = WeightSums::equal(info.n_total);
-  if (!per_particle_mass) return;
+  if (!per_particle_mass) return info;
   if (!(global_sums[2] > 0)) throw Error(path, "total particle mass is zero");
   if (global_extremes[0] == -global_extremes[1]) {
-    mass.clear();
-    mass.shrink_to_fit();
+    if (masses_equal) *masses_equal = true;
   } else {
     info.weights = {global_sums[2], global_sums[3], global_sums[4]};
   }
+  return info;
+}
+
+void finish_particle_input(ParticleInput& input, bool per_particle_mass, std::uint64_t local_wrapped,
+                           const std::string& path, MPI_Comm comm, const std::string& none_left) {
+  auto& mass = input.particles.mass;
+  ParticleTally tally;
+  tally.wrapped = local_wrapped;
+  tally.count = input.particles.size();
+  if (per_particle_mass) tally.add_masses(mass);
+  bool masses_equal = false;
+  input.info = finish_tally(tally, std::move(input.info), per_particle_mass, &masses_equal, path, comm, none_left);
+  if (masses_equal) {
+    mass.clear();
+    mass.shrink_to_fit();
+  }
+}
+
+std::vector<ShareSlice> slices_in_range(const std::vector<ShareSlice>& slices, std::uint64_t begin,
+                                        std::uint64_t count) {
+  std::vector<ShareSlice> part;
+  const std::uint64_t end = begin + count;
+  for (const ShareSlice& s : slices) {
+    const std::uint64_t lo = std::max(begin, s.offset), hi = std::min(end, s.offset + s.rows);
+    if (lo < hi) part.push_back({s.segment, s.first_row + (lo - s.offset), hi - lo, lo - begin});
+  }
+  return part;
 }
 
 std::vector<ShareSlice> share_slices(const std::vector<std::uint64_t>& segment_counts, int rank, int size) {

@@ -11,6 +11,7 @@
 
 #include "bispec/core/error.hpp"
 #include "bispec/io/gadget_hdf5_reader.hpp"
+#include "bispec/io/particle_stream.hpp"
 #include "broadcast_buffer.hpp"
 
 namespace bispec::detail {
@@ -30,25 +31,44 @@ struct ShareSlice {
   std::uint64_t first_row = 0, rows = 0, offset = 0;
 };
 std::vector<ShareSlice> share_slices(const std::vector<std::uint64_t>& segment_counts, int rank, int size);
+// The parts of `slices` (one rank's share) that hold its particles [begin, begin + count), with
+// their offsets counted from `begin`: what one chunk of a streamed read takes from each segment.
+std::vector<ShareSlice> slices_in_range(const std::vector<ShareSlice>& slices, std::uint64_t begin,
+                                        std::uint64_t count);
 
 // In place: `rows` positions in file units to Mpc/h wrapped into [0, box) (docs/conventions.md: Mass assignment); returns how
 // many were outside. A non-finite value throws Error(path, "non-finite coordinate " + where(i)),
 // i the row within this call.
-template <class Where>
-std::uint64_t to_box_coordinates(double* pos, std::uint64_t rows, double length_to_mpc, double box,
+// Float positions (a float snapshot read in chunks) are converted and wrapped in double and kept
+// in float; one that rounds up to the box side becomes 0, its periodic image.
+template <class Real, class Where>
+std::uint64_t to_box_coordinates(Real* pos, std::uint64_t rows, double length_to_mpc, double box,
                                  const std::string& path, Where where) {
   std::uint64_t n_wrapped = 0;
   for (std::uint64_t i = 0; i < rows; ++i) {
     bool wrapped = false;
     for (std::uint64_t d = 0; d < 3; ++d) {
-      double& x = pos[3 * i + d];
+      Real& x = pos[3 * i + d];
       if (!std::isfinite(x)) throw Error(path, "non-finite coordinate " + where(i));
-      x = wrap_periodic(x * length_to_mpc, box, wrapped);
+      x = static_cast<Real>(wrap_periodic(static_cast<double>(x) * length_to_mpc, box, wrapped));
+      if (static_cast<double>(x) >= box) x = 0;
     }
     n_wrapped += wrapped ? 1 : 0;
   }
   return n_wrapped;
 }
+
+// A snapshot reader's stream: both read_range overrides call Reader::read_chunk<Real>, one template.
+template <class Reader>
+class TemplatedStream : public ParticleStream {
+ protected:
+  std::uint64_t read_range(std::uint64_t begin, std::uint64_t count, BasicParticleSet<float>& out) const final {
+    return static_cast<const Reader*>(this)->read_chunk(begin, count, out);
+  }
+  std::uint64_t read_range(std::uint64_t begin, std::uint64_t count, BasicParticleSet<double>& out) const final {
+    return static_cast<const Reader*>(this)->read_chunk(begin, count, out);
+  }
+};
 
 // Throws Error(path, "negative or non-finite " + what + " " + where(i)) for the first bad weight.
 template <class Where>
@@ -74,6 +94,14 @@ SnapshotInfo unpack_snapshot_info(BroadcastBuffer& buffer);
 
 // "0, 1, 4": a type selection for messages.
 std::string type_list(const std::vector<int>& ptypes);
+
+// Collective. `info` completed from every rank's tally: n_wrapped, n_total (what was read) and
+// the weights (all 1 when `per_particle_mass` is false). `masses_equal` (if given) tells whether
+// every mass was the same. Throws the same Error(path, ...) on every rank if no particle was read
+// or the total mass is zero.
+SnapshotInfo finish_tally(const ParticleTally& tally, SnapshotInfo info, bool per_particle_mass, bool* masses_equal,
+                          const std::string& path, MPI_Comm comm,
+                          const std::string& none_left = "no objects to measure");
 
 // Collective. Sums the wrap counts into info.n_wrapped, the particles held into info.n_total (so a
 // reader that dropped some, as a mass cut does, counts what is left) and the weights into

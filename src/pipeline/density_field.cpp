@@ -2,13 +2,18 @@
 
 #include <fftw3.h>
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
+#include <sstream>
 #include <string>
 
 #include "bispec/assign/interlace.hpp"
 #include "bispec/assign/mass_assignment.hpp"
 #include "bispec/assign/window.hpp"
+#include "bispec/core/collective.hpp"
 #include "bispec/core/error.hpp"
+#include "bispec/core/format.hpp"
 #include "bispec/distribute/slab_exchange.hpp"
 #include "bispec/fft/slab_fft.hpp"
 
@@ -41,6 +46,90 @@ SlabField<double> density_modes_from_particles(ParticleSet particles, const Slab
   }
   if (params.deconvolve.value_or(true)) deconvolve_window(delta, params.mas);
   assign.done(std::string(to_string(params.mas)) + (params.interlace ? ", interlaced" : ""));
+  return delta;
+}
+
+namespace {
+
+// Read, exchange and deposit times of one rank, summed over the chunks.
+struct StreamSeconds {
+  double read = 0, exchange = 0, deposit = 0;
+};
+
+// Every rank takes part in the same number of rounds (the largest share's chunk count, agreed in
+// one reduction), reading nothing once its own share is done, because each round's exchange is
+// collective. A read error on any rank is every rank's, in the round it happens.
+template <class Real>
+std::uint64_t stream_chunks(ParticleStream& stream, std::uint64_t chunk, std::vector<MeshDeposit*> deposits,
+                            const std::vector<int>& owners, double box, MPI_Comm comm, StreamSeconds& seconds) {
+  const std::uint64_t local = stream.local_count();
+  unsigned long long rounds = (local + chunk - 1) / chunk;
+  MPI_Allreduce(MPI_IN_PLACE, &rounds, 1, MPI_UNSIGNED_LONG_LONG, MPI_MAX, comm);
+  BasicParticleSet<Real> particles;  // one chunk, its storage reused from round to round
+  for (unsigned long long round = 0; round < rounds; ++round) {
+    const std::uint64_t begin = std::min<std::uint64_t>(local, round * chunk);
+    const std::uint64_t count = std::min<std::uint64_t>(chunk, local - begin);
+    double t = MPI_Wtime();
+    collective_try(comm, [&] { stream.read(begin, count, particles); });
+    seconds.read += MPI_Wtime() - t;
+    t = MPI_Wtime();
+    particles = exchange_to_slab_owners(std::move(particles), owners, box, comm);
+    seconds.exchange += MPI_Wtime() - t;
+    t = MPI_Wtime();
+    for (MeshDeposit* deposit : deposits) deposit->add(particles);
+    seconds.deposit += MPI_Wtime() - t;
+  }
+  return rounds;
+}
+
+}  // namespace
+
+SlabField<double> density_modes_from_stream(ParticleStream& stream, std::uint64_t chunk_particles,
+                                            const SlabLayout& layout, double box, const MeasureParams& params,
+                                            const Log& log, MPI_Comm comm, StreamedRead& read) {
+  if (chunk_particles == 0) throw Error("particle stream", "a chunk must hold at least one particle");
+  const std::vector<int> owners = plane_owners(layout, comm);
+  StageTimer timer(log, comm, "read+distribute+assign");
+  // Both meshes receive every chunk: the plain one and, interlacing, the one shifted by H/2.
+  SlabField<double> delta(layout);
+  std::optional<SlabField<double>> shifted;
+  if (params.interlace) shifted.emplace(layout);
+  MeshDeposit plain(delta, box, params.mas, 0.0, owners, comm);
+  std::optional<MeshDeposit> half;
+  if (shifted) half.emplace(*shifted, box, params.mas, 0.5, owners, comm);
+  std::vector<MeshDeposit*> deposits = {&plain};
+  if (half) deposits.push_back(&*half);
+  StreamSeconds seconds;
+  const std::uint64_t rounds =
+      stream.float_positions()
+          ? stream_chunks<float>(stream, chunk_particles, deposits, owners, box, comm, seconds)
+          : stream_chunks<double>(stream, chunk_particles, deposits, owners, box, comm, seconds);
+  read.info = stream.finish(comm);
+  read.chunks = rounds;
+  const SnapshotInfo& info = read.info;
+  const double total = plain.finish();
+  const double total_shifted = half ? half->finish() : 0.0;
+  double slowest[3] = {seconds.read, seconds.exchange, seconds.deposit};
+  MPI_Allreduce(MPI_IN_PLACE, slowest, 3, MPI_DOUBLE, MPI_MAX, comm);
+  {
+    std::ostringstream detail;
+    detail << info.n_total << " particles in " << rounds << " chunk(s) of up to " << chunk_particles
+           << " per rank, positions in " << (stream.float_positions() ? "float" : "double") << "; read "
+           << short_number(slowest[0], 3) << " s, distribute " << short_number(slowest[1], 3) << " s, deposit "
+           << short_number(slowest[2], 3) << " s (slowest rank)";
+    timer.done(detail.str());
+  }
+
+  StageTimer fft(log, comm, "fft");
+  to_density_contrast(delta, total);
+  forward_transform_normalised(delta, comm);
+  if (shifted) {
+    to_density_contrast(*shifted, total_shifted);
+    forward_transform_normalised(*shifted, comm);
+    combine_interlaced(delta, *shifted);
+  }
+  if (params.deconvolve.value_or(true)) deconvolve_window(delta, params.mas);
+  fft.done(std::string(to_string(params.mas)) + (params.interlace ? ", interlaced" : ""));
   return delta;
 }
 

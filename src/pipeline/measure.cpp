@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <sstream>
 
@@ -26,6 +27,7 @@
 #include "bispec/io/measurement_writer.hpp"
 #include "bispec/io/mesh_hdf5.hpp"
 #include "bispec/io/particle_reader.hpp"
+#include "bispec/io/particle_stream.hpp"
 #include "bispec/pipeline/density_field.hpp"
 #include "bispec/pipeline/memory_estimate.hpp"
 #include "bispec/shells/shell_modes.hpp"
@@ -75,6 +77,9 @@ struct Source {
   MeshInfo mesh;
   const MeshArray* mesh_array = nullptr;  // a mesh in memory instead of `mesh`
   ParticleInput particles;
+  // A snapshot read in chunks with the assignment (its info is in particles.info, completed by
+  // the read); null for particles read whole (catalogues, particles in memory).
+  std::shared_ptr<ParticleStream> stream;
   int ngrid = 0;
   double box = 0;
   bool lattice = false;
@@ -165,12 +170,17 @@ Source read_source(const MeasureParams& params, const std::string& label, const 
     options.mass_min = params.mass_min;
     options.mass_max = params.mass_max;
     options.columns = params.columns;
-    source.particles = read_particles(format, params.input, options, comm);
+    source.stream = open_particle_stream(format, params.input, options, comm);
+    if (source.stream)
+      source.particles.info = source.stream->info();
+    else
+      source.particles = read_particles(format, params.input, options, comm);
     take_particle_info(source);
     const SnapshotInfo& info = source.particles.info;
     std::ostringstream detail;
-    detail << info.n_total << " particles from " << info.files.size() << " file(s), box " << source.box
-           << " Mpc/h";
+    detail << info.n_total << " particles " << (source.stream ? "in " : "from ") << info.files.size()
+           << " file(s), box " << source.box << " Mpc/h";
+    if (source.stream) detail << " (headers; the particles are read in chunks with the assignment)";
     if (info.n_wrapped > 0) detail << ", " << info.n_wrapped << " wrapped into the box";
     timer.done(detail.str());
   }
@@ -362,26 +372,49 @@ Measurement estimate(std::vector<Source> sources, Measurement m, const MeasurePa
   std::optional<TriangleGeometry> cached;
   if (!cache_file.empty()) cached = load_geometry(cache_file, binning, triangles, log, comm);
   ShellGroupPlan groups;
+  std::uint64_t chunk_particles = 0;  // per rank per chunk of the streamed snapshots
   {
-    // Predicted peak per rank (the largest slab and share), before the large allocations.
+    // Predicted peak per rank (the largest slab and share, or one chunk of a streamed snapshot),
+    // before the large allocations.
     std::size_t mine = 0;
-    bool with_masses = false, interlace = false;
+    bool with_masses = false, interlace = false, all_float = true;
+    unsigned long long largest_share = 0;
     for (const Source& s : sources) {
-      mine += s.is_mesh ? 0 : s.particles.particles.size();
-      with_masses = with_masses || (!s.is_mesh && !s.particles.particles.mass.empty());
-      interlace = interlace || (s.params.interlace && !s.is_mesh);
+      if (s.is_mesh) continue;
+      mine += s.stream ? 0 : s.particles.particles.size();
+      with_masses = with_masses || (s.stream ? s.stream->per_particle_mass() : !s.particles.particles.mass.empty());
+      interlace = interlace || s.params.interlace;
+      if (s.stream) {
+        largest_share = std::max<unsigned long long>(largest_share, s.stream->local_count());
+        all_float = all_float && s.stream->float_positions();
+      }
     }
     unsigned long long most_particles = mine, largest_slab = static_cast<unsigned long long>(layout.local_n0);
     MPI_Allreduce(MPI_IN_PLACE, &most_particles, 1, MPI_UNSIGNED_LONG_LONG, MPI_MAX, comm);
     MPI_Allreduce(MPI_IN_PLACE, &largest_slab, 1, MPI_UNSIGNED_LONG_LONG, MPI_MAX, comm);
+    MPI_Allreduce(MPI_IN_PLACE, &largest_share, 1, MPI_UNSIGNED_LONG_LONG, MPI_MAX, comm);
     SlabLayout widest = layout;
     widest.local_n0 = static_cast<std::ptrdiff_t>(largest_slab);
     widest.alloc_complex = widest.local_n0 * widest.n * widest.nz_complex();
+    // Streamed particles are positions of the file's precision; particles read whole are doubles.
+    const int position_bytes = most_particles == 0 && all_float ? 4 : 8;
+    if (largest_share > 0) {
+      chunk_particles = choose_chunk_particles(
+          static_cast<std::uint64_t>(params.chunk_particles), params.memory_budget_gb * 1e9,
+          assignment_mesh_bytes(widest, interlace, n_fields) +
+              2.0 * particle_bytes(static_cast<std::size_t>(most_particles), with_masses),
+          particle_bytes(1, with_masses, position_bytes), largest_share);
+      most_particles += chunk_particles;
+    }
     const MemoryEstimate memory =
         estimate_memory(widest, binning.n_bispec, static_cast<std::size_t>(most_particles), with_masses, interlace,
-                        params.precision, cached.has_value(), n_fields);
+                        params.precision, cached.has_value(), n_fields, position_bytes);
+    const std::string chunks =
+        largest_share == 0 ? std::string()
+                           : " with particles in " + std::to_string((largest_share + chunk_particles - 1) / chunk_particles) +
+                                 " chunk(s) of up to " + std::to_string(chunk_particles);
     log.info("memory estimate per rank: " + format_memory(memory.peak()) + " (assignment " +
-             format_memory(memory.assignment) + ", triangle counts " +
+             format_memory(memory.assignment) + chunks + ", triangle counts " +
              (cached ? std::string("cached") : format_memory(memory.triangle_counts)) + ", bispectrum " +
              format_memory(memory.bispectrum) + ")");
     groups = plan_shell_groups(widest, binning.n_bispec, params.precision, memory, params.memory_budget_gb * 1e9,
@@ -407,13 +440,27 @@ Measurement estimate(std::vector<Source> sources, Measurement m, const MeasurePa
   for (std::size_t k = 0; k < sources.size(); ++k) {
     Source& s = sources[k];
     if (s.field != static_cast<int>(k)) continue;
-    fields.push_back(!s.is_mesh ? density_modes_from_particles(std::move(s.particles.particles), layout, box,
-                                                               s.params, log, comm)
-                     : s.mesh_array ? density_modes_from_array(*s.mesh_array, layout, s.params, log, comm)
-                                    : density_modes_from_mesh(s.mesh, layout, s.params, log, comm));
+    if (s.stream) {
+      StreamedRead read;
+      fields.push_back(density_modes_from_stream(*s.stream, chunk_particles, layout, box, s.params, log, comm, read));
+      s.particles.info = read.info;
+      // The read completes the weights (and so the shot noise) of this input and of those that
+      // share its field.
+      take_particle_info(s);
+      if (s.particles.info.n_wrapped > 0)
+        log.info(std::to_string(s.particles.info.n_wrapped) + " particles wrapped into the box");
+    } else {
+      fields.push_back(!s.is_mesh ? density_modes_from_particles(std::move(s.particles.particles), layout, box,
+                                                                 s.params, log, comm)
+                       : s.mesh_array ? density_modes_from_array(*s.mesh_array, layout, s.params, log, comm)
+                                      : density_modes_from_mesh(s.mesh, layout, s.params, log, comm));
+    }
     s.field = static_cast<int>(fields.size()) - 1;
     for (std::size_t j = k + 1; j < sources.size(); ++j)
-      if (sources[j].field == static_cast<int>(k)) sources[j].field = s.field;
+      if (sources[j].field == static_cast<int>(k)) {
+        sources[j].field = s.field;
+        sources[j].weights = s.weights;
+      }
   }
 
   const double volume = box * box * box;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 
 #include "bispec/core/error.hpp"
@@ -15,16 +16,25 @@ double folded_field_bytes(const SlabLayout& slab) {
   return 8.0 * static_cast<double>(slab.local_n0) * (half + 1) * (half + 2) / 2;
 }
 
+double particle_bytes(std::size_t particles, bool with_masses, int position_bytes) {
+  return (3.0 * position_bytes + (with_masses ? 8.0 : 0.0)) * static_cast<double>(particles);
+}
+
+double assignment_mesh_bytes(const SlabLayout& slab, bool interlace, int n_fields) {
+  const double field = 8.0 * static_cast<double>(slab.real_alloc());
+  return field * (interlace ? 2.0 : 1.0) + (n_fields - 1.0) * field;
+}
+
 MemoryEstimate estimate_memory(const SlabLayout& slab, int n_bispec_shells, std::size_t local_particles,
                                bool with_masses, bool interlace, Precision precision, bool counts_cached,
-                               int n_fields) {
+                               int n_fields, int position_bytes) {
   const double mesh_values = static_cast<double>(slab.real_alloc());
   const double field = 8.0 * mesh_values;  // one double mesh
   const double shell_value = precision == Precision::Single ? 4.0 : 8.0;
-  const double particle_bytes = (with_masses ? 32.0 : 24.0) * static_cast<double>(local_particles);
   MemoryEstimate e;
   // As read plus the exchanged copy, while the mesh (and its interlaced twin) is filled.
-  e.assignment = 2.0 * particle_bytes + field * (interlace ? 2.0 : 1.0) + (n_fields - 1.0) * field;
+  e.assignment = 2.0 * particle_bytes(local_particles, with_masses, position_bytes) +
+                 assignment_mesh_bytes(slab, interlace, n_fields);
   e.triangle_counts = counts_cached ? 0.0 : (n_fields + 2.0) * field + 3.0 * n_bispec_shells * folded_field_bytes(slab);
   e.bispectrum = n_fields * field + shell_value * mesh_values * (n_fields * n_bispec_shells + 1.0);
   return e;
@@ -52,6 +62,20 @@ int group_size(double budget, double fixed, double per_bin, int n_bins, const ch
 }
 
 }  // namespace
+
+std::uint64_t choose_chunk_particles(std::uint64_t requested, double budget_bytes, double mesh_bytes,
+                                     double bytes_per_particle, std::uint64_t largest_share) {
+  const std::uint64_t most = std::max<std::uint64_t>(largest_share, 1);
+  if (requested > 0) return std::min(requested, most);
+  if (budget_bytes <= 0) return std::min(default_chunk_particles, most);
+  const double room = (budget_bytes - mesh_bytes) / (2.0 * bytes_per_particle);
+  if (!(room >= static_cast<double>(min_budget_chunk_particles)) && room < static_cast<double>(most))
+    throw Error("--memory-budget",
+                gigabytes(budget_bytes) + " per rank leaves no room for particles beside the assignment's meshes (" +
+                    gigabytes(mesh_bytes) + "): at least " +
+                    gigabytes(mesh_bytes + 2.0 * bytes_per_particle * min_budget_chunk_particles) + ", or use more ranks");
+  return room >= static_cast<double>(most) ? most : static_cast<std::uint64_t>(room);
+}
 
 ShellGroupPlan plan_shell_groups(const SlabLayout& slab, int n_bispec_shells, Precision precision,
                                  const MemoryEstimate& estimate, double budget_bytes, int n_fields) {

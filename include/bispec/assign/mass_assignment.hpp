@@ -3,6 +3,7 @@
 // the density contrast δ = ρ/ρ̄ − 1 (docs/conventions.md: Units and Fourier convention).
 #include <mpi.h>
 
+#include <memory>
 #include <vector>
 
 #include "bispec/core/measure_params.hpp"
@@ -19,6 +20,36 @@ namespace bispec {
 // Returns the global sum of the weights deposited, which equals the mesh total.
 double assign_mass(const ParticleSet& particles, double box, MassAssignment mas, double shift_cells,
                    SlabField<double>& field, const std::vector<int>& owners, MPI_Comm comm);
+
+class GhostSlab;
+
+// The same deposit fed in chunks (docs/conventions.md: Performance options, streamed particles):
+// the constructor zeroes `field` (which must outlive this object), add() deposits one chunk of
+// particles (each on the owner of its base plane) and is local, finish() folds the ghost planes
+// and returns the global weight deposited, throwing on every rank if any chunk held a particle
+// that could not be deposited. The constructor and finish() are collective. Chunks give the mesh
+// of one deposit of all their particles up to the order of the floating-point sums.
+class MeshDeposit {
+ public:
+  MeshDeposit(SlabField<double>& field, double box, MassAssignment mas, double shift_cells,
+              const std::vector<int>& owners, MPI_Comm comm);
+  ~MeshDeposit();
+  MeshDeposit(const MeshDeposit&) = delete;
+  MeshDeposit& operator=(const MeshDeposit&) = delete;
+  MeshDeposit(MeshDeposit&&) noexcept;
+
+  template <class Real>
+  void add(const BasicParticleSet<Real>& particles);
+  double finish();
+
+ private:
+  SlabLayout layout_;
+  MassAssignment mas_;
+  double shift_ = 0, inv_h_ = 0;
+  MPI_Comm comm_;
+  double weight_ = 0, misplaced_ = 0;  // this rank's, over every chunk so far
+  std::unique_ptr<GhostSlab> slab_;
+};
 
 // Converts deposited weights to δ = ρ/ρ̄ − 1 with ρ̄ = total_weight / N^3 (owned planes only; the
 // z padding stays 0). total_weight is assign_mass's return value (the same on every rank).

@@ -86,6 +86,7 @@ struct MeasureParams {
   int threads = 0;            // per rank; 0: the cores this rank may use
   std::string cache_dir;      // triangle-count cache; empty: under the user's cache folder
   double memory_budget_gb = 0;  // per rank; 0: no limit
+  long long chunk_particles = 0;  // per rank per chunk of a streamed read; 0: from the budget
   std::string config_file;    // the INI file the values came from, if any
   std::array<InputOverrides, 2> more_inputs;  // inputs B and C (--input2, --input3 ...)
   std::vector<std::string> combinations;      // bispectra of several inputs, e.g. "AAB"; empty: all

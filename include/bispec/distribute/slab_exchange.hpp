@@ -16,8 +16,11 @@ namespace bispec {
 // routed by their periodic image. Collective; a non-finite position, or masses on some ranks but not
 // on others that hold particles, throws bispec::Error on every rank (and so do velocities or IDs on some ranks only). The result is grouped by x-plane
 // (one plane-ordered run per sending rank; one run on a single rank), which keeps the deposit's
-// memory access local: assign_mass is much slower on particles in random order.
-ParticleSet exchange_to_slab_owners(ParticleSet local, const std::vector<int>& owners, double box,
-                                    MPI_Comm comm);
+// memory access local: assign_mass is much slower on particles in random order. Positions travel
+// in their own precision (float or double). A chunked read calls this once per chunk on every rank,
+// with as many calls on each (a rank with nothing left sends an empty set).
+template <class Real>
+BasicParticleSet<Real> exchange_to_slab_owners(BasicParticleSet<Real> local, const std::vector<int>& owners,
+                                               double box, MPI_Comm comm);
 
 }  // namespace bispec

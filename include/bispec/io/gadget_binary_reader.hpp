@@ -4,8 +4,10 @@
 // contiguous share of the selected particles.
 #include <mpi.h>
 
+#include <memory>
 #include <string>
 
+#include "bispec/io/particle_stream.hpp"
 #include "bispec/io/particles.hpp"
 
 namespace bispec {
@@ -19,5 +21,9 @@ namespace bispec {
 // > 20000 means kpc/h (docs/conventions.md: Command line; binary files carry no unit). Types with header mass 0 take their
 // per-particle masses from the MASS block.
 ParticleInput read_gadget_binary(const std::string& path, const ParticleReadOptions& options, MPI_Comm comm);
+// The same snapshot opened for reading in chunks (io/particle_stream.hpp); read_gadget_binary is its
+// read as one range. Collective; header errors as read_gadget_binary.
+std::unique_ptr<ParticleStream> open_gadget_binary_stream(const std::string& path,
+                                                          const ParticleReadOptions& options, MPI_Comm comm);
 
 }  // namespace bispec

@@ -3,9 +3,11 @@
 // reads its own contiguous share of the particles by hyperslab.
 #include <mpi.h>
 
+#include <memory>
 #include <string>
 
 #include "bispec/core/measure_params.hpp"
+#include "bispec/io/particle_stream.hpp"
 #include "bispec/io/particles.hpp"
 
 namespace bispec {
@@ -15,6 +17,10 @@ namespace bispec {
 // near-equal parts of it. The root reads and checks the headers; every failure (bad header, bad
 // shape, non-finite coordinate on any rank) is thrown as the same bispec::Error on every rank.
 ParticleInput read_gadget_hdf5(const std::string& path, const ParticleReadOptions& options, MPI_Comm comm);
+// The same snapshot opened for reading in chunks (io/particle_stream.hpp); read_gadget_hdf5 is its
+// read as one range. Collective; header errors as read_gadget_hdf5.
+std::unique_ptr<ParticleStream> open_gadget_hdf5_stream(const std::string& path, const ParticleReadOptions& options,
+                                                        MPI_Comm comm);
 
 // The factor taking the snapshot's lengths to Mpc/h, by docs/conventions.md: Command line: an explicit unit wins; otherwise
 // UnitLength_in_cm (Gadget convention: the unit carries the implicit 1/h, so 3.085678e21 is kpc/h)

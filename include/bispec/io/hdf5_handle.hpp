@@ -72,6 +72,8 @@ H5T_class_t dataset_class(hid_t dataset, const std::string& name, const std::str
 template <class T>
 void read_rows(hid_t file, const std::string& name, std::uint64_t first_row, std::uint64_t rows,
                hsize_t columns, T* out, const std::string& path);
+// Whether dataset `name` holds floats of at most single precision (read them into float, losing nothing).
+bool stores_single_float(hid_t loc, const std::string& name, const std::string& file);
 // Checks that dataset `name` is numeric with `rows` rows and `columns` columns (1: 1-D, or 2-D with one
 // column); throws Error(file, "dataset NAME has shape (...), expected (...) " + reason) otherwise.
 void check_dataset_shape(hid_t loc, const std::string& name, std::uint64_t rows, hsize_t columns,

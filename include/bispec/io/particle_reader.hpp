@@ -5,6 +5,7 @@
 #include <string>
 
 #include "bispec/core/measure_params.hpp"
+#include "bispec/io/particle_stream.hpp"
 #include "bispec/io/particles.hpp"
 
 namespace bispec {

@@ -49,16 +49,21 @@ struct SnapshotInfo {
   FieldProvenance provenance;   // how the particles were made, where known
 };
 
-struct ParticleSet {
-  std::vector<double> pos;     // x0 y0 z0 x1 y1 z1 ... in Mpc/h, wrapped into [0, box)
+// Positions (and velocities) in `Real`: double for every reader that converts, float where a
+// snapshot stores float and is read in chunks (its positions stay in the file's precision until
+// they are deposited, which halves the memory a chunk needs; docs/conventions.md: Performance options).
+template <class Real>
+struct BasicParticleSet {
+  std::vector<Real> pos;       // x0 y0 z0 x1 y1 z1 ... in Mpc/h, wrapped into [0, box)
   std::vector<double> mass;    // empty: all particles weigh the same
   // Optional, read only when asked (ParticleReadOptions::velocities): velocity triplets in km/s in
   // Gadget's convention u = a^{1/2} dx/dt, and the particle IDs. Either is empty or one per particle;
   // the exchange to the slab owners carries them with the positions.
-  std::vector<double> vel;
+  std::vector<Real> vel;
   std::vector<std::uint64_t> id;
   std::size_t size() const { return pos.size() / 3; }
 };
+using ParticleSet = BasicParticleSet<double>;
 
 // Capacity to reserve for `count` particles read on a rank: a few more, so that the exchange to the
 // slab owners can receive into this memory, already faulted in, when the rank's slabs hold somewhat
@@ -66,20 +71,27 @@ struct ParticleSet {
 inline std::size_t with_exchange_slack(std::size_t count) { return count + count / 16 + 4096; }
 
 // A reader's storage for `count` particles (positions, masses if `with_masses`, velocities and IDs
-// if `with_velocities`), zero-filled, with that spare capacity.
-inline void size_for_reading(ParticleSet& particles, std::size_t count, bool with_masses,
-                             bool with_velocities = false) {
-  particles.pos.reserve(3 * with_exchange_slack(count));
-  resize_populated(particles.pos, 3 * count);
+// if `with_velocities`), zero-filled, with that spare capacity. Storage already large enough (a
+// chunk buffer read into again) is reused as it is.
+template <class Real>
+void size_for_reading(BasicParticleSet<Real>& particles, std::size_t count, bool with_masses,
+                      bool with_velocities = false) {
+  const auto size = [](auto& column, std::size_t n) {
+    if (column.capacity() < n) column.reserve(with_exchange_slack(n));
+    resize_populated(column, n);
+  };
+  size(particles.pos, 3 * count);
   if (with_velocities) {
-    particles.vel.reserve(3 * with_exchange_slack(count));
-    resize_populated(particles.vel, 3 * count);
-    particles.id.reserve(with_exchange_slack(count));
-    resize_populated(particles.id, count);
+    size(particles.vel, 3 * count);
+    size(particles.id, count);
+  } else {
+    particles.vel.clear();
+    particles.id.clear();
   }
-  if (!with_masses) return;
-  particles.mass.reserve(with_exchange_slack(count));
-  resize_populated(particles.mass, count);
+  if (with_masses)
+    size(particles.mass, count);
+  else
+    particles.mass.clear();
 }
 
 struct ParticleReadOptions {

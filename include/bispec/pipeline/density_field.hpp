@@ -9,6 +9,7 @@
 #include "bispec/grid/slab_field.hpp"
 #include "bispec/io/memory_input.hpp"
 #include "bispec/io/mesh_hdf5.hpp"
+#include "bispec/io/particle_stream.hpp"
 #include "bispec/io/particles.hpp"
 
 namespace bispec {
@@ -16,6 +17,21 @@ namespace bispec {
 // Consumes `particles` (this rank's share, as read). Collective.
 SlabField<double> density_modes_from_particles(ParticleSet particles, const SlabLayout& layout, double box,
                                                const MeasureParams& params, const Log& log, MPI_Comm comm);
+
+// The same from a snapshot read in chunks of at most `chunk_particles` per rank (docs/conventions.md:
+// Performance options, streamed particles): each chunk is read, sent to the slab owners and
+// deposited into the mesh (and its interlaced twin) before the next is read, so that a rank holds
+// its meshes and one chunk. `read` receives the snapshot's metadata completed by the read (wraps,
+// weights) and the number of chunks (the same on every rank). The mesh equals that of
+// density_modes_from_particles on the same particles up to the order of the deposit's sums.
+// Collective; a read error on any rank throws the same Error on every rank.
+struct StreamedRead {
+  SnapshotInfo info;
+  std::uint64_t chunks = 0;
+};
+SlabField<double> density_modes_from_stream(ParticleStream& stream, std::uint64_t chunk_particles,
+                                            const SlabLayout& layout, double box, const MeasureParams& params,
+                                            const Log& log, MPI_Comm comm, StreamedRead& read);
 
 // Reads the mesh slab by slab. Collective.
 SlabField<double> density_modes_from_mesh(const MeshInfo& mesh, const SlabLayout& layout,

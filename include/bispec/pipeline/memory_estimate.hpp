@@ -11,6 +11,7 @@
 //                    and as many fields per shell and meshes as there are density fields (several
 //                    inputs: cross-spectra).
 #include <cstddef>
+#include <cstdint>
 
 #include "bispec/core/measure_params.hpp"
 #include "bispec/grid/slab_layout.hpp"
@@ -22,11 +23,28 @@ struct MemoryEstimate {
   double peak() const;
 };
 
-// `slab` is the largest slab of any rank; `local_particles` the most particles a rank holds (0 for a
-// mesh); `counts_cached` drops the triangle-count stage.
+// `slab` is the largest slab of any rank; `local_particles` the most particles a rank holds at once
+// (0 for a mesh; one chunk when the particles are streamed), with positions of `position_bytes`
+// each (8, or 4 for a float snapshot streamed); `counts_cached` drops the triangle-count stage.
 MemoryEstimate estimate_memory(const SlabLayout& slab, int n_bispec_shells, std::size_t local_particles,
                                bool with_masses, bool interlace, Precision precision, bool counts_cached,
-                               int n_fields = 1);
+                               int n_fields = 1, int position_bytes = 8);
+
+// Bytes of one copy of `particles` (positions, and masses if any).
+double particle_bytes(std::size_t particles, bool with_masses, int position_bytes = 8);
+// The meshes the assignment stage holds beside its particles: the mesh being filled (and its
+// interlaced twin) and the density fields of the inputs already done.
+double assignment_mesh_bytes(const SlabLayout& slab, bool interlace, int n_fields = 1);
+
+// docs/conventions.md: Performance options (streamed particles): the particles per rank of each
+// chunk, at most `largest_share` (the most any rank reads). `requested` > 0 (--chunk-particles) is
+// taken as it is; else, with a budget, the largest chunk whose two copies (as read and exchanged,
+// `bytes_per_particle` = particle_bytes of one) fit in the budget beside `mesh_bytes`, an Error
+// naming --memory-budget if fewer than min_budget_chunk_particles fit; else default_chunk_particles.
+constexpr std::uint64_t default_chunk_particles = std::uint64_t(1) << 24;
+constexpr std::uint64_t min_budget_chunk_particles = std::uint64_t(1) << 16;
+std::uint64_t choose_chunk_particles(std::uint64_t requested, double budget_bytes, double mesh_bytes,
+                                     double bytes_per_particle, std::uint64_t largest_share);
 
 // Bytes of one folded double field of `slab` (CellFolding's cells: 0 <= z <= x <= N/2 of every
 // local x-z plane).
