@@ -10,7 +10,8 @@
 # seconds per particle. EXTRA holds flags for every run (default: a kmax of two bispectrum bins, so
 # that the bispectrum stage stays small beside the assignment; drop it to measure whole runs).
 # Usage: [REPEAT=k] [EXTRA=...] bench/stream_particles.sh [NP=256] [NFILES=1] [RANKS=2] [N=256] [SETTINGS...]
-# BISPEC_WORK=DIR keeps the snapshot there (reused if present) instead of a fresh temporary folder.
+# BISPEC_WORK=DIR keeps the snapshot there (reused if present) instead of a fresh temporary folder;
+# WRITE_ONLY=1 writes it and stops.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 np=${1:-256}
@@ -82,6 +83,8 @@ for p in range(nfiles):
     os.replace(name + ".tmp", name)
 EOF
 fi
+
+[ -n "${WRITE_ONLY:-}" ] && exit 0
 
 run() {  # run SETTING: one measurement
   local setting=$1
