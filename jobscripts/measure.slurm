@@ -4,11 +4,13 @@
 # (from the repository root, so that the default BISPEC is found; or set BISPEC).
 #
 # Sizing: peak memory per rank is the largest of (bispec prints its own estimate before allocating)
-#   particles:  48 bytes per particle of the rank (as read and exchanged) + the 8 N^2 (N+2) / ranks mesh
+#   particles:  the 8 N^2 (N+2) / ranks mesh (twice with interlacing) + one chunk of particles, 32 bytes
+#               each for a float Gadget snapshot (as read, as exchanged, an index); a chunk is at most
+#               2^24 particles, or what --memory-budget leaves room for
 #   bispectrum: N^2 (N+2) / ranks * (4 n_bins + 12) bytes (single-precision shells; 8 n_bins + 16 in double)
 #   the first run on a grid and binning (triangle counts, then cached): N^3 / ranks * (3 n_bins + 24) bytes
 # with n_bins ~ N/(3 dk) bispectrum shells (27 at N = 256, dk = 3): in total about 2 GB for the shells at
-# N = 256, 32 GB at N = 512 (56 shells), and 51 GB while 1024^3 particles are exchanged. Spread it over
+# N = 256 and 32 GB at N = 512 (56 shells); the particles add at most 0.5 GB per rank. Spread it over
 # enough nodes. Ranks must not exceed N (slabs along x).
 #
 # Environment (all optional; `sbatch --export=ALL,NGRID=256 ...` or set them before sbatch):

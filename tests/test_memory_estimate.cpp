@@ -22,18 +22,20 @@ TEST(MemoryEstimate, MatchesTheReadmeModel) {
   EXPECT_DOUBLE_EQ(folded_field_bytes(slab), folded);
   EXPECT_DOUBLE_EQ(cold.triangle_counts, 24.0 * points + 3 * 27 * folded);  // 0.89 GB
   EXPECT_DOUBLE_EQ(cold.bispectrum, (8.0 + 4.0 * 28) * points);
-  EXPECT_DOUBLE_EQ(cold.assignment, 2 * 24.0 * 8388608 + 8 * points);
+  // Two copies of the particles and an 8-byte slot index each while they are exchanged.
+  EXPECT_DOUBLE_EQ(cold.assignment, (2 * 24.0 + 8) * 8388608 + 8 * points);
   EXPECT_DOUBLE_EQ(cold.peak(), cold.bispectrum);  // the counts are no longer the peak
   const MemoryEstimate warm = estimate_memory(slab, 27, 8388608, false, true, Precision::Double, true);
   EXPECT_EQ(warm.triangle_counts, 0.0);
   EXPECT_DOUBLE_EQ(warm.bispectrum, (8.0 + 8.0 * 28) * points);
-  EXPECT_DOUBLE_EQ(warm.assignment, 2 * 24.0 * 8388608 + 16 * points);
+  EXPECT_DOUBLE_EQ(warm.assignment, (2 * 24.0 + 8) * 8388608 + 16 * points);
 }
 // Streamed particles: the chunk that fits the budget beside the meshes, two copies of each particle.
 TEST(MemoryEstimate, ChunksFitTheBudgetBesideTheMeshes) {
   const double mesh = 1e9, per_particle = 12;  // float positions, no masses
-  // 2 GB: 1 GB of room for two copies of 12 bytes.
-  EXPECT_EQ(choose_chunk_particles(0, 2e9, mesh, per_particle, 1u << 30), static_cast<std::uint64_t>(1e9 / 24));
+  // 2 GB: 1 GB, less the process's own memory, of room for two copies of 12 bytes and an 8-byte index.
+  EXPECT_EQ(choose_chunk_particles(0, 2e9, mesh, per_particle, 1u << 30),
+            static_cast<std::uint64_t>((1e9 - process_baseline_bytes) / 32));
   // A share that fits is one chunk; no budget: the default chunk, or the share if smaller.
   EXPECT_EQ(choose_chunk_particles(0, 2e9, mesh, per_particle, 1000), 1000u);
   EXPECT_EQ(choose_chunk_particles(0, 0, mesh, per_particle, 1u << 30), default_chunk_particles);
@@ -50,6 +52,7 @@ TEST(MemoryEstimate, ChunksFitTheBudgetBesideTheMeshes) {
   }
   EXPECT_DOUBLE_EQ(particle_bytes(10, true, 4), 200.0);
   EXPECT_DOUBLE_EQ(particle_bytes(10, false, 8), 240.0);
+  EXPECT_DOUBLE_EQ(exchange_bytes(10, false, 4), 320.0);
 }
 }  // namespace
 }  // namespace bispec

@@ -402,7 +402,7 @@ Measurement estimate(std::vector<Source> sources, Measurement m, const MeasurePa
       chunk_particles = choose_chunk_particles(
           static_cast<std::uint64_t>(params.chunk_particles), params.memory_budget_gb * 1e9,
           assignment_mesh_bytes(widest, interlace, n_fields) +
-              2.0 * particle_bytes(static_cast<std::size_t>(most_particles), with_masses),
+              exchange_bytes(static_cast<std::size_t>(most_particles), with_masses),
           particle_bytes(1, with_masses, position_bytes), largest_share);
       most_particles += chunk_particles;
     }

@@ -20,6 +20,12 @@ double particle_bytes(std::size_t particles, bool with_masses, int position_byte
   return (3.0 * position_bytes + (with_masses ? 8.0 : 0.0)) * static_cast<double>(particles);
 }
 
+double exchange_bytes(std::size_t particles, bool with_masses, int position_bytes) {
+  // Two copies (as read, and packed for the exchange or received) and the 8-byte slot index of
+  // each particle in the send buffer (distribute/slab_exchange.cpp).
+  return 2.0 * particle_bytes(particles, with_masses, position_bytes) + 8.0 * static_cast<double>(particles);
+}
+
 double assignment_mesh_bytes(const SlabLayout& slab, bool interlace, int n_fields) {
   const double field = 8.0 * static_cast<double>(slab.real_alloc());
   return field * (interlace ? 2.0 : 1.0) + (n_fields - 1.0) * field;
@@ -33,7 +39,7 @@ MemoryEstimate estimate_memory(const SlabLayout& slab, int n_bispec_shells, std:
   const double shell_value = precision == Precision::Single ? 4.0 : 8.0;
   MemoryEstimate e;
   // As read plus the exchanged copy, while the mesh (and its interlaced twin) is filled.
-  e.assignment = 2.0 * particle_bytes(local_particles, with_masses, position_bytes) +
+  e.assignment = exchange_bytes(local_particles, with_masses, position_bytes) +
                  assignment_mesh_bytes(slab, interlace, n_fields);
   e.triangle_counts = counts_cached ? 0.0 : (n_fields + 2.0) * field + 3.0 * n_bispec_shells * folded_field_bytes(slab);
   e.bispectrum = n_fields * field + shell_value * mesh_values * (n_fields * n_bispec_shells + 1.0);
@@ -68,12 +74,13 @@ std::uint64_t choose_chunk_particles(std::uint64_t requested, double budget_byte
   const std::uint64_t most = std::max<std::uint64_t>(largest_share, 1);
   if (requested > 0) return std::min(requested, most);
   if (budget_bytes <= 0) return std::min(default_chunk_particles, most);
-  const double room = (budget_bytes - mesh_bytes) / (2.0 * bytes_per_particle);
+  const double in_flight = 2.0 * bytes_per_particle + 8.0;  // exchange_bytes of one particle
+  const double room = (budget_bytes - process_baseline_bytes - mesh_bytes) / in_flight;
   if (!(room >= static_cast<double>(min_budget_chunk_particles)) && room < static_cast<double>(most))
     throw Error("--memory-budget",
                 gigabytes(budget_bytes) + " per rank leaves no room for particles beside the assignment's meshes (" +
                     gigabytes(mesh_bytes) + "): at least " +
-                    gigabytes(mesh_bytes + 2.0 * bytes_per_particle * min_budget_chunk_particles) + ", or use more ranks");
+                    gigabytes(process_baseline_bytes + mesh_bytes + in_flight * min_budget_chunk_particles) + ", or use more ranks");
   return room >= static_cast<double>(most) ? most : static_cast<std::uint64_t>(room);
 }
 

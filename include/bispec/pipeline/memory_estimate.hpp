@@ -32,17 +32,22 @@ MemoryEstimate estimate_memory(const SlabLayout& slab, int n_bispec_shells, std:
 
 // Bytes of one copy of `particles` (positions, and masses if any).
 double particle_bytes(std::size_t particles, bool with_masses, int position_bytes = 8);
+// What `particles` take while they are exchanged: two copies and each one's slot index (8 bytes).
+double exchange_bytes(std::size_t particles, bool with_masses, int position_bytes = 8);
 // The meshes the assignment stage holds beside its particles: the mesh being filled (and its
 // interlaced twin) and the density fields of the inputs already done.
 double assignment_mesh_bytes(const SlabLayout& slab, bool interlace, int n_fields = 1);
 
 // docs/conventions.md: Performance options (streamed particles): the particles per rank of each
 // chunk, at most `largest_share` (the most any rank reads). `requested` > 0 (--chunk-particles) is
-// taken as it is; else, with a budget, the largest chunk whose two copies (as read and exchanged,
-// `bytes_per_particle` = particle_bytes of one) fit in the budget beside `mesh_bytes`, an Error
+// taken as it is; else, with a budget, the largest chunk whose exchange_bytes (`bytes_per_particle`
+// = particle_bytes of one) fit in the budget beside `mesh_bytes` and the process's own memory
+// (process_baseline_bytes: the program and its MPI, HDF5 and FFTW libraries, about 40 MB resident
+// on the development machine), an Error
 // naming --memory-budget if fewer than min_budget_chunk_particles fit; else default_chunk_particles.
 constexpr std::uint64_t default_chunk_particles = std::uint64_t(1) << 24;
 constexpr std::uint64_t min_budget_chunk_particles = std::uint64_t(1) << 16;
+constexpr double process_baseline_bytes = 64e6;
 std::uint64_t choose_chunk_particles(std::uint64_t requested, double budget_bytes, double mesh_bytes,
                                      double bytes_per_particle, std::uint64_t largest_share);
 
