@@ -1,12 +1,14 @@
 // The FFT estimator (shell fields + triangle sums) against a brute-force sum over every pair of
 // modes on a 32^3 mesh, at whatever rank count the binary runs on; and its legs (shells/leg.hpp):
-// cross-spectra of independent fields and weighted legs on a 24^3 mesh.
+// cross-spectra of independent fields, weighted legs and the multipoles about a line of sight on a
+// 24^3 mesh.
 #include <gtest/gtest.h>
 #include <mpi.h>
 
 #include <cmath>
 
 #include "bispec/estimate/bispectrum.hpp"
+#include "bispec/estimate/multipoles.hpp"
 #include "bispec/estimate/power_spectrum.hpp"
 #include "bispec/estimate/triangle_geometry.hpp"
 #include "bispec/fft/slab_fft.hpp"
@@ -226,6 +228,75 @@ TEST(DirectSum, WeightedLegsMatchModeSums) {
     if (std::abs(unit.k3_eff[t] - geometry.k3_eff[t]) > 1e-6) ++checked;
   }
   EXPECT_GT(checked, 5);
+}
+
+// The multipoles (docs/conventions.md: Redshift space) about the x and z axes: P_ell =
+// (2 ell + 1) V Σ |δ|^2 L_ell(mu) / M and B_ell with L_ell(mu) on each sorted leg against the direct
+// sums with the same Legendre weight, written here from the polynomials' formulas.
+TEST(DirectSum, MultipolesMatchModeSums) {
+  const CrossFields f;
+  const double volume = kBox * kBox * kBox;
+  const std::vector<int> ells = {0, 2, 4};
+  const auto reference_weight = [](int ell, int axis) -> testing::DirectWeight {
+    return [ell, axis](int x, int y, int z) {
+      const double along = axis == 0 ? x : axis == 1 ? y : z;
+      const double mu2 = along * along / static_cast<double>(x * x + y * y + z * z);
+      return ell == 2 ? 1.5 * mu2 - 0.5 : (35.0 * mu2 * mu2 - 30.0 * mu2 + 3.0) / 8.0;
+    };
+  };
+  const auto& a = cross_direct(0);
+  for (const int axis : {0, 2}) {
+    SCOPED_TRACE("line of sight " + std::to_string(axis));
+    PowerSpectrumTable power = measure_power_spectrum(f.delta[0], f.binning, 0.0, MPI_COMM_WORLD);
+    add_power_multipoles(power, f.delta[0], f.binning, 0.0, axis, ells, MPI_COMM_WORLD);
+    ASSERT_EQ(power.P0.size(), power.P.size());
+    for (int b = 0; b < f.binning.n_power; ++b) {
+      EXPECT_EQ(power.P0[b], power.P[b]);
+      const auto shell = shell_of(b);
+      for (const int ell : {2, 4}) {
+        double sum = 0;
+        for (const auto& m : shell) sum += std::norm(a.mode(m.nx, m.ny, m.nz)) * reference_weight(ell, axis)(m.nx, m.ny, m.nz);
+        const double ref = (2 * ell + 1) * volume * sum / static_cast<double>(shell.size());
+        EXPECT_NEAR((power.*power_multipole_column(ell))[b], ref, 1e-6 * power.P[b]) << "bin " << b << " ell " << ell;
+      }
+    }
+
+    const std::vector<MultipoleLeg> multipoles = bispectrum_multipoles(ells);
+    ASSERT_EQ(multipoles.size(), 6u);
+    const auto sums = bispectrum_mode_sums(multipole_products(f.delta[0], axis, multipoles), f.layout, f.binning,
+                                           f.shells, f.triangles, Precision::Double, MPI_COMM_WORLD);
+    const std::vector<double> plain = bispectrum_mode_sums(f.delta[0], f.binning, f.shells, f.triangles,
+                                                           Precision::Double, MPI_COMM_WORLD);
+    const TriangleGeometry geometry =
+        compute_triangle_geometry(f.layout, f.binning, f.shells, f.triangles, MPI_COMM_WORLD);
+    BispectrumTable table = assemble_bispectrum(f.triangles, f.binning, geometry, plain, power, ShotNoise{});
+    add_bispectrum_multipoles(table, f.triangles, f.binning, geometry, ells, multipoles, sums, power, ShotNoise{});
+    EXPECT_EQ(table.B0_1, table.B);
+    std::size_t row = 0;
+    int checked = 0;
+    for (std::size_t t = 0; t < f.triangles.size(); ++t) {
+      if (geometry.ntri[t] <= 0) continue;
+      const Triangle& tri = f.triangles[t];
+      SCOPED_TRACE("triangle " + std::to_string(tri.i) + "," + std::to_string(tri.j) + "," + std::to_string(tri.l));
+      const auto s1 = shell_of(tri.i), s2 = shell_of(tri.j);
+      const double lo3 = 1.0 + 2 * tri.l, hi3 = 3.0 + 2 * tri.l;
+      for (const MultipoleLeg& m : multipoles) {
+        std::array<testing::DirectWeight, 3> w;
+        w[static_cast<std::size_t>(m.leg)] = reference_weight(m.ell, axis);
+        const testing::DirectTriangle ref = a.cross_triangle(a, a, s1, s2, lo3, hi3, w[0], w[1], w[2]);
+        ASSERT_EQ(ref.count, geometry.ntri[t]);
+        const double b_ref = (2 * m.ell + 1) * volume * volume * ref.sum_re / static_cast<double>(ref.count);
+        const double scale = std::abs(table.B[row]) + std::abs(b_ref);
+        EXPECT_NEAR((table.*bispectrum_multipole_column(m.ell, m.leg))[row], b_ref, 1e-6 * scale)
+            << "ell " << m.ell << " leg " << m.leg;
+        EXPECT_EQ((table.*bispectrum_multipole_shot_column(m.ell, m.leg))[row], 0.0);
+        ++checked;
+      }
+      ++row;
+    }
+    EXPECT_EQ(row, table.size());
+    EXPECT_GT(checked, 30);
+  }
 }
 
 }  // namespace

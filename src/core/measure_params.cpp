@@ -201,6 +201,18 @@ bool parse_bool(const std::string& text, const std::string& where) {
   throw Error(where, "'" + text + "' is not one of true, false, yes, no, 1, 0");
 }
 
+int parse_axis(const std::string& name, const std::string& where) {
+  const std::string word = lower(name);
+  if (word == "x") return 0;
+  if (word == "y") return 1;
+  if (word == "z") return 2;
+  throw Error(where, "'" + name + "' is not an axis: one of x, y, z");
+}
+
+const char* axis_name(int axis) { return axis == 0 ? "x" : axis == 1 ? "y" : "z"; }
+
+int MeasureParams::los_axis() const { return los ? *los : 2; }
+
 void MeasureParams::validate() const {
   if (input.empty()) throw Error("--input", "is required (the snapshot or mesh file to measure)");
   if (output.empty())
@@ -284,6 +296,16 @@ void MeasureParams::validate_settings() const {
     throw Error("--combinations", "needs several inputs (--input2, --input3)");
   if (shapes && n_inputs() > 1)
     throw Error("--shapes", "writes the shape sets of one input's bispectrum; not with --input2");
+  for (std::size_t k = 0; k < multipoles.size(); ++k) {
+    const int ell = multipoles[k];
+    if (ell < 0 || ell > 4 || ell % 2 != 0)
+      throw Error("--multipoles", "ell = " + std::to_string(ell) + " is not one of 0, 2, 4 (even, at most 4)");
+    if (std::find(multipoles.begin(), multipoles.begin() + static_cast<std::ptrdiff_t>(k), ell) !=
+        multipoles.begin() + static_cast<std::ptrdiff_t>(k))
+      throw Error("--multipoles", "ell = " + std::to_string(ell) + " is listed twice");
+  }
+  if (!multipoles.empty() && n_inputs() > 1)
+    throw Error("--multipoles", "measures one input; it cannot be combined with --input2 or --input3");
   const std::string letters = std::string("ABC").substr(0, static_cast<std::size_t>(n_inputs()));
   for (std::size_t c = 0; c < combinations.size(); ++c) {
     const std::string& combo = combinations[c];
@@ -390,6 +412,8 @@ std::vector<std::pair<std::string, std::string>> MeasureParams::as_attributes() 
       {"cache-dir", cache_dir},
       {"memory-budget", format_number(memory_budget_gb)},
       {"chunk-particles", std::to_string(chunk_particles)},
+      {"los", los ? axis_name(*los) : ""},
+      {"multipoles", join_ptypes(multipoles)},
       {"config", config_file},
   };
   // The other inputs' settings before "config", which stays last.

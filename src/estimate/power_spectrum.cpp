@@ -14,13 +14,14 @@ PowerSpectrumTable measure_power_spectrum(const SlabField<double>& delta, const 
 }
 
 PowerSpectrumTable measure_cross_power(const SlabField<double>& field_a, const SlabField<double>& field_b,
-                                       const Binning& binning, double p_shot, MPI_Comm comm) {
+                                       const Binning& binning, double p_shot, MPI_Comm comm,
+                                       const ModeWeight& weight) {
   const SlabLayout& layout = field_a.layout();
   const bool same = &field_a == &field_b;
   const std::ptrdiff_t n = layout.n;
   const std::size_t nb = static_cast<std::size_t>(binning.n_power);
-  // power, Σ|n| and mode count per bin, reduced together.
-  std::vector<double> sums(3 * nb, 0.0);
+  // power, Σ|n|, mode count and Σ w per bin, reduced together.
+  std::vector<double> sums(4 * nb, 0.0);
   const std::complex<double>*modes_a = field_a.modes(), *modes_b = field_b.modes();
   for (std::ptrdiff_t xl = 0; xl < layout.local_n0; ++xl) {
     const std::int64_t nx = signed_mode(layout.local_0_start + xl, n);
@@ -33,9 +34,12 @@ PowerSpectrumTable measure_cross_power(const SlabField<double>& field_a, const S
         const double w = mode_multiplicity(kz, n);
         const std::size_t bb = static_cast<std::size_t>(b);
         const std::size_t at = layout.complex_index(xl, y, kz);
-        sums[bb] += w * (same ? std::norm(modes_a[at]) : (modes_a[at] * std::conj(modes_b[at])).real());
-        sums[nb + bb] += w * std::sqrt(static_cast<double>(n2));
+        const double norm = std::sqrt(static_cast<double>(n2));
+        const double wn = weight.is_unit() ? 1.0 : weight(ModeVector{nx, ny, static_cast<std::int64_t>(kz), norm});
+        sums[bb] += w * wn * (same ? std::norm(modes_a[at]) : (modes_a[at] * std::conj(modes_b[at])).real());
+        sums[nb + bb] += w * norm;
         sums[2 * nb + bb] += w;
+        sums[3 * nb + bb] += w * wn;
       }
     }
   }
@@ -52,7 +56,8 @@ PowerSpectrumTable measure_cross_power(const SlabField<double>& field_a, const S
     table.k_center.push_back(binning.center(bi) * kf);
     table.n_modes.push_back(static_cast<std::int64_t>(std::llround(count)));
     table.k_eff.push_back(count > 0 ? kf * sums[nb + b] / count : NAN);
-    table.P.push_back(count > 0 ? volume * sums[b] / count - p_shot : NAN);
+    const double shot = weight.is_unit() ? p_shot : p_shot * sums[3 * nb + b] / count;
+    table.P.push_back(count > 0 ? volume * sums[b] / count - shot : NAN);
   }
   return table;
 }

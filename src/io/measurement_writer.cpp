@@ -20,7 +20,7 @@ void check_rows(const Table& table, const Columns<Table>& columns, const std::st
                 const std::string& path) {
   const std::size_t rows = table.size();
   for (const Column<Table>& c : columns)
-    if (column_rows(table, c) != rows)
+    if (column_rows(table, c) != rows && !(c.optional && column_rows(table, c) == 0))
       throw Error(path, group + " column " + c.name + " has " + std::to_string(column_rows(table, c)) +
                             " rows, expected " + std::to_string(rows));
 }
@@ -62,6 +62,7 @@ void write_hdf5_contents(hid_t file, const Measurement& m, const std::string& pa
   h5::write_attribute(file, "shot_noise", m.shot_noise, path);
   h5::write_attribute(file, "shot_noise_mode", m.shot_noise_mode, path);
   h5::write_attribute(file, "shot_noise_exceeds_power", m.shot_noise_exceeds_power, path);
+  if (!m.los.empty()) h5::write_attribute(file, "los", m.los, path);
   if (!m.shot_noise_warning.empty()) h5::write_attribute(file, "shot_noise_warning", m.shot_noise_warning, path);
   h5::write_attribute(file, "redshift", m.redshift, path);
   h5::write_attribute(file, "input", m.input, path);
@@ -88,11 +89,11 @@ void write_hdf5_contents(hid_t file, const Measurement& m, const std::string& pa
       m,
       [&](const std::string& name, const PowerSpectrumTable& p) {
         const h5::Id group = h5::create_group(file, name, path);
-        write_columns(group.get(), p, power_columns(), path);
+        write_columns(group.get(), p, present_columns(p, power_columns()), path);
       },
       [&](const std::string& name, const BispectrumTable& b) {
         const h5::Id group = h5::create_group(file, name, path);
-        write_columns(group.get(), b, bispectrum_columns(), path);
+        write_columns(group.get(), b, present_columns(b, bispectrum_columns()), path);
       });
 }
 
@@ -101,7 +102,8 @@ struct FileCloser {
 };
 
 template <class Table>
-void print_table(std::FILE* out, const Table& table, const Columns<Table>& columns) {
+void print_table(std::FILE* out, const Table& table, const Columns<Table>& all_columns) {
+  const Columns<Table> columns = present_columns(table, all_columns);
   std::fprintf(out, "# columns: %s\n", column_names(columns).c_str());
   for (std::size_t r = 0; r < table.size(); ++r) {
     print_row(out, table, columns, r);
@@ -119,6 +121,7 @@ void write_text_header(std::FILE* out, const Measurement& m, const char* table) 
   std::fprintf(out, "# shot_noise = %.17g\n# shot_noise_mode = %s\n", m.shot_noise,
                m.shot_noise_mode.c_str());
   std::fprintf(out, "# shot_noise_exceeds_power = %d\n", m.shot_noise_exceeds_power);
+  if (!m.los.empty()) std::fprintf(out, "# los = %s\n", m.los.c_str());
   if (!m.shot_noise_warning.empty()) std::fprintf(out, "# shot_noise_warning = %s\n", m.shot_noise_warning.c_str());
   std::fprintf(out, "# redshift = %.17g\n# input = %s\n# n_ranks = %d\n# version = %s\n", m.redshift,
                m.input.c_str(), m.n_ranks, m.version.c_str());
@@ -240,6 +243,7 @@ Measurement read_measurement_hdf5(const std::string& path) {
     m.shot_noise_mode = h5::read_attribute_string(root, "shot_noise_mode", "", path);
   if (h5::has_attribute(root, "shot_noise_exceeds_power"))
     m.shot_noise_exceeds_power = static_cast<int>(h5::read_attribute_integer(root, "shot_noise_exceeds_power", "", path));
+  if (h5::has_attribute(root, "los")) m.los = h5::read_attribute_string(root, "los", "", path);
   if (h5::has_attribute(root, "shot_noise_warning"))
     m.shot_noise_warning = h5::read_attribute_string(root, "shot_noise_warning", "", path);
   m.redshift = h5::read_attribute_double(root, "redshift", "", path);

@@ -18,6 +18,7 @@
 #include "bispec/core/log.hpp"
 #include "bispec/core/threads.hpp"
 #include "bispec/estimate/bispectrum.hpp"
+#include "bispec/estimate/multipoles.hpp"
 #include "bispec/estimate/power_spectrum.hpp"
 #include "bispec/estimate/triangle_geometry.hpp"
 #include "bispec/fft/fft_wisdom.hpp"
@@ -525,8 +526,17 @@ Measurement estimate(std::vector<Source> sources, Measurement m, const MeasurePa
     const auto leg = [&](int a) { return Leg{&field_of(static_cast<std::size_t>(legs[static_cast<std::size_t>(a)])), ModeWeight()}; };
     products.push_back({leg(0), leg(1), leg(2)});
   }
-  const std::vector<std::vector<double>> sums = bispectrum_mode_sums(
+  // The multipoles' products after them (docs/conventions.md: Redshift space): L_ell on one sorted leg.
+  const std::vector<MultipoleLeg> multipoles = bispectrum_multipoles(params.multipoles);
+  {
+    const std::vector<LegTriple> weighted = multipole_products(field_of(0), params.los_axis(), multipoles);
+    products.insert(products.end(), weighted.begin(), weighted.end());
+  }
+  std::vector<std::vector<double>> sums = bispectrum_mode_sums(
       products, layout, binning, shells, triangles, params.precision, comm, groups.bispectrum, &work, planning);
+  const std::vector<std::vector<double>> multipole_sums(sums.end() - static_cast<std::ptrdiff_t>(multipoles.size()),
+                                                        sums.end());
+  sums.resize(sums.size() - multipoles.size());
   {
     // The slowest rank's split, and the kernel's rate per rank (the stage against its FFTs).
     double slowest[3] = {work.plan_seconds, work.shell_seconds, work.kernel_seconds};
@@ -572,6 +582,13 @@ Measurement estimate(std::vector<Source> sources, Measurement m, const MeasurePa
   if (!several) {
     m.power = spectra.power[0][0];
     m.bispectrum = assemble_bispectrum(triangles, binning, geometry, sums.front(), spectra, {0, 0, 0});
+    if (!params.multipoles.empty()) {
+      m.los = axis_name(params.los_axis());
+      add_power_multipoles(m.power, field_of(0), binning, spectra.pair_shot(0, 0), params.los_axis(),
+                           params.multipoles, comm);
+      add_bispectrum_multipoles(m.bispectrum, triangles, binning, geometry, params.multipoles, multipoles,
+                                multipole_sums, m.power, spectra.shot[0]);
+    }
   } else {
     for (std::size_t x = 0; x < n_inputs; ++x)
       for (std::size_t y = x; y < n_inputs; ++y)

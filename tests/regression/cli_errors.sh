@@ -25,6 +25,14 @@ for launch in plain 1 2; do
     --config bad_key.ini --input snap_005 --output bk.h5
   check "$launch" "missing --input" "--input" \
     --ngrid 16 --output bk.h5
+  check "$launch" "unknown line-of-sight axis" "--los" \
+    --input snap_005 --ngrid 16 --output bk.h5 --multipoles 0,2 --los w
+  check "$launch" "odd multipole" "--multipoles" \
+    --input snap_005 --ngrid 16 --output bk.h5 --multipoles 0,1
+  check "$launch" "multipole above 4" "--multipoles" \
+    --input snap_005 --ngrid 16 --output bk.h5 --multipoles 6
+  check "$launch" "multipoles of several inputs" "--multipoles" \
+    --input snap_005 --input2 snap_005 --ngrid 16 --output bk.h5 --multipoles 2
   check "$launch" "malformed number" "--ngrid" \
     --input snap_005 --ngrid 12abc --output bk.h5
   check "$launch" "nonexistent input" "no_such_snapshot.hdf5" \

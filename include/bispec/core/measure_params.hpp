@@ -90,6 +90,13 @@ struct MeasureParams {
   std::string config_file;    // the INI file the values came from, if any
   std::array<InputOverrides, 2> more_inputs;  // inputs B and C (--input2, --input3 ...)
   std::vector<std::string> combinations;      // bispectra of several inputs, e.g. "AAB"; empty: all
+  // Redshift space (docs/conventions.md: Redshift space): the line of sight of the multipoles (0, 1, 2
+  // for x, y, z; unset: the --rsd-axis, else z) and the multipoles ell measured (empty: none).
+  std::optional<int> los;
+  std::vector<int> multipoles;
+
+  // The axis mu is measured against: --los, else --rsd-axis, else z.
+  int los_axis() const;
 
   // 1, 2 or 3: the inputs given.
   int n_inputs() const;
@@ -139,6 +146,9 @@ WeightChoice parse_weight_choice(const std::string& name, const std::string& whe
 CatalogColumns parse_catalog_columns(const std::string& text, const std::string& where = "");
 // The particle and catalogue formats (every format but Auto and MeshHdf5).
 bool is_particle_format(InputFormat format);
+// x, y, z (case-insensitive) as 0, 1, 2; the name of axis 0, 1, 2.
+int parse_axis(const std::string& name, const std::string& where = "");
+const char* axis_name(int axis);
 // true/false, yes/no, 1/0, case-insensitive; anything else throws bispec::Error(where, ...).
 bool parse_bool(const std::string& text, const std::string& where = "");
 

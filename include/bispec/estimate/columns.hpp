@@ -1,6 +1,7 @@
 #pragma once
 // The columns of the output tables (docs/conventions.md: Output file and Realization suites), described once:
-// a name and the member that holds it. The HDF5 writer and reader, the text tables, the row checks and
+// a name, the member that holds it, and whether it is optional (the multipoles: empty when not
+// measured, and then neither written, read nor printed). The HDF5 writer and reader, the text tables, the row checks and
 // `combine` all walk these lists, so a column is added in one place.
 #include <cstdint>
 #include <string>
@@ -16,17 +17,19 @@ struct Column {
   const char* name;
   std::variant<std::vector<int> Table::*, std::vector<std::int64_t> Table::*, std::vector<double> Table::*>
       member;
+  bool optional = false;
 };
 template <class Table>
 using Columns = std::vector<Column<Table>>;
 
 // i1 i2 i3 k1 k2 k3 k1_eff k2_eff k3_eff cos12_eff ntri: what identifies a triangle row.
 const Columns<TriangleRows>& triangle_row_columns();
-// The triangle rows, then B B_shot Q P1 P2 P3 var_gauss.
+// The triangle rows, then B B_shot Q P1 P2 P3 var_gauss, then the optional multipoles B0_1 B0_1_shot
+// B2_1 B2_1_shot ... B4_3 B4_3_shot (docs/conventions.md: Redshift space).
 const Columns<BispectrumTable>& bispectrum_columns();
 // k_lo k_hi k_center k_eff n_modes: what identifies a power-spectrum row.
 const Columns<PowerRows>& power_row_columns();
-// k_lo k_hi k_center k_eff P n_modes.
+// k_lo k_hi k_center k_eff P n_modes, then the optional multipoles P0 P2 P4.
 const Columns<PowerSpectrumTable>& power_columns();
 
 // A member of a base table as a member of a table derived from it.
@@ -40,7 +43,8 @@ template <class Derived, class Base>
 Columns<Derived> columns_of_base(const Columns<Base>& base) {
   Columns<Derived> out;
   for (const Column<Base>& c : base)
-    std::visit([&](auto member) { out.push_back({c.name, member_of_derived<Derived>(member)}); }, c.member);
+    std::visit([&](auto member) { out.push_back({c.name, member_of_derived<Derived>(member), c.optional}); },
+               c.member);
   return out;
 }
 
@@ -48,6 +52,15 @@ Columns<Derived> columns_of_base(const Columns<Base>& base) {
 template <class Table>
 std::size_t column_rows(const Table& table, const Column<Table>& column) {
   return std::visit([&](auto member) { return (table.*member).size(); }, column.member);
+}
+
+// The columns that `table` has: all but the empty optional ones.
+template <class Table>
+Columns<Table> present_columns(const Table& table, const Columns<Table>& columns) {
+  Columns<Table> out;
+  for (const Column<Table>& c : columns)
+    if (!c.optional || column_rows(table, c) > 0) out.push_back(c);
+  return out;
 }
 
 // The names, space-separated ("i1 i2 ..."), for text headers.

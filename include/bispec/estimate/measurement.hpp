@@ -20,6 +20,9 @@ struct PowerRows {
 
 struct PowerSpectrumTable : PowerRows {
   std::vector<double> P;  // (Mpc/h)^3
+  // Multipoles about the line of sight, shot noise subtracted (docs/conventions.md: Redshift space);
+  // empty when not measured.
+  std::vector<double> P0, P2, P4;
   std::size_t size() const { return P.size(); }
 };
 
@@ -35,6 +38,10 @@ struct TriangleRows {
 
 struct BispectrumTable : TriangleRows {
   std::vector<double> B, B_shot, Q, P1, P2, P3, var_gauss;
+  // B{ell}_{j}: L_ell(mu) on sorted leg j, shot noise subtracted, and its shot noise
+  // (docs/conventions.md: Redshift space); empty when not measured. B0_1 = B.
+  std::vector<double> B0_1, B0_1_shot, B2_1, B2_1_shot, B2_2, B2_2_shot, B2_3, B2_3_shot;
+  std::vector<double> B4_1, B4_1_shot, B4_2, B4_2_shot, B4_3, B4_3_shot;
   std::size_t size() const { return B.size(); }
 };
 
@@ -66,6 +73,7 @@ struct Measurement {
   double dk = 0, kmin = 0, kmax = 0;  // dk in units of k_f; kmin, kmax (edges) in h/Mpc
   double shot_noise = 0;              // P_shot used
   std::string shot_noise_mode;        // "poisson" or "none"
+  std::string los;                    // "x", "y" or "z" when multipoles were measured, else empty
   // P bins whose measured power before subtraction, V Σ|δ|²/M, is below P_shot (P < 0 after it): the
   // particles are less noisy than a Poisson sample, e.g. an evolved lattice (docs/conventions.md:
   // Estimators). Written as `shot_noise_exceeds_power`, with `shot_noise_warning` when > 0.

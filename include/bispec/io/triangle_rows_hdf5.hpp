@@ -39,11 +39,13 @@ void write_columns(hid_t group, const Table& table, const Columns<Table>& column
         c.member);
 }
 
-// Reads every column of `columns` into `table`; throws Error naming `file` for a missing one.
+// Reads every column of `columns` into `table`; throws Error naming `file` for a missing one that
+// is not optional.
 template <class Table>
 void read_columns(hid_t group, Table& table, const Columns<Table>& columns, const std::string& file) {
   for (const Column<Table>& c : columns)
-    std::visit(
+    if (!c.optional || h5::link_exists(group, c.name))
+      std::visit(
         [&](auto member) {
           auto& values = table.*member;
           using V = typename std::decay_t<decltype(values)>::value_type;
