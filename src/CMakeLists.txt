@@ -84,6 +84,7 @@ set(BISPEC_CORE_SOURCES
     pipeline/density_field.cpp
     pipeline/measure.cpp
     pipeline/memory_estimate.cpp
+    pipeline/redshift_space_positions.cpp
     shells/binning.cpp
     shells/leg.cpp
     shells/shell_fields.cpp

@@ -449,6 +449,9 @@ const std::vector<std::pair<std::string, std::string>> kOneChangePerOption = {
     {"mass-max3", "2e14"},
     {"columns3", "position=Q,weight=W"},
     {"combinations", "AAB,ABC"},
+    {"los", "x"},
+    {"multipoles", "0,2"},
+    {"rsd-axis", "y"},
 };
 
 // A further input's own settings are checked like input A's, and the error names the numbered

@@ -1,4 +1,4 @@
-// Redshift-space positions (docs/theory.md, "Redshift space"): the shift v_pec/(aH) from Gadget's u,
+// Redshift-space positions (docs/conventions.md: Redshift space): the shift v_pec/(aH) from Gadget's u,
 // against the definition written out with the project's own H(z), on the chosen axis only, wrapped.
 #include <gtest/gtest.h>
 
@@ -28,7 +28,7 @@ TEST(RedshiftSpacePositions, ShiftIsPeculiarVelocityOverAH) {
 TEST(RedshiftSpacePositions, MovesOnlyTheLineOfSightAndWraps) {
   const double box = 100;
   std::vector<double> pos = {10, 20, 30, 95, 50, 1}, vel = {100, 200, -300, 1000, 0, -200};
-  const std::size_t crossed = shift_to_redshift_space(pos.data(), vel.data(), 2, LineOfSight::z, 0.01, box);
+  const std::size_t crossed = shift_to_redshift_space(pos.data(), vel.data(), 2, 2, 0.01, box);
   EXPECT_EQ(crossed, 1u);
   EXPECT_DOUBLE_EQ(pos[0], 10);
   EXPECT_DOUBLE_EQ(pos[1], 20);
@@ -38,20 +38,9 @@ TEST(RedshiftSpacePositions, MovesOnlyTheLineOfSightAndWraps) {
   EXPECT_DOUBLE_EQ(pos[5], 99);  // 1 − 2 wrapped into [0, 100)
   std::vector<double> px = {99, 0, 0};
   const std::vector<double> vx = {300, 7, 7};
-  EXPECT_EQ(shift_to_redshift_space(px.data(), vx.data(), 1, LineOfSight::x, 0.01, box), 1u);
+  EXPECT_EQ(shift_to_redshift_space(px.data(), vx.data(), 1, 0, 0.01, box), 1u);
   EXPECT_DOUBLE_EQ(px[0], 2);
   EXPECT_DOUBLE_EQ(px[1], 0);
-}
-
-TEST(RedshiftSpacePositions, AxisNames) {
-  EXPECT_EQ(parse_line_of_sight("y", "--los"), LineOfSight::y);
-  EXPECT_STREQ(to_string(parse_line_of_sight("x", "--los")), "x");
-  try {
-    parse_line_of_sight("w", "--rsd-axis");
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.message(), "--rsd-axis: unknown axis 'w': x, y or z");
-  }
 }
 
 }  // namespace

@@ -211,7 +211,7 @@ int parse_axis(const std::string& name, const std::string& where) {
 
 const char* axis_name(int axis) { return axis == 0 ? "x" : axis == 1 ? "y" : "z"; }
 
-int MeasureParams::los_axis() const { return los ? *los : 2; }
+int MeasureParams::los_axis() const { return los ? *los : rsd_axis ? *rsd_axis : 2; }
 
 void MeasureParams::validate() const {
   if (input.empty()) throw Error("--input", "is required (the snapshot or mesh file to measure)");
@@ -414,6 +414,7 @@ std::vector<std::pair<std::string, std::string>> MeasureParams::as_attributes() 
       {"chunk-particles", std::to_string(chunk_particles)},
       {"los", los ? axis_name(*los) : ""},
       {"multipoles", join_ptypes(multipoles)},
+      {"rsd-axis", rsd_axis ? axis_name(*rsd_axis) : ""},
       {"config", config_file},
   };
   // The other inputs' settings before "config", which stays last.

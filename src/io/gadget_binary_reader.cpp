@@ -101,7 +101,7 @@ SnapshotLayout read_layout(const std::string& path, const ParticleReadOptions& o
       throw Error(file, "header num_files = " + std::to_string(h.num_files) + " differs from the " +
                             std::to_string(n_pieces) + " pieces found");
     if (options.velocities && h.in_file() > 0 && piece.vel.bytes == 0)
-      throw Error(file, "has no 'VEL ' block (velocities are needed to evolve the particles)");
+      throw Error(file, "has no 'VEL ' block (velocities are needed to evolve the particles and for --rsd-axis)");
     if (options.velocities && p > 0 && (piece.ids.bytes == 0) != (layout.pieces[0].id_offset == 0))
       throw Error(file, "has an 'ID  ' block where " + info.files[0] + " has none, or the other way round");
     layout.pieces.push_back({piece.pos.offset, piece.mass.offset, piece.vel.offset, piece.ids.offset,

@@ -203,7 +203,7 @@ SnapshotLayout read_layout(const std::string& path, const ParticleReadOptions& o
       if (options.velocities) {
         const std::string velocities = type_group(t) + "/Velocities";
         if (!h5::link_exists(file.get(), velocities))
-          throw Error(file_path, "has no " + velocities + " (velocities are needed to evolve the particles)");
+          throw Error(file_path, "has no " + velocities + " (velocities are needed to evolve the particles and for --rsd-axis)");
         h5::check_dataset_shape(file.get(), velocities, count, 3, "from Header/NumPart_ThisFile", file_path);
         const std::string ids = type_group(t) + "/ParticleIDs";
         const bool with_ids = h5::link_exists(file.get(), ids);

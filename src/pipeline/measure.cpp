@@ -31,7 +31,9 @@
 #include "bispec/io/particle_stream.hpp"
 #include "bispec/pipeline/density_field.hpp"
 #include "bispec/pipeline/memory_estimate.hpp"
+#include "bispec/pipeline/redshift_space_positions.hpp"
 #include "bispec/shells/shell_modes.hpp"
+#include "bispec/theory/cosmology.hpp"
 #include "bispec/triangles/shell_groups.hpp"
 #include "bispec/version.hpp"
 
@@ -139,6 +141,30 @@ void take_particle_info(Source& source) {
   source.provenance = info.provenance;
 }
 
+// --rsd-axis (docs/conventions.md: Redshift space): this rank's particles moved along the axis by
+// v_pec / (a H(a)), H from the header's Omega0 where it has one (flat), else the default cosmology;
+// the velocities are then dropped. Collective (a rank without velocities for its particles fails
+// every rank).
+void move_to_redshift_space(Source& source, const Log& log, MPI_Comm comm) {
+  if (!source.params.rsd_axis) return;
+  ParticleSet& p = source.particles.particles;
+  if (any_rank_failed(comm, p.vel.size() == p.pos.size()))
+    throw Error(source.params.input, "has no velocities: --rsd-axis needs them");
+  const SnapshotInfo& info = source.particles.info;
+  CosmologyParams cosmology;
+  if (info.omega0) cosmology.omega_m = *info.omega0;
+  const double a = 1.0 / (1.0 + info.redshift);
+  const double shift = redshift_space_shift_per_velocity(a, Background(cosmology).hubble_rate(info.redshift));
+  std::uint64_t crossed =
+      shift_to_redshift_space(p.pos.data(), p.vel.data(), p.size(), *source.params.rsd_axis, shift, source.box);
+  MPI_Allreduce(MPI_IN_PLACE, &crossed, 1, MPI_UINT64_T, MPI_SUM, comm);
+  std::vector<double>().swap(p.vel);
+  std::vector<std::uint64_t>().swap(p.id);
+  log.info("redshift space along " + std::string(axis_name(*source.params.rsd_axis)) + ": " +
+           short_number(shift, 6) + " Mpc/h per km/s of u (Omega_m = " + short_number(cosmology.omega_m, 6) +
+           ", z = " + short_number(info.redshift, 6) + "), " + std::to_string(crossed) + " particles wrapped");
+}
+
 // The read stage of one input (`label` names it in the log when there are several).
 Source read_source(const MeasureParams& params, const std::string& label, const Log& log, MPI_Comm comm) {
   Source source;
@@ -147,6 +173,8 @@ Source read_source(const MeasureParams& params, const std::string& label, const 
   source.is_mesh = format == InputFormat::MeshHdf5;
   source.ngrid = params.ngrid;
   StageTimer timer(log, comm, "read" + label);
+  if (source.is_mesh && params.rsd_axis)
+    throw Error(params.input, "is a mesh: --rsd-axis moves particles (measure a redshift-space mesh with --los)");
   if (source.is_mesh) {
     MeshInfo& mesh = source.mesh;
     mesh = read_mesh_info(params.input, params.dataset, comm);
@@ -171,12 +199,15 @@ Source read_source(const MeasureParams& params, const std::string& label, const 
     options.mass_min = params.mass_min;
     options.mass_max = params.mass_max;
     options.columns = params.columns;
-    source.stream = open_particle_stream(format, params.input, options, comm);
+    options.velocities = params.rsd_axis.has_value();
+    // Redshift space moves the particles by their velocities after the read: they are read whole.
+    if (!options.velocities) source.stream = open_particle_stream(format, params.input, options, comm);
     if (source.stream)
       source.particles.info = source.stream->info();
     else
       source.particles = read_particles(format, params.input, options, comm);
     take_particle_info(source);
+    move_to_redshift_space(source, log, comm);
     const SnapshotInfo& info = source.particles.info;
     std::ostringstream detail;
     detail << info.n_total << " particles " << (source.stream ? "in " : "from ") << info.files.size()
@@ -294,6 +325,7 @@ Measurement measure_particles(ParticleInput particles, const MeasureParams& para
   if (m.input.empty()) m.input = source.particles.info.path;
   take_particle_info(source);
   if (params.box > 0) source.box = params.box;
+  move_to_redshift_space(source, log, comm);
   std::vector<Source> sources;
   sources.push_back(std::move(source));
   return estimate(std::move(sources), std::move(m), params, log, t_start, comm);
@@ -305,6 +337,8 @@ Measurement measure_mesh(const MeshArray& mesh, const MeasureParams& params, MPI
   if (params.ngrid != 0 && params.ngrid != mesh.ngrid)
     throw Error(mesh.label, "mesh is " + std::to_string(mesh.ngrid) + "^3 but --ngrid " +
                                 std::to_string(params.ngrid) + " was given");
+  if (params.rsd_axis)
+    throw Error(mesh.label, "is a mesh: --rsd-axis moves particles (measure a redshift-space mesh with --los)");
   Source source;
   source.params = params;
   source.is_mesh = true;

@@ -7,33 +7,14 @@
 
 namespace bispec {
 
-LineOfSight parse_line_of_sight(const std::string& name, const std::string& flag) {
-  if (name == "x") return LineOfSight::x;
-  if (name == "y") return LineOfSight::y;
-  if (name == "z") return LineOfSight::z;
-  throw Error(flag, "unknown axis '" + name + "': x, y or z");
-}
-
-const char* to_string(LineOfSight axis) {
-  switch (axis) {
-    case LineOfSight::x:
-      return "x";
-    case LineOfSight::y:
-      return "y";
-    case LineOfSight::z:
-      break;
-  }
-  return "z";
-}
-
 double redshift_space_shift_per_velocity(double a, double hubble_rate) {
   if (!(a > 0) || !(hubble_rate > 0))
     throw Error("redshift space", "needs a > 0 and H(a) > 0 (a = " + std::to_string(a) + ")");
   return 1.0 / (std::sqrt(a) * 100.0 * hubble_rate);
 }
 
-std::size_t shift_to_redshift_space(double* positions, const double* velocities, std::size_t count,
-                                    LineOfSight axis, double shift_per_velocity, double box) {
+std::size_t shift_to_redshift_space(double* positions, const double* velocities, std::size_t count, int axis,
+                                    double shift_per_velocity, double box) {
   const std::size_t c = static_cast<std::size_t>(axis);
   std::size_t crossed = 0;
   for (std::size_t i = 0; i < count; ++i) {

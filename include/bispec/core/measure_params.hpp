@@ -94,6 +94,8 @@ struct MeasureParams {
   // for x, y, z; unset: the --rsd-axis, else z) and the multipoles ell measured (empty: none).
   std::optional<int> los;
   std::vector<int> multipoles;
+  // Particles moved along this axis by v_los / (a H) before assignment (unset: real space).
+  std::optional<int> rsd_axis;
 
   // The axis mu is measured against: --los, else --rsd-axis, else z.
   int los_axis() const;
