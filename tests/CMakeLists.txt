@@ -52,6 +52,7 @@ set(BISPEC_REGRESSION_SCRIPTS
     gadget_binary.sh
     ics_suite.sh
     jobscripts.sh
+    rsd_cli.sh
     text_tables.sh
     theory_cli.sh
 )
