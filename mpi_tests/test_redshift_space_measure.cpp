@@ -14,6 +14,7 @@
 
 #include "bispec/core/error.hpp"
 #include "bispec/io/gadget_hdf5_writer.hpp"
+#include "bispec/io/measurement_writer.hpp"
 #include "bispec/pipeline/measure.hpp"
 #include "mpi_test_support.hpp"
 
@@ -41,7 +42,7 @@ class RedshiftSpaceMeasure : public testing::SharedTempDirTest {
                                r ? vel : std::vector<float>{}, r ? 0 : kParticles, comm_);
   }
 
-  Measurement measure(const std::string& stem, std::optional<int> rsd_axis) {
+  Measurement measure(const std::string& stem, std::optional<int> rsd_axis, bool all_axes = false) {
     MeasureParams p;
     p.input = path(stem + ".hdf5");
     p.ngrid = 16;
@@ -49,6 +50,7 @@ class RedshiftSpaceMeasure : public testing::SharedTempDirTest {
     p.cache_dir = "none";
     p.shot_noise = ShotNoiseMode::None;
     p.rsd_axis = rsd_axis;
+    p.rsd_all_axes = all_axes;
     p.multipoles = {0, 2};
     p.output = path("out_" + std::to_string(outputs_++) + ".h5");
     return run_measure(p, comm_);
@@ -56,18 +58,23 @@ class RedshiftSpaceMeasure : public testing::SharedTempDirTest {
   int outputs_ = 0;
 };
 
-TEST_F(RedshiftSpaceMeasure, DisplacedByVelocityOverAH) {
+// Particles clustered along a few planes x = const, so that moving them changes the field, with
+// integer velocities.
+void clustered_particles(std::vector<double>& pos, std::vector<float>& vel) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> uniform(0.0, kBox);
   std::uniform_int_distribution<int> speed(-1500, 1500);
-  std::vector<double> pos, moved;
-  std::vector<float> vel;
   for (int i = 0; i < kParticles; ++i) {
-    // Clustered along a few planes, so that moving them changes the field.
     for (int d = 0; d < 3; ++d)
       pos.push_back(d == 0 ? std::fmod(20.0 * (i % 5) + 0.1 * uniform(rng), kBox) : uniform(rng));
     for (int d = 0; d < 3; ++d) vel.push_back(static_cast<float>(speed(rng)));
   }
+}
+
+TEST_F(RedshiftSpaceMeasure, DisplacedByVelocityOverAH) {
+  std::vector<double> pos, moved;
+  std::vector<float> vel;
+  clustered_particles(pos, vel);
   // s_y = y + v_pec,y / (a H), v_pec = a^{1/2} u, H = 100 E km/s per Mpc/h, wrapped into [0, box).
   const double a = 1 / (1 + kRedshift);
   const double e = std::sqrt(kOmegaM * std::pow(1 + kRedshift, 3) + 1 - kOmegaM);
@@ -101,6 +108,74 @@ TEST_F(RedshiftSpaceMeasure, DisplacedByVelocityOverAH) {
     EXPECT_NEAR(rsd.bispectrum.B[t], expected.bispectrum.B[t],
                 1e-9 * std::abs(expected.bispectrum.B[t]) + 1e-6)
         << "triangle " << t;
+}
+
+// The mean of three values, as the test computes it.
+double mean3(double a, double b, double c) { return (a + b + c) / 3; }
+
+// Equal lengths and every element within 1e-12 relative (the runs' sums may be reduced in another order).
+void expect_near(const std::vector<double>& got, const std::vector<double>& want) {
+  ASSERT_EQ(got.size(), want.size());
+  ASSERT_FALSE(want.empty());
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    if (std::isnan(want[i])) continue;  // an empty shell
+    EXPECT_NEAR(got[i], want[i], 1e-12 * std::abs(want[i]) + 1e-9) << "row " << i;
+  }
+}
+
+// --rsd-axis all stores in the usual columns the mean of three single-axis runs (--rsd-axis x, y, z,
+// the line of sight that axis each time) and each run's own tables in the groups *_los_x ..., also
+// when read back from the file.
+TEST_F(RedshiftSpaceMeasure, EveryAxisStoresTheMeanOfThreeSingleAxisRuns) {
+  std::vector<double> pos;
+  std::vector<float> vel;
+  clustered_particles(pos, vel);
+  write("with_velocities", pos, vel);
+  const Measurement all = measure("with_velocities", std::nullopt, true);
+  const std::string file = path("out_" + std::to_string(outputs_ - 1) + ".h5");
+  std::vector<Measurement> single;
+  for (int axis = 0; axis < 3; ++axis) single.push_back(measure("with_velocities", axis));
+  EXPECT_EQ(all.los, "all");
+  const auto near = [](double got, double want) {
+    return std::abs(got - want) <= 1e-12 * std::abs(want) + 1e-9;
+  };
+  double spread = 0;
+  for (std::size_t b = 0; b < all.power.size(); ++b) {
+    if (all.power.n_modes[b] == 0) continue;
+    const auto &x = single[0].power, &y = single[1].power, &z = single[2].power;
+    EXPECT_PRED2(near, all.power.P[b], mean3(x.P[b], y.P[b], z.P[b])) << "bin " << b;
+    EXPECT_PRED2(near, all.power.P0[b], mean3(x.P0[b], y.P0[b], z.P0[b])) << "bin " << b;
+    EXPECT_PRED2(near, all.power.P2[b], mean3(x.P2[b], y.P2[b], z.P2[b])) << "bin " << b;
+    EXPECT_EQ(all.power.k_eff[b], x.k_eff[b]);
+    spread = std::max(spread, std::abs(x.P2[b] - y.P2[b]) / std::abs(x.P0[b]));
+  }
+  EXPECT_GT(spread, 0.05);  // the three lines of sight differ: the mean is not one of them
+  ASSERT_EQ(all.bispectrum.size(), single[0].bispectrum.size());
+  ASSERT_GE(all.bispectrum.size(), 1u);  // 16^3 with dk = 3: the one equilateral bin
+  for (std::size_t t = 0; t < all.bispectrum.size(); ++t) {
+    const auto &x = single[0].bispectrum, &y = single[1].bispectrum, &z = single[2].bispectrum;
+    for (const auto column :
+         {&BispectrumTable::B, &BispectrumTable::Q, &BispectrumTable::var_gauss, &BispectrumTable::B0_1,
+          &BispectrumTable::B2_1, &BispectrumTable::B2_2, &BispectrumTable::B2_3})
+      EXPECT_PRED2(near, (all.bispectrum.*column)[t], mean3((x.*column)[t], (y.*column)[t], (z.*column)[t]))
+          << "triangle " << t;
+    EXPECT_EQ(all.bispectrum.ntri[t], x.ntri[t]);
+  }
+  // Each axis's own tables, in memory and in the file.
+  const Measurement read = read_measurement_hdf5(file);
+  EXPECT_EQ(read.los, "all");
+  for (const Measurement* m : {&all, &read}) {
+    ASSERT_EQ(m->los_power.size(), 3u);
+    ASSERT_EQ(m->los_bispectrum.size(), 3u);
+    for (std::size_t a = 0; a < 3; ++a) {
+      EXPECT_EQ(m->los_power[a].letters, std::string("los_") + "xyz"[a]);
+      expect_near(m->los_power[a].table.P2, single[a].power.P2);
+      expect_near(m->los_bispectrum[a].table.B, single[a].bispectrum.B);
+      expect_near(m->los_bispectrum[a].table.B2_3, single[a].bispectrum.B2_3);
+    }
+    expect_near(m->power.P2, all.power.P2);
+    expect_near(m->bispectrum.B2_1, all.bispectrum.B2_1);
+  }
 }
 
 TEST_F(RedshiftSpaceMeasure, FileWithoutVelocitiesIsRefused) {

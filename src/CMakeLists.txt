@@ -32,6 +32,7 @@ set(BISPEC_CORE_SOURCES
     distribute/slab_exchange.cpp
     estimate/bispectrum.cpp
     estimate/columns.cpp
+    estimate/line_of_sight_mean.cpp
     estimate/multipoles.cpp
     estimate/power_spectrum.cpp
     estimate/triangle_geometry.cpp

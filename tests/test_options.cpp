@@ -482,6 +482,44 @@ TEST_F(OptionsTest, FurtherInputSettingsAreValidatedUnderTheirOwnNames) {
   }
 }
 
+// --rsd-axis all: every axis in turn, recorded as "all"; a later single axis replaces it; refused
+// with --los and with several inputs; an unknown word names the option.
+TEST_F(OptionsTest, RsdAxisAllAndItsRefusals) {
+  MeasureParams p = parse_measure_args({"--input", "s.hdf5", "--ngrid", "16", "--rsd-axis", "ALL"});
+  EXPECT_TRUE(p.rsd_all_axes);
+  EXPECT_FALSE(p.rsd_axis.has_value());
+  EXPECT_TRUE(p.in_redshift_space());
+  EXPECT_NO_THROW(p.validate_settings());
+  bool recorded = false;
+  for (const auto& [key, value] : p.as_attributes())
+    recorded = recorded || (key == "rsd-axis" && value == "all");
+  EXPECT_TRUE(recorded);
+  const MeasureParams y = parse_measure_args({"--rsd-axis", "all", "--rsd-axis", "y"});
+  EXPECT_FALSE(y.rsd_all_axes);
+  EXPECT_EQ(y.rsd_axis, 1);
+  const auto where = [](MeasureParams q) {
+    try {
+      q.validate_settings();
+    } catch (const Error& e) {
+      return e.where();
+    }
+    return std::string("accepted");
+  };
+  MeasureParams with_los = p;
+  with_los.los = 2;
+  EXPECT_EQ(where(with_los), "--los");
+  EXPECT_EQ(
+      where(parse_measure_args({"--input", "a", "--input2", "b", "--ngrid", "16", "--rsd-axis", "all"})),
+      "--rsd-axis");
+  try {
+    parse_measure_args({"--rsd-axis", "w"});
+    ADD_FAILURE() << "--rsd-axis w was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where(), "--rsd-axis");
+    EXPECT_NE(e.message().find("x, y, z, all"), std::string::npos) << e.message();
+  }
+}
+
 TEST_F(OptionsTest, AsAttributesCoversEveryOption) {
   // Every option of the help text is one of the list above (or --config), so the list is complete.
   std::set<std::string> documented;

@@ -167,9 +167,15 @@ const OptionTable<MeasureParams> kMeasureOptions = joined(joined(OptionTable<Mea
      [](MeasureParams& p, const std::string& v) { p.config_file = v; }},
     {"combinations", "LIST", "bispectra of several inputs, e.g. AAB,ABB (default: every one)",
      [](MeasureParams& p, const std::string& v) { p.combinations = parse_combinations(v); }},
-    {"rsd-axis", "x|y|z",
-     "move the particles along this axis by v/(aH) before assignment (redshift space; needs velocities)",
-     [](MeasureParams& p, const std::string& v) { p.rsd_axis = parse_axis(v); }},
+    {"rsd-axis", "x|y|z|all",
+     "move the particles along this axis by v/(aH) before assignment (redshift space; needs velocities); "
+     "all: along x, y and z in turn, the mean and each axis's tables written",
+     [](MeasureParams& p, const std::string& v) {
+       const int axis = parse_rsd_axis(v);
+       p.rsd_all_axes = axis == kEveryAxis;
+       p.rsd_axis.reset();
+       if (!p.rsd_all_axes) p.rsd_axis = axis;
+     }},
     {"los", "x|y|z", "line of sight of the multipoles (default: --rsd-axis if given, else z)",
      [](MeasureParams& p, const std::string& v) { p.los = parse_axis(v); }},
     {"multipoles", "LIST", "also P_ell and B_ell with L_ell(mu) on each sorted leg, e.g. 0,2,4 (even, <= 4)",

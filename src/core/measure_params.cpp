@@ -209,6 +209,14 @@ int parse_axis(const std::string& name, const std::string& where) {
   throw Error(where, "'" + name + "' is not an axis: one of x, y, z");
 }
 
+int parse_rsd_axis(const std::string& name, const std::string& where) {
+  const std::string word = lower(name);
+  if (word == "all") return kEveryAxis;
+  if (word != "x" && word != "y" && word != "z")
+    throw Error(where, "'" + name + "' is not one of x, y, z, all");
+  return parse_axis(name, where);
+}
+
 const char* axis_name(int axis) { return axis == 0 ? "x" : axis == 1 ? "y" : "z"; }
 
 int MeasureParams::los_axis() const { return los ? *los : rsd_axis ? *rsd_axis : 2; }
@@ -306,6 +314,10 @@ void MeasureParams::validate_settings() const {
   }
   if (!multipoles.empty() && n_inputs() > 1)
     throw Error("--multipoles", "measures one input; it cannot be combined with --input2 or --input3");
+  if (rsd_all_axes && n_inputs() > 1)
+    throw Error("--rsd-axis", "all measures one input; it cannot be combined with --input2 or --input3");
+  if (rsd_all_axes && los)
+    throw Error("--los", "cannot be given with --rsd-axis all (the line of sight is each axis in turn)");
   const std::string letters = std::string("ABC").substr(0, static_cast<std::size_t>(n_inputs()));
   for (std::size_t c = 0; c < combinations.size(); ++c) {
     const std::string& combo = combinations[c];
@@ -414,7 +426,9 @@ std::vector<std::pair<std::string, std::string>> MeasureParams::as_attributes() 
       {"chunk-particles", std::to_string(chunk_particles)},
       {"los", los ? axis_name(*los) : ""},
       {"multipoles", join_ptypes(multipoles)},
-      {"rsd-axis", rsd_axis ? axis_name(*rsd_axis) : ""},
+      {"rsd-axis", rsd_all_axes ? "all"
+                   : rsd_axis   ? axis_name(*rsd_axis)
+                                : ""},
       {"config", config_file},
   };
   // The other inputs' settings before "config", which stays last.

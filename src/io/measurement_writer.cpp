@@ -26,12 +26,15 @@ void check_rows(const Table& table, const Columns<Table>& columns, const std::st
 }
 
 // Calls power(group name, table) and bispectrum(group name, table) for every spectrum, in the file's
-// order: `power` and `bispectrum` for one input, power_XY and bispectrum_XYZ for several.
+// order: `power` and `bispectrum` for one input (then power_los_x ... with --rsd-axis all), power_XY
+// and bispectrum_XYZ for several.
 template <class PowerFn, class BispectrumFn>
 void for_each_table(const Measurement& m, PowerFn power, BispectrumFn bispectrum) {
   if (m.inputs.empty()) {
     power("power", m.power);
     bispectrum("bispectrum", m.bispectrum);
+    for (const auto& p : m.los_power) power("power_" + p.letters, p.table);
+    for (const auto& b : m.los_bispectrum) bispectrum("bispectrum_" + b.letters, b.table);
     return;
   }
   for (const auto& p : m.cross_power) power("power_" + p.letters, p.table);
@@ -263,6 +266,13 @@ Measurement read_measurement_hdf5(const std::string& path) {
   if (!h5::has_attribute(root, "input_A")) {
     m.power = read_table(root, "power", power_columns(), path);
     m.bispectrum = read_table(root, "bispectrum", bispectrum_columns(), path);
+    if (m.los == "all")
+      for (const char* axis : {"x", "y", "z"}) {
+        const std::string letters = std::string("los_") + axis;
+        m.los_power.push_back({letters, read_table(root, "power_" + letters, power_columns(), path)});
+        m.los_bispectrum.push_back(
+            {letters, read_table(root, "bispectrum_" + letters, bispectrum_columns(), path)});
+      }
   } else {
     for (const char* letter : {"A", "B", "C"}) {
       const std::string x = std::string("_") + letter;

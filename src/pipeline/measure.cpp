@@ -2,9 +2,9 @@
 
 #include <omp.h>
 
-#include <cmath>
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -18,6 +18,7 @@
 #include "bispec/core/log.hpp"
 #include "bispec/core/threads.hpp"
 #include "bispec/estimate/bispectrum.hpp"
+#include "bispec/estimate/line_of_sight_mean.hpp"
 #include "bispec/estimate/multipoles.hpp"
 #include "bispec/estimate/power_spectrum.hpp"
 #include "bispec/estimate/triangle_geometry.hpp"
@@ -173,7 +174,7 @@ Source read_source(const MeasureParams& params, const std::string& label, const 
   source.is_mesh = format == InputFormat::MeshHdf5;
   source.ngrid = params.ngrid;
   StageTimer timer(log, comm, "read" + label);
-  if (source.is_mesh && params.rsd_axis)
+  if (source.is_mesh && params.in_redshift_space())
     throw Error(params.input, "is a mesh: --rsd-axis moves particles (measure a redshift-space mesh with --los)");
   if (source.is_mesh) {
     MeshInfo& mesh = source.mesh;
@@ -199,7 +200,7 @@ Source read_source(const MeasureParams& params, const std::string& label, const 
     options.mass_min = params.mass_min;
     options.mass_max = params.mass_max;
     options.columns = params.columns;
-    options.velocities = params.rsd_axis.has_value();
+    options.velocities = params.in_redshift_space();
     // Redshift space moves the particles by their velocities after the read: they are read whole.
     if (!options.velocities) source.stream = open_particle_stream(format, params.input, options, comm);
     if (source.stream)
@@ -255,8 +256,9 @@ std::vector<int> tracers_of(const std::vector<MeasureParams>& inputs, MPI_Comm c
   });
 }
 
-Measurement estimate(std::vector<Source> sources, Measurement m, const MeasureParams& params, const Log& log,
-                     double t_start, MPI_Comm comm);
+// The estimate from the sources, then the write stage.
+Measurement measure_sources(std::vector<Source> sources, Measurement m, const MeasureParams& params,
+                            const Log& log, double t_start, MPI_Comm comm);
 
 }  // namespace
 
@@ -310,7 +312,7 @@ Measurement run_measure(const MeasureParams& params, MPI_Comm comm) {
   for (Source& s : sources)
     if (s.ngrid == 0) s.ngrid = sources.front().ngrid;
   Measurement m = new_measurement(params, comm);
-  return estimate(std::move(sources), std::move(m), params, log, t_start, comm);
+  return measure_sources(std::move(sources), std::move(m), params, log, t_start, comm);
 }
 
 Measurement measure_particles(ParticleInput particles, const MeasureParams& params, MPI_Comm comm) {
@@ -328,7 +330,7 @@ Measurement measure_particles(ParticleInput particles, const MeasureParams& para
   move_to_redshift_space(source, log, comm);
   std::vector<Source> sources;
   sources.push_back(std::move(source));
-  return estimate(std::move(sources), std::move(m), params, log, t_start, comm);
+  return measure_sources(std::move(sources), std::move(m), params, log, t_start, comm);
 }
 
 Measurement measure_mesh(const MeshArray& mesh, const MeasureParams& params, MPI_Comm comm) {
@@ -337,7 +339,7 @@ Measurement measure_mesh(const MeshArray& mesh, const MeasureParams& params, MPI
   if (params.ngrid != 0 && params.ngrid != mesh.ngrid)
     throw Error(mesh.label, "mesh is " + std::to_string(mesh.ngrid) + "^3 but --ngrid " +
                                 std::to_string(params.ngrid) + " was given");
-  if (params.rsd_axis)
+  if (params.in_redshift_space())
     throw Error(mesh.label, "is a mesh: --rsd-axis moves particles (measure a redshift-space mesh with --los)");
   Source source;
   source.params = params;
@@ -353,7 +355,7 @@ Measurement measure_mesh(const MeshArray& mesh, const MeasureParams& params, MPI
   m.input = mesh.label;
   std::vector<Source> sources;
   sources.push_back(std::move(source));
-  return estimate(std::move(sources), std::move(m), params, log, t_start, comm);
+  return measure_sources(std::move(sources), std::move(m), params, log, t_start, comm);
 }
 
 namespace {
@@ -363,8 +365,9 @@ std::array<int, 3> legs_of(const std::string& letters) {
   return {letters[0] - 'A', letters[1] - 'A', letters[2] - 'A'};
 }
 
+// Every spectrum of the sources (nothing written).
 Measurement estimate(std::vector<Source> sources, Measurement m, const MeasureParams& params, const Log& log,
-                     double t_start, MPI_Comm comm) {
+                     MPI_Comm comm) {
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
   const Source& first = sources.front();
@@ -632,6 +635,35 @@ Measurement estimate(std::vector<Source> sources, Measurement m, const MeasurePa
                                                                          spectra, legs_of(combinations[c]))});
   }
 
+  return m;
+}
+
+// --rsd-axis all (docs/conventions.md: Redshift space): the source moved into redshift space along x,
+// y and z in turn and measured with that axis as the line of sight, then averaged.
+Measurement estimate_each_axis(Source source, const Measurement& m, const MeasureParams& params,
+                               const Log& log, MPI_Comm comm) {
+  std::vector<Measurement> runs;
+  for (int axis = 0; axis < 3; ++axis) {
+    MeasureParams along = params;
+    along.rsd_all_axes = false;
+    along.rsd_axis = axis;
+    // The particles with their velocities, copied for each axis but the last.
+    Source moved = axis < 2 ? source : std::move(source);
+    moved.params.rsd_all_axes = false;
+    moved.params.rsd_axis = axis;
+    move_to_redshift_space(moved, log, comm);
+    std::vector<Source> one;
+    one.push_back(std::move(moved));
+    runs.push_back(estimate(std::move(one), m, along, log, comm));
+  }
+  return mean_over_lines_of_sight(runs);
+}
+
+// The outputs named in `params` (root rank) and the closing log line.
+void write_outputs(const Measurement& m, const MeasureParams& params, const Log& log, double t_start,
+                   MPI_Comm comm) {
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
   StageTimer write_timer(log, comm, "write");
   std::vector<std::string> shape_notes;
   collective_try(comm, [&] {
@@ -650,13 +682,24 @@ Measurement estimate(std::vector<Source> sources, Measurement m, const MeasurePa
 
   double peak = peak_memory_bytes(), peak_max = 0;
   MPI_Reduce(&peak, &peak_max, 1, MPI_DOUBLE, MPI_MAX, 0, comm);
+  const bool several = !m.inputs.empty();
   std::ostringstream done;
-  done << "done: " << (several ? m.cross_bispectrum.front().table.size() : m.bispectrum.size()) << " triangles"
-       << (several ? " in each of " + std::to_string(combinations.size()) + " combinations, " : ", ")
-       << binning.n_power << " P bins in "
-       << MPI_Wtime() - t_start << " s; peak memory per rank " << format_memory(peak_max);
+  done << "done: " << (several ? m.cross_bispectrum.front().table.size() : m.bispectrum.size())
+       << " triangles"
+       << (several ? " in each of " + std::to_string(m.cross_bispectrum.size()) + " combinations, " : ", ")
+       << (several ? m.cross_power.front().table.size() : m.power.size()) << " P bins"
+       << (m.los_power.empty() ? "" : " (the mean over x, y, z)") << " in " << MPI_Wtime() - t_start
+       << " s; peak memory per rank " << format_memory(peak_max);
   log.info(done.str());
-  return m;
+}
+
+Measurement measure_sources(std::vector<Source> sources, Measurement m, const MeasureParams& params,
+                            const Log& log, double t_start, MPI_Comm comm) {
+  Measurement result = params.rsd_all_axes
+                           ? estimate_each_axis(std::move(sources.front()), m, params, log, comm)
+                           : estimate(std::move(sources), std::move(m), params, log, comm);
+  write_outputs(result, params, log, t_start, comm);
+  return result;
 }
 
 }  // namespace

@@ -64,6 +64,14 @@ for launch in plain 1 2; do
     --input novel.hdf5 --ngrid 16 --output bk.h5 --rsd-axis x
   check "$launch" "text catalogue without velocities" "halos.txt" \
     --input halos.txt --box 100 --ngrid 16 --output bk.h5 --rsd-axis y
+  check "$launch" "--rsd-axis all on a mesh" "mesh.h5: is a mesh" \
+    --input mesh.h5 --output bk.h5 --rsd-axis all
+  check "$launch" "--rsd-axis all without velocities" "novel.hdf5" \
+    --input novel.hdf5 --ngrid 16 --output bk.h5 --rsd-axis all --multipoles 0,2
+  check "$launch" "--rsd-axis all with --los" "--los" \
+    --input novel.hdf5 --ngrid 16 --output bk.h5 --rsd-axis all --los x
+  check "$launch" "--rsd-axis all with two inputs" "--rsd-axis" \
+    --input novel.hdf5 --input2 halos.txt --box 100 --ngrid 16 --output bk.h5 --rsd-axis all
 done
 
 finish rsd_cli

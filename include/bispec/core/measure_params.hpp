@@ -96,6 +96,12 @@ struct MeasureParams {
   std::vector<int> multipoles;
   // Particles moved along this axis by v_los / (a H) before assignment (unset: real space).
   std::optional<int> rsd_axis;
+  // --rsd-axis all: measured along x, y and z in turn (the line of sight each time that axis); the
+  // usual tables hold the mean over the three, the groups power_los_x ... each axis's own.
+  bool rsd_all_axes = false;
+
+  // --rsd-axis given (one axis or all): the particles need velocities.
+  bool in_redshift_space() const { return rsd_axis.has_value() || rsd_all_axes; }
 
   // The axis mu is measured against: --los, else --rsd-axis, else z.
   int los_axis() const;
@@ -151,6 +157,9 @@ bool is_particle_format(InputFormat format);
 // x, y, z (case-insensitive) as 0, 1, 2; the name of axis 0, 1, 2.
 int parse_axis(const std::string& name, const std::string& where = "");
 const char* axis_name(int axis);
+// --rsd-axis: x, y, z as 0, 1, 2, or all (case-insensitive) as kEveryAxis.
+constexpr int kEveryAxis = 3;
+int parse_rsd_axis(const std::string& name, const std::string& where = "");
 // true/false, yes/no, 1/0, case-insensitive; anything else throws bispec::Error(where, ...).
 bool parse_bool(const std::string& text, const std::string& where = "");
 

@@ -73,7 +73,8 @@ struct Measurement {
   double dk = 0, kmin = 0, kmax = 0;  // dk in units of k_f; kmin, kmax (edges) in h/Mpc
   double shot_noise = 0;              // P_shot used
   std::string shot_noise_mode;        // "poisson" or "none"
-  std::string los;                    // "x", "y" or "z" when multipoles were measured, else empty
+  // "x", "y" or "z" when multipoles were measured; "all" with --rsd-axis all; else empty.
+  std::string los;
   // P bins whose measured power before subtraction, V Σ|δ|²/M, is below P_shot (P < 0 after it): the
   // particles are less noisy than a Poisson sample, e.g. an evolved lattice (docs/conventions.md:
   // Estimators). Written as `shot_noise_exceeds_power`, with `shot_noise_warning` when > 0.
@@ -97,6 +98,11 @@ struct Measurement {
   std::vector<InputSummary> inputs;
   std::vector<NamedTable<PowerSpectrumTable>> cross_power;
   std::vector<NamedTable<BispectrumTable>> cross_bispectrum;
+  // --rsd-axis all (docs/conventions.md: Redshift space): `power` and `bispectrum` hold the mean over
+  // the lines of sight x, y, z, and these each one's own, with letters "los_x", "los_y", "los_z" (the
+  // groups power_los_x, bispectrum_los_x, ...). Empty otherwise.
+  std::vector<NamedTable<PowerSpectrumTable>> los_power;
+  std::vector<NamedTable<BispectrumTable>> los_bispectrum;
 };
 
 }  // namespace bispec

@@ -1,0 +1,74 @@
+#include "bispec/estimate/line_of_sight_mean.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "bispec/core/error.hpp"
+#include "bispec/core/measure_params.hpp"
+#include "bispec/estimate/columns.hpp"
+
+namespace bispec {
+
+namespace {
+
+template <class Rows>
+bool is_row_column(const char* name, const Columns<Rows>& rows) {
+  return std::any_of(rows.begin(), rows.end(),
+                     [&](const Column<Rows>& c) { return std::string(name) == c.name; });
+}
+
+// tables[0] with every double column that is not a row column replaced by the mean over `tables`.
+template <class Table, class Rows>
+Table mean_table(const std::vector<const Table*>& tables, const Columns<Table>& columns,
+                 const Columns<Rows>& rows, const std::string& group) {
+  Table mean = *tables.front();
+  for (const Column<Table>& c : columns) {
+    const auto* member = std::get_if<std::vector<double> Table::*>(&c.member);
+    if (member == nullptr || is_row_column(c.name, rows)) continue;  // integers are all row columns
+    std::vector<double>& values = mean.**member;
+    for (const Table* t : tables)
+      if ((t->**member).size() != values.size())
+        throw Error("--rsd-axis all", group + " column " + c.name + " differs in length between the axes");
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      double sum = 0;
+      for (const Table* t : tables) sum += (t->**member)[i];
+      values[i] = sum / static_cast<double>(tables.size());
+    }
+  }
+  return mean;
+}
+
+}  // namespace
+
+Measurement mean_over_lines_of_sight(const std::vector<Measurement>& runs) {
+  if (runs.empty()) throw Error("--rsd-axis all", "no line of sight measured");
+  std::vector<const PowerSpectrumTable*> power;
+  std::vector<const BispectrumTable*> bispectrum;
+  for (const Measurement& run : runs) {
+    power.push_back(&run.power);
+    bispectrum.push_back(&run.bispectrum);
+    if (run.power.k_center != runs.front().power.k_center ||
+        run.bispectrum.i1 != runs.front().bispectrum.i1 || run.bispectrum.i2 != runs.front().bispectrum.i2 ||
+        run.bispectrum.i3 != runs.front().bispectrum.i3)
+      throw Error("--rsd-axis all", "the axes' measurements have different rows");
+  }
+  Measurement m = runs.front();
+  // docs/conventions.md: Redshift space: the mean over the lines of sight, column by column.
+  m.power = mean_table(power, power_columns(), power_row_columns(), "power");
+  m.bispectrum = mean_table(bispectrum, bispectrum_columns(), triangle_row_columns(), "bispectrum");
+  m.los = "all";
+  m.los_power.clear();
+  m.los_bispectrum.clear();
+  for (std::size_t a = 0; a < runs.size(); ++a) {
+    const std::string letters = std::string("los_") + axis_name(static_cast<int>(a));
+    m.los_power.push_back({letters, runs[a].power});
+    m.los_bispectrum.push_back({letters, runs[a].bispectrum});
+    if (runs[a].shot_noise_exceeds_power > m.shot_noise_exceeds_power) {
+      m.shot_noise_exceeds_power = runs[a].shot_noise_exceeds_power;
+      m.shot_noise_warning = runs[a].shot_noise_warning;
+    }
+  }
+  return m;
+}
+
+}  // namespace bispec
