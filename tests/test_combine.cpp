@@ -227,6 +227,19 @@ void expect_same(const CombinedMeasurement& a, const CombinedMeasurement& b) {
                                   {&p.diff, &q.diff},
                                   {&p.even, &q.even}})
     expect_same(*u, *v);
+  EXPECT_EQ(a.los, b.los);
+  for (const auto& [u, v] :
+       {std::pair{&x.multipoles, &y.multipoles}, std::pair{&p.multipoles, &q.multipoles}}) {
+    ASSERT_EQ(u->size(), v->size());
+    for (std::size_t k = 0; k < u->size(); ++k) {
+      EXPECT_EQ((*u)[k].name, (*v)[k].name);
+      for (const auto& [s, t] : Stats{{&(*u)[k].G, &(*v)[k].G},
+                                      {&(*u)[k].NG, &(*v)[k].NG},
+                                      {&(*u)[k].diff, &(*v)[k].diff},
+                                      {&(*u)[k].even, &(*v)[k].even}})
+        expect_same(*s, *t);
+    }
+  }
 }
 
 TEST(CombineMembers, ResultDoesNotDependOnTheOrderOfTheFiles) {
@@ -468,6 +481,127 @@ TEST_F(CombineFilesTest, Hdf5RoundTrip) {
   write_combined_hdf5(c, path("c2.h5"), true);
   EXPECT_TRUE(read_combined_hdf5(path("c2.h5")).has_minus);
   EXPECT_EQ(listing(), (std::vector<std::string>{"c.h5", "c2.h5"}));
+}
+
+// The members of three_realizations() measured with multipoles about x: B2_1 = 3 B,
+// B2_1_shot = 1, P2 = −2 P.
+Members three_realizations_with_multipoles() {
+  Members members = three_realizations();
+  for (auto& [name, m] : members) {
+    m.los = "x";
+    for (const double b : m.bispectrum.B) {
+      m.bispectrum.B2_1.push_back(3 * b);
+      m.bispectrum.B2_1_shot.push_back(1);
+    }
+    for (const double p : m.power.P) m.power.P2.push_back(-2 * p);
+  }
+  return members;
+}
+
+// Row 0 of B2_1: G 3, 6, 9; + 6, 9, 18; − 1.5, 3, 3 (three times B's of three_realizations()).
+TEST(CombineMembers, MultipolesAreCombinedLikeBWithoutARatio) {
+  const CombinedMeasurement c = combine_members(three_realizations_with_multipoles());
+  EXPECT_EQ(c.los, "x");
+  const CombinedBispectrum& b = c.bispectrum;
+  ASSERT_EQ(b.multipoles.size(), 2u);
+  EXPECT_EQ(b.multipoles[0].name, "B2_1");
+  EXPECT_EQ(b.multipoles[1].name, "B2_1_shot");
+  const CombinedColumn& b2 = b.multipoles[0];
+  EXPECT_NEAR(b2.G.mean[0], 6, 1e-13);                // mean of 3, 6, 9
+  EXPECT_NEAR(b2.G.err[0], std::sqrt(3.0), 1e-13);    // sample std 3, over sqrt(3)
+  EXPECT_NEAR(b2.NG.mean[0], 11, 1e-13);              // 6, 9, 18
+  EXPECT_NEAR(b2.NG.err[0], std::sqrt(13.0), 1e-13);  // 3 sqrt(13/9)
+  EXPECT_NEAR(b2.diff.mean[0], 5, 1e-13);             // 3, 3, 9
+  EXPECT_NEAR(b2.diff.err[0], 2, 1e-13);              // 3 (2/3)
+  EXPECT_NEAR(b2.even.mean[0], 0.75, 1e-13);          // 0.75, 0, 1.5
+  EXPECT_NEAR(b2.even.err[0], 3 / std::sqrt(48.0), 1e-13);
+  EXPECT_NEAR(b2.G.mean[1], 60, 1e-12);  // row 1 is ten times row 0
+  EXPECT_EQ(b.multipoles[1].G.mean, (std::vector<double>{1, 1}));
+  EXPECT_EQ(b.multipoles[1].G.err, (std::vector<double>{0, 0}));
+  ASSERT_EQ(c.power.multipoles.size(), 1u);
+  const CombinedColumn& p2 = c.power.multipoles[0];
+  EXPECT_EQ(p2.name, "P2");
+  EXPECT_NEAR(p2.G.mean[0], -4, 1e-13);
+  EXPECT_NEAR(p2.G.err[0], 2 / std::sqrt(3.0), 1e-13);
+  EXPECT_NEAR(p2.diff.mean[1], -1000.0 / 3, 1e-10);
+  // Without multipoles there are none.
+  EXPECT_TRUE(combine_members(three_realizations()).bispectrum.multipoles.empty());
+}
+
+TEST(CombineMembers, RefusesMembersWithDifferentMultipolesOrLineOfSight) {
+  Members members = three_realizations_with_multipoles();
+  members[4].second.bispectrum.B2_1.clear();  // p20.h5 measured without ell = 2 on that leg
+  Error e = error_of([&] { combine_members(members); });
+  EXPECT_EQ(e.where(), "p20.h5");
+  EXPECT_TRUE(contains(e.message(), "B2_1")) << e.message();
+  members = three_realizations_with_multipoles();
+  members[0].second.power.P2.clear();  // g10.h5 lacks it: the others are named against it
+  e = error_of([&] { combine_members(members); });
+  EXPECT_EQ(e.where(), "g10.h5");
+  members = three_realizations_with_multipoles();
+  members[7].second.los = "z";
+  e = error_of([&] { combine_members(members); });
+  EXPECT_EQ(e.where(), "p30.h5");
+  EXPECT_TRUE(contains(e.message(), "line of sight")) << e.message();
+}
+
+// Members written as files and read back keep their multipoles; the combined file and its shape-set
+// table carry them, and a measurement's own table lists them after B's columns.
+TEST_F(CombineFilesTest, MultipolesThroughFilesAndShapeSetTables) {
+  std::vector<std::pair<std::string, Measurement>> read;
+  for (const auto& [name, m] : three_realizations_with_multipoles()) {
+    write_measurement_hdf5(m, path(name), false);
+    read.emplace_back(name, read_measurement_hdf5(path(name)));
+  }
+  const CombinedMeasurement c = combine_members(read);
+  expect_same(c, combine_members(three_realizations_with_multipoles()));
+  write_combined_hdf5(c, path("c.h5"), false);
+  expect_same(read_combined_hdf5(path("c.h5")), c);
+
+  const ShapeSet set = equilateral_set(c);
+  ASSERT_EQ(set.rows.size(), 1u);  // row {0,0,0}
+  write_shape_set_text(c, set, path("c.equilateral.txt"), "c.equilateral.txt");
+  std::string columns, los;
+  std::vector<double> row;
+  for (const auto& line : lines_of(path("c.equilateral.txt"))) {
+    if (line.rfind("# columns:", 0) == 0) columns = line;
+    if (line.rfind("# los = ", 0) == 0) los = line.substr(8);
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream in(line);
+    row.assign(std::istream_iterator<double>(in), std::istream_iterator<double>());
+  }
+  EXPECT_EQ(los, "x");
+  const std::string multipole_columns =
+      " B2_1_G_mean B2_1_G_err B2_1_NG_mean B2_1_NG_err B2_1_diff_mean B2_1_diff_err B2_1_even_mean "
+      "B2_1_even_err"
+      " B2_1_shot_G_mean B2_1_shot_G_err B2_1_shot_NG_mean B2_1_shot_NG_err B2_1_shot_diff_mean"
+      " B2_1_shot_diff_err B2_1_shot_even_mean B2_1_shot_even_err";
+  EXPECT_EQ(columns,
+            "# columns: i1 i2 i3 k1 k2 k3 k1_eff k2_eff k3_eff cos12_eff ntri B_G_mean B_G_err B_NG_mean "
+            "B_NG_err Q_G_mean Q_G_err ratio_mean ratio_err diff_mean diff_err even_mean even_err" +
+                multipole_columns);
+  ASSERT_EQ(row.size(), 11u + 12u + 16u);
+  EXPECT_NEAR(row[23], 6, 1e-9);     // B2_1_G_mean
+  EXPECT_NEAR(row[25], 11, 1e-9);    // B2_1_NG_mean
+  EXPECT_NEAR(row[27], 5, 1e-9);     // B2_1_diff_mean
+  EXPECT_NEAR(row[29], 0.75, 1e-9);  // B2_1_even_mean
+  EXPECT_NEAR(row[31], 1, 1e-9);     // B2_1_shot_G_mean
+
+  const Measurement& one = read.front().second;
+  write_shape_set_text(one, equilateral_set(one), path("one.equilateral.txt"), "one.equilateral.txt");
+  columns.clear();
+  for (const auto& line : lines_of(path("one.equilateral.txt"))) {
+    if (line.rfind("# columns:", 0) == 0) columns = line;
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream in(line);
+    row.assign(std::istream_iterator<double>(in), std::istream_iterator<double>());
+  }
+  EXPECT_EQ(columns,
+            "# columns: i1 i2 i3 k1 k2 k3 k1_eff k2_eff k3_eff cos12_eff ntri B B_shot Q P1 P2 P3 var_gauss "
+            "B_err_gauss B2_1 B2_1_shot");
+  ASSERT_EQ(row.size(), 21u);
+  EXPECT_EQ(row[19], 3);  // 3 B of g10.h5's row 0 (B = 1)
+  EXPECT_EQ(row[20], 1);
 }
 
 TEST_F(CombineFilesTest, GaussianOnlyRoundTripAndTableHaveNoRatioColumns) {

@@ -13,6 +13,7 @@
 #include "bispec/combine/suite_pairing.hpp"
 #include "bispec/core/error.hpp"
 #include "bispec/core/format.hpp"
+#include "bispec/estimate/columns.hpp"
 #include "bispec/version.hpp"
 
 namespace bispec {
@@ -47,6 +48,48 @@ const Combination kPlus = [](double, double plus, double) { return plus; };
 const Combination kRatio = [](double g, double plus, double) { return plus / g; };
 const Combination kDifference = [](double g, double plus, double) { return plus - g; };
 const Combination kEven = [](double g, double plus, double minus) { return (plus + minus - 2 * g) / 2; };
+
+// The optional (multipole) columns of `columns` that the members have, combined as B is; a column
+// that some members have and others lack, or lines of sight that differ, are refused.
+template <class Table>
+std::vector<CombinedColumn> combine_multipoles(const std::vector<Member>& members, const PairedSuite& suite,
+                                               const Columns<Table>& columns, Table Measurement::*table,
+                                               const char* group) {
+  std::vector<int> used;  // the members in the suite, in its order
+  for (const Realization& r : suite.realizations)
+    for (const int m : {r.gaussian, r.plus, r.minus})
+      if (m >= 0) used.push_back(m);
+  const Member& ref = members[static_cast<std::size_t>(used.front())];
+  std::vector<CombinedColumn> out;
+  for (const Column<Table>& c : columns) {
+    if (!c.optional) continue;
+    const auto values = std::get<std::vector<double> Table::*>(c.member);
+    const auto column = [&](const Measurement& m) -> const std::vector<double>& {
+      return (m.*table).*values;
+    };
+    for (const int m : used) {
+      const Member& other = members[static_cast<std::size_t>(m)];
+      if (column(other.second).empty() != column(ref.second).empty()) {
+        const Member& lacking = column(other.second).empty() ? other : ref;
+        const Member& having = column(other.second).empty() ? ref : other;
+        throw Error(lacking.first, std::string(group) + " has no column " + c.name + ", which " +
+                                       having.first +
+                                       " has (every member must be measured with the same --multipoles)");
+      }
+    }
+    if (column(ref.second).empty()) continue;
+    CombinedColumn combined;
+    combined.name = c.name;
+    combined.G = average(members, suite.realizations, column, kGaussian);
+    if (suite.has_ng) {
+      combined.NG = average(members, suite.realizations, column, kPlus);
+      combined.diff = average(members, suite.realizations, column, kDifference);
+    }
+    if (suite.has_minus) combined.even = average(members, suite.realizations, column, kEven);
+    out.push_back(std::move(combined));
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -99,6 +142,10 @@ CombinedMeasurement combine_members(const std::vector<Member>& members) {
         std::find_if(members.begin(), members.end(), [&](const Member& m) { return m.first == input; });
     if (member->second.n_particles != ref.n_particles) c.n_particles = 0;
     if (member->second.provenance.made_by != ref.provenance.made_by) c.provenance = {"mixed", {}};
+    if (member->second.los != ref.los)
+      throw Error(input, "has line of sight '" + member->second.los + "', " + reference.first + " has '" +
+                             ref.los +
+                             "' (the multipoles of one suite are measured about one line of sight)");
   }
   c.dk = ref.dk;
   c.kmin = ref.kmin;
@@ -106,6 +153,7 @@ CombinedMeasurement combine_members(const std::vector<Member>& members) {
   c.mas = ref.mas;
   c.interlacing = ref.interlacing;
   c.version = version_string;
+  c.los = ref.los;
 
   // Counts and effective triangles depend only on grid and binning (docs/conventions.md: Estimators): the
   // reference's.
@@ -123,6 +171,9 @@ CombinedMeasurement combine_members(const std::vector<Member>& members) {
       b.diff = average(members, realizations, B, kDifference);
     }
     if (c.has_minus) b.even = average(members, realizations, B, kEven);
+    // docs/conventions.md: Redshift space: the multipoles combined as B is.
+    b.multipoles =
+        combine_multipoles(members, suite, bispectrum_columns(), &Measurement::bispectrum, "bispectrum");
   }
 
   const PowerSpectrumTable& rp = ref.power;
@@ -137,6 +188,7 @@ CombinedMeasurement combine_members(const std::vector<Member>& members) {
       p.diff = average(members, realizations, P, kDifference);
     }
     if (c.has_minus) p.even = average(members, realizations, P, kEven);
+    p.multipoles = combine_multipoles(members, suite, power_columns(), &Measurement::power, "power");
   }
   return c;
 }

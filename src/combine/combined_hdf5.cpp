@@ -5,6 +5,7 @@
 #include "bispec/combine/combined.hpp"
 #include "bispec/core/error.hpp"
 #include "bispec/core/format.hpp"
+#include "bispec/estimate/columns.hpp"
 #include "bispec/io/atomic_output.hpp"
 #include "bispec/io/hdf5_handle.hpp"
 #include "bispec/io/measurement_writer.hpp"
@@ -24,6 +25,41 @@ MeanAndError read_stat(hid_t group, const std::string& name, const std::string& 
   stat.mean = h5::read_dataset_1d<double>(group, name + "_mean", path);
   stat.err = h5::read_dataset_1d<double>(group, name + "_err", path);
   return stat;
+}
+
+// A multipole column as NAME_G_mean, NAME_G_err, then NAME_NG_*, NAME_diff_* (with +f members) and
+// NAME_even_* (with −f members).
+void write_multipoles(hid_t group, const std::vector<CombinedColumn>& columns, const CombinedMeasurement& c,
+                      const std::string& path) {
+  for (const CombinedColumn& column : columns) {
+    write_stat(group, column.name + "_G", column.G, path);
+    if (c.has_ng) {
+      write_stat(group, column.name + "_NG", column.NG, path);
+      write_stat(group, column.name + "_diff", column.diff, path);
+    }
+    if (c.has_minus) write_stat(group, column.name + "_even", column.even, path);
+  }
+}
+
+// The multipole columns of `columns` that `group` holds, in that order.
+template <class Table>
+std::vector<CombinedColumn> read_multipoles(hid_t group, const Columns<Table>& columns,
+                                            const CombinedMeasurement& c, const std::string& path) {
+  std::vector<CombinedColumn> out;
+  for (const Column<Table>& optional : columns) {
+    const std::string name = optional.name;
+    if (!optional.optional || !h5::link_exists(group, name + "_G_mean")) continue;
+    CombinedColumn column;
+    column.name = name;
+    column.G = read_stat(group, name + "_G", path);
+    if (c.has_ng) {
+      column.NG = read_stat(group, name + "_NG", path);
+      column.diff = read_stat(group, name + "_diff", path);
+    }
+    if (c.has_minus) column.even = read_stat(group, name + "_even", path);
+    out.push_back(std::move(column));
+  }
+  return out;
 }
 
 std::vector<std::string> split_lines(const std::string& text) {
@@ -47,6 +83,7 @@ void write_contents(hid_t file, const CombinedMeasurement& c, const std::string&
   h5::write_attribute(file, "mas", c.mas, path);
   h5::write_attribute(file, "interlacing", c.interlacing ? 1 : 0, path);
   h5::write_attribute(file, "version", c.version, path);
+  if (!c.los.empty()) h5::write_attribute(file, "los", c.los, path);
   write_provenance(file, c.provenance, path);
   h5::write_attribute(file, "inputs", join_lines(c.inputs), path);
 
@@ -62,6 +99,7 @@ void write_contents(hid_t file, const CombinedMeasurement& c, const std::string&
     write_stat(b, "diff", t.diff, path);
   }
   if (c.has_minus) write_stat(b, "even", t.even, path);
+  write_multipoles(b, t.multipoles, c, path);
 
   const CombinedPower& q = c.power;
   const h5::Id power = h5::create_group(file, "power", path);
@@ -78,6 +116,7 @@ void write_contents(hid_t file, const CombinedMeasurement& c, const std::string&
     write_stat(p, "diff", q.diff, path);
   }
   if (c.has_minus) write_stat(p, "even", q.even, path);
+  write_multipoles(p, q.multipoles, c, path);
 }
 
 }  // namespace
@@ -114,6 +153,7 @@ CombinedMeasurement read_combined_hdf5(const std::string& path) {
   c.mas = h5::read_attribute_string(root, "mas", "", path);
   c.interlacing = h5::read_attribute_integer(root, "interlacing", "", path) != 0;
   c.version = h5::read_attribute_string(root, "version", "", path);
+  if (h5::has_attribute(root, "los")) c.los = h5::read_attribute_string(root, "los", "", path);
   c.provenance = read_provenance(root, path);
   c.inputs = split_lines(h5::read_attribute_string(root, "inputs", "", path));
   if (!c.seeds.empty() && static_cast<int>(c.seeds.size()) != c.n_realizations)
@@ -134,6 +174,7 @@ CombinedMeasurement read_combined_hdf5(const std::string& path) {
     t.diff = read_stat(b, "diff", path);
   }
   if (c.has_minus) t.even = read_stat(b, "even", path);
+  t.multipoles = read_multipoles(b, bispectrum_columns(), c, path);
 
   const h5::Id power = h5::open_group(root, "power", path);
   const hid_t p = power.get();
@@ -150,6 +191,7 @@ CombinedMeasurement read_combined_hdf5(const std::string& path) {
     q.diff = read_stat(p, "diff", path);
   }
   if (c.has_minus) q.even = read_stat(p, "even", path);
+  q.multipoles = read_multipoles(p, power_columns(), c, path);
 
   const std::size_t rows = t.i1.size();
   for (const std::size_t n : {t.i2.size(), t.i3.size(), t.k1.size(), t.k3_eff.size(), t.ntri.size(),
@@ -159,6 +201,16 @@ CombinedMeasurement read_combined_hdf5(const std::string& path) {
   for (const std::size_t n : {q.k_lo.size(), q.k_hi.size(), q.k_eff.size(), q.n_modes.size(),
                               q.P_G.mean.size(), c.has_ng ? q.diff.err.size() : bins})
     if (n != bins) throw Error(path, "power columns have different lengths");
+  const auto check_multipoles = [&](const std::vector<CombinedColumn>& columns, std::size_t n,
+                                    const char* group) {
+    for (const CombinedColumn& column : columns)
+      for (const MeanAndError* stat : {&column.G, &column.NG, &column.diff, &column.even})
+        if ((!stat->mean.empty() || stat == &column.G) && (stat->mean.size() != n || stat->err.size() != n))
+          throw Error(path, std::string(group) + " columns of " + column.name + " have " +
+                                std::to_string(stat->mean.size()) + " rows, expected " + std::to_string(n));
+  };
+  check_multipoles(t.multipoles, rows, "bispectrum");
+  check_multipoles(q.multipoles, bins, "power");
   return c;
 }
 

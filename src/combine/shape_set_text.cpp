@@ -10,6 +10,7 @@
 
 #include "bispec/combine/shape_sets.hpp"
 #include "bispec/core/error.hpp"
+#include "bispec/estimate/columns.hpp"
 
 namespace bispec {
 
@@ -66,23 +67,30 @@ void write_combined(std::FILE* out, const CombinedMeasurement& c, const ShapeSet
     std::fprintf(out,
                  "# Gaussian only (fnl = 0): *_mean over the realizations, *_err = sample std / "
                  "sqrt(n_realizations)\n");
-  std::string values = "B_G_mean B_G_err";
-  if (c.has_ng) values += " B_NG_mean B_NG_err";
-  values += " Q_G_mean Q_G_err";
-  if (c.has_ng) values += " ratio_mean ratio_err diff_mean diff_err";
-  if (c.has_minus) values += " even_mean even_err";
+  if (!c.los.empty()) std::fprintf(out, "# los = %s\n", c.los.c_str());
+  // The columns, each a mean and its error: B's and Q's, then the multipoles' (docs/conventions.md:
+  // Redshift space) in the same manner without a ratio.
+  const CombinedBispectrum& b = c.bispectrum;
+  std::vector<std::pair<std::string, const MeanAndError*>> stats = {{"B_G", &b.B_G}};
+  if (c.has_ng) stats.push_back({"B_NG", &b.B_NG});
+  stats.push_back({"Q_G", &b.Q_G});
+  if (c.has_ng) stats.insert(stats.end(), {{"ratio", &b.ratio}, {"diff", &b.diff}});
+  if (c.has_minus) stats.push_back({"even", &b.even});
+  for (const CombinedColumn& column : b.multipoles) {
+    stats.push_back({column.name + "_G", &column.G});
+    if (c.has_ng)
+      stats.insert(stats.end(), {{column.name + "_NG", &column.NG}, {column.name + "_diff", &column.diff}});
+    if (c.has_minus) stats.push_back({column.name + "_even", &column.even});
+  }
+  std::string values;
+  for (const auto& [name, stat] : stats)
+    values += (values.empty() ? "" : " ") + name + "_mean " + name + "_err";
   write_columns_line(out, set, values);
 
-  const CombinedBispectrum& b = c.bispectrum;
-  std::vector<const MeanAndError*> stats = {&b.B_G};
-  if (c.has_ng) stats.push_back(&b.B_NG);
-  stats.push_back(&b.Q_G);
-  if (c.has_ng) stats.insert(stats.end(), {&b.ratio, &b.diff});
-  if (c.has_minus) stats.push_back(&b.even);
   for (std::size_t n = 0; n < set.rows.size(); ++n) {
     write_row_start(out, b, set, n);
-    for (const MeanAndError* stat : stats)
-      std::fprintf(out, " %.10e %.10e", stat->mean[set.rows[n]], stat->err[set.rows[n]]);
+    for (const auto& stat : stats)
+      std::fprintf(out, " %.10e %.10e", stat.second->mean[set.rows[n]], stat.second->err[set.rows[n]]);
     std::fprintf(out, "\n");
   }
 }
@@ -103,14 +111,24 @@ void write_single(std::FILE* out, const Measurement& m, const ShapeSet& set) {
                m.shot_noise_mode.c_str());
   std::fprintf(
       out, "# B_err_gauss = sqrt(var_gauss), the Gaussian error of B (docs/conventions.md: Estimators)\n");
-  write_columns_line(out, set, "B B_shot Q P1 P2 P3 var_gauss B_err_gauss");
+  if (!m.los.empty()) std::fprintf(out, "# los = %s\n", m.los.c_str());
   const BispectrumTable& b = m.bispectrum;
+  // The measured multipoles after B's columns (docs/conventions.md: Redshift space).
+  std::vector<const std::vector<double>*> multipoles;
+  std::string values = "B B_shot Q P1 P2 P3 var_gauss B_err_gauss";
+  for (const Column<BispectrumTable>& c : present_columns(b, bispectrum_columns()))
+    if (c.optional) {
+      multipoles.push_back(&(b.*std::get<std::vector<double> BispectrumTable::*>(c.member)));
+      values += std::string(" ") + c.name;
+    }
+  write_columns_line(out, set, values);
   for (std::size_t n = 0; n < set.rows.size(); ++n) {
     const std::size_t r = set.rows[n];
     write_row_start(out, b, set, n);
     for (const double v :
          {b.B[r], b.B_shot[r], b.Q[r], b.P1[r], b.P2[r], b.P3[r], b.var_gauss[r], std::sqrt(b.var_gauss[r])})
       std::fprintf(out, " %.10e", v);
+    for (const std::vector<double>* column : multipoles) std::fprintf(out, " %.10e", (*column)[r]);
     std::fprintf(out, "\n");
   }
 }

@@ -21,15 +21,27 @@ struct MeanAndError {
 // values[r][row] (R realizations of equal length) → mean and error on the mean over r, row by row.
 MeanAndError mean_and_error(const std::vector<std::vector<double>>& values);
 
+// A multipole column of the members (docs/conventions.md: Redshift space), such as P2, B2_1 or
+// B2_1_shot, combined as B is: G = X_0, NG = X_+ and diff = X_+ − X_0 (these two empty for a
+// Gaussian-only set), even = (X_+ + X_− − 2 X_0)/2 (only with −f members). No ratio: a multipole
+// may cross zero.
+struct CombinedColumn {
+  std::string name;
+  MeanAndError G, NG, diff, even;
+};
+
 struct CombinedBispectrum
     : TriangleRows {  // the row columns, as in every member (docs/conventions.md: Output file)
   // B_G = B_0, B_NG = B_+, Q_G = Q_0, ratio = B_+/B_0, diff = B_+ − B_0 (these three empty for a
   // Gaussian-only set), even = (B_+ + B_− − 2 B_0)/2 (empty unless the suite has −f members).
   MeanAndError B_G, B_NG, Q_G, ratio, diff, even;
+  // The members' B{ell}_{j} and B{ell}_{j}_shot columns, in the order of the measurement's columns.
+  std::vector<CombinedColumn> multipoles;
 };
 
 struct CombinedPower : PowerRows {  // the shells, as in every member
   MeanAndError P_G, P_NG, ratio, diff, even;  // as for B, from P
+  std::vector<CombinedColumn> multipoles;     // the members' P0, P2, P4
 };
 
 struct CombinedMeasurement {
@@ -48,6 +60,7 @@ struct CombinedMeasurement {
   std::string mas;
   bool interlacing = false;
   std::string version;  // of the program that combined them
+  std::string los;      // the members' line of sight of the multipoles ("x" ... "all"), else empty
   FieldProvenance provenance;  // the members' (how the fields were made); made_by "mixed" when they differ
   // The member files ordered by seed, then G, +f, −f.
   std::vector<std::string> inputs;
@@ -63,7 +76,8 @@ struct CombinedMeasurement {
 // realization, and only B_G, Q_G and P_G are averaged; one file is a set of one. The result does not
 // depend on the order of `members`. Throws Error naming the offending file for a member of a fNL suite
 // without fnl or seed, more than one nonzero |fNL|, a duplicate (seed, fnl), a seed lacking a member,
-// and members whose binning, triangle rows, grid, box, redshift, mass assignment or interlacing differ.
+// members whose binning, triangle rows, grid, box, redshift, mass assignment or interlacing differ,
+// and members that do not all have the same multipole columns and line of sight.
 CombinedMeasurement combine_members(const std::vector<std::pair<std::string, Measurement>>& members);
 
 // Root only. Same file rules as write_measurement_hdf5: an existing file is refused unless
