@@ -22,6 +22,7 @@ set(BISPEC_MPI_TEST_SOURCES
     test_pruned_shell_fft.cpp
     test_rank_consistency.cpp
     test_rank_decisions.cpp
+    test_shell_grid.cpp
     test_shell_groups.cpp
     test_redshift_space_measure.cpp
     test_shot_noise_warning.cpp

@@ -89,6 +89,7 @@ set(BISPEC_CORE_SOURCES
     shells/binning.cpp
     shells/leg.cpp
     shells/shell_fields.cpp
+    shells/shell_grid.cpp
     shells/shell_modes.cpp
     suite/plot_command.cpp
     suite/run_suite.cpp

@@ -30,6 +30,7 @@ TEST(MemoryEstimate, MatchesTheReadmeModel) {
   EXPECT_DOUBLE_EQ(warm.bispectrum, (8.0 + 8.0 * 28) * points);
   EXPECT_DOUBLE_EQ(warm.assignment, (2 * 24.0 + 8) * 8388608 + 16 * points);
 }
+
 // Streamed particles: the chunk that fits the budget beside the meshes, two copies of each particle.
 TEST(MemoryEstimate, ChunksFitTheBudgetBesideTheMeshes) {
   const double mesh = 1e9, per_particle = 12;  // float positions, no masses
@@ -53,6 +54,25 @@ TEST(MemoryEstimate, ChunksFitTheBudgetBesideTheMeshes) {
   EXPECT_DOUBLE_EQ(particle_bytes(10, true, 4), 200.0);
   EXPECT_DOUBLE_EQ(particle_bytes(10, false, 8), 240.0);
   EXPECT_DOUBLE_EQ(exchange_bytes(10, false, 4), 320.0);
+}
+
+// On a shell grid (224^3 for kmax 0.3 h/Mpc in 1600 Mpc/h, 24 shells, 2 ranks) the shell stages hold
+// fields of that grid, and each density's copy on it instead of the mesh; the assignment is the mesh's.
+TEST(MemoryEstimate, ShellStagesOnTheShellGrid) {
+  SlabLayout mesh;
+  mesh.n = 512;
+  mesh.local_n0 = 256;
+  mesh.alloc_complex = 256 * 512 * 257;
+  SlabLayout shell;
+  shell.n = 224;
+  shell.local_n0 = 112;
+  shell.alloc_complex = 112 * 224 * 113;
+  const double mesh_points = 256.0 * 512 * 514, shell_points = 112.0 * 224 * 226;
+  const MemoryEstimate e = estimate_memory(mesh, 24, 1000, false, true, Precision::Single, false, 1, 8, &shell);
+  EXPECT_DOUBLE_EQ(e.assignment, 2 * 24.0 * 1000 + 16 * mesh_points);
+  EXPECT_DOUBLE_EQ(e.triangle_counts, 24.0 * shell_points + 3 * 24 * folded_field_bytes(shell));
+  EXPECT_DOUBLE_EQ(e.bispectrum, (8.0 + 4.0 * 25) * shell_points);
+  EXPECT_DOUBLE_EQ(folded_field_bytes(shell), 8.0 * 112 * 113 * 114 / 2);
 }
 }  // namespace
 }  // namespace bispec

@@ -418,6 +418,7 @@ const std::vector<std::pair<std::string, std::string>> kOneChangePerOption = {
     {"overwrite", "true"},
     {"quiet", "true"},
     {"precision", "double"},
+    {"shell-grid", "full"},
     {"threads", "4"},
     {"cache-dir", "/c"},
     {"memory-budget", "1.25"},

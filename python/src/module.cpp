@@ -160,6 +160,7 @@ py::dict measurement_attrs(const Measurement& m) {
   py::dict a;
   a["box_size"] = m.box_size;
   a["ngrid"] = m.ngrid;
+  a["shell_grid"] = m.shell_grid;
   a["n_particles"] = m.n_particles;
   a["mas"] = m.mas;
   a["interlacing"] = m.interlacing ? 1 : 0;

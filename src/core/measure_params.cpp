@@ -46,6 +46,8 @@ constexpr NamedValue<LengthUnit> kLengthUnits[] = {
 constexpr NamedValue<MeshKind> kMeshKinds[] = {{MeshKind::Delta, "delta"}, {MeshKind::Density, "density"}};
 constexpr NamedValue<Precision> kPrecisions[] = {{Precision::Single, "single"},
                                                  {Precision::Double, "double"}};
+constexpr NamedValue<ShellGridChoice> kShellGrids[] = {{ShellGridChoice::Auto, "auto"},
+                                                       {ShellGridChoice::Full, "full"}};
 constexpr NamedValue<CatalogKind> kCatalogKinds[] = {{CatalogKind::Group, "group"},
                                                      {CatalogKind::Subhalo, "subhalo"}};
 constexpr NamedValue<WeightChoice> kWeightChoices[] = {
@@ -127,6 +129,7 @@ const char* to_string(ShotNoiseMode s) { return name_of(kShotNoiseModes, s); }
 const char* to_string(LengthUnit u) { return name_of(kLengthUnits, u); }
 const char* to_string(MeshKind k) { return name_of(kMeshKinds, k); }
 const char* to_string(Precision p) { return name_of(kPrecisions, p); }
+const char* to_string(ShellGridChoice g) { return name_of(kShellGrids, g); }
 
 InputFormat parse_input_format(const std::string& name, const std::string& where) {
   return value_of(kInputFormats, name, where);
@@ -145,6 +148,9 @@ MeshKind parse_mesh_kind(const std::string& name, const std::string& where) {
 }
 Precision parse_precision(const std::string& name, const std::string& where) {
   return value_of(kPrecisions, name, where);
+}
+ShellGridChoice parse_shell_grid(const std::string& name, const std::string& where) {
+  return value_of(kShellGrids, name, where);
 }
 const char* to_string(CatalogKind k) { return name_of(kCatalogKinds, k); }
 const char* to_string(WeightChoice w) { return name_of(kWeightChoices, w); }
@@ -420,6 +426,7 @@ std::vector<std::pair<std::string, std::string>> MeasureParams::as_attributes() 
       {"overwrite", format_bool(overwrite)},
       {"quiet", format_bool(quiet)},
       {"precision", to_string(precision)},
+      {"shell-grid", to_string(shell_grid)},
       {"threads", std::to_string(threads)},
       {"cache-dir", cache_dir},
       {"memory-budget", format_number(memory_budget_gb)},

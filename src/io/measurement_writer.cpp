@@ -56,6 +56,7 @@ std::string joined_letters(const Measurement& m) {
 void write_hdf5_contents(hid_t file, const Measurement& m, const std::string& path) {
   h5::write_attribute(file, "box_size", m.box_size, path);
   h5::write_attribute(file, "ngrid", m.ngrid, path);
+  h5::write_attribute(file, "shell_grid", m.shell_grid, path);
   h5::write_attribute(file, "n_particles", static_cast<std::uint64_t>(m.n_particles), path);
   h5::write_attribute(file, "mas", m.mas, path);
   h5::write_attribute(file, "interlacing", m.interlacing ? 1 : 0, path);
@@ -119,6 +120,7 @@ void write_text_header(std::FILE* out, const Measurement& m, const char* table) 
   std::fprintf(out, "# bispec %s measurement of %s: %s\n", m.version.c_str(), m.input.c_str(), table);
   std::fprintf(out, "# box_size = %.17g\n# ngrid = %d\n# n_particles = %" PRIu64 "\n", m.box_size, m.ngrid,
                static_cast<std::uint64_t>(m.n_particles));
+  std::fprintf(out, "# shell_grid = %d\n", m.shell_grid);
   std::fprintf(out, "# mas = %s\n# interlacing = %d\n", m.mas.c_str(), m.interlacing ? 1 : 0);
   std::fprintf(out, "# dk = %.17g\n# kmin = %.17g\n# kmax = %.17g\n", m.dk, m.kmin, m.kmax);
   std::fprintf(out, "# shot_noise = %.17g\n# shot_noise_mode = %s\n", m.shot_noise,
@@ -235,6 +237,10 @@ Measurement read_measurement_hdf5(const std::string& path) {
   Measurement m;
   m.box_size = h5::read_attribute_double(root, "box_size", "", path);
   m.ngrid = static_cast<int>(h5::read_attribute_integer(root, "ngrid", "", path));
+  // Files written before the shell grid existed ran every stage on the mesh.
+  m.shell_grid = h5::has_attribute(root, "shell_grid")
+                     ? static_cast<int>(h5::read_attribute_integer(root, "shell_grid", "", path))
+                     : m.ngrid;
   m.n_particles = static_cast<std::uint64_t>(h5::read_attribute_integer(root, "n_particles", "", path));
   m.mas = h5::read_attribute_string(root, "mas", "", path);
   m.interlacing = h5::read_attribute_integer(root, "interlacing", "", path) != 0;

@@ -33,6 +33,7 @@
 #include "bispec/pipeline/density_field.hpp"
 #include "bispec/pipeline/memory_estimate.hpp"
 #include "bispec/pipeline/redshift_space_positions.hpp"
+#include "bispec/shells/shell_grid.hpp"
 #include "bispec/shells/shell_modes.hpp"
 #include "bispec/theory/cosmology.hpp"
 #include "bispec/triangles/shell_groups.hpp"
@@ -46,6 +47,16 @@ std::string format_memory(double bytes) {
   char text[64];
   std::snprintf(text, sizeof text, "%.2f GB", bytes / 1e9);
   return text;
+}
+
+// `layout` with the largest slab of any rank (collective), for the per-rank memory estimate.
+SlabLayout widest_slab(const SlabLayout& layout, MPI_Comm comm) {
+  unsigned long long largest = static_cast<unsigned long long>(layout.local_n0);
+  MPI_Allreduce(MPI_IN_PLACE, &largest, 1, MPI_UNSIGNED_LONG_LONG, MPI_MAX, comm);
+  SlabLayout widest = layout;
+  widest.local_n0 = static_cast<std::ptrdiff_t>(largest);
+  widest.alloc_complex = widest.local_n0 * widest.n * widest.nz_complex();
+  return widest;
 }
 
 // Decides P_shot (docs/conventions.md: Estimators): none for a mesh or for particles still near a lattice under `auto`.
@@ -393,6 +404,28 @@ Measurement estimate(std::vector<Source> sources, Measurement m, const MeasurePa
         << " h/Mpc";
     log.info(msg.str());
   }
+  // The shell stages' grid (docs/conventions.md: Shells): the smallest exact one below the mesh, or
+  // the mesh. Its binning has the same shells and triangles and keys the geometry cache by M.
+  const int shell_n = shell_grid_size(binning, params.shell_grid, params.kmax);
+  const bool reduced = shell_n < ngrid;
+  const Binning shell_binning = on_shell_grid(binning, shell_n);
+  const SlabLayout shell_layout = reduced ? make_slab_layout(shell_n, comm) : layout;
+  {
+    const double reach = binning.hi(binning.n_bispec - 1);
+    std::ostringstream msg;
+    msg << "shell grid " << shell_n << "^3";
+    if (reduced)
+      msg << ": the smallest FFT-friendly size above 3 kmax/k_f = " << short_number(3 * reach, 6)
+          << " (shell fields, triangle counts and sums; P(k) on the " << ngrid << "^3 mesh)";
+    else
+      msg << ": the mesh ("
+          << (params.shell_grid == ShellGridChoice::Full
+                  ? std::string("--shell-grid full")
+                  : "no --kmax below N k_f/3, or no smaller FFT-friendly size above 3 kmax/k_f = " +
+                        short_number(3 * reach, 6))
+          << ")";
+    log.info(msg.str());
+  }
   int n_fields = 0;
   for (const Source& s : sources) n_fields = std::max(n_fields, s.field + 1);
 
@@ -405,10 +438,10 @@ Measurement estimate(std::vector<Source> sources, Measurement m, const MeasurePa
   planning.wisdom_dir = cache_dir;  // measured FFTW plans kept beside the triangle counts
   planning.quiet = params.quiet;
   planning.threads = omp_get_max_threads();  // as start_run set them
-  const std::string cache_file = cache_dir.empty() ? "" : geometry_cache_file(cache_dir, binning, triangles);
+  const std::string cache_file = cache_dir.empty() ? "" : geometry_cache_file(cache_dir, shell_binning, triangles);
   // Read before the plan, so that a damaged cache file (recomputed) is planned for as no cache.
   std::optional<TriangleGeometry> cached;
-  if (!cache_file.empty()) cached = load_geometry(cache_file, binning, triangles, log, comm);
+  if (!cache_file.empty()) cached = load_geometry(cache_file, shell_binning, triangles, log, comm);
   ShellGroupPlan groups;
   std::uint64_t chunk_particles = 0;  // per rank per chunk of the streamed snapshots
   {
@@ -427,13 +460,11 @@ Measurement estimate(std::vector<Source> sources, Measurement m, const MeasurePa
         all_float = all_float && s.stream->float_positions();
       }
     }
-    unsigned long long most_particles = mine, largest_slab = static_cast<unsigned long long>(layout.local_n0);
+    unsigned long long most_particles = mine;
     MPI_Allreduce(MPI_IN_PLACE, &most_particles, 1, MPI_UNSIGNED_LONG_LONG, MPI_MAX, comm);
-    MPI_Allreduce(MPI_IN_PLACE, &largest_slab, 1, MPI_UNSIGNED_LONG_LONG, MPI_MAX, comm);
     MPI_Allreduce(MPI_IN_PLACE, &largest_share, 1, MPI_UNSIGNED_LONG_LONG, MPI_MAX, comm);
-    SlabLayout widest = layout;
-    widest.local_n0 = static_cast<std::ptrdiff_t>(largest_slab);
-    widest.alloc_complex = widest.local_n0 * widest.n * widest.nz_complex();
+    const SlabLayout widest = widest_slab(layout, comm);
+    const SlabLayout widest_shell = reduced ? widest_slab(shell_layout, comm) : widest;
     // Streamed particles are positions of the file's precision; particles read whole are doubles.
     const int position_bytes = most_particles == 0 && all_float ? 4 : 8;
     if (largest_share > 0) {
@@ -446,7 +477,7 @@ Measurement estimate(std::vector<Source> sources, Measurement m, const MeasurePa
     }
     const MemoryEstimate memory =
         estimate_memory(widest, binning.n_bispec, static_cast<std::size_t>(most_particles), with_masses, interlace,
-                        params.precision, cached.has_value(), n_fields, position_bytes);
+                        params.precision, cached.has_value(), n_fields, position_bytes, &widest_shell);
     const std::string chunks =
         largest_share == 0 ? std::string()
                            : " with particles in " + std::to_string((largest_share + chunk_particles - 1) / chunk_particles) +
@@ -455,7 +486,7 @@ Measurement estimate(std::vector<Source> sources, Measurement m, const MeasurePa
              format_memory(memory.assignment) + chunks + ", triangle counts " +
              (cached ? std::string("cached") : format_memory(memory.triangle_counts)) + ", bispectrum " +
              format_memory(memory.bispectrum) + ")");
-    groups = plan_shell_groups(widest, binning.n_bispec, params.precision, memory, params.memory_budget_gb * 1e9,
+    groups = plan_shell_groups(widest_shell, binning.n_bispec, params.precision, memory, params.memory_budget_gb * 1e9,
                                n_fields);
     // The cost of groups: shell FFTs redone for every pass that does not hold them yet. The counts
     // build 3 fields per shell, then 2 (one of them kept from the first stage without groups).
@@ -541,16 +572,34 @@ Measurement estimate(std::vector<Source> sources, Measurement m, const MeasurePa
     if (k == 0) m.shot_noise_exceeds_power = excess.bins;
   }
 
-  const ShellModes shells = collect_shell_modes(layout, binning);
+  // The power multipoles on the full mesh, up to its own limit, before the modes are reduced to the
+  // shell grid (docs/conventions.md: Redshift space).
+  if (!several && !params.multipoles.empty())
+    add_power_multipoles(spectra.power[0][0], field_of(0), binning, spectra.pair_shot(0, 0), params.los_axis(),
+                         params.multipoles, comm);
+
+  if (reduced) {
+    // Each density's modes below kmax onto the shell grid; the full meshes, whose P(k) is measured,
+    // are freed.
+    StageTimer copy_timer(log, comm, "shell grid");
+    for (SlabField<double>& f : fields) f = copy_modes_to_grid(f, shell_layout, binning.hi(binning.n_bispec - 1), comm);
+    copy_timer.done(std::to_string(fields.size()) + " field(s) from " + std::to_string(ngrid) + "^3 onto " +
+                    std::to_string(shell_n) + "^3");
+  }
+  const ShellModes shells = collect_shell_modes(shell_layout, shell_binning);
 
   StageTimer geometry_timer(log, comm, "triangle counts");
   const TriangleGeometry geometry =
-      cached ? *cached : compute_triangle_geometry(layout, binning, shells, triangles, comm, groups.counts, {}, planning);
-  if (!cached && !cache_file.empty() && rank == 0) store_geometry(cache_file, binning, triangles, geometry, log);
+      cached ? *cached
+             : compute_triangle_geometry(shell_layout, shell_binning, shells, triangles, comm, groups.counts, {},
+                                         planning);
+  if (!cached && !cache_file.empty() && rank == 0)
+    store_geometry(cache_file, shell_binning, triangles, geometry, log);
   geometry_timer.done(std::to_string(triangles.size()) + " triangle bins, " +
                       (cached ? "from the cache " + cache_file
                               : (groups.counts > 0 ? "in shell groups of " + std::to_string(groups.counts)
-                                                   : std::to_string(4 * binning.n_bispec) + " unit-shell FFTs") +
+                                                   : std::to_string(4 * binning.n_bispec) + " unit-shell FFTs on " +
+                                                          std::to_string(shell_n) + "^3") +
                                     (cache_file.empty() ? "" : ", cached in " + cache_file)));
 
   StageTimer bispectrum_timer(log, comm, "bispectrum");
@@ -570,7 +619,8 @@ Measurement estimate(std::vector<Source> sources, Measurement m, const MeasurePa
     products.insert(products.end(), weighted.begin(), weighted.end());
   }
   std::vector<std::vector<double>> sums = bispectrum_mode_sums(
-      products, layout, binning, shells, triangles, params.precision, comm, groups.bispectrum, &work, planning);
+      products, shell_layout, shell_binning, shells, triangles, params.precision, comm, groups.bispectrum, &work,
+      planning);
   const std::vector<std::vector<double>> multipole_sums(sums.end() - static_cast<std::ptrdiff_t>(multipoles.size()),
                                                         sums.end());
   sums.resize(sums.size() - multipoles.size());
@@ -585,7 +635,7 @@ Measurement estimate(std::vector<Source> sources, Measurement m, const MeasurePa
     std::ostringstream detail;
     detail << (groups.bispectrum > 0 ? "in shell groups of " + std::to_string(groups.bispectrum)
                                      : std::to_string(binning.n_bispec) + " shell FFTs")
-           << "; FFTW planning " << short_number(slowest[0], 3) << " s, shell fields "
+           << " on " << shell_n << "^3; FFTW planning " << short_number(slowest[0], 3) << " s, shell fields "
            << short_number(slowest[1], 3) << " s, kernel " << short_number(slowest[2], 3) << " s";
     if (slowest[2] > 0)
       detail << " (" << short_number(flops / ranks / slowest[2] / 1e9, 3) << " GFLOP/s per rank)";
@@ -594,6 +644,7 @@ Measurement estimate(std::vector<Source> sources, Measurement m, const MeasurePa
 
   m.box_size = box;
   m.ngrid = ngrid;
+  m.shell_grid = shell_n;
   m.dk = binning.dk_f;
   m.kmin = binning.lo(0) * binning.kf();
   m.kmax = binning.kmax();
@@ -621,8 +672,6 @@ Measurement estimate(std::vector<Source> sources, Measurement m, const MeasurePa
     m.bispectrum = assemble_bispectrum(triangles, binning, geometry, sums.front(), spectra, {0, 0, 0});
     if (!params.multipoles.empty()) {
       m.los = axis_name(params.los_axis());
-      add_power_multipoles(m.power, field_of(0), binning, spectra.pair_shot(0, 0), params.los_axis(),
-                           params.multipoles, comm);
       add_bispectrum_multipoles(m.bispectrum, triangles, binning, geometry, params.multipoles, multipoles,
                                 multipole_sums, m.power, spectra.shot[0]);
     }

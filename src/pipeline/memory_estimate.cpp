@@ -33,16 +33,18 @@ double assignment_mesh_bytes(const SlabLayout& slab, bool interlace, int n_field
 
 MemoryEstimate estimate_memory(const SlabLayout& slab, int n_bispec_shells, std::size_t local_particles,
                                bool with_masses, bool interlace, Precision precision, bool counts_cached,
-                               int n_fields, int position_bytes) {
-  const double mesh_values = static_cast<double>(slab.real_alloc());
-  const double field = 8.0 * mesh_values;  // one double mesh
+                               int n_fields, int position_bytes, const SlabLayout* shell_slab) {
+  const SlabLayout& shell = shell_slab ? *shell_slab : slab;
+  const double mesh_values = static_cast<double>(shell.real_alloc());
+  const double shell_field = 8.0 * mesh_values;  // one double field of the shell grid
   const double shell_value = precision == Precision::Single ? 4.0 : 8.0;
   MemoryEstimate e;
   // As read plus the exchanged copy, while the mesh (and its interlaced twin) is filled.
   e.assignment = exchange_bytes(local_particles, with_masses, position_bytes) +
                  assignment_mesh_bytes(slab, interlace, n_fields);
-  e.triangle_counts = counts_cached ? 0.0 : (n_fields + 2.0) * field + 3.0 * n_bispec_shells * folded_field_bytes(slab);
-  e.bispectrum = n_fields * field + shell_value * mesh_values * (n_fields * n_bispec_shells + 1.0);
+  e.triangle_counts =
+      counts_cached ? 0.0 : (n_fields + 2.0) * shell_field + 3.0 * n_bispec_shells * folded_field_bytes(shell);
+  e.bispectrum = n_fields * shell_field + shell_value * mesh_values * (n_fields * n_bispec_shells + 1.0);
   return e;
 }
 

@@ -15,6 +15,8 @@ enum class ShotNoiseMode { Auto, Poisson, None };
 enum class LengthUnit { Auto, Mpc, Kpc };
 enum class MeshKind { Delta, Density };
 enum class Precision { Single, Double };
+// The grid of the shell stages (docs/conventions.md: Shells): the smallest exact one, or the mesh.
+enum class ShellGridChoice { Auto, Full };
 // Which objects of a Gadget-4 group catalogue are read: FOF groups or SUBFIND subhalos.
 enum class CatalogKind { Group, Subhalo };
 // What each object weighs (docs/conventions.md: Estimators). Auto: the particle masses of a
@@ -83,6 +85,7 @@ struct MeasureParams {
   bool overwrite = false;
   bool quiet = false;
   Precision precision = Precision::Single;  // of the shell fields (accumulation is always double)
+  ShellGridChoice shell_grid = ShellGridChoice::Auto;
   int threads = 0;            // per rank; 0: the cores this rank may use
   std::string cache_dir;      // triangle-count cache; empty: under the user's cache folder
   double memory_budget_gb = 0;  // per rank; 0: no limit
@@ -135,6 +138,7 @@ const char* to_string(ShotNoiseMode s);
 const char* to_string(LengthUnit u);
 const char* to_string(MeshKind k);
 const char* to_string(Precision p);
+const char* to_string(ShellGridChoice g);
 const char* to_string(CatalogKind k);
 const char* to_string(WeightChoice w);
 // "position=Pos,weight=Mass": the inverse of parse_catalog_columns.
@@ -148,6 +152,7 @@ ShotNoiseMode parse_shot_noise_mode(const std::string& name, const std::string& 
 LengthUnit parse_length_unit(const std::string& name, const std::string& where = "");
 MeshKind parse_mesh_kind(const std::string& name, const std::string& where = "");
 Precision parse_precision(const std::string& name, const std::string& where = "");
+ShellGridChoice parse_shell_grid(const std::string& name, const std::string& where = "");
 CatalogKind parse_catalog_kind(const std::string& name, const std::string& where = "");
 WeightChoice parse_weight_choice(const std::string& name, const std::string& where = "");
 // "position=Pos,weight=Mass,velocity=Vel"; position is required, an unknown or repeated key throws.

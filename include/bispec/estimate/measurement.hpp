@@ -67,6 +67,7 @@ struct Measurement {
   // Root attributes of docs/conventions.md: Output file.
   double box_size = 0;
   int ngrid = 0;
+  int shell_grid = 0;             // M: the grid of the shell fields and triangle sums (ngrid or below)
   std::uint64_t n_particles = 0;  // 0 for a mesh
   std::string mas;
   bool interlacing = false;

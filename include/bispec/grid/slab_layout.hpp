@@ -36,7 +36,9 @@ SlabLayout make_slab_layout(std::ptrdiff_t n, MPI_Comm comm);
 // For every global x-plane, the rank of `comm` that owns it (collective).
 std::vector<int> plane_owners(const SlabLayout& layout, MPI_Comm comm);
 
-// Signed integer mode index of storage index i along a full axis: [0, n/2) -> i, [n/2, n) -> i - n.
-inline std::ptrdiff_t signed_mode(std::ptrdiff_t i, std::ptrdiff_t n) { return i < n / 2 ? i : i - n; }
+// Signed integer mode index of storage index i along a full axis: [0, n/2) -> i, [n/2, n) -> i - n
+// for even n (the Nyquist index is -n/2); [0, (n-1)/2] -> i, the rest -> i - n for odd n (a shell
+// grid, docs/conventions.md: Shells).
+inline std::ptrdiff_t signed_mode(std::ptrdiff_t i, std::ptrdiff_t n) { return i < (n + 1) / 2 ? i : i - n; }
 
 }  // namespace bispec

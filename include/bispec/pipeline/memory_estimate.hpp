@@ -10,6 +10,8 @@
 //   bispectrum:      1 shell field per shell in the chosen precision + the mesh + that one field,
 //                    and as many fields per shell and meshes as there are density fields (several
 //                    inputs: cross-spectra).
+// On a smaller shell grid (shells/shell_grid.hpp) the two shell stages' fields are of that grid, and
+// "the mesh" they hold is each density's copy on it (the full meshes are freed before them).
 #include <cstddef>
 #include <cstdint>
 
@@ -25,10 +27,11 @@ struct MemoryEstimate {
 
 // `slab` is the largest slab of any rank; `local_particles` the most particles a rank holds at once
 // (0 for a mesh; one chunk when the particles are streamed), with positions of `position_bytes`
-// each (8, or 4 for a float snapshot streamed); `counts_cached` drops the triangle-count stage.
+// each (8, or 4 for a float snapshot streamed); `counts_cached` drops the triangle-count stage;
+// `shell_slab`, if given, is the largest slab of the shell grid.
 MemoryEstimate estimate_memory(const SlabLayout& slab, int n_bispec_shells, std::size_t local_particles,
                                bool with_masses, bool interlace, Precision precision, bool counts_cached,
-                               int n_fields = 1, int position_bytes = 8);
+                               int n_fields = 1, int position_bytes = 8, const SlabLayout* shell_slab = nullptr);
 
 // Bytes of one copy of `particles` (positions, and masses if any).
 double particle_bytes(std::size_t particles, bool with_masses, int position_bytes = 8);
@@ -64,6 +67,7 @@ struct ShellGroupPlan {
   int counts = 0, bispectrum = 0;
   double counts_bytes = 0, bispectrum_bytes = 0;  // the stages' peaks with these groups
 };
+// `slab` is the shell grid's largest slab.
 ShellGroupPlan plan_shell_groups(const SlabLayout& slab, int n_bispec_shells, Precision precision,
                                  const MemoryEstimate& estimate, double budget_bytes, int n_fields = 1);
 

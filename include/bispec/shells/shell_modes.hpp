@@ -21,7 +21,10 @@ struct ShellModes {
 ShellModes collect_shell_modes(const SlabLayout& layout, const Binning& binning);
 
 // Full-grid multiplicity of a stored r2c mode (docs/conventions.md: Shells: a mode and its negative both count): the
-// planes kz = 0 and kz = N/2 hold both members of each pair, every other plane stands for two modes.
-inline int mode_multiplicity(std::ptrdiff_t kz, std::ptrdiff_t n) { return (kz == 0 || kz == n / 2) ? 1 : 2; }
+// planes kz = 0 and (N even) kz = N/2 hold both members of each pair, every other plane stands for
+// two modes.
+inline int mode_multiplicity(std::ptrdiff_t kz, std::ptrdiff_t n) {
+  return (kz == 0 || (n % 2 == 0 && kz == n / 2)) ? 1 : 2;
+}
 
 }  // namespace bispec
