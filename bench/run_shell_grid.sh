@@ -30,7 +30,7 @@ run() {  # run GRID: one measurement with --shell-grid GRID, its log in $work/lo
   mpirun "${flags[@]}" -np "$ranks" "$bin" measure --input "$work/snap.hdf5" --ngrid "$n" --kmax "$kmax" \
     --shell-grid "$1" --cache-dir "$work/cache_$1" --output "$work/out_$1.h5" --overwrite $extra >"$work/log_$1" 2>&1
   grep -E '^shell grid|^\[stage\] (shell grid|triangle counts|bispectrum)|^done' "$work/log_$1" | sed "s/^/  $1: /"
-  sed -n 's/^\[stage\] bispectrum \([0-9.e+-]*\) s.*/\1/p' "$work/log_$1" >>"$work/bispectrum_$1"
+  sed -n 's/^\[stage\] bispectrum *\([0-9.e+-]*\) s.*/\1/p' "$work/log_$1" >>"$work/bispectrum_$1"
 }
 echo "== N=$n, ${np}^3 particles, box $box Mpc/h, kmax $kmax h/Mpc, $ranks rank(s); first (cold) runs"
 run full
