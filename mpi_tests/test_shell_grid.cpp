@@ -94,6 +94,37 @@ TEST_F(ShellGrid, OddGridGivesTheFullMeshResults) { check(8.5, 27); }
 // kmax = 6.5 k_f: 3 kmax/k_f = 19.5, 20 = 2^2 x 5.
 TEST_F(ShellGrid, EvenGridGivesTheFullMeshResults) { check(6.5, 20); }
 
+// The multipoles (docs/conventions.md: Redshift space): P_ell from the full mesh up to its own limit,
+// B_ell on each leg from the shell grid's weighted fields, both as on the full mesh.
+TEST_F(ShellGrid, MultipolesGiveTheFullMeshResults) {
+  MeasureParams full_params = params(8.5, ShellGridChoice::Full, Precision::Double);
+  full_params.multipoles = {0, 2, 4};
+  MeasureParams reduced_params = full_params;
+  reduced_params.shell_grid = ShellGridChoice::Auto;
+  const Measurement full = run_measure(full_params, comm_), reduced = run_measure(reduced_params, comm_);
+  EXPECT_EQ(reduced.shell_grid, 27);
+  expect_same(reduced, full, 1e-12);
+  ASSERT_EQ(reduced.power.P2.size(), full.power.size());
+  for (std::size_t b = 0; b < full.power.size(); ++b) {
+    EXPECT_EQ(reduced.power.P2[b], full.power.P2[b]) << b;
+    EXPECT_EQ(reduced.power.P4[b], full.power.P4[b]) << b;
+  }
+  const auto& r = reduced.bispectrum;
+  const auto& f = full.bispectrum;
+  ASSERT_EQ(r.B2_1.size(), f.size());
+  double largest = 0;
+  for (const auto* column : {&f.B2_1, &f.B2_2, &f.B2_3, &f.B4_1, &f.B4_2, &f.B4_3})
+    for (const double b : *column) largest = std::max(largest, std::abs(b));
+  ASSERT_GT(largest, 0);
+  for (std::size_t t = 0; t < f.size(); ++t) {
+    EXPECT_NEAR(r.B2_1[t], f.B2_1[t], 1e-12 * largest) << "triangle " << t;
+    EXPECT_NEAR(r.B2_2[t], f.B2_2[t], 1e-12 * largest) << "triangle " << t;
+    EXPECT_NEAR(r.B2_3[t], f.B2_3[t], 1e-12 * largest) << "triangle " << t;
+    EXPECT_NEAR(r.B4_1[t], f.B4_1[t], 1e-12 * largest) << "triangle " << t;
+    EXPECT_NEAR(r.B4_3[t], f.B4_3[t], 1e-12 * largest) << "triangle " << t;
+  }
+}
+
 // The geometry cache is keyed by the shell grid: a cache written by a run on the full mesh is not
 // taken for the reduced grid's (nor the other way round), and each run reuses its own.
 TEST_F(ShellGrid, GeometryCacheKeyedByTheShellGrid) {

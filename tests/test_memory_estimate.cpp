@@ -69,7 +69,8 @@ TEST(MemoryEstimate, ShellStagesOnTheShellGrid) {
   shell.alloc_complex = 112 * 224 * 113;
   const double mesh_points = 256.0 * 512 * 514, shell_points = 112.0 * 224 * 226;
   const MemoryEstimate e = estimate_memory(mesh, 24, 1000, false, true, Precision::Single, false, 1, 8, &shell);
-  EXPECT_DOUBLE_EQ(e.assignment, 2 * 24.0 * 1000 + 16 * mesh_points);
+  // Two copies of 24 bytes per particle while they are exchanged, and the exchange's 8-byte slot index.
+  EXPECT_DOUBLE_EQ(e.assignment, (2 * 24.0 + 8) * 1000 + 16 * mesh_points);
   EXPECT_DOUBLE_EQ(e.triangle_counts, 24.0 * shell_points + 3 * 24 * folded_field_bytes(shell));
   EXPECT_DOUBLE_EQ(e.bispectrum, (8.0 + 4.0 * 25) * shell_points);
   EXPECT_DOUBLE_EQ(folded_field_bytes(shell), 8.0 * 112 * 113 * 114 / 2);
