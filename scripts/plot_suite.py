@@ -32,11 +32,19 @@ figure); see docs/plots.md for the terms that make the measured one. A theory ta
 another fNL than the combined file is rescaled (B0 and the one-loop terms linear in fNL by the ratio
 of the fNLs, the trispectrum term B112II by its square).
 
+A suite run with rsd = x or all also has z{z}.rsd_x.h5 (or .rsd_all.h5) beside each combined file,
+with its theory tables (z{z}.rsd_x.theory.txt: tree-level B0_1, B2_j at the effective triangles for
+Gaussian initial conditions; z{z}.rsd_x.power_theory.txt: Kaiser's P0, P2, P4). For it one more
+figure, redshift_space: one column per redshift, rows P0 and P2 (against Kaiser's) and the
+equilateral B0 = B0_1 and B2 = B2_1 (L2 on the first leg) against the tree level, all for the
+Gaussian members with the error on the mean.
+
 Each figure is one function (draw_*_figure) of the redshift list and the options, listed in FIGURES;
 titles come from provenance(), so a new figure or a new kind of simulation is one function or one
 attribute away.
 
-Usage: plot_suite.py DIR [--output PLOTDIR] [--format png] [--bispec PATH] [--dpi 110] [--quiet]
+Usage: plot_suite.py DIR [--output PLOTDIR] [--format png] [--bispec PATH] [--dpi 110]
+                      [--figures bispectrum,power,fisher,redshift_space] [--quiet]
 """
 import argparse
 import glob
@@ -251,6 +259,23 @@ def set_names(zlist):
 # Theory at the rows
 
 
+def theory_rows(zd, rows):
+    """The rows of the bispectrum theory table that hold `rows` of the combined file (matched by
+    i1 i2 i3, else by position when the table has as many rows), or None."""
+    t = zd.theory_b[1]
+    if all(c in t for c in ("i1", "i2", "i3")):
+        index = {k: r for r, k in enumerate(zip(t["i1"].astype(int), t["i2"].astype(int), t["i3"].astype(int)))}
+        keys = zip(zd.b["i1"][rows].astype(int), zd.b["i2"][rows].astype(int), zd.b["i3"][rows].astype(int))
+        try:
+            return np.array([index[k] for k in keys], dtype=int)
+        except KeyError:
+            zd.notes.append(f"{os.path.basename(zd.theory_b_path)} lacks rows of z{zd.tag}.h5")
+            return None
+    if t and len(next(iter(t.values()))) == len(zd.b["i1"]):
+        return rows
+    return None
+
+
 def bispectrum_theory(zd, rows):
     """Theory columns at `rows` of the combined file: dict of arrays (missing pieces absent)."""
     if zd.theory_b is None:
@@ -258,17 +283,8 @@ def bispectrum_theory(zd, rows):
     header, t = zd.theory_b
     if "B112" not in t:
         return {}
-    if all(c in t for c in ("i1", "i2", "i3")):
-        index = {k: r for r, k in enumerate(zip(t["i1"].astype(int), t["i2"].astype(int), t["i3"].astype(int)))}
-        keys = zip(zd.b["i1"][rows].astype(int), zd.b["i2"][rows].astype(int), zd.b["i3"][rows].astype(int))
-        try:
-            trows = np.array([index[k] for k in keys], dtype=int)
-        except KeyError:
-            zd.notes.append(f"{os.path.basename(zd.theory_b_path)} lacks rows of z{zd.tag}.h5")
-            return {}
-    elif len(t["B112"]) == len(zd.b["i1"]):
-        trows = rows
-    else:
+    trows = theory_rows(zd, rows)
+    if trows is None:
         return {}
     scale = zd.fnl_scale(header, zd.theory_b_path)
     out = {"B112": t["B112"][trows]}
@@ -769,6 +785,84 @@ def draw_fisher_figure(zlist, args):
     return path
 
 
+def redshift_space_files(zd):
+    """The redshift-space combined file beside zd's (z{tag}.rsd_x.h5 or z{tag}.rsd_all.h5 of a suite
+    run with rsd = x or all) as a Redshift with its theory tables, or None."""
+    paths = sorted(glob.glob(os.path.join(os.path.dirname(zd.path), f"z{glob.escape(zd.tag)}.rsd_*.h5")))
+    if not paths:
+        return None
+    rz = Redshift(paths[0])
+    rz.load_theory([os.path.dirname(rz.path)])
+    return rz
+
+
+def draw_redshift_space_figure(zlist, args):
+    """The redshift-space multipoles of the Gaussian members against linear and tree-level theory,
+    one column per redshift: P0 and P2 against Kaiser's, and B0 = B0_1 and B2 = B2_1 (L2 on the
+    first leg; the legs are alike for these triangles) of the equilateral set against the tree-level
+    multipoles at the effective triangles (z*.rsd_*.theory.txt). None without redshift-space files."""
+    rlist = [(zd, redshift_space_files(zd)) for zd in zlist]
+    if all(rz is None for _, rz in rlist):
+        return None
+    first = next(rz for _, rz in rlist if rz is not None)
+    los = first.attrs.get("los", "?")
+    los = los.decode() if isinstance(los, bytes) else str(los)
+    along = "the mean over the lines of sight x, y, z" if los == "all" else f"line of sight {los}"
+    fig, axes = new_figure(len(zlist), n_rows=4)
+    fig.suptitle(f"redshift space, {along}: Gaussian members, {suite_label(zlist)}\n{provenance(first)}",
+                 fontsize=10)
+    panels = [[Panel(axes[r][c]) for c in range(len(zlist))] for r in range(4)]
+    labels = (f"P0 {P_UNIT}", f"P2 {P_UNIT}", f"B0 equilateral {B_UNIT}", f"B2 (leg 1) equilateral\n{B_UNIT}")
+    for c, (zd, rz) in enumerate(rlist):
+        ax = axes[:, c]
+        ax[0].set_title(f"z = {zd.z:g}", fontsize=10)
+        ax[1].set_xlabel("k [h/Mpc]", fontsize=8)
+        ax[-1].set_xlabel("k [h/Mpc]")
+        for r, label in enumerate(labels):
+            ax[r].set_ylabel(label, fontsize=8)
+        if rz is None:
+            for r in range(4):
+                panels[r][c].note("no redshift-space file at this z")
+            continue
+        k = column(rz.p, "k_eff")
+        for r, name in enumerate(("P0", "P2")):
+            y = column(rz.p, f"{name}_G_mean")
+            if k is None or y is None:
+                panels[r][c].note(f"no {name} in {os.path.basename(rz.path)}")
+                continue
+            panels[r][c].errorbars(k, y, column(rz.p, f"{name}_G_err"), label="measured")
+            kaiser = interpolate_power(rz, name, k)
+            if kaiser is None:
+                panels[r][c].note("no Kaiser table (z*.rsd_*.power_theory.txt)", y=0.15)
+            panels[r][c].line(k, kaiser, "k--", label="Kaiser (linear)")
+        table = ShapeSetTable(rz, "equilateral")
+        rows, x = table.rows, table.x
+        trows = theory_rows(rz, rows) if rz.theory_b is not None and len(rows) else None
+        for r, name in ((2, "B0_1"), (3, "B2_1")):
+            y = column(rz.b, f"{name}_G_mean", rows)
+            if not len(rows) or y is None:
+                panels[r][c].note(table.missing or f"no {name} in {os.path.basename(rz.path)}")
+                continue
+            panels[r][c].errorbars(x, y, column(rz.b, f"{name}_G_err", rows))
+            if trows is None or name not in rz.theory_b[1]:
+                panels[r][c].note("no redshift-space theory table (z*.rsd_*.theory.txt)", y=0.15)
+                continue
+            panels[r][c].line(x, rz.theory_b[1][name][trows], "k:", label="tree level")
+        zd.notes.extend(rz.notes)
+    for r in range(4):
+        render_row(panels[r], log_row=True)
+    legend(fig, axes)
+    for r in (2, 3):
+        h, l = axes[r][0].get_legend_handles_labels()
+        if h:
+            axes[r][0].legend(h, l, fontsize=7, frameon=False)
+    fixed_layout(fig)
+    path = os.path.join(args.output, f"redshift_space.{args.format}")
+    fig.savefig(path, dpi=args.dpi)
+    plt.close(fig)
+    return path
+
+
 def bispectrum_figures(zlist, args):
     """One figure per shape set the tables hold."""
     written = []
@@ -782,9 +876,15 @@ def bispectrum_figures(zlist, args):
     return written
 
 
-# Every figure: a function of (redshift list, options) returning the paths it wrote.
-FIGURES = [bispectrum_figures, lambda zlist, args: [draw_power_figure(zlist, args)],
-           lambda zlist, args: [path for path in [draw_fisher_figure(zlist, args)] if path is not None]]
+def written_if_any(draw):
+    """A figure function that may have nothing to draw (returns None) as one returning a list."""
+    return lambda zlist, args: [path for path in [draw(zlist, args)] if path is not None]
+
+
+# Every figure, by the name --figures takes: a function of (redshift list, options) returning the
+# paths it wrote.
+FIGURES = {"bispectrum": bispectrum_figures, "power": lambda zlist, args: [draw_power_figure(zlist, args)],
+           "fisher": written_if_any(draw_fisher_figure), "redshift_space": written_if_any(draw_redshift_space_figure)}
 
 
 # --------------------------------------------------------------------------------------------
@@ -860,8 +960,15 @@ def main():
     parser.add_argument("--bispec", metavar="PATH",
                         help="compute missing shape-set tables (bispec shapes, into PLOTDIR/shapes/) and "
                              "theory tables (or ones for another fNL; into PLOTDIR/theory/) with this program")
+    parser.add_argument("--figures", default=",".join(FIGURES), metavar="NAMES",
+                        help="comma-separated figures to draw, of " + ", ".join(FIGURES) + " (default all; "
+                             "redshift_space only when the suite had rsd = x or all)")
     parser.add_argument("--quiet", action="store_true", help="print nothing but errors")
     args = parser.parse_args()
+    figures = [name.strip() for name in args.figures.split(",") if name.strip()]
+    unknown = [name for name in figures if name not in FIGURES]
+    if unknown or not figures:
+        fail(f"--figures: '{args.figures}' is not a list of {', '.join(FIGURES)}")
 
     global np, h5py, plt
     modules = import_dependencies()
@@ -905,8 +1012,8 @@ def main():
     os.makedirs(args.output, exist_ok=True)
     written = []
     try:
-        for figure in FIGURES:
-            written.extend(figure(zlist, args))
+        for name in figures:
+            written.extend(FIGURES[name](zlist, args))
     except (OSError, ValueError) as exc:
         fail(str(exc).splitlines()[0])
     if not args.quiet:

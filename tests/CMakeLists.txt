@@ -54,6 +54,7 @@ set(BISPEC_REGRESSION_SCRIPTS
     ics_suite.sh
     jobscripts.sh
     rsd_cli.sh
+    suite_rsd.sh
     text_tables.sh
     theory_cli.sh
 )

@@ -2,6 +2,7 @@
 // paths, the suite.ini a rerun is compared with, and option parsing.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 
 #include "bispec/cli/ics_options.hpp"
@@ -178,6 +179,60 @@ TEST(SuiteOptions, EvolveKeys) {
   EXPECT_EQ(error_of([] { parse_suite_args({"--redshift-initial", "1.5"}).validate(); }).where(), "--redshifts");
   // The 2LPT-only suite needs no start below its redshifts.
   parse_suite_args({"--evolve", "none", "--redshift-initial", "1.5"}).validate();
+}
+
+// rsd = none | x | all: the redshift-space measurements beside the real-space ones, their files, their
+// measure settings, and the suite's identity (suite.ini) unchanged when off.
+TEST(SuiteOptions, RsdKeys) {
+  const SuiteParams none = parse_suite_args({"--output-dir", "res"});
+  EXPECT_EQ(none.rsd, "none");
+  ASSERT_EQ(none.measurements().size(), 1u);
+  EXPECT_FALSE(none.measurements()[0].redshift_space());
+  EXPECT_EQ(none.settings_ini().find("rsd"), std::string::npos);
+  const SuiteMember m = none.members().at(1);
+  const MeasureParams real = none.measure_params(m, 0, none.measurements()[0]);
+  EXPECT_FALSE(real.in_redshift_space());
+  EXPECT_TRUE(real.multipoles.empty());
+
+  const SuiteParams x = parse_suite_args({"--output-dir", "res", "--rsd", "x"});
+  x.validate();
+  const std::vector<SuiteMeasurement> kinds = x.measurements();
+  ASSERT_EQ(kinds.size(), 2u);
+  EXPECT_EQ(kinds[0].suffix, "");
+  EXPECT_TRUE(kinds[1].redshift_space());
+  EXPECT_EQ(x.measurement_file(m, 0.5, kinds[1]), "res/members/r1_fnl+100/z0.5.rsd_x.h5");
+  EXPECT_EQ(x.measurement_file(m, 0.5, kinds[0]), "res/members/r1_fnl+100/z0.5.h5");
+  EXPECT_EQ(x.combined_file(1, kinds[1]), "res/combined/z1.rsd_x.h5");
+  EXPECT_EQ(x.combined_stem(1, kinds[1]), "res/combined/z1.rsd_x");
+  const MeasureParams along_x = x.measure_params(m, 1, kinds[1]);
+  EXPECT_EQ(along_x.output, "res/members/r1_fnl+100/z1.rsd_x.h5");
+  ASSERT_TRUE(along_x.rsd_axis.has_value());
+  EXPECT_EQ(*along_x.rsd_axis, 0);
+  EXPECT_FALSE(along_x.rsd_all_axes);
+  EXPECT_EQ(along_x.los_axis(), 0);
+  EXPECT_EQ(along_x.multipoles, (std::vector<int>{0, 2}));
+  // measure accepts them (output into an existing folder: the suite makes the member's; nothing is written).
+  const auto accepted = [](MeasureParams p) {
+    p.output = (std::filesystem::temp_directory_path() / "bispec_suite_rsd_keys.h5").string();
+    p.validate();
+  };
+  accepted(along_x);
+  // The real-space measurement of an rsd suite is the rsd = none one.
+  EXPECT_EQ(x.measure_params(m, 1, kinds[0]).as_attributes(), none.measure_params(m, 1).as_attributes());
+  EXPECT_NE(x.settings_ini().find("\nrsd = x\n"), std::string::npos);
+  EXPECT_NE(x.settings_ini(), none.settings_ini());
+
+  const SuiteParams all = parse_suite_args({"--output-dir", "res", "--rsd", "all"});
+  const MeasureParams every = all.measure_params(m, 0, all.measurements().at(1));
+  EXPECT_TRUE(every.rsd_all_axes);
+  EXPECT_FALSE(every.rsd_axis.has_value());
+  EXPECT_EQ(every.output, "res/members/r1_fnl+100/z0.rsd_all.h5");
+  accepted(every);
+
+  const Error bad = error_of([] { parse_suite_args({"--rsd", "q"}).validate(); });
+  EXPECT_EQ(bad.where(), "--rsd");
+  EXPECT_NE(std::string(bad.what()).find("'q'"), std::string::npos);
+  EXPECT_EQ(error_of([] { parse_suite_args({"--rsd", "y"}).validate(); }).where(), "--rsd");
 }
 
 }  // namespace

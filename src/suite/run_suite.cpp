@@ -87,13 +87,31 @@ bool finished(const std::string& file) {
   }
 }
 
-std::vector<char> finished_flags(const SuiteParams& params, const SuiteMember& m, MPI_Comm comm) {
-  std::vector<char> done(params.redshifts.size(), 0);
+// Which of a member's files are finished: at(k, zi) for measurement kind k (SuiteParams::measurements)
+// at redshift index zi.
+struct Finished {
+  std::size_t n_redshifts = 0;
+  std::vector<char> flags;  // kind-major
+  bool at(std::size_t k, std::size_t zi) const { return flags[k * n_redshifts + zi] != 0; }
+  // Every kind finished at zi: nothing to measure there.
+  bool all_at(std::size_t zi) const {
+    for (std::size_t k = 0; k < flags.size() / n_redshifts; ++k)
+      if (!at(k, zi)) return false;
+    return true;
+  }
+};
+
+Finished finished_flags(const SuiteParams& params, const SuiteMember& m, MPI_Comm comm) {
+  const std::vector<SuiteMeasurement> kinds = params.measurements();
+  Finished done{params.redshifts.size(), std::vector<char>(kinds.size() * params.redshifts.size(), 0)};
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
   if (rank == 0)
-    for (std::size_t zi = 0; zi < done.size(); ++zi) done[zi] = finished(params.measurement_file(m, params.redshifts[zi]));
-  MPI_Bcast(done.data(), static_cast<int>(done.size()), MPI_CHAR, 0, comm);
+    for (std::size_t k = 0; k < kinds.size(); ++k)
+      for (std::size_t zi = 0; zi < done.n_redshifts; ++zi)
+        done.flags[k * done.n_redshifts + zi] =
+            finished(params.measurement_file(m, params.redshifts[zi], kinds[k]));
+  MPI_Bcast(done.flags.data(), static_cast<int>(done.flags.size()), MPI_CHAR, 0, comm);
   return done;
 }
 
@@ -133,8 +151,8 @@ struct MemberWork {
   double measure = 0;  // measurements (and snapshots written)
 };
 
-// Measures the member at every unfinished redshift.
-MemberWork run_member(const SuiteParams& params, const SuiteMember& m, const std::vector<char>& done,
+// Measures the member at every unfinished redshift, each kind of measurement not finished there.
+MemberWork run_member(const SuiteParams& params, const SuiteMember& m, const Finished& done,
                       const LinearPower& power, MPI_Comm comm) {
   MemberWork work;
   double t = MPI_Wtime();
@@ -154,17 +172,39 @@ MemberWork run_member(const SuiteParams& params, const SuiteMember& m, const std
   MemberField field = make_member_field(params.particles, params.box, static_cast<std::uint64_t>(m.seed), m.fnl,
                                         params.lpt, power, comm);
   const FieldProvenance provenance = suite_provenance(params);
-  // What measure takes: this rank's positions, labelled with the member and how they were made.
-  const auto member_input = [&](std::vector<double> pos, std::uint64_t n_total, double z) {
-    ParticleInput input = lattice_input(std::move(pos), n_total, params.box, z, m.fnl, m.seed, params.member_dir(m));
-    input.info.lattice_ics = !params.evolves();
-    input.info.lattice_evolved = params.evolves();  // docs/conventions.md: Evolution (shot noise)
-    input.info.provenance = provenance;
-    return input;
+  const std::vector<SuiteMeasurement> kinds = params.measurements();
+  // Every kind not finished at zi, from this rank's positions and velocities (Gadget's u) of the
+  // member at that redshift: the particles are made once and measured in real space and, moved by
+  // their velocities, in redshift space (docs/conventions.md: Realization suites).
+  const auto measure_at = [&](std::size_t zi, std::vector<double> pos, const std::vector<float>& u,
+                              std::uint64_t n_total) {
+    const double z = params.redshifts[zi];
+    std::size_t last = kinds.size();
+    while (last > 0 && done.at(last - 1, zi)) --last;
+    for (std::size_t k = 0; k < last; ++k) {
+      if (done.at(k, zi)) continue;
+      // The last one measured takes the positions, the others a copy.
+      std::vector<double> mine;
+      if (k + 1 == last)
+        mine = std::move(pos);
+      else
+        mine = pos;
+      ParticleInput input =
+          lattice_input(std::move(mine), n_total, params.box, z, m.fnl, m.seed, params.member_dir(m));
+      input.info.lattice_ics = !params.evolves();
+      input.info.lattice_evolved = params.evolves();  // docs/conventions.md: Evolution (shot noise)
+      input.info.provenance = provenance;
+      if (kinds[k].redshift_space()) {
+        input.particles.vel.assign(u.begin(), u.end());
+        input.info.has_velocities = true;
+        input.info.omega0 = params.cosmology.omega_m;  // H(a) of the suite's cosmology
+      }
+      measure_particles(std::move(input), params.measure_params(m, zi, kinds[k]), comm);
+    }
   };
   if (!params.evolves()) {
     for (std::size_t zi = 0; zi < params.redshifts.size(); ++zi) {
-      if (done[zi]) continue;
+      if (done.all_at(zi)) continue;
       const double z = params.redshifts[zi];
       if (params.mesh_out)
         write_linear_mesh(field, params.box, power, z, m.fnl, m.seed, params.linear_mesh_file(m, z), true, comm);
@@ -177,8 +217,7 @@ MemberWork run_member(const SuiteParams& params, const SuiteMember& m, const std
         write_gadget_hdf5_parallel(params.snapshot_stem(m, z), snapshot_spec(ics, z, power.sigma8(0.0)),
                                    particles.pos, particles.vel, particles.first, comm);
       }
-      measure_particles(member_input(std::move(particles.pos), particles.n_total, z), params.measure_params(m, zi),
-                        comm);
+      measure_at(zi, std::move(particles.pos), particles.vel, particles.n_total);
       lap(work.measure);
       ++work.measured;
     }
@@ -189,7 +228,7 @@ MemberWork run_member(const SuiteParams& params, const SuiteMember& m, const std
   // steps whatever was finished before, so a resumed member gets the same particles), measured where
   // not finished yet.
   for (std::size_t zi = 0; zi < params.redshifts.size(); ++zi)
-    if (!done[zi] && params.mesh_out)
+    if (!done.all_at(zi) && params.mesh_out)
       write_linear_mesh(field, params.box, power, params.redshifts[zi], m.fnl, m.seed,
                         params.linear_mesh_file(m, params.redshifts[zi]), true, comm);
   LatticeParticles lattice =
@@ -224,7 +263,7 @@ MemberWork run_member(const SuiteParams& params, const SuiteMember& m, const std
     std::size_t zi = 0;
     while (params.redshifts[zi] != z) ++zi;
     lap(work.evolve);
-    if (done[zi]) return;
+    if (done.all_at(zi)) return;
     if (params.keep_snapshots) {
       unsigned long long mine = evolved.size(), first = 0;
       MPI_Exscan(&mine, &first, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm);
@@ -233,75 +272,94 @@ MemberWork run_member(const SuiteParams& params, const SuiteMember& m, const std
                                  evolved_snapshot_spec(ics, params.cosmology, z, 1, run.steps, run.pm_grid),
                                  evolved.pos, u, first, comm, evolved.id);
     }
-    measure_particles(member_input(evolved.pos, n_total, z), params.measure_params(m, zi), comm);
+    measure_at(zi, evolved.pos, u, n_total);
     lap(work.measure);
     ++work.measured;
   });
   return work;
 }
 
+// The theory tables beside one combined file (its stem STEM: STEM.theory.txt, STEM.power_theory.txt).
+// Real space: tree level (and the one loop) at the effective triangles and the one-loop P with the
+// suite's fNL; redshift space: the tree-level multipoles B{ell}_{j} at the effective triangles and
+// Kaiser's P_ell, both for Gaussian initial conditions, the members the figures compare with them
+// (docs/conventions.md: Realization suites).
+void write_theory_tables(const SuiteParams& params, double z, const SuiteMeasurement& kind,
+                         OneLoopIntegralCache& loop_cache, const Log& log, MPI_Comm comm) {
+  // Rank 0's checks (its output folder) hold for every rank.
+  const auto validated = [comm, &log](const TheoryParams& theory) {
+    collective_try(comm, [&] {
+      if (log.is_root()) theory.validate();
+    });
+    return theory;
+  };
+  const std::string stem = params.combined_stem(z, kind);
+  TheoryParams theory;
+  theory.action = TheoryAction::bispectrum;
+  theory.from = params.combined_file(z, kind);
+  theory.cosmology = params.cosmology;
+  theory.transfer = params.transfer;
+  theory.one_loop =
+      params.one_loop && !kind.redshift_space();  // the IR cutoff of B112II defaults to the box's k_f
+  theory.rsd = kind.redshift_space();
+  if (kind.redshift_space()) theory.fnl = 0.0;  // f(z) from the cosmology at the file's redshift
+  theory.output = stem + ".theory.txt";
+  theory.overwrite = true;
+  // The redshifts share their effective triangles: the one loop is integrated at the first and
+  // scaled by the growth factor at the others (theory/run_theory.hpp).
+  run_theory(validated(theory), comm, &loop_cache);
+
+  // P from k_f to k_Ny for the power figure: one loop with the suite's fNL (P12), or Kaiser's.
+  TheoryParams power = theory;
+  power.action = TheoryAction::power;
+  power.from.clear();
+  power.kir.reset();
+  power.z = z;
+  power.fnl = kind.redshift_space() ? 0.0 : params.fnl;
+  power.one_loop = !kind.redshift_space();
+  power.kmin = 2 * M_PI / params.box;
+  power.kmax = M_PI * params.ngrid / params.box;
+  power.nk = 60;
+  power.output = stem + ".power_theory.txt";
+  run_theory(validated(power), comm);
+}
+
 void combine_all(const SuiteParams& params, const Log& log, MPI_Comm comm) {
-  // Every member and redshift is checked before any combined file is written.
+  // Every member, kind and redshift is checked before any combined file is written.
   const std::vector<SuiteMember> members = params.members();
-  std::vector<std::vector<char>> done;
+  const std::vector<SuiteMeasurement> kinds = params.measurements();
+  std::vector<Finished> done;
   for (const SuiteMember& m : members) done.push_back(finished_flags(params, m, comm));
-  for (std::size_t zi = 0; zi < params.redshifts.size(); ++zi) {
-    std::vector<std::string> missing;
-    for (std::size_t i = 0; i < members.size(); ++i)
-      if (!done[i][zi]) missing.push_back(members[i].name);
-    if (missing.empty()) continue;
-    std::string list;
-    for (std::size_t i = 0; i < missing.size() && i < 5; ++i) list += (i ? ", " : "") + missing[i];
-    if (missing.size() > 5) list += ", ...";
-    const double z = params.redshifts[zi];
-    throw Error(params.combined_file(z), "cannot be made: " + std::to_string(missing.size()) +
-                                             " member(s) not measured at z = " + redshift_label(z) + " (" + list +
-                                             "); run them first (bispec suite --member-index I)");
-  }
+  for (std::size_t k = 0; k < kinds.size(); ++k)
+    for (std::size_t zi = 0; zi < params.redshifts.size(); ++zi) {
+      std::vector<std::string> missing;
+      for (std::size_t i = 0; i < members.size(); ++i)
+        if (!done[i].at(k, zi)) missing.push_back(members[i].name);
+      if (missing.empty()) continue;
+      std::string list;
+      for (std::size_t i = 0; i < missing.size() && i < 5; ++i) list += (i ? ", " : "") + missing[i];
+      if (missing.size() > 5) list += ", ...";
+      const double z = params.redshifts[zi];
+      throw Error(params.combined_file(z, kinds[k]),
+                  "cannot be made: " + std::to_string(missing.size()) + " member(s) not measured at z = " +
+                      redshift_label(z) + (kinds[k].redshift_space() ? " in redshift space" : "") + " (" +
+                      list + "); run them first (bispec suite --member-index I)");
+    }
   OneLoopIntegralCache loop_cache;
-  for (const double z : params.redshifts) {
-    StageTimer timer(log, comm, "combine z=" + redshift_label(z));
-    CombineParams combine;
-    for (const SuiteMember& m : params.members()) combine.inputs.push_back(params.measurement_file(m, z));
-    combine.output = params.combined_file(z);
-    combine.overwrite = true;  // the combination of finished members is always made anew
-    combine.quiet = true;
-    run_combine(combine, comm);
-    // Rank 0's checks (its output folder) hold for every rank.
-    const auto validated = [comm, &log](const TheoryParams& theory) {
-      collective_try(comm, [&] {
-        if (log.is_root()) theory.validate();
-      });
-      return theory;
-    };
-
-    TheoryParams theory;
-    theory.action = TheoryAction::bispectrum;
-    theory.from = combine.output;
-    theory.cosmology = params.cosmology;
-    theory.transfer = params.transfer;
-    theory.one_loop = params.one_loop;  // the infrared cutoff of B112II defaults to the box's k_f
-    theory.output = params.output_dir + "/combined/z" + redshift_label(z) + ".theory.txt";
-    theory.overwrite = true;
-    // The redshifts share their effective triangles: the one loop is integrated at the first and
-    // scaled by the growth factor at the others (theory/run_theory.hpp).
-    run_theory(validated(theory), comm, &loop_cache);
-
-    // One-loop P with the suite's fNL (P12) from k_f to k_Ny, for the power figure.
-    TheoryParams power = theory;
-    power.action = TheoryAction::power;
-    power.from.clear();
-    power.kir.reset();
-    power.z = z;
-    power.fnl = params.fnl;
-    power.one_loop = true;
-    power.kmin = 2 * M_PI / params.box;
-    power.kmax = M_PI * params.ngrid / params.box;
-    power.nk = 60;
-    power.output = params.output_dir + "/combined/z" + redshift_label(z) + ".power_theory.txt";
-    run_theory(validated(power), comm);
-    timer.done(combine.output + ", theory tables");
-  }
+  for (const double z : params.redshifts)
+    for (const SuiteMeasurement& kind : kinds) {
+      StageTimer timer(
+          log, comm,
+          "combine z=" + redshift_label(z) + (kind.redshift_space() ? " redshift space " + kind.rsd : ""));
+      CombineParams combine;
+      for (const SuiteMember& m : members) combine.inputs.push_back(params.measurement_file(m, z, kind));
+      combine.output = params.combined_file(z, kind);
+      combine.overwrite = true;  // the combination of finished members is always made anew
+      combine.quiet = true;
+      run_combine(combine, comm);
+      write_theory_tables(params, z, kind, loop_cache, log, comm);
+      timer.done(combine.output + ", theory tables");
+    }
 }
 
 // σ(fNL) forecasts beside the combined files (docs/fisher.md), one per redshift, with the Gaussian
@@ -362,6 +420,26 @@ std::string results_tree_readme(const SuiteParams& params) {
       << "combined/zZ.fisher.txt       `bispec fisher --covariance gaussian`: sigma(fNL) of P, B and P+B against kmax\n"
       << "combined/zZ.fisher.h5        its derivatives dP/dfNL, dB/dfNL, covariances and scan (docs/fisher.md)\n"
       << "plots/                       figures from `" << plot_command(params.output_dir) << "`\n";
+  if (params.rsd != "none") {
+    const std::string s = params.measurements().back().suffix;  // ".rsd_x" or ".rsd_all"
+    out << "\nRedshift space (suite key rsd = " << params.rsd << "; docs/redshift-space.md):\n"
+        << "members/rR_fnlF/zZ" << s << ".h5   the same particles moved by v/(aH) along "
+        << (params.rsd == "all" ? "x, y and z in turn (their mean; each axis in the groups *_los_x, ...)"
+                                : "x")
+        << ",\n                             measured with --multipoles 0,2: P0 P2 in power, B0_1 B2_1 B2_2 "
+           "B2_3 in bispectrum\n"
+        << "combined/zZ" << s
+        << ".h5        those members combined: X_G_mean X_G_err ... for each multipole X\n"
+        << "combined/zZ" << s << ".<set>.txt the shape sets of the redshift-space multipoles\n"
+        << "combined/zZ" << s << ".theory.txt  `bispec theory bispectrum --rsd --fnl 0 --from combined/zZ"
+        << s
+        << ".h5`:\n                             tree-level B0_1 B2_j (and B4_j) at the effective triangles, "
+           "for the G members\n"
+        << "combined/zZ" << s
+        << ".power_theory.txt  `bispec theory power --rsd`: Kaiser's P0 P2 P4 of P_lin\n"
+        << "plots/redshift_space.png     P0, P2 and the equilateral B0, B2 of the G members against that "
+           "theory\n";
+  }
   return out.str();
 }
 
@@ -399,9 +477,11 @@ void run_suite(const SuiteParams& params, MPI_Comm comm) {
            << params.fnl;
     if (params.minus_fnl) banner << ", " << -params.fnl;
     banner << " x " << params.redshifts.size() << " redshift(s); " << params.particles << "^3 particles in "
-           << params.box << " Mpc/h, " << params.ngrid << "^3 mesh; fields: " << params.fields_made_by() << "; "
-           << n_ranks << " rank(s); results in "
-           << params.output_dir;
+           << params.box << " Mpc/h, " << params.ngrid << "^3 mesh; fields: " << params.fields_made_by()
+           << (params.rsd == "none"
+                   ? ""
+                   : "; also in redshift space along " + std::string(params.rsd == "all" ? "x, y, z" : "x"))
+           << "; " << n_ranks << " rank(s); results in " << params.output_dir;
     log.info(banner.str());
     log.info("members measured with no shot noise subtracted: displaced lattices, far less noisy than Poisson "
              "(docs/conventions.md: Estimators)");
@@ -415,9 +495,9 @@ void run_suite(const SuiteParams& params, MPI_Comm comm) {
     int n_done = 0, n_run = 0;
     double busy = 0;
     for (const SuiteMember& m : selected) {
-      const std::vector<char> done = finished_flags(params, m, comm);
+      const Finished done = finished_flags(params, m, comm);
       int remaining = 0;
-      for (const char d : done) remaining += d ? 0 : 1;
+      for (const char d : done.flags) remaining += d ? 0 : 1;
       ++n_done;
       const std::string tag = "[" + std::to_string(n_done) + "/" + std::to_string(selected.size()) + "] " + m.name;
       if (remaining == 0) {

@@ -85,12 +85,21 @@ std::string SuiteParams::settings_ini() const {
       << "interlace = " << (interlace ? "yes" : "no") << "\n"
       << "dk = " << exact_number(dk) << "\n"
       << "kmax = " << exact_number(kmax) << "\n";
+  // Only when on, so that a real-space suite's settings (and a folder made before the key) stay as they were.
+  if (rsd != "none") out << "rsd = " << rsd << "\n";
   for (const auto& [key, value] : cosmology.describe())
     if (key != "omega-lambda" && key != "k0_mpc") out << (key == "sigma8-target" ? "sigma8" : key) << " = " << value << "\n";
   return out.str();
 }
 
-MeasureParams SuiteParams::measure_params(const SuiteMember& m, std::size_t zi) const {
+std::vector<SuiteMeasurement> SuiteParams::measurements() const {
+  std::vector<SuiteMeasurement> kinds(1);
+  if (rsd != "none") kinds.push_back({".rsd_" + rsd, rsd});
+  return kinds;
+}
+
+MeasureParams SuiteParams::measure_params(const SuiteMember& m, std::size_t zi,
+                                          const SuiteMeasurement& kind) const {
   MeasureParams p;
   p.input = member_dir(m) + " (" + fields_made_by() + ", in memory, z = " + redshift_label(redshifts[zi]) + ")";
   p.ngrid = ngrid;
@@ -100,7 +109,15 @@ MeasureParams SuiteParams::measure_params(const SuiteMember& m, std::size_t zi) 
   p.kmax = kmax;
   p.fnl = m.fnl;
   p.seed = m.seed;
-  p.output = measurement_file(m, redshifts[zi]);
+  p.output = measurement_file(m, redshifts[zi], kind);
+  if (kind.redshift_space()) {
+    // docs/conventions.md: Redshift space; the particles carry the suite's velocities (Gadget's u).
+    if (kind.rsd == "all")
+      p.rsd_all_axes = true;
+    else
+      p.rsd_axis = parse_rsd_axis(kind.rsd, "--rsd");
+    p.multipoles = kSuiteMultipoles;
+  }
   p.overwrite = true;  // only members without a finished file are measured
   p.quiet = true;
   p.threads = threads;
@@ -117,8 +134,9 @@ std::string SuiteParams::fields_made_by() const {
 
 std::string SuiteParams::member_dir(const SuiteMember& m) const { return output_dir + "/members/" + m.name; }
 
-std::string SuiteParams::measurement_file(const SuiteMember& m, double z) const {
-  return member_dir(m) + "/z" + redshift_label(z) + ".h5";
+std::string SuiteParams::measurement_file(const SuiteMember& m, double z,
+                                          const SuiteMeasurement& kind) const {
+  return member_dir(m) + "/z" + redshift_label(z) + kind.suffix + ".h5";
 }
 
 std::string SuiteParams::snapshot_stem(const SuiteMember& m, double z) const {
@@ -129,8 +147,12 @@ std::string SuiteParams::linear_mesh_file(const SuiteMember& m, double z) const 
   return member_dir(m) + "/linear_z" + redshift_label(z) + ".h5";
 }
 
-std::string SuiteParams::combined_file(double z) const {
-  return output_dir + "/combined/z" + redshift_label(z) + ".h5";
+std::string SuiteParams::combined_stem(double z, const SuiteMeasurement& kind) const {
+  return output_dir + "/combined/z" + redshift_label(z) + kind.suffix;
+}
+
+std::string SuiteParams::combined_file(double z, const SuiteMeasurement& kind) const {
+  return combined_stem(z, kind) + ".h5";
 }
 
 std::string SuiteParams::fisher_stem(double z) const {
@@ -161,6 +183,10 @@ void SuiteParams::validate() const {
         throw Error("--redshifts", "z = " + redshift_label(z) + " is not below --redshift-initial " +
                                        exact_number(redshift_initial) + " (the start of the PM run)");
   }
+  if (rsd != "none" && rsd != "x" && rsd != "all")
+    throw Error("--rsd",
+                "must be none, x (redshift space along x) or all (along x, y and z, the mean stored), got '" +
+                    rsd + "'");
   if (!(dk > 0)) throw Error("--dk", "must be > 0");
   if (kmax < 0) throw Error("--kmax", "must be >= 0 (0: the default)");
   if (member && member_index) throw Error("--member", "give --member or --member-index, not both");

@@ -21,6 +21,15 @@ struct SuiteMember {
   std::string name;     // "r3_fnl+100": the member's folder under members/
 };
 
+// One kind of measurement every member gets at every redshift (docs/conventions.md: Realization
+// suites): real space, and with rsd = x|all also redshift space from the same particles. Each kind
+// has its own member files, combined files and theory tables, told apart by `suffix`.
+struct SuiteMeasurement {
+  std::string suffix;  // "" for real space; ".rsd_x" or ".rsd_all" (before ".h5")
+  std::string rsd;     // "" (real space), "x" or "all": the --rsd-axis of the measurement
+  bool redshift_space() const { return !rsd.empty(); }
+};
+
 struct SuiteParams {
   std::string output_dir = "out/suite";
   int realizations = 8;
@@ -33,6 +42,10 @@ struct SuiteParams {
   int ngrid = 128;
   int lpt = 2;
   std::string transfer = "eh98";
+  // Redshift-space measurements beside the real-space ones (docs/conventions.md: Realization
+  // suites): "none", "x" (along x) or "all" (x, y and z, their mean stored), with the multipoles
+  // kSuiteMultipoles.
+  std::string rsd = "none";
   // How the fields are made (docs/conventions.md: Evolution): "pm" evolves 2LPT ICs at
   // redshift_initial with the PM N-body solver to every redshift; "none" measures the 2LPT
   // displacements at each redshift directly.
@@ -66,15 +79,22 @@ struct SuiteParams {
   // The settings that define the suite's results, as `key = value` lines of an INI [suite] section
   // (written to OUTPUT_DIR/suite.ini; a rerun into the same folder must match them).
   std::string settings_ini() const;
+  // What each member is measured as: real space first, then redshift space when rsd is not none.
+  std::vector<SuiteMeasurement> measurements() const;
   // The measure settings of one member at redshift index zi (output: its file in the results tree).
-  MeasureParams measure_params(const SuiteMember& member, std::size_t zi) const;
+  MeasureParams measure_params(const SuiteMember& member, std::size_t zi,
+                               const SuiteMeasurement& kind = {}) const;
 
   // Paths of the results tree (docs/conventions.md: Realization suites; see README.txt written into OUTPUT_DIR).
   std::string member_dir(const SuiteMember& member) const;
-  std::string measurement_file(const SuiteMember& member, double z) const;
+  std::string measurement_file(const SuiteMember& member, double z, const SuiteMeasurement& kind = {}) const;
   std::string snapshot_stem(const SuiteMember& member, double z) const;
   std::string linear_mesh_file(const SuiteMember& member, double z) const;
-  std::string combined_file(double z) const;  // OUTPUT_DIR/combined/z{z}.h5
+  // OUTPUT_DIR/combined/z{z}{suffix}: the combined file is STEM.h5, its theory tables STEM.theory.txt
+  // and STEM.power_theory.txt.
+  std::string combined_stem(double z, const SuiteMeasurement& kind = {}) const;
+  std::string combined_file(double z,
+                            const SuiteMeasurement& kind = {}) const;  // OUTPUT_DIR/combined/z{z}.h5
   std::string fisher_stem(double z) const;    // OUTPUT_DIR/combined/z{z}.fisher (.txt and .h5)
   std::string resolved_cache_dir() const;
 
@@ -86,5 +106,9 @@ struct SuiteParams {
   std::string fields_made_by() const;
 };
 
+// The multipoles of a suite's redshift-space measurements: P0 P2 and B0, B2 on each leg. ℓ = 4 is
+// left out: it would add a third weighted shell field per shell and three kernel sums for a signal
+// the suite's few realizations do not resolve (docs/redshift-space.md: Cost).
+inline const std::vector<int> kSuiteMultipoles = {0, 2};
 
 }  // namespace bispec
