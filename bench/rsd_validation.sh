@@ -6,8 +6,9 @@
 #   1. the mean over seeds and axes of P2/P0 at k < 0.03 h/Mpc against Kaiser's
 #      (4f/3 + 4f^2/7)/(1 + 2f/3 + f^2/5), with f from `bispec theory summary`;
 #   2. B0 and B2 on each leg for triangles with every side below 0.05 h/Mpc against
-#      `bispec theory bispectrum --rsd --from` at the effective triangles: chi^2/dof with the error of
-#      the mean from the scatter over the seeds (each seed's three axes averaged first).
+#      `bispec theory bispectrum --rsd --from` at the effective triangles: chi^2/dof with the Gaussian
+#      errors the measurements give (B{l}_{j}_var_gauss along z), and with the error of the mean from
+#      the scatter over the seeds (each seed's three axes averaged first).
 # Prints both as Markdown tables; the measurements stay in WORK (default: a new temporary folder).
 # Usage: bench/rsd_validation.sh [NP=128] [L=1600] [SEEDS=8] [RANKS=2] [Z=0] [DK=2]
 set -euo pipefail
@@ -78,35 +79,19 @@ print(f"| k < 0.03, pooled | {pooled.mean():.4f} ± {pooled.std(ddof=1) / np.sqr
 # 2. B0 and B2 against tree-level redshift-space theory.
 with h5py.File(f"{work}/theory_b.h5", "r") as h:
     t = {c: h["bispectrum"][c][:] for c in ("i1", "i2", "i3", "B0_1", "B2_1", "B2_2", "B2_3")}
-with h5py.File(f"{work}/s1_z.h5", "r") as h:
-    var_gauss, ntri = h["bispectrum"]["var_gauss"][:], h["bispectrum"]["ntri"][:]
 b = runs[0][0][1]
 assert all(np.array_equal(b[c], t[c]) for c in ("i1", "i2", "i3")), "theory rows differ from the measurement's"
 sides = np.array([b["k1_eff"], b["k2_eff"], b["k3_eff"]])
 small = sides.max(axis=0) < 0.05
 
-# Gaussian errors of one line of sight: the measurement's var_gauss (s_B V P0 P0 P0 / N_tri, with the
-# measured P0 = K0 P_lin) times (2l+1)^2 <L_l(mu_j)^2 prod_a (1 + f mu_a^2)^2> / K0^3, the Kaiser
-# spectrum of each leg averaged over the triangle's orientation (exact product rule: 16-point
-# Gauss-Legendre in cos(theta), 32 azimuths); the couplings between l's through the degenerate
-# bins' extra pairings are left out.
-K0 = 1 + 2 * f / 3 + f * f / 5
-x, wx = np.polynomial.legendre.leggauss(16)
-phi = np.arange(32) * 2 * np.pi / 32
-ct, ph = np.meshgrid(x, phi, indexing="ij")
-st = np.sqrt(1 - ct ** 2)
-los = np.stack([st * np.cos(ph), st * np.sin(ph), ct], axis=-1)   # unit vectors, triangle fixed
-weights = (wx[:, None] / 2) * np.full(phi.shape, 1 / phi.size)[None, :]
-def legendre(l, m):
-    return {0: np.ones_like(m), 2: (3 * m ** 2 - 1) / 2, 4: (35 * m ** 4 - 30 * m ** 2 + 3) / 8}[l]
-def orientation_factor(k1, k2, k3, l, leg):
-    c12 = np.clip((k3 ** 2 - k1 ** 2 - k2 ** 2) / (2 * k1 * k2), -1, 1)
-    v1 = np.array([0, 0, 1.0]) * k1
-    v2 = np.array([np.sqrt(1 - c12 ** 2), 0, c12]) * k2
-    v3 = -(v1 + v2)
-    mus = [los @ (v / np.linalg.norm(v)) for v in (v1, v2, v3)]
-    kaiser = np.prod([(1 + f * m ** 2) ** 2 for m in mus], axis=0)
-    return (2 * l + 1) ** 2 * np.sum(weights * legendre(l, mus[leg]) ** 2 * kaiser) / K0 ** 3
+# Gaussian errors of one line of sight: each seed's own B{l}_{j}_var_gauss along z (the measured
+# anisotropic power on every leg, docs/conventions.md: Redshift space), averaged over the seeds.
+def variance(col):
+    values = []
+    for s in range(1, seeds + 1):
+        with h5py.File(f"{work}/s{s}_z.h5", "r") as h:
+            values.append(h["bispectrum"][col + "_var_gauss"][:])
+    return np.mean(values, axis=0)
 
 rows = np.flatnonzero(small)
 print(f"{rows.size} triangles with every side below 0.05 h/Mpc\n")
@@ -115,7 +100,7 @@ print("|---|---|---|---|")
 for col, l, leg in (("B0_1", 0, 0), ("B2_1", 2, 0), ("B2_2", 2, 1), ("B2_3", 2, 2)):
     theory = t[col][rows]
     one_axis = np.array([seed[2][1][col][rows] for seed in runs])
-    var = np.array([var_gauss[r] * orientation_factor(*sides[:, r], l, leg) for r in rows]) / seeds
+    var = variance(col)[rows] / seeds
     chi2_g = np.sum((one_axis.mean(axis=0) - theory) ** 2 / var)
     per_seed = np.array([np.mean([r[1][col][rows] for r in seed], axis=0) for seed in runs])
     m, e = per_seed.mean(axis=0), per_seed.std(axis=0, ddof=1) / np.sqrt(seeds)

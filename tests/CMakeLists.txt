@@ -13,6 +13,7 @@ set(BISPEC_UNIT_TEST_SOURCES
     test_gadget_binary.cpp
     test_hdf5_io.cpp
     test_mas.cpp
+    test_multipole_variance.cpp
     test_memory_estimate.cpp
     test_memory_reuse.cpp
     test_one_loop.cpp

@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #if defined(BISPEC_WITH_MPI4PY)
@@ -20,6 +21,7 @@
 #include "bispec/cli/options.hpp"
 #include "bispec/combine/combined.hpp"
 #include "bispec/core/error.hpp"
+#include "bispec/estimate/columns.hpp"
 #include "bispec/estimate/measurement.hpp"
 #include "bispec/fft/slab_fft.hpp"
 #include "bispec/io/hdf5_handle.hpp"
@@ -117,41 +119,23 @@ py::array_t<T> to_numpy(const std::vector<T>& values) {
   return py::array_t<T>(static_cast<py::ssize_t>(values.size()), values.data());
 }
 
-py::dict power_columns(const PowerSpectrumTable& p) {
+// Every column `table` has, named and ordered as in the output file (the shared column descriptions
+// of estimate/columns.hpp: the optional multipoles only when measured).
+template <class Table>
+void add_columns(py::dict& d, const Table& table, const Columns<Table>& columns) {
+  for (const Column<Table>& c : present_columns(table, columns))
+    std::visit([&](auto member) { d[py::str(c.name)] = to_numpy(table.*member); }, c.member);
+}
+
+py::dict power_dict(const PowerSpectrumTable& p) {
   py::dict d;
-  d["k_lo"] = to_numpy(p.k_lo);
-  d["k_hi"] = to_numpy(p.k_hi);
-  d["k_center"] = to_numpy(p.k_center);
-  d["k_eff"] = to_numpy(p.k_eff);
-  d["P"] = to_numpy(p.P);
-  d["n_modes"] = to_numpy(p.n_modes);
+  add_columns(d, p, power_columns());
   return d;
 }
 
-void add_triangle_rows(py::dict& d, const TriangleRows& t) {
-  d["i1"] = to_numpy(t.i1);
-  d["i2"] = to_numpy(t.i2);
-  d["i3"] = to_numpy(t.i3);
-  d["k1"] = to_numpy(t.k1);
-  d["k2"] = to_numpy(t.k2);
-  d["k3"] = to_numpy(t.k3);
-  d["k1_eff"] = to_numpy(t.k1_eff);
-  d["k2_eff"] = to_numpy(t.k2_eff);
-  d["k3_eff"] = to_numpy(t.k3_eff);
-  d["cos12_eff"] = to_numpy(t.cos12_eff);
-  d["ntri"] = to_numpy(t.ntri);
-}
-
-py::dict bispectrum_columns(const BispectrumTable& b) {
+py::dict bispectrum_dict(const BispectrumTable& b) {
   py::dict d;
-  add_triangle_rows(d, b);
-  d["B"] = to_numpy(b.B);
-  d["B_shot"] = to_numpy(b.B_shot);
-  d["Q"] = to_numpy(b.Q);
-  d["P1"] = to_numpy(b.P1);
-  d["P2"] = to_numpy(b.P2);
-  d["P3"] = to_numpy(b.P3);
-  d["var_gauss"] = to_numpy(b.var_gauss);
+  add_columns(d, b, bispectrum_columns());
   return d;
 }
 
@@ -177,6 +161,7 @@ py::dict measurement_attrs(const Measurement& m) {
   a["version"] = m.version;
   if (m.fnl) a["fnl"] = *m.fnl;
   if (m.seed) a["seed"] = *m.seed;
+  if (!m.los.empty()) a["los"] = m.los;
   return a;
 }
 
@@ -187,30 +172,38 @@ void add_mean_and_error(py::dict& d, const std::string& name, const MeanAndError
   d[py::str(name + "_err")] = to_numpy(s.err);
 }
 
+// A combined multipole column as the file names it: NAME_G_mean, NAME_G_err, NAME_NG_*, ...
+void add_combined_multipoles(py::dict& d, const std::vector<CombinedColumn>& columns) {
+  for (const CombinedColumn& c : columns) {
+    add_mean_and_error(d, c.name + "_G", c.G);
+    add_mean_and_error(d, c.name + "_NG", c.NG);
+    add_mean_and_error(d, c.name + "_diff", c.diff);
+    add_mean_and_error(d, c.name + "_even", c.even);
+  }
+}
+
 py::dict combined_power_columns(const CombinedPower& p) {
   py::dict d;
-  d["k_lo"] = to_numpy(p.k_lo);
-  d["k_hi"] = to_numpy(p.k_hi);
-  d["k_center"] = to_numpy(p.k_center);
-  d["k_eff"] = to_numpy(p.k_eff);
-  d["n_modes"] = to_numpy(p.n_modes);
+  add_columns(d, static_cast<const PowerRows&>(p), power_row_columns());
   add_mean_and_error(d, "P_G", p.P_G);
   add_mean_and_error(d, "P_NG", p.P_NG);
   add_mean_and_error(d, "ratio", p.ratio);
   add_mean_and_error(d, "diff", p.diff);
   add_mean_and_error(d, "even", p.even);
+  add_combined_multipoles(d, p.multipoles);
   return d;
 }
 
 py::dict combined_bispectrum_columns(const CombinedBispectrum& b) {
   py::dict d;
-  add_triangle_rows(d, b);
+  add_columns(d, static_cast<const TriangleRows&>(b), triangle_row_columns());
   add_mean_and_error(d, "B_G", b.B_G);
   add_mean_and_error(d, "B_NG", b.B_NG);
   add_mean_and_error(d, "Q_G", b.Q_G);
   add_mean_and_error(d, "ratio", b.ratio);
   add_mean_and_error(d, "diff", b.diff);
   add_mean_and_error(d, "even", b.even);
+  add_combined_multipoles(d, b.multipoles);
   return d;
 }
 
@@ -230,6 +223,7 @@ py::dict combined_attrs(const CombinedMeasurement& c) {
   a["interlacing"] = c.interlacing ? 1 : 0;
   a["version"] = c.version;
   a["inputs"] = c.inputs;
+  if (!c.los.empty()) a["los"] = c.los;
   return a;
 }
 
@@ -332,9 +326,9 @@ PYBIND11_MODULE(_bispec, m) {
   });
 
   py::class_<Measurement>(m, "Measurement")
-      .def_property_readonly("power", [](const Measurement& x) { return power_columns(x.power); })
+      .def_property_readonly("power", [](const Measurement& x) { return power_dict(x.power); })
       .def_property_readonly("bispectrum",
-                             [](const Measurement& x) { return bispectrum_columns(x.bispectrum); })
+                             [](const Measurement& x) { return bispectrum_dict(x.bispectrum); })
       .def_property_readonly("attrs", &measurement_attrs)
       .def_property_readonly("options",
                              [](const Measurement& x) {

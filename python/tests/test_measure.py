@@ -49,6 +49,19 @@ def test_mesh_equals_program(tmp_path, program, dtype):
     compare_result(again, tmp_path / "py.h5")
 
 
+def test_multipoles_equal_program(tmp_path, program):
+    """The redshift-space columns (P2, B2_1 ..., their shot noise and variances) and the los attribute."""
+    rng = np.random.default_rng(8)
+    delta = rng.normal(size=(16, 16, 16))
+    write_mesh(tmp_path / "mesh.h5", delta, 500.0)
+    run_program(program, "measure", "--input", tmp_path / "mesh.h5", "--output", tmp_path / "cli.h5",
+                "--quiet", "--cache-dir", "none", "--dk", "1", "--multipoles", "0,2", "--los", "x")
+    result = bispec.measure(delta=delta, box=500.0, cache_dir="none", dk=1, multipoles="0,2", los="x")
+    assert result.attrs["los"] == "x"
+    assert {"P2", "P2_var_gauss", "B2_3", "B2_3_shot", "B2_3_var_gauss"} <= set(result.power) | set(result.bispectrum)
+    compare_result(result, tmp_path / "cli.h5")
+
+
 def test_particles_equal_program(tmp_path, program):
     run_program(program, "example", "--output", tmp_path / "demo", "--particles", "24", "--quiet")
     with h5py.File(tmp_path / "demo.hdf5", "r") as f:

@@ -62,7 +62,7 @@ std::vector<CombinedColumn> combine_multipoles(const std::vector<Member>& member
   const Member& ref = members[static_cast<std::size_t>(used.front())];
   std::vector<CombinedColumn> out;
   for (const Column<Table>& c : columns) {
-    if (!c.optional) continue;
+    if (!c.optional || !c.combined) continue;
     const auto values = std::get<std::vector<double> Table::*>(c.member);
     const auto column = [&](const Measurement& m) -> const std::vector<double>& {
       return (m.*table).*values;

@@ -24,13 +24,28 @@ const Columns<BispectrumTable>& bispectrum_columns() {
                        {"P2", &T::P2},
                        {"P3", &T::P3},
                        {"var_gauss", &T::var_gauss}});
-    c.insert(c.end(), {{"B0_1", &T::B0_1, true},           {"B0_1_shot", &T::B0_1_shot, true},
-                       {"B2_1", &T::B2_1, true},           {"B2_1_shot", &T::B2_1_shot, true},
-                       {"B2_2", &T::B2_2, true},           {"B2_2_shot", &T::B2_2_shot, true},
-                       {"B2_3", &T::B2_3, true},           {"B2_3_shot", &T::B2_3_shot, true},
-                       {"B4_1", &T::B4_1, true},           {"B4_1_shot", &T::B4_1_shot, true},
-                       {"B4_2", &T::B4_2, true},           {"B4_2_shot", &T::B4_2_shot, true},
-                       {"B4_3", &T::B4_3, true},           {"B4_3_shot", &T::B4_3_shot, true}});
+    // Each multipole, its shot noise and its Gaussian variance (not combined over realizations).
+    c.insert(c.end(), {{"B0_1", &T::B0_1, true},
+                       {"B0_1_shot", &T::B0_1_shot, true},
+                       {"B0_1_var_gauss", &T::B0_1_var_gauss, true, false},
+                       {"B2_1", &T::B2_1, true},
+                       {"B2_1_shot", &T::B2_1_shot, true},
+                       {"B2_1_var_gauss", &T::B2_1_var_gauss, true, false},
+                       {"B2_2", &T::B2_2, true},
+                       {"B2_2_shot", &T::B2_2_shot, true},
+                       {"B2_2_var_gauss", &T::B2_2_var_gauss, true, false},
+                       {"B2_3", &T::B2_3, true},
+                       {"B2_3_shot", &T::B2_3_shot, true},
+                       {"B2_3_var_gauss", &T::B2_3_var_gauss, true, false},
+                       {"B4_1", &T::B4_1, true},
+                       {"B4_1_shot", &T::B4_1_shot, true},
+                       {"B4_1_var_gauss", &T::B4_1_var_gauss, true, false},
+                       {"B4_2", &T::B4_2, true},
+                       {"B4_2_shot", &T::B4_2_shot, true},
+                       {"B4_2_var_gauss", &T::B4_2_var_gauss, true, false},
+                       {"B4_3", &T::B4_3, true},
+                       {"B4_3_shot", &T::B4_3_shot, true},
+                       {"B4_3_var_gauss", &T::B4_3_var_gauss, true, false}});
     return c;
   }();
   return columns;
@@ -52,7 +67,12 @@ const Columns<PowerSpectrumTable>& power_columns() {
   static const Columns<T> columns = [] {
     Columns<T> c = columns_of_base<T>(power_row_columns());
     c.insert(c.end() - 1, {"P", &T::P});
-    c.insert(c.end(), {{"P0", &T::P0, true}, {"P2", &T::P2, true}, {"P4", &T::P4, true}});
+    c.insert(c.end(), {{"P0", &T::P0, true},
+                       {"P2", &T::P2, true},
+                       {"P4", &T::P4, true},
+                       {"P0_var_gauss", &T::P0_var_gauss, true, false},
+                       {"P2_var_gauss", &T::P2_var_gauss, true, false},
+                       {"P4_var_gauss", &T::P4_var_gauss, true, false}});
     return c;
   }();
   return columns;

@@ -61,6 +61,20 @@ std::vector<double> BispectrumTable::*bispectrum_multipole_shot_column(int ell, 
   return columns[static_cast<std::size_t>(ell / 2)][static_cast<std::size_t>(leg)];
 }
 
+std::vector<double> BispectrumTable::*bispectrum_multipole_variance_column(int ell, int leg) {
+  using T = BispectrumTable;
+  static const std::array<std::array<std::vector<double> T::*, 3>, 3> columns = {
+      {{&T::B0_1_var_gauss, &T::B0_1_var_gauss, &T::B0_1_var_gauss},
+       {&T::B2_1_var_gauss, &T::B2_2_var_gauss, &T::B2_3_var_gauss},
+       {&T::B4_1_var_gauss, &T::B4_2_var_gauss, &T::B4_3_var_gauss}}};
+  return columns[static_cast<std::size_t>(ell / 2)][static_cast<std::size_t>(leg)];
+}
+
+std::vector<double> PowerSpectrumTable::*power_multipole_variance_column(int ell) {
+  using T = PowerSpectrumTable;
+  return ell == 0 ? &T::P0_var_gauss : ell == 2 ? &T::P2_var_gauss : &T::P4_var_gauss;
+}
+
 void add_power_multipoles(PowerSpectrumTable& table, const SlabField<double>& delta, const Binning& binning,
                           double p_shot, int axis, const std::vector<int>& ells, MPI_Comm comm) {
   for (int ell : ells) {

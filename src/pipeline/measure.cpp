@@ -19,6 +19,7 @@
 #include "bispec/core/threads.hpp"
 #include "bispec/estimate/bispectrum.hpp"
 #include "bispec/estimate/line_of_sight_mean.hpp"
+#include "bispec/estimate/multipole_variance.hpp"
 #include "bispec/estimate/multipoles.hpp"
 #include "bispec/estimate/power_spectrum.hpp"
 #include "bispec/estimate/triangle_geometry.hpp"
@@ -574,9 +575,11 @@ Measurement estimate(std::vector<Source> sources, Measurement m, const MeasurePa
 
   // The power multipoles on the full mesh, up to its own limit, before the modes are reduced to the
   // shell grid (docs/conventions.md: Redshift space).
-  if (!several && !params.multipoles.empty())
+  if (!several && !params.multipoles.empty()) {
     add_power_multipoles(spectra.power[0][0], field_of(0), binning, spectra.pair_shot(0, 0), params.los_axis(),
                          params.multipoles, comm);
+    add_power_multipole_variances(spectra.power[0][0], params.multipoles, spectra.pair_shot(0, 0));
+  }
 
   if (reduced) {
     // Each density's modes below kmax onto the shell grid; the full meshes, whose P(k) is measured,
@@ -674,6 +677,8 @@ Measurement estimate(std::vector<Source> sources, Measurement m, const MeasurePa
       m.los = axis_name(params.los_axis());
       add_bispectrum_multipoles(m.bispectrum, triangles, binning, geometry, params.multipoles, multipoles,
                                 multipole_sums, m.power, spectra.shot[0]);
+      add_bispectrum_multipole_variances(m.bispectrum, params.multipoles, m.power, spectra.pair_shot(0, 0),
+                                         box * box * box);
     }
   } else {
     for (std::size_t x = 0; x < n_inputs; ++x)

@@ -91,19 +91,28 @@ double RedshiftSpaceTreeModel::at(const TriangleSides& t, const LegCosines& mu) 
 
 RedshiftSpaceBispectrum RedshiftSpaceTreeModel::multipoles(const TriangleSides& t) const {
   RedshiftSpaceBispectrum result;
-  // ⟨g⟩ = (1/4π) ∫_{−1}^{1} dμ1 ∫_0^{2π} dφ g: Gauss–Legendre weights sum to 2, the φ nodes to 2π.
-  theory_detail::for_each_node(-1.0, 1.0, 1, [&](double mu1, double w) {
-    for (int p = 0; p < kAzimuths; ++p) {
-      const double phi = 2 * kPi * (p + 0.5) / kAzimuths;
-      const LegCosines mu = leg_cosines(t, mu1, phi);
-      const double weight = w / (2.0 * kAzimuths);
-      const double B = at(t, mu);
-      const double legs[3] = {mu.mu1, mu.mu2, mu.mu3};
-      for (int l = 0; l < 3; ++l)
-        for (int j = 0; j < 3; ++j) result.B[l][j] += (4 * l + 1) * weight * B * legendre(2 * l, legs[j]);
-    }
+  for_each_orientation(t, 1, kAzimuths, [&](const LegCosines& mu, double weight) {
+    const double B = at(t, mu);
+    const double legs[3] = {mu.mu1, mu.mu2, mu.mu3};
+    for (int l = 0; l < 3; ++l)
+      for (int j = 0; j < 3; ++j) result.B[l][j] += (4 * l + 1) * weight * B * legendre(2 * l, legs[j]);
   });
   return result;
+}
+
+void for_each_orientation(const TriangleSides& t, std::size_t panels, int azimuths,
+                          const std::function<void(const LegCosines&, double)>& visit) {
+  // Gauss–Legendre weights sum to 2 over μ1, the φ nodes to 2π: w = w_GL / (2 A).
+  theory_detail::for_each_node(-1.0, 1.0, panels, [&](double mu1, double w) {
+    for (int p = 0; p < azimuths; ++p) {
+      const double phi = 2 * kPi * (p + 0.5) / azimuths;
+      visit(leg_cosines(t, mu1, phi), w / (2.0 * azimuths));
+    }
+  });
+}
+
+double average_over_cosine(const std::function<double(double)>& g) {
+  return 0.5 * theory_detail::integrate(g, -1.0, 1.0, 2);
 }
 
 }  // namespace bispec

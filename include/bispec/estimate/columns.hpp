@@ -18,6 +18,9 @@ struct Column {
   std::variant<std::vector<int> Table::*, std::vector<std::int64_t> Table::*, std::vector<double> Table::*>
       member;
   bool optional = false;
+  // Averaged over realizations by `combine` (an optional column); the Gaussian variances of the
+  // multipoles are a measurement's own and are not.
+  bool combined = true;
 };
 template <class Table>
 using Columns = std::vector<Column<Table>>;
@@ -25,11 +28,12 @@ using Columns = std::vector<Column<Table>>;
 // i1 i2 i3 k1 k2 k3 k1_eff k2_eff k3_eff cos12_eff ntri: what identifies a triangle row.
 const Columns<TriangleRows>& triangle_row_columns();
 // The triangle rows, then B B_shot Q P1 P2 P3 var_gauss, then the optional multipoles B0_1 B0_1_shot
-// B2_1 B2_1_shot ... B4_3 B4_3_shot (docs/conventions.md: Redshift space).
+// B0_1_var_gauss B2_1 ... B4_3 B4_3_shot B4_3_var_gauss (docs/conventions.md: Redshift space).
 const Columns<BispectrumTable>& bispectrum_columns();
 // k_lo k_hi k_center k_eff n_modes: what identifies a power-spectrum row.
 const Columns<PowerRows>& power_row_columns();
-// k_lo k_hi k_center k_eff P n_modes, then the optional multipoles P0 P2 P4.
+// k_lo k_hi k_center k_eff P n_modes, then the optional multipoles P0 P2 P4 and their variances
+// P0_var_gauss P2_var_gauss P4_var_gauss.
 const Columns<PowerSpectrumTable>& power_columns();
 
 // A member of a base table as a member of a table derived from it.
@@ -43,7 +47,8 @@ template <class Derived, class Base>
 Columns<Derived> columns_of_base(const Columns<Base>& base) {
   Columns<Derived> out;
   for (const Column<Base>& c : base)
-    std::visit([&](auto member) { out.push_back({c.name, member_of_derived<Derived>(member), c.optional}); },
+    std::visit(
+        [&](auto member) { out.push_back({c.name, member_of_derived<Derived>(member), c.optional, c.combined}); },
                c.member);
   return out;
 }

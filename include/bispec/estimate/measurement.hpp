@@ -23,6 +23,8 @@ struct PowerSpectrumTable : PowerRows {
   // Multipoles about the line of sight, shot noise subtracted (docs/conventions.md: Redshift space);
   // empty when not measured.
   std::vector<double> P0, P2, P4;
+  // Their Gaussian variances (docs/conventions.md: Redshift space), beside them when measured.
+  std::vector<double> P0_var_gauss, P2_var_gauss, P4_var_gauss;
   std::size_t size() const { return P.size(); }
 };
 
@@ -42,6 +44,9 @@ struct BispectrumTable : TriangleRows {
   // (docs/conventions.md: Redshift space); empty when not measured. B0_1 = B.
   std::vector<double> B0_1, B0_1_shot, B2_1, B2_1_shot, B2_2, B2_2_shot, B2_3, B2_3_shot;
   std::vector<double> B4_1, B4_1_shot, B4_2, B4_2_shot, B4_3, B4_3_shot;
+  // The Gaussian variance of each B{ell}_{j} (docs/conventions.md: Redshift space).
+  std::vector<double> B0_1_var_gauss, B2_1_var_gauss, B2_2_var_gauss, B2_3_var_gauss;
+  std::vector<double> B4_1_var_gauss, B4_2_var_gauss, B4_3_var_gauss;
   std::size_t size() const { return B.size(); }
 };
 

@@ -53,5 +53,8 @@ std::vector<double> BispectrumTable::*bispectrum_multipole_column(int ell, int l
 std::vector<double> BispectrumTable::*bispectrum_multipole_shot_column(int ell, int leg);
 // The column of P{ell}.
 std::vector<double> PowerSpectrumTable::*power_multipole_column(int ell);
+// The columns of their Gaussian variances, B{ell}_{j}_var_gauss and P{ell}_var_gauss.
+std::vector<double> BispectrumTable::*bispectrum_multipole_variance_column(int ell, int leg);
+std::vector<double> PowerSpectrumTable::*power_multipole_variance_column(int ell);
 
 }  // namespace bispec

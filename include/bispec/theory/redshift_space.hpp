@@ -6,6 +6,8 @@
 // and one leg j of the triangle, averaged over the triangle's orientation. k in h/Mpc, P in (Mpc/h)³,
 // B in (Mpc/h)⁶; f = dlnD/dlna at the model's redshift.
 #include <array>
+#include <cstddef>
+#include <functional>
 
 #include "bispec/theory/tree_level.hpp"
 
@@ -34,6 +36,17 @@ struct LegCosines {
   double mu1 = 0, mu2 = 0, mu3 = 0;
 };
 LegCosines leg_cosines(const TriangleSides& t, double mu1, double phi);
+
+// The average over the triangle's orientations, ⟨g⟩ = (1/4π) ∫_{−1}^{1} dμ1 ∫_0^{2π} dφ g ≈ Σ w g:
+// calls visit(μ, w) at the nodes of `panels` panels of 8-point Gauss–Legendre in μ1 times
+// `azimuths` trapezoid nodes in φ (the w sum to 1). One panel and A azimuths are exact for the
+// polynomials in n̂ of degree ≤ min(15, A − 1).
+void for_each_orientation(const TriangleSides& t, std::size_t panels, int azimuths,
+                          const std::function<void(const LegCosines&, double)>& visit);
+
+// ⟨g⟩_μ = ½ ∫_{−1}^{1} g(μ) dμ, by two panels of 8-point Gauss–Legendre (exact to degree 15 and
+// accurate far beyond: the Legendre products of the multipoles' variances have degree ≤ 16).
+double average_over_cosine(const std::function<double(double)>& g);
 
 class RedshiftSpaceTreeModel {
  public:
