@@ -14,8 +14,9 @@ class Result:
 
     ``power`` and ``bispectrum`` are dicts of numpy arrays named as the columns of the output file
     (``k_lo k_hi k_center k_eff P n_modes``; ``i1 i2 i3 k1 k2 k3 k1_eff k2_eff k3_eff cos12_eff ntri B
-    B_shot Q P1 P2 P3 var_gauss``; for a combined file ``NAME_mean``/``NAME_err``), ``attrs`` the
-    root attributes, ``options`` (measurements) every option as used.
+    B_shot Q P1 P2 P3 var_gauss``, with ``multipoles=``: ``P0 P2 P4`` and ``B0_1 B2_1 ...`` with their
+    ``_shot`` and ``_var_gauss``; for a combined file ``NAME_mean``/``NAME_err``), ``attrs`` the root
+    attributes, ``options`` (measurements) every option as used.
     """
 
     def __init__(self, native, kind):
