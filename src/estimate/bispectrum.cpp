@@ -60,6 +60,17 @@ double InputSpectra::pair_shot(int x, int y) const {
              : 0.0;
 }
 
+std::vector<std::array<int, 3>> pairings_within_shells(const std::array<int, 3>& bins) {
+  std::vector<std::array<int, 3>> out;
+  std::array<int, 3> sigma = {0, 1, 2};
+  do {
+    if (bins[0] == bins[static_cast<std::size_t>(sigma[0])] && bins[1] == bins[static_cast<std::size_t>(sigma[1])] &&
+        bins[2] == bins[static_cast<std::size_t>(sigma[2])])
+      out.push_back(sigma);
+  } while (std::next_permutation(sigma.begin(), sigma.end()));
+  return out;
+}
+
 BispectrumTable assemble_bispectrum(const std::vector<Triangle>& triangles, const Binning& binning,
                                     const TriangleGeometry& geometry, const std::vector<double>& mode_sums,
                                     const InputSpectra& inputs, const std::array<int, 3>& legs) {
@@ -100,18 +111,14 @@ BispectrumTable assemble_bispectrum(const std::vector<Triangle>& triangles, cons
     // P_{X_a X_σ(a)} for every permutation σ of the legs that maps each leg to one of the same bin
     // (6, 2, 1 of them: s_B P^3 for one input).
     double pairings = 0;
-    std::array<int, 3> sigma = {0, 1, 2};
-    do {
-      if (bins[0] != bins[static_cast<std::size_t>(sigma[0])] || bins[1] != bins[static_cast<std::size_t>(sigma[1])] ||
-          bins[2] != bins[static_cast<std::size_t>(sigma[2])])
-        continue;
+    for (const std::array<int, 3>& sigma : pairings_within_shells(bins)) {
       double product = 1;
       for (int a = 0; a < 3; ++a) {
         const int s = sigma[static_cast<std::size_t>(a)];
         product *= power(a, s, bins[static_cast<std::size_t>(a)]) + pair_shot(a, s);
       }
       pairings += product;
-    } while (std::next_permutation(sigma.begin(), sigma.end()));
+    }
     t.i1.push_back(tri.i);
     t.i2.push_back(tri.j);
     t.i3.push_back(tri.l);

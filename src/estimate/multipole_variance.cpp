@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <limits>
 
+#include "bispec/estimate/bispectrum.hpp"
 #include "bispec/estimate/multipoles.hpp"
 #include "bispec/theory/redshift_space.hpp"  // legendre, the orientation and μ averages
 
@@ -59,14 +60,7 @@ void add_bispectrum_multipole_variances(BispectrumTable& table, const std::vecto
     const std::array<int, 3> bins = {table.i1[r], table.i2[r], table.i3[r]};
     std::array<ShellPower, 3> p;
     for (std::size_t a = 0; a < 3; ++a) p[a] = shell_power(power, static_cast<std::size_t>(bins[a]), p_shot);
-    // The permutations σ of the legs that keep every leg in its shell.
-    std::vector<std::array<int, 3>> pairings;
-    std::array<int, 3> sigma = {0, 1, 2};
-    do {
-      if (bins[0] == bins[static_cast<std::size_t>(sigma[0])] && bins[1] == bins[static_cast<std::size_t>(sigma[1])] &&
-          bins[2] == bins[static_cast<std::size_t>(sigma[2])])
-        pairings.push_back(sigma);
-    } while (std::next_permutation(sigma.begin(), sigma.end()));
+    const std::vector<std::array<int, 3>> pairings = pairings_within_shells(bins);
     const TriangleSides sides{table.k1_eff[r], table.k2_eff[r], table.k3_eff[r]};
     std::vector<double> sums(measured.size(), 0.0);
     for_each_orientation(sides, kPanels, kAzimuths, [&](const LegCosines& cosines, double w) {

@@ -64,6 +64,11 @@ struct InputSpectra {
   double pair_shot(int x, int y) const;
 };
 
+// The permutations σ of a triangle's legs that map every leg to one of the same shell (bins[σ(a)] =
+// bins[a]): the pairings of the Gaussian variance, 1, 2 or 6 of them (s_B; docs/conventions.md:
+// Estimators).
+std::vector<std::array<int, 3>> pairings_within_shells(const std::array<int, 3>& bins);
+
 // Builds the docs/conventions.md: Output file rows: B and B_shot, Q, P1..P3, var_gauss (paper eq.
 // Bvariance and its cross form), bin centres and the effective triangle, for the triangles with
 // N_tri > 0, for the legs of bins i1, i2, i3 taken from inputs legs[0], legs[1], legs[2].
