@@ -9,7 +9,8 @@
 # the peak memory per rank (bispec's own figure, from getrusage) and the read + distribute + assign
 # seconds per particle. EXTRA holds flags for every run (default: a kmax of two bispectrum bins, so
 # that the bispectrum stage stays small beside the assignment; drop it to measure whole runs).
-# Usage: [REPEAT=k] [EXTRA=...] bench/stream_particles.sh [NP=256] [NFILES=1] [RANKS=2] [N=256] [SETTINGS...]
+# BOX (default 1000 Mpc/h) is the snapshot's box.
+# Usage: [REPEAT=k] [EXTRA=...] [BOX=L] bench/stream_particles.sh [NP=256] [NFILES=1] [RANKS=2] [N=256] [SETTINGS...]
 # BISPEC_WORK=DIR keeps the snapshot there (reused if present) instead of a fresh temporary folder;
 # WRITE_ONLY=1 writes it and stops.
 set -euo pipefail
@@ -22,7 +23,7 @@ shift $(($# < 4 ? $# : 4))
 settings=("$@")
 [ ${#settings[@]} -eq 0 ] && settings=("" "--chunk-particles 1048576")
 repeat=${REPEAT:-1}
-box=1000
+box=${BOX:-1000}
 extra=${EXTRA:-"--kmax $(awk -v b=$box 'BEGIN { printf "%.6f", 2 * 3 * 2 * 3.14159265358979 / b * 1.3 }')"}
 bin=${BISPEC_BIN:-build/bin/bispec}
 flags=(--oversubscribe)
@@ -40,7 +41,7 @@ for candidate in python3 /usr/bin/python3; do
 done
 [ -n "$python" ] || { echo "needs a python with numpy and h5py" >&2; exit 1; }
 
-stem="$work/snap_${np}_${nfiles}"
+stem="$work/snap_${np}_${nfiles}_${box}"
 first="$stem.hdf5"
 [ "$nfiles" -gt 1 ] && first="$stem.0.hdf5"
 if [ ! -f "$first" ]; then
@@ -93,7 +94,7 @@ run() {  # run SETTING: one measurement
     --cache-dir "$work/cache" --output "$work/out.h5" --overwrite $extra $setting >"$work/log" 2>&1 ||
     { cat "$work/log"; exit 1; }
   echo "== ${np}^3 particles in $nfiles file(s), N=$n, $ranks rank(s), settings: ${setting:-default}"
-  grep -E '^memory estimate|^\[stage\] (read|fft)|^done' "$work/log"
+  grep -E '^memory estimate|^\[stage\] (read|fft|shell grid|triangle counts|bispectrum)|^done' "$work/log"
   awk -v total=$((np * np * np)) '/^\[stage\] read\+distribute\+assign/ { t = $3 }
        /^done:/ { for (i = 1; i <= NF; ++i) if ($i == "rank") peak = $(i + 1) }
        END { printf "read+distribute+assign %.3f s = %.1f ns per particle; peak %s GB per rank\n", t, t / total * 1e9, peak }' "$work/log"
