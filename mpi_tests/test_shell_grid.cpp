@@ -13,6 +13,7 @@
 
 #include "bispec/example/demo_snapshot.hpp"
 #include "bispec/io/geometry_cache.hpp"
+#include "bispec/estimate/multipoles.hpp"
 #include "bispec/pipeline/measure.hpp"
 #include "bispec/shells/shell_grid.hpp"
 #include "mpi_test_support.hpp"
@@ -112,17 +113,25 @@ TEST_F(ShellGrid, MultipolesGiveTheFullMeshResults) {
   const auto& r = reduced.bispectrum;
   const auto& f = full.bispectrum;
   ASSERT_EQ(r.B2_1.size(), f.size());
-  double largest = 0;
-  for (const auto* column : {&f.B2_1, &f.B2_2, &f.B2_3, &f.B4_1, &f.B4_2, &f.B4_3})
-    for (const double b : *column) largest = std::max(largest, std::abs(b));
-  ASSERT_GT(largest, 0);
-  for (std::size_t t = 0; t < f.size(); ++t) {
-    EXPECT_NEAR(r.B2_1[t], f.B2_1[t], 1e-12 * largest) << "triangle " << t;
-    EXPECT_NEAR(r.B2_2[t], f.B2_2[t], 1e-12 * largest) << "triangle " << t;
-    EXPECT_NEAR(r.B2_3[t], f.B2_3[t], 1e-12 * largest) << "triangle " << t;
-    EXPECT_NEAR(r.B4_1[t], f.B4_1[t], 1e-12 * largest) << "triangle " << t;
-    EXPECT_NEAR(r.B4_3[t], f.B4_3[t], 1e-12 * largest) << "triangle " << t;
-  }
+  // Every weighted multipole, B2_1 ... B4_3, and its Gaussian variance.
+  for (const int ell : {2, 4})
+    for (int leg = 0; leg < 3; ++leg) {
+      const auto column = bispectrum_multipole_column(ell, leg);
+      const auto variance = bispectrum_multipole_variance_column(ell, leg);
+      double largest = 0, largest_variance = 0;
+      for (std::size_t t = 0; t < f.size(); ++t) {
+        largest = std::max(largest, std::abs((f.*column)[t]));
+        largest_variance = std::max(largest_variance, (f.*variance)[t]);
+      }
+      ASSERT_GT(largest, 0);
+      ASSERT_EQ((r.*column).size(), f.size());
+      for (std::size_t t = 0; t < f.size(); ++t) {
+        EXPECT_NEAR((r.*column)[t], (f.*column)[t], 1e-12 * largest)
+            << "B" << ell << "_" << leg + 1 << " triangle " << t;
+        EXPECT_NEAR((r.*variance)[t], (f.*variance)[t], 1e-12 * largest_variance)
+            << "B" << ell << "_" << leg + 1 << "_var_gauss triangle " << t;
+      }
+    }
 }
 
 // The geometry cache is keyed by the shell grid: a cache written by a run on the full mesh is not
