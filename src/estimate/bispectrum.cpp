@@ -22,7 +22,11 @@ std::vector<std::vector<double>> mode_sums_in(const std::vector<LegTriple>& prod
   const std::vector<GroupPass> passes = group_passes(triangles, nb, group_size > 0 ? group_size : nb);
   KernelWork kernel;
   std::vector<std::vector<double>> sums = grouped_triangle_sums(cache, passes, triangles, nb, products, &kernel);
-  if (work) *work = {plan_seconds, cache.build_seconds(), kernel.seconds, kernel.flops};
+  if (work) {
+    const auto& timing = fft.timing();
+    *work = {plan_seconds,     cache.build_seconds(), kernel.seconds,    kernel.flops,
+             timing.transform_seconds, timing.fftw_seconds, timing.transforms};
+  }
   const double n3 = std::pow(static_cast<double>(layout.n), 3);
   for (std::vector<double>& s : sums) {
     MPI_Allreduce(MPI_IN_PLACE, s.data(), static_cast<int>(s.size()), MPI_DOUBLE, MPI_SUM, comm);

@@ -148,6 +148,9 @@ void PrunedShellFft<T>::plan_band(int band, std::complex<T>* a, unsigned flags) 
 
 template <class T>
 void PrunedShellFft<T>::inverse(SlabField<T>& field, int band) const {
+  const double start = MPI_Wtime();
+  double fftw_start = start;
+  const auto fftw_done = [&] { timing_.fftw_seconds += MPI_Wtime() - fftw_start; };
   band = planned_band(band);
   const auto found = plans_.find(band);
   if (found == plans_.end()) throw Error("fft", "pruned shell transform used for a band it was not planned for");
@@ -157,9 +160,12 @@ void PrunedShellFft<T>::inverse(SlabField<T>& field, int band) const {
   const std::size_t run = sizeof(std::complex<T>) * static_cast<std::size_t>(zc);
   std::complex<T>* a = field.modes();
   for (const auto& [first, plan] : p.along_y) Fftw1d<T>::exec(plan.get(), a + first * n * nzc);
+  fftw_done();
 
   if (ranks_ == 1) {
+    fftw_start = MPI_Wtime();
     Fftw1d<T>::exec(p.along_x.get(), a);
+    fftw_done();
   } else {
     const ContiguousType element(2, Fftw1d<T>::mpi());
     const auto ranks = static_cast<std::size_t>(ranks_), me = static_cast<std::size_t>(rank_);
@@ -210,14 +216,20 @@ void PrunedShellFft<T>::inverse(SlabField<T>& field, int band) const {
       }
       for (std::ptrdiff_t x = 0; x < n; ++x)
         if (!filled[static_cast<std::size_t>(x)]) std::fill_n(work + static_cast<std::size_t>(x) * row, row, std::complex<T>(0));
+      fftw_start = MPI_Wtime();
       Fftw1d<T>::exec(p.along_x.get(), work);
+      fftw_done();
       // Into the field, whose modes have all been sent or copied: row x * nxl + yl is the pencil
       // (x, y_start + yl). Its kz >= zc were zero and stay so. No all-to-all back to the x-slabs:
       // the consumers sum products of fields in one layout (output_layout()).
       for (std::ptrdiff_t r = 0; r < n * nxl; ++r) std::memcpy(a + r * nzc, work + r * zc, run);
     }
   }
+  fftw_start = MPI_Wtime();
   if (c2r_plan_) Fftw1d<T>::exec_c2r(c2r_plan_.get(), a);
+  fftw_done();
+  timing_.transform_seconds += MPI_Wtime() - start;
+  ++timing_.transforms;
 }
 
 template class PrunedShellFft<float>;

@@ -629,8 +629,9 @@ Measurement estimate(std::vector<Source> sources, Measurement m, const MeasurePa
   sums.resize(sums.size() - multipoles.size());
   {
     // The slowest rank's split, and the kernel's rate per rank (the stage against its FFTs).
-    double slowest[3] = {work.plan_seconds, work.shell_seconds, work.kernel_seconds};
-    MPI_Allreduce(MPI_IN_PLACE, slowest, 3, MPI_DOUBLE, MPI_MAX, comm);
+    double slowest[5] = {work.plan_seconds, work.shell_seconds, work.kernel_seconds, work.transform_seconds,
+                         work.fftw_seconds};
+    MPI_Allreduce(MPI_IN_PLACE, slowest, 5, MPI_DOUBLE, MPI_MAX, comm);
     double flops = work.kernel_flops;
     MPI_Allreduce(MPI_IN_PLACE, &flops, 1, MPI_DOUBLE, MPI_SUM, comm);
     int ranks = 1;
@@ -639,7 +640,9 @@ Measurement estimate(std::vector<Source> sources, Measurement m, const MeasurePa
     detail << (groups.bispectrum > 0 ? "in shell groups of " + std::to_string(groups.bispectrum)
                                      : std::to_string(binning.n_bispec) + " shell FFTs")
            << " on " << shell_n << "^3; FFTW planning " << short_number(slowest[0], 3) << " s, shell fields "
-           << short_number(slowest[1], 3) << " s, kernel " << short_number(slowest[2], 3) << " s";
+           << short_number(slowest[1], 3) << " s (" << work.transforms << " pruned transforms "
+           << short_number(slowest[3], 3) << " s, FFTW " << short_number(slowest[4], 3) << " s of it), kernel "
+           << short_number(slowest[2], 3) << " s";
     if (slowest[2] > 0)
       detail << " (" << short_number(flops / ranks / slowest[2] / 1e9, 3) << " GFLOP/s per rank)";
     bispectrum_timer.done(detail.str());

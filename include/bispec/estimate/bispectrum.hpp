@@ -22,9 +22,13 @@ namespace bispec {
 
 // Where this rank's bispectrum stage went (the stage split): planning the shell FFTs (FFTW's
 // measurements on a cold run, reading its wisdom on a warm one), building the shell fields
-// (allocating them, scattering the modes, their inverse FFTs) and the triangle-sum kernel.
+// (allocating them, scattering the modes, their inverse FFTs) and the triangle-sum kernel; and of
+// the shell fields, the time inside their pruned transforms (copies and all-to-all included) and
+// inside FFTW's executes, with the number of transforms.
 struct BispectrumWork {
   double plan_seconds = 0, shell_seconds = 0, kernel_seconds = 0, kernel_flops = 0;
+  double transform_seconds = 0, fftw_seconds = 0;
+  int transforms = 0;
 };
 
 // Σ_{q1∈i,q2∈j,q3∈l, q1+q2+q3=0} a_q1 b_q2 c_q3 for every product (a, b, c) of `products` and every

@@ -54,6 +54,14 @@ class PrunedShellFft {
     return output_layout().pencil_of_row(row);
   }
 
+  // This rank's time in the transforms so far (MPI_Wtime around the calls): the whole of every
+  // inverse() (its copies and all-to-all included), and the part spent in FFTW's executes.
+  struct Timing {
+    double transform_seconds = 0, fftw_seconds = 0;
+    int transforms = 0;
+  };
+  const Timing& timing() const { return timing_; }
+
  private:
   struct Plans;
   // FFTW-aligned storage: plans made on one buffer run on another only at the same alignment.
@@ -80,6 +88,7 @@ class PrunedShellFft {
   // Middle-pass buffers with several ranks, each n x local_n0 x min(band, n/2+1) complex values:
   // work_ sends the first all-to-all and then holds the x pass's input, receive_ receives.
   mutable Buffer work_, receive_;
+  mutable Timing timing_;
 };
 
 extern template class PrunedShellFft<float>;
