@@ -12,6 +12,7 @@
 #include <limits>
 #include <vector>
 
+#include "bispec/core/error.hpp"
 #include "bispec/fft/pruned_shell_fft.hpp"
 #include "bispec/fft/slab_fft.hpp"
 #include "mpi_test_support.hpp"
@@ -93,6 +94,68 @@ void check_against_fftw(int n, double tolerance) {
     EXPECT_LE(diff, tolerance * scale) << "n " << n << " band " << band << " ranks "
                                        << testing::size_of(MPI_COMM_WORLD);
   }
+}
+
+// spectrum() and to_real() chunk by chunk (chunk_rows rows, the last chunk shorter) against the
+// full transform, with one field reused for every band as the shell cache does: it must be zero
+// again after each spectrum(), and only the band's modes are written into it.
+template <class T>
+void check_chunks_against_fftw(int n, std::ptrdiff_t chunk_rows, double tolerance) {
+  const SlabLayout l = make_slab_layout(n, MPI_COMM_WORLD);
+  SlabField<T> scratch(l);
+  const SlabFft<T> full(scratch, MPI_COMM_WORLD, FFTW_ESTIMATE, FftDirections::InverseOnly);
+  const std::vector<int> bands = {n / 3, 1, n / 2 + 1, 2, n / 3 + 1};
+  const PrunedShellFft<T> pruned(l, MPI_COMM_WORLD, bands, FftPlanning(), chunk_rows);
+  ASSERT_EQ(pruned.chunk_rows(), std::min(chunk_rows, pruned.rows()));
+  SlabField<T> field(l);
+  typename PrunedShellFft<T>::Spectrum spectrum;
+  for (const int band : bands) {
+    SlabField<T> expected = band_limited_modes<T>(l, band);
+    for (std::ptrdiff_t i = 0; i < l.local_n0 * n * l.nz_complex(); ++i)  // the slab's modes, not FFTW's spare room
+      if (expected.modes()[i] != std::complex<T>(0)) field.modes()[i] = expected.modes()[i];
+    full.inverse(expected);
+    pruned.spectrum(field, band, spectrum);
+    EXPECT_TRUE(std::all_of(field.real(), field.real() + field.size(), [](T v) { return v == T(0); }))
+        << "n " << n << " band " << band << ": the field is not zero after spectrum()";
+    // The chunks, one after the other, into one field in the transform's row layout.
+    SlabField<T> got(l);
+    const std::ptrdiff_t chunk = pruned.chunk_rows(), rows = pruned.rows();
+    typename PrunedShellFft<T>::Buffer buffer;
+    buffer.reserve(static_cast<std::size_t>(std::max<std::ptrdiff_t>(chunk, 1) * l.nz_complex()));
+    for (std::ptrdiff_t first = 0; first < rows; first += chunk) {
+      const std::ptrdiff_t count = std::min(chunk, rows - first);
+      // Garbage where the padding goes: to_real() must zero it.
+      std::fill_n(reinterpret_cast<T*>(buffer.data), count * l.nz_padded(), T(7));
+      pruned.to_real(spectrum, first, count, reinterpret_cast<T*>(buffer.data));
+      std::memcpy(got.real() + first * l.nz_padded(), buffer.data, sizeof(T) * count * l.nz_padded());
+    }
+    for (std::ptrdiff_t r = 0; r < rows; ++r)
+      for (std::ptrdiff_t z = n; z < l.nz_padded(); ++z) EXPECT_EQ(got.real()[r * l.nz_padded() + z], T(0));
+    double scale = 0;
+    const double diff = max_abs_difference(
+        testing::gather_real_field(got, [&](std::ptrdiff_t r) { return pruned.pencil_of_row(r); }, MPI_COMM_WORLD),
+        testing::gather_real_field(expected, testing::slab_pencil(l), MPI_COMM_WORLD), scale);
+    EXPECT_GT(scale, 0.0) << "n " << n << " band " << band;
+    EXPECT_LE(diff, tolerance * scale) << "n " << n << " band " << band << " chunk " << chunk_rows;
+  }
+}
+
+TEST(PrunedShellFft, ChunksOfTheLastPassMatchTheFullTransform) {
+  for (const int n : {16, 18, 4}) check_chunks_against_fftw<double>(n, 7, 1e-13);
+  check_chunks_against_fftw<double>(18, 1000, 1e-13);  // one chunk: the whole slab
+  check_chunks_against_fftw<float>(64, 128, 2e-6);
+}
+
+TEST(PrunedShellFft, RefusesRowsThatAreNotOneOfItsChunks) {
+  const SlabLayout l = make_slab_layout(16, MPI_COMM_WORLD);
+  const PrunedShellFft<double> pruned(l, MPI_COMM_WORLD, {5}, FftPlanning(), 7);
+  typename PrunedShellFft<double>::Spectrum spectrum;
+  SlabField<double> field(l);
+  pruned.spectrum(field, 5, spectrum);
+  if (pruned.rows() < 8) return;
+  std::vector<double> out(static_cast<std::size_t>(8 * l.nz_padded()));
+  EXPECT_THROW(pruned.to_real(spectrum, 0, 8, out.data()), Error);
+  EXPECT_THROW(pruned.to_real(spectrum, 1, 7, out.data()), Error) << "not a chunk boundary";
 }
 
 // 64^3 rounds bands up to even numbers (n/32): the odd ones exercise the rounding.

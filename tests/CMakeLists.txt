@@ -26,6 +26,7 @@ set(BISPEC_UNIT_TEST_SOURCES
     test_suite_params.cpp
     test_theory.cpp
     test_theory_output.cpp
+    test_triangle_sums.cpp
 )
 bispec_check_listed(${CMAKE_CURRENT_LIST_FILE} ${CMAKE_CURRENT_SOURCE_DIR} "*.cpp" ${BISPEC_UNIT_TEST_SOURCES})
 add_executable(bispec_unit_tests ${BISPEC_UNIT_TEST_SOURCES})

@@ -15,7 +15,7 @@ std::vector<std::vector<double>> mode_sums_in(const std::vector<LegTriple>& prod
                                               const std::vector<Triangle>& triangles, int group_size, MPI_Comm comm,
                                               BispectrumWork* work, const FftPlanning& planning) {
   const double plan_start = MPI_Wtime();
-  const PrunedShellFft<T> fft(layout, comm, shells.band, planning);
+  const PrunedShellFft<T> fft(layout, comm, shells.band, planning, shell_chunk_rows(layout));
   const double plan_seconds = MPI_Wtime() - plan_start;
   ShellFieldCache<T> cache(layout, fft, shells);
   const int nb = binning.n_bispec;

@@ -20,7 +20,6 @@ TriangleGeometry compute_triangle_geometry(const SlabLayout& layout, const Binni
                                            MPI_Comm comm, int group_size, const std::array<ModeWeight, 3>& weights,
                                            const FftPlanning& planning) {
   const int nb = binning.n_bispec;
-  const PrunedShellFft<double> fft(layout, comm, shells.band, planning);
   const double n3 = std::pow(static_cast<double>(layout.n), 3);
   const std::vector<GroupPass> passes = group_passes(triangles, nb, group_size > 0 ? group_size : nb);
   // Per leg a: I_a = Σ w_a e^{ikx}, W_a = Σ w_a |n| e^{ikx}, R_a = Σ w_a |n|^{-1} e^{ikx} and
@@ -41,6 +40,8 @@ TriangleGeometry compute_triangle_geometry(const SlabLayout& layout, const Binni
   bool isotropic = true;
   for (const LegTriple& p : stage1) isotropic = isotropic && p.isotropic();
   for (const LegTriple& p : stage2) isotropic = isotropic && p.isotropic();
+  // Fields that are not folded are made real a chunk of rows at a time.
+  const PrunedShellFft<double> fft(layout, comm, shells.band, planning, isotropic ? 0 : shell_chunk_rows(layout));
   std::optional<CellFolding> folding;
   if (isotropic) folding.emplace(fft.output_layout());
   ShellFieldCache<double> cache(layout, fft, shells, folding ? &*folding : nullptr);

@@ -24,8 +24,7 @@ ModeVector mode_at(const SlabLayout& l, std::size_t at, double norm) {
 }  // namespace
 
 template <class T>
-void make_shell_field(SlabField<T>& out, const PrunedShellFft<T>& fft, const ShellModes& shells, int bin,
-                      const Leg& leg) {
+void fill_shell_modes(SlabField<T>& out, const ShellModes& shells, int bin, const Leg& leg) {
   std::complex<T>* modes = out.modes();
   const auto& index = shells.index[static_cast<std::size_t>(bin)];
   const auto& knorm = shells.knorm[static_cast<std::size_t>(bin)];
@@ -39,6 +38,12 @@ void make_shell_field(SlabField<T>& out, const PrunedShellFft<T>& fft, const She
     const std::complex<double> value = w.is_unit() ? f : f * w(mode_at(l, at, knorm[m]));
     modes[at] = std::complex<T>(static_cast<T>(value.real()), static_cast<T>(value.imag()));
   }
+}
+
+template <class T>
+void make_shell_field(SlabField<T>& out, const PrunedShellFft<T>& fft, const ShellModes& shells, int bin,
+                      const Leg& leg) {
+  fill_shell_modes(out, shells, bin, leg);
   fft.inverse(out, shells.band[static_cast<std::size_t>(bin)]);
   zero_padding(out);
 }
@@ -47,6 +52,8 @@ template void make_shell_field<float>(SlabField<float>&, const PrunedShellFft<fl
                                       const Leg&);
 template void make_shell_field<double>(SlabField<double>&, const PrunedShellFft<double>&, const ShellModes&, int,
                                        const Leg&);
+template void fill_shell_modes<float>(SlabField<float>&, const ShellModes&, int, const Leg&);
+template void fill_shell_modes<double>(SlabField<double>&, const ShellModes&, int, const Leg&);
 template void zero_padding<float>(SlabField<float>&);
 template void zero_padding<double>(SlabField<double>&);
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <set>
 #include <tuple>
+#include <utility>
 
 #include "bispec/core/error.hpp"
 #include "bispec/triangles/triangle_sums.hpp"
@@ -44,6 +45,15 @@ ShellFieldCache<T>::ShellFieldCache(const SlabLayout& layout, const PrunedShellF
     : layout_(layout), fft_(fft), shells_(shells), folding_(folding) {
   if (folding_ && folding_->rows() != fft_.output_layout())
     throw Error("shell fields", "the cell folding was made for another layout than the shell transform's output");
+  if (!folding_ && fft_.chunk_rows() <= 0 && fft_.rows() > 0)
+    throw Error("shell fields", "the shell transform was made without chunk plans");
+}
+
+std::ptrdiff_t shell_chunk_rows(const SlabLayout& layout) {
+  const auto block = static_cast<std::ptrdiff_t>(triangle_sum_block());
+  std::ptrdiff_t a = block, b = layout.nz_padded();  // the rows: block / gcd(block, nz_padded)
+  while (b != 0) a = std::exchange(b, a % b);
+  return std::max<std::ptrdiff_t>(1, std::min(block / a, layout.local_n0 * layout.n));
 }
 
 template <class T>
@@ -68,26 +78,32 @@ void ShellFieldCache<T>::require(const std::vector<Leg>& legs, const std::vector
     return std::find(wanted_legs.begin(), wanted_legs.end(), key.first) != wanted_legs.end() &&
            std::find(bins.begin(), bins.end(), key.second) != bins.end();
   };
-  for (auto it = fields_.begin(); it != fields_.end();) it = wanted(it->first) ? std::next(it) : fields_.erase(it);
+  for (auto it = spectra_.begin(); it != spectra_.end();) it = wanted(it->first) ? std::next(it) : spectra_.erase(it);
+  for (auto it = chunks_.begin(); it != chunks_.end();) it = wanted(it->first) ? std::next(it) : chunks_.erase(it);
   for (auto it = folded_.begin(); it != folded_.end();) it = wanted(it->first) ? std::next(it) : folded_.erase(it);
+  loaded_ = Piece();
   for (const int leg : wanted_legs)
     for (const int bin : bins) {
       const std::pair<int, int> key(leg, bin);
-      if (fields_.count(key) || folded_.count(key)) continue;
+      if (spectra_.count(key) || folded_.count(key)) continue;
       const double start = MPI_Wtime();
+      const Leg& field_leg = legs_[static_cast<std::size_t>(leg)];
+      if (!mesh_) mesh_.emplace(layout_);
       if (folding_) {
-        if (mesh_) mesh_->fill_zero();  // make_shell_field starts from a zero mesh
-        else mesh_.emplace(layout_);
-        make_shell_field(*mesh_, fft_, shells_, bin, legs_[static_cast<std::size_t>(leg)]);
+        make_shell_field(*mesh_, fft_, shells_, bin, field_leg);
         std::vector<T>& values = folded_[key];
         values.resize(folding_->size());
         folding_->gather(mesh_->real(), values.data());
+        mesh_->fill_zero();  // make_shell_field starts from a zero mesh
       } else {
-        auto [it, inserted] = fields_.emplace(key, SlabField<T>(layout_));
-        make_shell_field(it->second, fft_, shells_, bin, legs_[static_cast<std::size_t>(leg)]);
+        // spectrum() leaves the mesh zero again.
+        fill_shell_modes(*mesh_, shells_, bin, field_leg);
+        fft_.spectrum(*mesh_, shells_.band[static_cast<std::size_t>(bin)], spectra_[key]);
       }
       build_seconds_ += MPI_Wtime() - start;
     }
+  // Without folding the mesh is only where fields are built: its memory serves the real rows next.
+  if (!folding_) mesh_.reset();
 }
 
 template <class T>
@@ -97,13 +113,40 @@ std::vector<CellFolding::Segment> ShellFieldCache<T>::segments() const {
 }
 
 template <class T>
+std::vector<typename ShellFieldCache<T>::Piece> ShellFieldCache<T>::pieces(const CellFolding::Segment& segment) const {
+  if (folding_) return {{segment.begin, segment.length}};
+  const std::size_t chunk = static_cast<std::size_t>(fft_.chunk_rows() * layout_.nz_padded());
+  std::vector<Piece> out;
+  for (std::size_t at = 0; at < segment.length; at += chunk)
+    out.push_back({segment.begin + at, std::min(chunk, segment.length - at)});
+  return out;
+}
+
+template <class T>
+void ShellFieldCache<T>::load(const Piece& piece) {
+  loaded_ = piece;
+  if (folding_) return;
+  const double start = MPI_Wtime();
+  const auto row = static_cast<std::size_t>(layout_.nz_padded());
+  if (piece.begin % row != 0 || piece.length % row != 0)
+    throw Error("shell fields", "a piece of the shell fields that is not whole rows");
+  for (const auto& [key, spectrum] : spectra_) {
+    Buffer& chunk = chunks_[key];
+    chunk.reserve(static_cast<std::size_t>(fft_.chunk_rows()) * row / 2);
+    fft_.to_real(spectrum, static_cast<std::ptrdiff_t>(piece.begin / row), static_cast<std::ptrdiff_t>(piece.length / row),
+                 reinterpret_cast<T*>(chunk.data));
+  }
+  build_seconds_ += MPI_Wtime() - start;
+}
+
+template <class T>
 std::vector<const T*> ShellFieldCache<T>::pointers(const Leg& leg, int n_bins) const {
   std::vector<const T*> out(static_cast<std::size_t>(n_bins), nullptr);
   const int index = leg_index(leg);
-  for (const auto& [key, field] : fields_)
-    if (key.first == index) out[static_cast<std::size_t>(key.second)] = field.real();
+  for (const auto& [key, chunk] : chunks_)
+    if (key.first == index) out[static_cast<std::size_t>(key.second)] = reinterpret_cast<const T*>(chunk.data);
   for (const auto& [key, values] : folded_)
-    if (key.first == index) out[static_cast<std::size_t>(key.second)] = values.data();
+    if (key.first == index) out[static_cast<std::size_t>(key.second)] = values.data() + loaded_.begin;
   return out;
 }
 
@@ -129,31 +172,34 @@ std::vector<std::vector<double>> grouped_triangle_sums(ShellFieldCache<T>& cache
   for (std::size_t p = 0; p < products.size(); ++p)
     first_of[p] = static_cast<std::size_t>(std::find(products.begin(), products.end(), products[p]) - products.begin());
   const std::vector<CellFolding::Segment> segments = cache.segments();
-  const auto shifted = [](std::vector<const T*> fields, std::size_t by) {
-    for (const T*& f : fields)
-      if (f) f += by;
-    return fields;
-  };
   for (const GroupPass& pass : passes) {
     cache.require(legs, pass.bins);
     std::vector<Triangle> subset;
     subset.reserve(pass.triangles.size());
     for (const std::size_t t : pass.triangles) subset.push_back(triangles[t]);
-    for (std::size_t p = 0; p < products.size(); ++p) {
-      if (first_of[p] != p) continue;
-      const auto a = cache.pointers(products[p].a, n_bins), b = cache.pointers(products[p].b, n_bins);
-      const auto c = cache.pointers(products[p].c, n_bins);
-      for (const CellFolding::Segment& segment : segments) {
-        if (segment.length == 0) continue;
-        const double start = MPI_Wtime();
-        const std::vector<double> sums = triangle_sums(shifted(a, segment.begin), shifted(b, segment.begin),
-                                                       shifted(c, segment.begin), segment.length, subset);
-        if (work) {
-          work->seconds += MPI_Wtime() - start;
-          work->flops += 2.0 * static_cast<double>(segment.length) * static_cast<double>(subset.size());
+    const TriangleSums<T> kernel(subset);
+    for (const CellFolding::Segment& segment : segments) {
+      if (segment.length == 0) continue;
+      // Each product's sums over the segment, piece after piece.
+      std::vector<std::vector<double>> sums(products.size());
+      for (std::size_t p = 0; p < products.size(); ++p)
+        if (first_of[p] == p) sums[p].assign(subset.size(), 0.0);
+      for (const auto& piece : cache.pieces(segment)) {
+        cache.load(piece);
+        for (std::size_t p = 0; p < products.size(); ++p) {
+          if (first_of[p] != p) continue;
+          const double start = MPI_Wtime();
+          kernel.add(cache.pointers(products[p].a, n_bins), cache.pointers(products[p].b, n_bins),
+                     cache.pointers(products[p].c, n_bins), piece.length, sums[p]);
+          if (work) {
+            work->seconds += MPI_Wtime() - start;
+            work->flops += 2.0 * static_cast<double>(piece.length) * static_cast<double>(subset.size());
+          }
         }
-        for (std::size_t s = 0; s < subset.size(); ++s) result[p][pass.triangles[s]] += segment.weight * sums[s];
       }
+      for (std::size_t p = 0; p < products.size(); ++p)
+        if (first_of[p] == p)
+          for (std::size_t s = 0; s < subset.size(); ++s) result[p][pass.triangles[s]] += segment.weight * sums[p][s];
     }
   }
   for (std::size_t p = 0; p < products.size(); ++p)

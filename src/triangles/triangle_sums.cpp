@@ -99,13 +99,31 @@ std::vector<Tile> make_tiles(const std::vector<Triangle>& triangles) {
 }
 }  // namespace
 
+std::size_t triangle_sum_block() { return kBlock; }
+
 template <class T>
-std::vector<double> triangle_sums(const std::vector<const T*>& a, const std::vector<const T*>& b,
-                                  const std::vector<const T*>& c, std::size_t length,
-                                  const std::vector<Triangle>& triangles) {
-  const std::vector<Tile> tiles = make_tiles(triangles);
+struct TriangleSums<T>::Tiles {
+  std::vector<Tile> tiles;
   std::size_t widest = 0;
-  for (const Tile& tile : tiles) widest = std::max(widest, tile.pairs.size() * tile.thirds.size());
+};
+
+template <class T>
+TriangleSums<T>::TriangleSums(const std::vector<Triangle>& triangles)
+    : triangles_(triangles), tiles_(std::make_unique<Tiles>()) {
+  tiles_->tiles = make_tiles(triangles);
+  for (const Tile& tile : tiles_->tiles)
+    tiles_->widest = std::max(tiles_->widest, tile.pairs.size() * tile.thirds.size());
+}
+
+template <class T>
+TriangleSums<T>::~TriangleSums() = default;
+
+template <class T>
+void TriangleSums<T>::add(const std::vector<const T*>& a, const std::vector<const T*>& b,
+                          const std::vector<const T*>& c, std::size_t length, std::vector<double>& total) const {
+  const std::vector<Tile>& tiles = tiles_->tiles;
+  const std::vector<Triangle>& triangles = triangles_;
+  const std::size_t widest = tiles_->widest;
   const std::size_t n_blocks = (length + kBlock - 1) / kBlock;
   const KernelTable<T>& kernel = best_kernels<T>();
   // Every field block the call reads, to prefetch the next block while this one is summed.
@@ -116,10 +134,12 @@ std::vector<double> triangle_sums(const std::vector<const T*>& a, const std::vec
       streams.push_back(f);
   std::sort(streams.begin(), streams.end());
   streams.erase(std::unique(streams.begin(), streams.end()), streams.end());
-  // Each thread sums a fixed (static) set of blocks into its own row; the rows are added in thread
-  // order, so a given thread count always gives the same result.
+  // Each thread sums a fixed (static) set of blocks into its own row, the first thread's row
+  // starting from the running totals; the rows are added in thread order, so a given thread count
+  // always gives the same result, and one thread adds block after block to the totals.
   std::vector<std::vector<double>> per_thread(static_cast<std::size_t>(omp_get_max_threads()),
                                               std::vector<double>(triangles.size(), 0.0));
+  per_thread.front() = total;
 #pragma omp parallel
   {
     std::vector<double>& sums = per_thread[static_cast<std::size_t>(omp_get_thread_num())];
@@ -154,12 +174,22 @@ std::vector<double> triangle_sums(const std::vector<const T*>& a, const std::vec
       }
     }
   }
+  total = per_thread.front();
+  for (std::size_t row = 1; row < per_thread.size(); ++row)
+    for (std::size_t t = 0; t < total.size(); ++t) total[t] += per_thread[row][t];
+}
+
+template <class T>
+std::vector<double> triangle_sums(const std::vector<const T*>& a, const std::vector<const T*>& b,
+                                  const std::vector<const T*>& c, std::size_t length,
+                                  const std::vector<Triangle>& triangles) {
   std::vector<double> sums(triangles.size(), 0.0);
-  for (const auto& row : per_thread)
-    for (std::size_t t = 0; t < sums.size(); ++t) sums[t] += row[t];
+  TriangleSums<T>(triangles).add(a, b, c, length, sums);
   return sums;
 }
 
+template class TriangleSums<float>;
+template class TriangleSums<double>;
 template std::vector<double> triangle_sums<float>(const std::vector<const float*>&,
                                                   const std::vector<const float*>&,
                                                   const std::vector<const float*>&, std::size_t,

@@ -32,9 +32,10 @@ class PrunedShellFft {
  public:
   // Collective: plans the transforms of every band in `bands` (each in [1, n/2+1]; larger means no
   // pruning) as `planning` says (measured or estimated, wisdom folder, threads). The y-slabs of the
-  // middle pass follow the x-slabs' distribution of `layout`.
+  // middle pass follow the x-slabs' distribution of `layout`. With chunk_rows > 0 the last pass is
+  // also planned on chunks of that many rows, for to_real().
   PrunedShellFft(const SlabLayout& layout, MPI_Comm comm, const std::vector<int>& bands,
-                 const FftPlanning& planning = FftPlanning());
+                 const FftPlanning& planning = FftPlanning(), std::ptrdiff_t chunk_rows = 0);
   ~PrunedShellFft();
   PrunedShellFft(const PrunedShellFft&) = delete;
   PrunedShellFft& operator=(const PrunedShellFft&) = delete;
@@ -43,6 +44,38 @@ class PrunedShellFft {
   // planned. On return it holds Σ_k F_k e^{+ik·x}: padded real rows (the z padding unspecified),
   // row r the values at the (x, y) of pencil_of_row(r), z = 0..n-1.
   void inverse(SlabField<T>& field, int band) const;
+
+  // FFTW-aligned storage: plans made on one buffer run on another only at the same alignment.
+  struct Buffer {
+    std::complex<T>* data = nullptr;
+    std::size_t size = 0;
+    Buffer() = default;
+    Buffer(const Buffer&) = delete;
+    Buffer& operator=(const Buffer&) = delete;
+    Buffer(Buffer&& other) noexcept : data(other.data), size(other.size) { other.data = nullptr, other.size = 0; }
+    Buffer& operator=(Buffer&&) = delete;
+    ~Buffer();
+    void reserve(std::size_t count);  // at least `count` values; the contents are lost when it grows
+  };
+
+  // A shell transformed but for the last pass: every output row (output_layout()'s order) with its
+  // kz < zc modes, rows() x zc values. Much smaller than the real field (zc ≈ band, not n/2 + 1),
+  // so a shell is kept so and made real a chunk of rows at a time (to_real).
+  struct Spectrum {
+    Buffer values;
+    std::ptrdiff_t zc = 0;
+  };
+
+  // Collective: the y and x passes of inverse() into `out`. `field` holds modes as for inverse();
+  // afterwards it is zero wherever the transform wrote, so a field that started all zero can take
+  // the next shell's modes.
+  void spectrum(SlabField<T>& field, int band, Spectrum& out) const;
+  // Local: the last pass (c2r along z) of rows [first, first + count) of `s`, into count padded
+  // real rows at `out` (FFTW-aligned, count * nz_padded values, the z padding zeroed): inverse()'s
+  // rows. `count` is chunk_rows(), or the rows left after the last whole chunk.
+  void to_real(const Spectrum& s, std::ptrdiff_t first, std::ptrdiff_t count, T* out) const;
+  std::ptrdiff_t chunk_rows() const { return chunk_rows_; }
+  std::ptrdiff_t rows() const { return layout_.local_n0 * layout_.n; }
 
   // Where inverse() leaves the rows: x-slabs with one rank, y-slabs with several (this rank's
   // y-slab, which has as many planes as its x-slab, of every x).
@@ -55,7 +88,9 @@ class PrunedShellFft {
   }
 
   // This rank's time in the transforms so far (MPI_Wtime around the calls): the whole of every
-  // inverse() (its copies and all-to-all included), and the part spent in FFTW's executes.
+  // inverse(), spectrum() and to_real() (their copies and all-to-all included, not the zeroing of
+  // spectrum()'s input), and the part spent in FFTW's executes; `transforms` counts inverse() and
+  // spectrum().
   struct Timing {
     double transform_seconds = 0, fftw_seconds = 0;
     int transforms = 0;
@@ -64,17 +99,11 @@ class PrunedShellFft {
 
  private:
   struct Plans;
-  // FFTW-aligned storage: plans made on one buffer run on another only at the same alignment.
-  struct Buffer {
-    std::complex<T>* data = nullptr;
-    std::size_t size = 0;
-    Buffer() = default;
-    Buffer(const Buffer&) = delete;
-    Buffer& operator=(const Buffer&) = delete;
-    ~Buffer();
-    void reserve(std::size_t count);
-  };
   int planned_band(int band) const;
+  const Plans& plans_of(int band) const;
+  // Passes 1 and 2. With one rank in place on `field`; with several the x pass's rows
+  // [x][local y][kz < zc] end in `rows` (n * local_n0 * zc values, FFTW-aligned).
+  void first_passes(SlabField<T>& field, const Plans& p, std::complex<T>* rows) const;
   void plan_band(int band, std::complex<T>* scratch, unsigned flags);
   // Plans are owned by FftwPlan (copy deleted): a Plans cannot be copied into a double destroy.
 
@@ -85,6 +114,8 @@ class PrunedShellFft {
   std::vector<std::ptrdiff_t> slab_start_, slab_count_;  // every rank's x-slab (= its y-slab)
   std::map<int, std::unique_ptr<Plans>> plans_;           // by band
   FftwPlan<T> c2r_plan_;                                  // along z over every local (x, y) row
+  std::ptrdiff_t chunk_rows_ = 0;
+  FftwPlan<T> chunk_plan_, last_chunk_plan_;  // along z over chunk_rows_ rows, and over the rest
   // Middle-pass buffers with several ranks, each n x local_n0 x min(band, n/2+1) complex values:
   // work_ sends the first all-to-all and then holds the x pass's input, receive_ receives.
   mutable Buffer work_, receive_;

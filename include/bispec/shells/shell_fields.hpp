@@ -20,6 +20,10 @@ template <class T>
 void make_shell_field(SlabField<T>& out, const PrunedShellFft<T>& fft, const ShellModes& shells, int bin,
                       const Leg& leg);
 
+// Writes shell `bin` of `leg` into the modes of `out` (only the shell's modes are written).
+template <class T>
+void fill_shell_modes(SlabField<T>& out, const ShellModes& shells, int bin, const Leg& leg);
+
 // Sets the z padding of a real-space field to zero.
 template <class T>
 void zero_padding(SlabField<T>& field);

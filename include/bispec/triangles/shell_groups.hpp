@@ -34,40 +34,64 @@ std::vector<GroupPass> group_passes(const std::vector<Triangle>& triangles, int 
 std::size_t shell_builds(const std::vector<GroupPass>& passes, int fields_per_bin);
 
 // Shell fields (leg, bin) held for the current pass, all in the pruned transform's output layout.
-// With a CellFolding (isotropic legs only, never a density: cell_folding.hpp) each field is built
-// in one reused mesh and only its folded cells are kept; a leg that is not isotropic is refused.
+// Without a CellFolding a field is held as its transform but for the last pass
+// (PrunedShellFft::Spectrum, about band/(n/2) of the real field's memory) and made real a chunk of
+// rows at a time when summed (load()); the transform must have been made with chunk_rows > 0
+// (shell_chunk_rows). With a CellFolding (isotropic legs only, never a density: cell_folding.hpp)
+// each field is built in one reused mesh and only its folded cells are kept; a leg that is not
+// isotropic is refused.
 template <class T>
 class ShellFieldCache {
  public:
-  // Throws if `folding` was made for another layout than the one `fft` leaves its fields in.
+  // A stretch of the values summed: [begin, begin + length) of one of segments().
+  struct Piece {
+    std::size_t begin = 0, length = 0;
+  };
+
+  // Throws if `folding` was made for another layout than the one `fft` leaves its fields in, or,
+  // without one, if `fft` has no chunk plans.
   ShellFieldCache(const SlabLayout& layout, const PrunedShellFft<T>& fft, const ShellModes& shells,
                   const CellFolding* folding = nullptr);
 
   // Afterwards exactly the fields `legs` × `bins` are held: others are freed first, missing ones
   // built. Throws (before building anything) for a leg that cannot be folded when folding.
   void require(const std::vector<Leg>& legs, const std::vector<int>& bins);
-  // Per bin, the values of the fields of `leg` (nullptr where it is not held): the padded real-space
-  // rows, or the folded cells.
-  std::vector<const T*> pointers(const Leg& leg, int n_bins) const;
-  // The stretches of those values to sum over and their weights: the whole padded storage once, or
-  // the folding's segments.
+  // The stretches of values to sum over and their weights: the whole padded storage once, or the
+  // folding's segments.
   std::vector<CellFolding::Segment> segments() const;
+  // The pieces a segment is summed in, in order: chunks of shell_chunk_rows rows without folding
+  // (each a multiple of triangle_sum_block() values but the last), the segment whole with it.
+  std::vector<Piece> pieces(const CellFolding::Segment& segment) const;
+  // Makes the held fields' values over `piece` available to pointers(): without folding, the last
+  // pass of every held field's transform over those rows.
+  void load(const Piece& piece);
+  // Per bin, the values of the loaded piece of the fields of `leg` (nullptr where it is not held).
+  std::vector<const T*> pointers(const Leg& leg, int n_bins) const;
   // Where the held fields' rows sit.
   PencilLayout rows() const { return fft_.output_layout(); }
   double build_seconds() const { return build_seconds_; }  // filling and transforming the fields
 
  private:
+  using Spectrum = typename PrunedShellFft<T>::Spectrum;
+  using Buffer = typename PrunedShellFft<T>::Buffer;
   int leg_index(const Leg& leg) const;  // in legs_, -1 if never seen
   const SlabLayout& layout_;
   const PrunedShellFft<T>& fft_;
   const ShellModes& shells_;
   const CellFolding* folding_;
   std::vector<Leg> legs_;                                  // every leg seen, indexed by the keys below
-  std::map<std::pair<int, int>, SlabField<T>> fields_;     // (leg, bin), without folding
+  std::map<std::pair<int, int>, Spectrum> spectra_;        // (leg, bin), without folding
+  std::map<std::pair<int, int>, Buffer> chunks_;           // their real rows of the loaded piece
   std::map<std::pair<int, int>, std::vector<T>> folded_;  // (leg, bin), with folding
-  std::optional<SlabField<T>> mesh_;                       // where folded fields are built
+  std::optional<SlabField<T>> mesh_;                       // where fields are built (zero between them)
+  Piece loaded_;
   double build_seconds_ = 0;
 };
+
+// The rows of the chunks in which ShellFieldCache makes fields real: the fewest whose values are a
+// multiple of triangle_sum_block() (so that the chunked sums have the bits of whole-slab ones),
+// at most the rank's rows.
+std::ptrdiff_t shell_chunk_rows(const SlabLayout& layout);
 
 // This rank's time in the triangle-sum kernel and the flops it did (2 per field value per triangle,
 // as bench/bench_kernels counts them).

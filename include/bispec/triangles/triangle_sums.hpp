@@ -3,6 +3,8 @@
 // product of three shell fields, Σ_x A_i(x) B_j(x) C_l(x). By the convolution theorem this is N^3
 // times the sum over closed triples of modes (docs/conventions.md: Estimators), so one pass over the mesh gives every
 // triangle bin at once. Sums are local to the rank; callers reduce them.
+#include <cstddef>
+#include <memory>
 #include <vector>
 
 #include "bispec/shells/binning.hpp"
@@ -15,5 +17,27 @@ template <class T>
 std::vector<double> triangle_sums(const std::vector<const T*>& a, const std::vector<const T*>& b,
                                   const std::vector<const T*>& c, std::size_t length,
                                   const std::vector<Triangle>& triangles);
+
+// The kernel's cache block: a sum split into pieces whose lengths are multiples of it, added by
+// TriangleSums::add one after the other, has the bits of one call over the whole (with one thread).
+std::size_t triangle_sum_block();
+
+// The same sums over a slab that comes in pieces: the register tiles of the triangles are made once.
+template <class T>
+class TriangleSums {
+ public:
+  explicit TriangleSums(const std::vector<Triangle>& triangles);
+  ~TriangleSums();
+  TriangleSums(const TriangleSums&) = delete;
+  TriangleSums& operator=(const TriangleSums&) = delete;
+  // sums[t] += the sum of triangle t over `length` values (sums has one entry per triangle).
+  void add(const std::vector<const T*>& a, const std::vector<const T*>& b, const std::vector<const T*>& c,
+           std::size_t length, std::vector<double>& sums) const;
+
+ private:
+  struct Tiles;
+  std::vector<Triangle> triangles_;
+  std::unique_ptr<Tiles> tiles_;
+};
 
 }  // namespace bispec
