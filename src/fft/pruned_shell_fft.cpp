@@ -8,6 +8,7 @@
 #include <type_traits>
 
 #include "bispec/core/error.hpp"
+#include "bispec/core/memory_reuse.hpp"
 #include "bispec/core/mpi_datatype.hpp"
 #include "bispec/fft/fft_wisdom.hpp"
 #include "fftw_api.hpp"
@@ -57,6 +58,7 @@ void PrunedShellFft<T>::Buffer::reserve(std::size_t count) {
   data = Fftw1d<T>::alloc_complex(count);
   size = data ? count : 0;
   if (!data) throw std::bad_alloc();
+  populate_pages(data, sizeof(std::complex<T>) * count);  // fresh pages mapped in one call (memory_reuse.hpp)
 }
 
 template <class T>

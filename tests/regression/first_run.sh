@@ -28,8 +28,8 @@ if run plain measure --input snap.hdf5 --ngrid 16 --threads "$many" --cache-dir 
     fail "[plain] 'created the cache folder' logged $n times"
   if ls "$cache"/triangles_n16_*.h5 > /dev/null 2>&1; then pass "[plain] the cache holds the triangle counts"
   else fail "[plain] no triangle counts in $cache"; fi
-  n=$(count '^\[stage\] bispectrum .*; FFTW planning [0-9.e-]+ s, shell fields [0-9.e-]+ s, kernel [0-9.e-]+ s')
-  [ "$n" -eq 1 ] && pass "[plain] the bispectrum stage names its FFTW planning" ||
+  n=$(count '^\[stage\] bispectrum .*; FFTW planning [0-9.e-]+ s, shell fields [0-9.e-]+ s \(1 pruned transforms [0-9.e-]+ s, FFTW [0-9.e-]+ s of it\), kernel [0-9.e-]+ s')
+  [ "$n" -eq 1 ] && pass "[plain] the bispectrum stage names its FFTW planning and its transforms' time" ||
     fail "[plain] bispectrum stage line: $(grep '^\[stage\] bispectrum' "$log")"
 else
   fail "[plain] cold run failed: $(cat "$work/logs/stderr")"
