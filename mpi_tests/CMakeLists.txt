@@ -25,6 +25,7 @@ set(BISPEC_MPI_TEST_SOURCES
     test_shell_grid.cpp
     test_shell_groups.cpp
     test_redshift_space_measure.cpp
+    test_catalog_velocities.cpp
     test_shot_noise_warning.cpp
     test_slab_layout.cpp
     test_streamed_particles.cpp

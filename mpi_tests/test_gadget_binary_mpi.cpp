@@ -129,7 +129,7 @@ TEST_F(GadgetBinaryMpiTest, HdfAndEveryBinaryLayoutMeasureTheSame) {
     h5.redshift = 1.0;
     h5.double_precision = true;
     write_gadget_hdf5(path("as_hdf5"), h5, all.particles.pos);
-    const std::vector<GadgetBinarySpecies> dm = {{1, all.particles.pos, {}, 1.0}};
+    const std::vector<GadgetBinarySpecies> dm = {{1, all.particles.pos, {}, 1.0, {}}};
     write_gadget_binary(path("g1_le"), binary_spec(all.info.box, 1, 1, false, false), dm);
     write_gadget_binary(path("g1_be"), binary_spec(all.info.box, 1, 1, true, false), dm);
     write_gadget_binary(path("g2_kpc"), binary_spec(all.info.box, 4, 2, false, true), dm);
@@ -198,7 +198,7 @@ TEST_F(GadgetBinaryMpiTest, DamagedFilesFailEveryRankAndWriteNothing) {
   const double box = 20.0;
   std::vector<double> pos;
   for (std::size_t i = 0; i < 3 * 40; ++i) pos.push_back(std::fmod(0.77 * static_cast<double>(i), box));
-  const std::vector<GadgetBinarySpecies> dm = {{1, pos, {}, 1.0}};
+  const std::vector<GadgetBinarySpecies> dm = {{1, pos, {}, 1.0, {}}};
   auto nan_pos = pos;
   nan_pos.back() = std::numeric_limits<double>::quiet_NaN();  // in the last piece, read by the last rank
   if (root()) {
@@ -218,7 +218,7 @@ TEST_F(GadgetBinaryMpiTest, DamagedFilesFailEveryRankAndWriteNothing) {
     write_gadget_binary(path("missing"), binary_spec(box, 3, 2, true, false), dm);
     fs::remove(path("missing.2"));
 
-    write_gadget_binary(path("nan"), binary_spec(box, 2, 2, true, true), {{1, nan_pos, {}, 1.0}});
+    write_gadget_binary(path("nan"), binary_spec(box, 2, 2, true, true), {{1, nan_pos, {}, 1.0, {}}});
     put_file_bytes(path("empty"), {});
   }
   MPI_Barrier(comm_);

@@ -238,10 +238,10 @@ TEST_F(GadgetBinaryTest, KpcBoxIsDetectedAndAnExplicitUnitWins) {
 }
 
 TEST_F(GadgetBinaryTest, TypesComeInTheOrderAskedWithTheirMasses) {
-  GadgetBinarySpecies gas{0, random_positions(7, 20.0, 6), {}, 0};
+  GadgetBinarySpecies gas{0, random_positions(7, 20.0, 6), {}, 0, {}};
   for (std::size_t i = 0; i < 7; ++i) gas.mass.push_back(0.5 + 0.1 * static_cast<double>(i));
-  GadgetBinarySpecies dm{1, random_positions(11, 20.0, 7), {}, 2.0};
-  GadgetBinarySpecies stars{4, random_positions(5, 20.0, 8), {}, 0};
+  GadgetBinarySpecies dm{1, random_positions(11, 20.0, 7), {}, 2.0, {}};
+  GadgetBinarySpecies stars{4, random_positions(5, 20.0, 8), {}, 0, {}};
   for (std::size_t i = 0; i < 5; ++i) stars.mass.push_back(0.25 * static_cast<double>(i + 1));
   for (const int snap_format : {1, 2}) {
     const std::string stem = path("mixed" + std::to_string(snap_format));

@@ -1,5 +1,7 @@
 #include "catalog_share.hpp"
 
+#include <cmath>
+
 #include "bispec/core/error.hpp"
 #include "bispec/core/format.hpp"
 #include "particle_share.hpp"
@@ -30,6 +32,14 @@ void refuse_mass_cut(const ParticleReadOptions& options, const std::string& form
                           " catalogue has none (cut it beforehand)");
 }
 
+void velocities_to_u(double* vel, std::uint64_t rows, double to_u, const std::string& path,
+                     const std::function<std::string(std::uint64_t)>& where) {
+  for (std::uint64_t i = 0; i < 3 * rows; ++i) {
+    if (!std::isfinite(vel[i])) throw Error(path, "non-finite velocity " + where(i / 3));
+    vel[i] *= to_u;
+  }
+}
+
 void finish_catalog(ParticleInput& input, const CatalogValue& value, const ParticleReadOptions& options,
                     std::uint64_t local_wrapped, const std::string& path, MPI_Comm comm) {
   ParticleSet& particles = input.particles;
@@ -44,9 +54,12 @@ void finish_catalog(ParticleInput& input, const CatalogValue& value, const Parti
       const double m = particles.mass[i];
       if (m < lo || (hi > 0 && m >= hi)) continue;
       for (int d = 0; d < 3; ++d) particles.pos[3 * kept + d] = particles.pos[3 * i + d];
+      if (!particles.vel.empty())
+        for (int d = 0; d < 3; ++d) particles.vel[3 * kept + d] = particles.vel[3 * i + d];
       particles.mass[kept++] = m;
     }
     particles.pos.resize(3 * kept);
+    if (!particles.vel.empty()) particles.vel.resize(3 * kept);
     particles.mass.resize(kept);
     none_left =
         "no objects left after the mass cut (" +

@@ -5,6 +5,7 @@
 #include <mpi.h>
 
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "bispec/io/particles.hpp"
@@ -27,11 +28,17 @@ CatalogValue mass_column_use(const ParticleReadOptions& options, double to_msun_
 CatalogValue weight_column_use(const ParticleReadOptions& options, bool has_column, const std::string& path);
 
 // Collective. `input.particles.mass` holds this rank's values if `value.read` (in the file's unit).
-// Keeps the objects with mass_min <= M < mass_max when the value is a mass and a cut is asked, drops
-// the values unless they are weights, then finish_particle_input. Throws the same Error(path, ...) on
-// every rank when no object is left.
+// Keeps the objects (and their velocities, if read) with mass_min <= M < mass_max when the value is a mass
+// and a cut is asked, drops the values unless they are weights, then finish_particle_input. Throws the same
+// Error(path, ...) on every rank when no object is left.
 void finish_catalog(ParticleInput& input, const CatalogValue& value, const ParticleReadOptions& options,
                     std::uint64_t local_wrapped, const std::string& path, MPI_Comm comm);
+
+// In place: `rows` velocity triplets as stored times `to_u`, the factor to Gadget's u in km/s
+// (docs/conventions.md: Redshift space). A non-finite value throws Error(path, "non-finite velocity "
+// + where(row)).
+void velocities_to_u(double* vel, std::uint64_t rows, double to_u, const std::string& path,
+                     const std::function<std::string(std::uint64_t)>& where);
 
 // Rejects options that make no sense for a table without masses (--mass-min, --mass-max).
 void refuse_mass_cut(const ParticleReadOptions& options, const std::string& format, const std::string& path);

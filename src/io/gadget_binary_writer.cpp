@@ -69,6 +69,8 @@ std::vector<std::string> write_gadget_binary(const std::string& stem, const Gadg
       throw Error(stem, "species type " + std::to_string(s.ptype) + " is out of range or repeated");
     if (s.pos.size() % 3 != 0 || (!s.mass.empty() && s.mass.size() != s.pos.size() / 3))
       throw Error(stem, "species positions and masses do not match");
+    if (!s.vel.empty() && s.vel.size() != s.pos.size())
+      throw Error(stem, "species positions and velocities do not match");
     by_type[s.ptype] = &s;
   }
   const double length = spec.kpc ? 1000.0 : 1.0;
@@ -119,7 +121,9 @@ std::vector<std::string> write_gadget_binary(const std::string& stem, const Gadg
             out.put_real(by_type[t]->pos[i] * length, spec.double_precision);
       });
       put_block(out, spec.snap_format, "VEL ", vector_bytes, [&] {
-        for (std::uint64_t i = 0; i < 3 * n_file; ++i) out.put_real(0.0, spec.double_precision);
+        for (int t = 0; t < gadget_binary_types; ++t)
+          for (std::uint64_t i = 3 * first[t]; i < 3 * (first[t] + count[t]); ++i)
+            out.put_real(by_type[t]->vel.empty() ? 0.0 : by_type[t]->vel[i], spec.double_precision);
       });
       put_block(out, spec.snap_format, "ID  ", static_cast<std::uint32_t>(4 * n_file), [&] {
         for (int t = 0; t < gadget_binary_types; ++t)

@@ -21,23 +21,42 @@ namespace {
 constexpr double solar_mass_in_g = 1.989e33;
 constexpr double default_unit_mass_in_g = 1.989e43;
 
-// The objects' names in a Gadget-4 catalogue: group Group/ with GroupPos, GroupMass, the header
-// counts Ngroups_ThisFile, Ngroups_Total (and the same with Subhalo/Nsubhalos).
+// The objects' names in a Gadget-4 catalogue: group Group/ with GroupPos, GroupMass, GroupVel, the
+// header counts Ngroups_ThisFile, Ngroups_Total (and the same with Subhalo/Nsubhalos), and how the
+// stored velocities scale with a when the dataset does not say (docs/conventions.md: Redshift
+// space): v_pec = stored · a^velocity_exponent. FOF's GroupVel is the mass-weighted mean of the
+// code's velocity variable a² dx/dt = a v_pec (exponent −1); SUBFIND's SubhaloVel is converted to
+// the peculiar velocity before it is written (exponent 0).
 struct ObjectNames {
-  std::string group, position, mass, this_file, total, noun;
+  std::string group, position, mass, velocity, this_file, total, noun;
+  double velocity_exponent = 0;
 };
 
 ObjectNames object_names(CatalogKind kind) {
   if (kind == CatalogKind::Subhalo)
-    return {"Subhalo", "Subhalo/SubhaloPos", "Subhalo/SubhaloMass", "Nsubhalos_ThisFile", "Nsubhalos_Total",
-            "subhalos"};
-  return {"Group", "Group/GroupPos", "Group/GroupMass", "Ngroups_ThisFile", "Ngroups_Total", "groups"};
+    return {"Subhalo",
+            "Subhalo/SubhaloPos",
+            "Subhalo/SubhaloMass",
+            "Subhalo/SubhaloVel",
+            "Nsubhalos_ThisFile",
+            "Nsubhalos_Total",
+            "subhalos",
+            0.0};
+  return {"Group",
+          "Group/GroupPos",
+          "Group/GroupMass",
+          "Group/GroupVel",
+          "Ngroups_ThisFile",
+          "Ngroups_Total",
+          "groups",
+          -1.0};
 }
 
 struct CatalogLayout {
   SnapshotInfo info;
   std::vector<std::uint64_t> counts;  // objects per piece
   double to_msun_h = 1e10;
+  double velocity_to_u = 1;  // with ParticleReadOptions::velocities: stored velocity -> Gadget's u
 };
 
 bool nearly_equal(double a, double b) {
@@ -85,6 +104,7 @@ CatalogLayout read_layout(const std::string& path, const ParticleReadOptions& op
       box = piece_box;
       info.redshift = redshift;
       unit_length_in_cm = detail::find_unit_length(file.get(), file_path);
+      info.omega0 = detail::find_omega0(file.get(), file_path);
       if (h5::is_group(file.get(), "Parameters")) {
         const h5::Id parameters = h5::open_group(file.get(), "Parameters", file_path);
         if (h5::has_attribute(parameters.get(), "UnitMass_in_g")) {
@@ -113,7 +133,16 @@ CatalogLayout read_layout(const std::string& path, const ParticleReadOptions& op
     h5::check_dataset_shape(file.get(), names.position, count, 3, reason, file_path);
     if (detail::mass_column_use(options, 1).read)
       h5::check_dataset_shape(file.get(), names.mass, count, 1, reason, file_path);
+    if (options.velocities) {
+      if (!h5::link_exists(file.get(), names.velocity))
+        throw Error(file_path, "has no " + names.velocity + " (--rsd-axis moves the " + names.noun +
+                                   " by their velocities)");
+      h5::check_dataset_shape(file.get(), names.velocity, count, 3, reason, file_path);
+      layout.velocity_to_u = detail::velocity_to_u(file.get(), names.velocity, 1.0 / (1.0 + info.redshift),
+                                                   names.velocity_exponent, file_path);
+    }
   }
+  info.has_velocities = options.velocities;
   if (!any_group && options.catalog == CatalogKind::Subhalo)
     throw Error(path,
                 "no Subhalo group and no Header/Nsubhalos_ThisFile: a FOF-only catalogue (fof_tab); "
@@ -157,12 +186,14 @@ ParticleInput read_gadget_groups(const std::string& path, const ParticleReadOpti
     detail::pack_snapshot_info(layout.info, buffer);
     buffer.put_vector(layout.counts);
     buffer.put(layout.to_msun_h);
+    buffer.put(layout.velocity_to_u);
   });
   buffer.broadcast(0, comm);
   CatalogLayout layout;
   layout.info = detail::unpack_snapshot_info(buffer);
   layout.counts = buffer.get_vector<std::uint64_t>();
   layout.to_msun_h = buffer.get<double>();
+  layout.velocity_to_u = buffer.get<double>();
 
   const ObjectNames names = object_names(options.catalog);
   const detail::CatalogValue value = detail::mass_column_use(options, layout.to_msun_h);
@@ -172,7 +203,7 @@ ParticleInput read_gadget_groups(const std::string& path, const ParticleReadOpti
   collective_try(comm, [&] {
     const auto slices = detail::share_slices(layout.counts, rank, size);
     const std::uint64_t share = slices.empty() ? 0 : slices.back().offset + slices.back().rows;
-    size_for_reading(input.particles, static_cast<std::size_t>(share), value.read);
+    size_for_reading(input.particles, static_cast<std::size_t>(share), value.read, options.velocities, false);
     for (const detail::ShareSlice& slice : slices) {
       const std::string& file_path = info.files[slice.segment];
       const h5::Id file = h5::open_file(file_path);
@@ -182,6 +213,13 @@ ParticleInput read_gadget_groups(const std::string& path, const ParticleReadOpti
           pos, slice.rows, info.length_to_mpc, info.box, file_path, [&](std::uint64_t i) {
             return "in " + names.position + " row " + std::to_string(slice.first_row + i);
           });
+      if (options.velocities) {
+        double* vel = input.particles.vel.data() + 3 * slice.offset;
+        h5::read_rows(file.get(), names.velocity, slice.first_row, slice.rows, 3, vel, file_path);
+        detail::velocities_to_u(vel, slice.rows, layout.velocity_to_u, file_path, [&](std::uint64_t i) {
+          return "in " + names.velocity + " row " + std::to_string(slice.first_row + i);
+        });
+      }
       if (!value.read) continue;
       double* mass = input.particles.mass.data() + slice.offset;
       h5::read_rows(file.get(), names.mass, slice.first_row, slice.rows, 1, mass, file_path);

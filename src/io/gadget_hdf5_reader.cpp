@@ -110,17 +110,6 @@ std::vector<std::uint64_t> read_totals(hid_t header, const std::string& file) {
   return totals;
 }
 
-// UnitVelocity_in_cm_per_s (Gadget's Parameters, or Header, or Units) in km/s; 1 when absent.
-double velocity_unit_in_km_s(hid_t file, const std::string& path) {
-  for (const char* group : {"Parameters", "Header", "Units"}) {
-    if (!h5::is_group(file, group)) continue;
-    const h5::Id g = h5::open_group(file, group, path);
-    if (h5::has_attribute(g.get(), "UnitVelocity_in_cm_per_s"))
-      return h5::read_attribute_double(g.get(), "UnitVelocity_in_cm_per_s", group, path) / 1e5;
-  }
-  return 1;
-}
-
 // Root only: every header read and checked against the others.
 SnapshotLayout read_layout(const std::string& path, const ParticleReadOptions& options) {
   if (options.ptypes.empty()) throw Error(path, "no particle types selected");
@@ -211,13 +200,10 @@ SnapshotLayout read_layout(const std::string& path, const ParticleReadOptions& o
         if (layout.has_ids == 0) layout.has_ids = with_ids ? 1 : -1;
         if ((layout.has_ids == 1) != with_ids)
           throw Error(file_path, "has ParticleIDs for some particle types or pieces but not for others");
-        // Gadget-4 says how its velocities scale with a: v_pec = stored * a^a_scaling (0.5 for u).
-        double a_scaling = 0.5;
-        const h5::Id dataset = h5::open_dataset(file.get(), velocities, file_path);
-        if (h5::has_attribute(dataset.get(), "a_scaling"))
-          a_scaling = h5::read_attribute_double(dataset.get(), "a_scaling", velocities, file_path);
-        const double a = 1.0 / (1.0 + piece.redshift);
-        layout.velocity_to_u = std::pow(a, a_scaling - 0.5) * velocity_unit_in_km_s(file.get(), file_path);
+        // Gadget's u unless the dataset says otherwise (Gadget-4's a_scaling 0.5, SWIFT's a-scale
+        // exponent 0 for peculiar velocities).
+        layout.velocity_to_u =
+            detail::velocity_to_u(file.get(), velocities, 1.0 / (1.0 + piece.redshift), 0.5, file_path);
       }
     }
   }

@@ -20,6 +20,7 @@ constexpr std::uint64_t rows_per_chunk = 1 << 18;
 struct ColumnsLayout {
   SnapshotInfo info;
   bool has_weight = false;
+  double velocity_to_u = 1;  // with ParticleReadOptions::velocities: stored velocity -> Gadget's u
 };
 
 // Root only.
@@ -27,6 +28,10 @@ ColumnsLayout read_layout(const std::string& path, const ParticleReadOptions& op
   detail::refuse_mass_cut(options, "hdf5-columns", path);
   const CatalogColumns& columns = options.columns;
   if (columns.position.empty()) throw Error(path, "--columns needs position=DATASET");
+  if (options.velocities && columns.velocity.empty())
+    throw Error(path,
+                "no velocity column: give --columns velocity=NAME (--rsd-axis moves the objects by their "
+                "velocities)");
   const h5::Id file = h5::open_file(path);
   std::string missing;
   for (const std::string* name : {&columns.position, &columns.weight, &columns.velocity})
@@ -73,9 +78,17 @@ ColumnsLayout read_layout(const std::string& path, const ParticleReadOptions& op
   info.files = {path};
   info.n_total = n;
   info.redshift = redshift;
+  info.omega0 = detail::find_omega0(file.get(), path);
   info.length_to_mpc = length_to_mpc_factor(options.length_unit, detail::find_unit_length(file.get(), path),
                                             box_found ? box : options.box_override);
   info.box = options.box_override > 0 ? options.box_override : box * info.length_to_mpc;
+  // A catalogue's velocities are peculiar (km/s) unless the dataset's a_scaling or a-scale exponent
+  // says otherwise (docs/conventions.md: Redshift space).
+  if (options.velocities) {
+    layout.velocity_to_u =
+        detail::velocity_to_u(file.get(), columns.velocity, 1.0 / (1.0 + redshift), 0.0, path);
+    info.has_velocities = true;
+  }
   return layout;
 }
 
@@ -93,11 +106,13 @@ ParticleInput read_hdf5_columns(const std::string& path, const ParticleReadOptio
     const ColumnsLayout layout = read_layout(path, options);
     detail::pack_snapshot_info(layout.info, buffer);
     buffer.put(static_cast<int>(layout.has_weight));
+    buffer.put(layout.velocity_to_u);
   });
   buffer.broadcast(0, comm);
   ColumnsLayout layout;
   layout.info = detail::unpack_snapshot_info(buffer);
   layout.has_weight = buffer.get<int>() != 0;
+  layout.velocity_to_u = buffer.get<double>();
   const detail::CatalogValue value = detail::weight_column_use(options, layout.has_weight, path);
   const SnapshotInfo& info = layout.info;
 
@@ -106,7 +121,8 @@ ParticleInput read_hdf5_columns(const std::string& path, const ParticleReadOptio
   collective_try(comm, [&] {
     const std::uint64_t begin = detail::share_begin(info.n_total, rank, size),
                         end = detail::share_begin(info.n_total, rank + 1, size);
-    size_for_reading(input.particles, static_cast<std::size_t>(end - begin), value.read);
+    size_for_reading(input.particles, static_cast<std::size_t>(end - begin), value.read, options.velocities,
+                     false);
     if (begin == end) return;
     const h5::Id file = h5::open_file(path);
     for (std::uint64_t first = begin; first < end; first += rows_per_chunk) {
@@ -118,6 +134,11 @@ ParticleInput read_hdf5_columns(const std::string& path, const ParticleReadOptio
       h5::read_rows(file.get(), options.columns.position, first, rows, 3, pos, path);
       n_wrapped += detail::to_box_coordinates(pos, rows, info.length_to_mpc, info.box, path,
                                               where(options.columns.position));
+      if (options.velocities) {
+        double* vel = input.particles.vel.data() + 3 * (first - begin);
+        h5::read_rows(file.get(), options.columns.velocity, first, rows, 3, vel, path);
+        detail::velocities_to_u(vel, rows, layout.velocity_to_u, path, where(options.columns.velocity));
+      }
       if (!value.read) continue;
       double* weight = input.particles.mass.data() + (first - begin);
       h5::read_rows(file.get(), options.columns.weight, first, rows, 1, weight, path);

@@ -65,6 +65,10 @@ struct NpyLayout {
 // Root only.
 NpyLayout read_layout(const std::string& path, const ParticleReadOptions& options) {
   detail::refuse_mass_cut(options, "npy", path);
+  if (options.velocities)
+    throw Error(path,
+                "a .npy table holds positions (and weights) only: --rsd-axis needs velocities "
+                "(an HDF5 catalogue with --columns velocity=NAME, or a text table x y z vx vy vz)");
   if (!(options.box_override > 0))
     throw Error(path, "a .npy catalogue holds no box size: give --box L (Mpc/h)");
   NpyLayout layout;

@@ -20,11 +20,30 @@ namespace bispec {
 namespace {
 
 constexpr std::size_t block_bytes = 1 << 22;
-constexpr std::size_t max_columns = 4;
+constexpr std::size_t max_columns = 7;
+
+// The column layouts (docs/inputs.md): x y z, x y z w, x y z vx vy vz, x y z w vx vy vz.
+bool known_columns(std::size_t columns) {
+  return columns == 3 || columns == 4 || columns == 6 || columns == 7;
+}
+bool has_weight_column(std::size_t columns) { return columns == 4 || columns == 7; }
+bool has_velocity_columns(std::size_t columns) { return columns >= 6; }
+const char* column_names(std::size_t columns) {
+  switch (columns) {
+    case 3:
+      return "x y z";
+    case 4:
+      return "x y z w";
+    case 6:
+      return "x y z vx vy vz";
+    default:
+      return "x y z w vx vy vz";
+  }
+}
 
 // The numbers of one line, up to a '#': the first max_columns of them and how many there are.
 struct LineValues {
-  double value[max_columns] = {0, 0, 0, 0};
+  double value[max_columns] = {0, 0, 0, 0, 0, 0, 0};
   std::size_t count = 0;
 };
 
@@ -86,10 +105,17 @@ TextLayout read_layout(const std::string& path, const ParticleReadOptions& optio
   if (error) throw Error(path, "cannot read: " + error.message());
   TextLayout layout;
   layout.columns = first_line_columns(path, static_cast<std::size_t>(-1));
-  if (layout.columns != 3 && layout.columns != 4)
-    throw Error(path, layout.columns == 0 ? "no line of numbers (expected x y z [w] per line)"
-                                          : "the first line has " + std::to_string(layout.columns) +
-                                                " columns, expected 3 (x y z) or 4 (x y z w)");
+  if (!known_columns(layout.columns))
+    throw Error(path, layout.columns == 0
+                          ? "no line of numbers (expected x y z [w] [vx vy vz] per line)"
+                          : "the first line has " + std::to_string(layout.columns) +
+                                " columns, expected 3 (x y z), 4 (x y z w), 6 (x y z vx vy vz) "
+                                "or 7 (x y z w vx vy vz)");
+  if (options.velocities && !has_velocity_columns(layout.columns))
+    throw Error(path,
+                "no velocity columns (" + std::to_string(layout.columns) + " columns, " +
+                    column_names(layout.columns) +
+                    "): --rsd-axis needs x y z vx vy vz or x y z w vx vy vz, peculiar velocities in km/s");
   std::ifstream in(path, std::ios::binary);
   layout.starts.assign(static_cast<std::size_t>(ranks) + 1, size);
   layout.starts[0] = 0;
@@ -110,6 +136,7 @@ TextLayout read_layout(const std::string& path, const ParticleReadOptions& optio
   info.files = {path};
   info.length_to_mpc = options.length_unit == LengthUnit::Kpc ? 1e-3 : 1.0;
   info.box = options.box_override;
+  info.has_velocities = options.velocities;
   return layout;
 }
 
@@ -122,7 +149,7 @@ struct RangeParse {
 };
 
 RangeParse parse_range(const std::string& path, std::uint64_t begin, std::uint64_t end, std::size_t columns,
-                       bool keep_weight, ParticleSet& particles) {
+                       bool keep_weight, bool keep_velocity, ParticleSet& particles) {
   RangeParse parse;
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path, "cannot open");
@@ -135,7 +162,7 @@ RangeParse parse_range(const std::string& path, std::uint64_t begin, std::uint64
     if (line->count == 0) return true;
     if (line->count != columns) {
       parse.problem = " has " + std::to_string(line->count) + " columns, expected " +
-                      std::to_string(columns) + (columns == 3 ? " (x y z)" : " (x y z w)");
+                      std::to_string(columns) + " (" + column_names(columns) + ")";
       return false;
     }
     for (std::size_t d = 0; d < 3; ++d) {
@@ -145,11 +172,21 @@ RangeParse parse_range(const std::string& path, std::uint64_t begin, std::uint64
       }
       particles.pos.push_back(line->value[d]);
     }
-    if (columns == 4 && (!std::isfinite(line->value[3]) || line->value[3] < 0)) {
+    if (has_weight_column(columns) && (!std::isfinite(line->value[3]) || line->value[3] < 0)) {
       parse.problem = ": negative or non-finite weight";
       return false;
     }
     if (keep_weight) particles.mass.push_back(line->value[3]);
+    if (!keep_velocity) return true;
+    // Peculiar velocities in km/s. A text table holds no redshift, so it is at z = 0, where Gadget's
+    // u = v_pec / a^{1/2} is v_pec (docs/conventions.md: Redshift space).
+    for (std::size_t d = columns - 3; d < columns; ++d) {
+      if (!std::isfinite(line->value[d])) {
+        parse.problem = ": non-finite velocity";
+        return false;
+      }
+      particles.vel.push_back(line->value[d]);
+    }
     return true;
   };
   std::string carry;
@@ -188,8 +225,7 @@ RangeParse parse_range(const std::string& path, std::uint64_t begin, std::uint64
 }  // namespace
 
 bool looks_like_text_catalog(const std::string& path) {
-  const std::size_t columns = first_line_columns(path, 1000);
-  return columns == 3 || columns == 4;
+  return known_columns(first_line_columns(path, 1000));
 }
 
 ParticleInput read_text_catalog(const std::string& path, const ParticleReadOptions& options, MPI_Comm comm) {
@@ -210,14 +246,15 @@ ParticleInput read_text_catalog(const std::string& path, const ParticleReadOptio
   layout.info = detail::unpack_snapshot_info(buffer);
   layout.columns = buffer.get<std::uint64_t>();
   layout.starts = buffer.get_vector<std::uint64_t>();
-  const detail::CatalogValue value = detail::weight_column_use(options, layout.columns == 4, path);
+  const detail::CatalogValue value =
+      detail::weight_column_use(options, has_weight_column(layout.columns), path);
 
   ParticleInput input{layout.info, {}};
   RangeParse parse;
   collective_try(comm, [&] {
     const auto r = static_cast<std::size_t>(rank);
     parse = parse_range(path, layout.starts[r], layout.starts[r + 1], layout.columns, value.read,
-                        input.particles);
+                        options.velocities, input.particles);
   });
   // Line numbers: the lines of the ranges before this one (complete wherever no earlier rank failed,
   // and the lowest failing rank's message is the one every rank reports).

@@ -13,6 +13,7 @@ struct GadgetBinarySpecies {
   std::vector<double> pos;   // x y z triplets in Mpc/h, written as given (not wrapped)
   std::vector<double> mass;  // empty: all weigh `table_mass` (the header's mass entry); else one per particle
   double table_mass = 1.0;
+  std::vector<double> vel;  // empty: zeros; else x y z triplets of Gadget's u in km/s, written as given
 };
 
 struct GadgetBinaryWriteSpec {
@@ -26,8 +27,8 @@ struct GadgetBinaryWriteSpec {
 };
 
 // Writes STEM (nfiles == 1) or STEM.0 ... STEM.K-1, piece p holding the p-th of K contiguous,
-// near-equal parts of every species. Blocks HEAD, POS, VEL (zeros), ID (uint32, 1-based in type
-// order) and MASS (the species with per-particle masses, only when some has particles in the
+// near-equal parts of every species. Blocks HEAD, POS, VEL (the species' vel, else zeros), ID (uint32,
+// 1-based in type order) and MASS (the species with per-particle masses, only when some has particles in the
 // piece), in type order as Gadget-2 writes them. Returns the file names. Throws Error on a bad spec
 // or a failed write.
 std::vector<std::string> write_gadget_binary(const std::string& stem, const GadgetBinaryWriteSpec& spec,

@@ -70,24 +70,26 @@ using ParticleSet = BasicParticleSet<double>;
 // more than it read (reserved pages that are never touched cost nothing).
 inline std::size_t with_exchange_slack(std::size_t count) { return count + count / 16 + 4096; }
 
-// A reader's storage for `count` particles (positions, masses if `with_masses`, velocities and IDs
-// if `with_velocities`), zero-filled, with that spare capacity. Storage already large enough (a
-// chunk buffer read into again) is reused as it is.
+// A reader's storage for `count` particles (positions, masses if `with_masses`, velocities if
+// `with_velocities`, IDs if `with_ids`: a snapshot's IDs come with its velocities, a catalogue has
+// none), zero-filled, with that spare capacity. Storage already large enough (a chunk buffer read
+// into again) is reused as it is.
 template <class Real>
 void size_for_reading(BasicParticleSet<Real>& particles, std::size_t count, bool with_masses,
-                      bool with_velocities = false) {
+                      bool with_velocities = false, bool with_ids = true) {
   const auto size = [](auto& column, std::size_t n) {
     if (column.capacity() < n) column.reserve(with_exchange_slack(n));
     resize_populated(column, n);
   };
   size(particles.pos, 3 * count);
-  if (with_velocities) {
+  if (with_velocities)
     size(particles.vel, 3 * count);
-    size(particles.id, count);
-  } else {
+  else
     particles.vel.clear();
+  if (with_velocities && with_ids)
+    size(particles.id, count);
+  else
     particles.id.clear();
-  }
   if (with_masses)
     size(particles.mass, count);
   else
@@ -98,7 +100,9 @@ struct ParticleReadOptions {
   LengthUnit length_unit = LengthUnit::Auto;  // docs/conventions.md: Command line
   double box_override = 0;                    // Mpc/h; > 0 replaces Header/BoxSize
   std::vector<int> ptypes = {1};              // Gadget particle types read
-  bool velocities = false;                    // also read velocities (Gadget u, km/s) and IDs
+  // Also read velocities (into Gadget's u, km/s; docs/conventions.md: Redshift space) and a
+  // snapshot's IDs; a file without them is refused, naming what is missing.
+  bool velocities = false;
   // Catalogues (docs/inputs.md): which objects, what they weigh, the mass cut (M_sun/h; objects
   // with mass_min <= M < mass_max are kept, mass_max 0: no upper limit), the datasets of a generic
   // HDF5 catalogue.
