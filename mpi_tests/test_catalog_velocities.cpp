@@ -27,6 +27,7 @@
 #include "gadget4_group_file.hpp"
 #include "mpi_test_support.hpp"
 #include "npy_file.hpp"
+#include "root_snapshot.hpp"
 
 namespace bispec {
 namespace {
@@ -92,20 +93,9 @@ class CatalogVelocities : public testing::SharedTempDirTest {
     return p;
   }
 
-  // A double-precision Gadget HDF5 snapshot of these positions (every rank passes them; rank 0 writes them).
   void write_snapshot(const std::string& stem, const std::vector<double>& pos, const std::vector<float>& vel,
                       double redshift, double omega_m) {
-    GadgetHdf5WriteSpec spec;
-    spec.box = kBox;
-    spec.redshift = redshift;
-    spec.double_precision = true;
-    spec.omega0 = omega_m;
-    spec.omega_lambda = 1 - omega_m;
-    spec.hubble_param = 0.7;
-    const bool r = root();
-    write_gadget_hdf5_parallel(path(stem), spec, r ? pos : std::vector<double>{},
-                               r ? vel : std::vector<float>{},
-                               r ? 0 : static_cast<std::uint64_t>(pos.size() / 3), comm_);
+    testing::write_root_snapshot(path(stem), kBox, redshift, omega_m, pos, vel, comm_);
   }
 
   // The file measured with --rsd-axis y against the reference snapshot of the positions moved by

@@ -17,6 +17,7 @@
 #include "bispec/io/measurement_writer.hpp"
 #include "bispec/pipeline/measure.hpp"
 #include "mpi_test_support.hpp"
+#include "root_snapshot.hpp"
 
 namespace bispec {
 namespace {
@@ -30,16 +31,7 @@ class RedshiftSpaceMeasure : public testing::SharedTempDirTest {
 
   // Every particle on rank 0; float velocities (integers, exact in the file).
   void write(const std::string& stem, const std::vector<double>& pos, const std::vector<float>& vel) {
-    GadgetHdf5WriteSpec spec;
-    spec.box = kBox;
-    spec.redshift = kRedshift;
-    spec.double_precision = true;
-    spec.omega0 = kOmegaM;
-    spec.omega_lambda = 1 - kOmegaM;
-    spec.hubble_param = 0.7;
-    const bool r = root();
-    write_gadget_hdf5_parallel(path(stem), spec, r ? pos : std::vector<double>{},
-                               r ? vel : std::vector<float>{}, r ? 0 : kParticles, comm_);
+    testing::write_root_snapshot(path(stem), kBox, kRedshift, kOmegaM, pos, vel, comm_);
   }
 
   Measurement measure(const std::string& stem, std::optional<int> rsd_axis, bool all_axes = false) {

@@ -3,7 +3,9 @@
 // for multi-file Gadget HDF5 and Gadget binary snapshots, every scheme, with and without
 // interlacing; `bispec measure` gives the same P and B with a forced small chunk as with one chunk
 // and as the particles measured from memory; every rank takes part in the same number of rounds,
-// and a bad value in a later chunk fails on every rank with no output written.
+// and a bad value in a later chunk fails on every rank with no output written. In redshift space
+// (--rsd-axis y and all) each chunk is moved as it is read: P, P2 and B of many chunks equal those of
+// the whole snapshot read into memory and moved at once, for both snapshot formats.
 #include <gtest/gtest.h>
 #include <mpi.h>
 
@@ -264,6 +266,110 @@ TEST_F(StreamedParticles, BadValueInALaterChunkFailsOnEveryRankWithNoOutput) {
   EXPECT_THROW(run_measure(params, comm_), Error);
   MPI_Barrier(comm_);
   EXPECT_FALSE(std::filesystem::exists(path("out.h5")));
+}
+
+// Velocities for clustered_positions: a few streams of u (km/s) plus a spread, so that moving along
+// any axis changes the field.
+std::vector<double> stream_velocities(std::size_t n) {
+  std::vector<double> vel(3 * n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t d = 0; d < 3; ++d)
+      vel[3 * i + d] =
+          400.0 * static_cast<double>(i % 4) - 600 + 37.0 * static_cast<double>((7 * i + 3 * d) % 11);
+  return vel;
+}
+
+// --rsd-axis y and all on snapshots with velocities (three float HDF5 pieces, two float Gadget
+// binary pieces in kpc/h): streamed in chunks of 50 particles per rank, and in one chunk, against
+// the particles read whole (positions in double) and moved in memory. Float positions moved in
+// double and kept in float: agreement to float rounding.
+TEST_F(StreamedParticles, RedshiftSpaceChunksEqualTheWholeRead) {
+  const std::vector<double> pos = clustered_positions(n_particles, box);
+  const std::vector<double> vel = stream_velocities(n_particles);
+  if (root()) {
+    GadgetBinaryWriteSpec binary;
+    binary.box = box;
+    binary.redshift = 0.5;
+    binary.nfiles = 2;
+    binary.kpc = true;
+    GadgetBinarySpecies species;
+    species.pos = pos;
+    species.vel = vel;
+    write_gadget_binary(path("rsd_gadget"), binary, {species});
+  }
+  GadgetHdf5WriteSpec spec;
+  spec.box = box;
+  spec.redshift = 0.5;
+  spec.nfiles = 3;
+  const bool r = root();
+  write_gadget_hdf5_parallel(path("rsd_snap"), spec, r ? pos : std::vector<double>{},
+                             r ? std::vector<float>(vel.begin(), vel.end()) : std::vector<float>{},
+                             r ? 0 : n_particles, comm_);
+  MPI_Barrier(comm_);
+  for (const std::string input : {"rsd_snap.0.hdf5", "rsd_gadget.0"}) {
+    for (const bool all_axes : {false, true}) {
+      const std::string what = input + (all_axes ? " --rsd-axis all" : " --rsd-axis y");
+      MeasureParams params;
+      params.input = path(input);
+      params.ngrid = 16;
+      params.cache_dir = "none";
+      params.multipoles = {0, 2};
+      if (all_axes)
+        params.rsd_all_axes = true;
+      else
+        params.rsd_axis = 1;
+      const auto measure_logged = [&](long long chunk, std::string& log_text) {
+        MeasureParams p = params;
+        p.chunk_particles = chunk;
+        if (root()) ::testing::internal::CaptureStdout();
+        const Measurement m = run_measure(p, comm_);
+        if (root()) log_text = ::testing::internal::GetCapturedStdout();
+        return m;
+      };
+      std::string one_log, many_log;
+      const Measurement one = measure_logged(0, one_log);
+      const Measurement many = measure_logged(50, many_log);
+      ParticleReadOptions options;
+      options.velocities = true;
+      MeasureParams memory = params;
+      memory.quiet = true;
+      const bool binary = input == "rsd_gadget.0";
+      const Measurement whole = measure_particles(binary ? read_gadget_binary(params.input, options, comm_)
+                                                         : read_gadget_hdf5(params.input, options, comm_),
+                                                  memory, comm_);
+      MeasureParams real = params;
+      real.rsd_axis.reset();
+      real.rsd_all_axes = false;
+      real.quiet = true;
+      const Measurement real_space = run_measure(real, comm_);
+      if (!root()) continue;
+      const std::string rounds =
+          "in " + std::to_string(expected_rounds(50)) + " chunk(s) of up to 50 per rank";
+      EXPECT_NE(many_log.find(rounds), std::string::npos) << what << many_log;
+      EXPECT_NE(
+          many_log.find("each chunk moved into redshift space along " + std::string(all_axes ? "z" : "y")),
+          std::string::npos)
+          << what << many_log;
+      EXPECT_NE(one_log.find("in 1 chunk(s) of up to"), std::string::npos) << what << one_log;
+      ASSERT_GE(one.bispectrum.size(), 1u) << what;
+      double change = 0;
+      for (const Measurement* other : {&many, &whole}) {
+        ASSERT_EQ(other->power.size(), one.power.size()) << what;
+        for (std::size_t i = 0; i < one.power.size(); ++i) {
+          EXPECT_NEAR(other->power.P[i] / one.power.P[i], 1.0, 1e-5) << what << " P bin " << i;
+          EXPECT_NEAR(other->power.P2[i], one.power.P2[i], 1e-5 * std::abs(one.power.P0[i]))
+              << what << " P2 bin " << i;
+          change = std::max(change, std::abs(one.power.P[i] / real_space.power.P[i] - 1));
+        }
+        ASSERT_EQ(other->bispectrum.size(), one.bispectrum.size()) << what;
+        for (std::size_t t = 0; t < one.bispectrum.size(); ++t)
+          EXPECT_NEAR(other->bispectrum.B[t], one.bispectrum.B[t],
+                      1e-5 * std::abs(one.bispectrum.B[t]) + 1e-9)
+              << what << " B triangle " << t;
+      }
+      EXPECT_GT(change, 0.02) << what;  // the velocities moved the particles
+    }
+  }
 }
 
 }  // namespace

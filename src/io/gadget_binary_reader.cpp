@@ -210,7 +210,8 @@ std::uint64_t read_share_range(const SnapshotLayout& layout, const ParticleReadO
   const std::vector<detail::ShareSlice> slices =
       detail::slices_in_range(detail::share_slices(segment_counts(layout), rank, size), begin, count);
   const std::uint64_t rows_read = slices.empty() ? 0 : slices.back().offset + slices.back().rows;
-  size_for_reading(particles, static_cast<std::size_t>(rows_read), per_particle_mass, options.velocities);
+  size_for_reading(particles, static_cast<std::size_t>(rows_read), per_particle_mass, options.velocities,
+                   options.ids);
   std::uint64_t n_wrapped = 0;
 
   std::vector<unsigned char> staging;
@@ -242,11 +243,11 @@ std::uint64_t read_share_range(const SnapshotLayout& layout, const ParticleReadO
           if (!std::isfinite(vel[i]))
             throw Error(path, "non-finite velocity of type " + std::to_string(ptype) + " particle " +
                                   std::to_string(row + i / 3) + " in the VEL block");
-        std::uint64_t* id = particles.id.data() + filled;
-        if (piece.id_offset > 0) {
+        std::uint64_t* id = options.ids ? particles.id.data() + filled : nullptr;
+        if (id && piece.id_offset > 0) {
           read_ids(in, path, piece.id_offset + (segment.pos_first + row) * piece.id_value_bytes, rows,
                    piece.id_value_bytes, piece.swap != 0, staging, id);
-        } else {
+        } else if (id) {
           const std::uint64_t first_global = detail::share_begin(info.n_total, rank, size) + begin + filled;
           for (std::uint64_t i = 0; i < rows; ++i) id[i] = first_global + i + 1;
         }

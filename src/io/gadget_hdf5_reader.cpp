@@ -262,7 +262,8 @@ std::uint64_t read_share_range(const SnapshotLayout& layout, const ParticleReadO
   const std::vector<detail::ShareSlice> slices =
       detail::slices_in_range(detail::share_slices(layout.counts, rank, size), begin, count);
   const std::uint64_t rows_read = slices.empty() ? 0 : slices.back().offset + slices.back().rows;
-  size_for_reading(particles, static_cast<std::size_t>(rows_read), per_particle_mass, options.velocities);
+  size_for_reading(particles, static_cast<std::size_t>(rows_read), per_particle_mass, options.velocities,
+                   options.ids);
 
   std::uint64_t n_wrapped = 0;
   for (const detail::ShareSlice& slice : slices) {
@@ -283,10 +284,10 @@ std::uint64_t read_share_range(const SnapshotLayout& layout, const ParticleReadO
           throw Error(path, "non-finite velocity in " + group + "/Velocities row " + std::to_string(first_row + i / 3));
         vel[i] = static_cast<Real>(vel[i] * layout.velocity_to_u);
       }
-      std::uint64_t* id = particles.id.data() + slice.offset;
-      if (layout.has_ids == 1) {
+      std::uint64_t* id = options.ids ? particles.id.data() + slice.offset : nullptr;
+      if (id && layout.has_ids == 1) {
         h5::read_rows(file.get(), group + "/ParticleIDs", first_row, rows, 1, id, path);
-      } else {
+      } else if (id) {
         const std::uint64_t first_global =
             detail::share_begin(layout.info.n_total, rank, size) + begin + slice.offset;
         for (std::uint64_t i = 0; i < rows; ++i) id[i] = first_global + i + 1;

@@ -51,9 +51,11 @@ SlabField<double> density_modes_from_particles(ParticleSet particles, const Slab
 
 namespace {
 
-// Read, exchange and deposit times of one rank, summed over the chunks.
+// Read, exchange and deposit times of one rank, summed over the chunks, and the particles the
+// redshift-space shift took across the box's edge.
 struct StreamSeconds {
   double read = 0, exchange = 0, deposit = 0;
+  std::uint64_t redshift_space_wrapped = 0;
 };
 
 // Every rank takes part in the same number of rounds (the largest share's chunk count, agreed in
@@ -61,7 +63,8 @@ struct StreamSeconds {
 // collective. A read error on any rank is every rank's, in the round it happens.
 template <class Real>
 std::uint64_t stream_chunks(ParticleStream& stream, std::uint64_t chunk, std::vector<MeshDeposit*> deposits,
-                            const std::vector<int>& owners, double box, MPI_Comm comm, StreamSeconds& seconds) {
+                            const std::vector<int>& owners, double box, const RedshiftSpaceShift* rsd,
+                            MPI_Comm comm, StreamSeconds& seconds) {
   const std::uint64_t local = stream.local_count();
   unsigned long long rounds = (local + chunk - 1) / chunk;
   MPI_Allreduce(MPI_IN_PLACE, &rounds, 1, MPI_UNSIGNED_LONG_LONG, MPI_MAX, comm);
@@ -71,6 +74,13 @@ std::uint64_t stream_chunks(ParticleStream& stream, std::uint64_t chunk, std::ve
     const std::uint64_t count = std::min<std::uint64_t>(chunk, local - begin);
     double t = MPI_Wtime();
     collective_try(comm, [&] { stream.read(begin, count, particles); });
+    if (rsd) {
+      // Into redshift space before the exchange; the velocities are freed, not sent.
+      seconds.redshift_space_wrapped += shift_to_redshift_space(
+          particles.pos.data(), particles.vel.data(), particles.size(), rsd->axis, rsd->per_velocity, box);
+      std::vector<Real>().swap(particles.vel);
+      std::vector<std::uint64_t>().swap(particles.id);
+    }
     seconds.read += MPI_Wtime() - t;
     t = MPI_Wtime();
     particles = exchange_to_slab_owners(std::move(particles), owners, box, comm);
@@ -86,8 +96,10 @@ std::uint64_t stream_chunks(ParticleStream& stream, std::uint64_t chunk, std::ve
 
 SlabField<double> density_modes_from_stream(ParticleStream& stream, std::uint64_t chunk_particles,
                                             const SlabLayout& layout, double box, const MeasureParams& params,
-                                            const Log& log, MPI_Comm comm, StreamedRead& read) {
+                                            const Log& log, MPI_Comm comm, StreamedRead& read,
+                                            const RedshiftSpaceShift* rsd) {
   if (chunk_particles == 0) throw Error("particle stream", "a chunk must hold at least one particle");
+  stream.rewind();
   const std::vector<int> owners = plane_owners(layout, comm);
   StageTimer timer(log, comm, "read+distribute+assign");
   // Both meshes receive every chunk: the plain one and, interlacing, the one shifted by H/2.
@@ -102,10 +114,12 @@ SlabField<double> density_modes_from_stream(ParticleStream& stream, std::uint64_
   StreamSeconds seconds;
   const std::uint64_t rounds =
       stream.float_positions()
-          ? stream_chunks<float>(stream, chunk_particles, deposits, owners, box, comm, seconds)
-          : stream_chunks<double>(stream, chunk_particles, deposits, owners, box, comm, seconds);
+          ? stream_chunks<float>(stream, chunk_particles, deposits, owners, box, rsd, comm, seconds)
+          : stream_chunks<double>(stream, chunk_particles, deposits, owners, box, rsd, comm, seconds);
   read.info = stream.finish(comm);
   read.chunks = rounds;
+  read.redshift_space_wrapped = seconds.redshift_space_wrapped;
+  MPI_Allreduce(MPI_IN_PLACE, &read.redshift_space_wrapped, 1, MPI_UINT64_T, MPI_SUM, comm);
   const SnapshotInfo& info = read.info;
   const double total = plain.finish();
   const double total_shifted = half ? half->finish() : 0.0;
@@ -117,6 +131,9 @@ SlabField<double> density_modes_from_stream(ParticleStream& stream, std::uint64_
            << " per rank, positions in " << (stream.float_positions() ? "float" : "double") << "; read "
            << short_number(slowest[0], 3) << " s, distribute " << short_number(slowest[1], 3) << " s, deposit "
            << short_number(slowest[2], 3) << " s (slowest rank)";
+    if (rsd)
+      detail << "; each chunk moved into redshift space along " << axis_name(rsd->axis) << ", "
+             << read.redshift_space_wrapped << " particles wrapped";
     timer.done(detail.str());
   }
 

@@ -154,28 +154,38 @@ void take_particle_info(Source& source) {
   source.provenance = info.provenance;
 }
 
-// --rsd-axis (docs/conventions.md: Redshift space): this rank's particles moved along the axis by
-// v_pec / (a H(a)), H from the header's Omega0 where it has one (flat), else the default cosmology;
-// the velocities are then dropped. Collective (a rank without velocities for its particles fails
-// every rank).
-void move_to_redshift_space(Source& source, const Log& log, MPI_Comm comm) {
-  if (!source.params.rsd_axis) return;
-  ParticleSet& p = source.particles.particles;
-  if (any_rank_failed(comm, p.vel.size() == p.pos.size()))
-    throw Error(source.params.input, "has no velocities: --rsd-axis needs them");
+// --rsd-axis (docs/conventions.md: Redshift space): the shift along the axis per km/s of u,
+// v_pec / (a H(a)) with H from the header's Omega0 where it has one (flat), else the default
+// cosmology, logged with `wrapped` (what crossed the box's edge, or how it is counted).
+RedshiftSpaceShift redshift_space_shift(const Source& source, const Log& log, const std::string& wrapped) {
   const SnapshotInfo& info = source.particles.info;
   CosmologyParams cosmology;
   if (info.omega0) cosmology.omega_m = *info.omega0;
   const double a = 1.0 / (1.0 + info.redshift);
-  const double shift = redshift_space_shift_per_velocity(a, Background(cosmology).hubble_rate(info.redshift));
-  std::uint64_t crossed =
-      shift_to_redshift_space(p.pos.data(), p.vel.data(), p.size(), *source.params.rsd_axis, shift, source.box);
+  RedshiftSpaceShift shift;
+  shift.axis = *source.params.rsd_axis;
+  shift.per_velocity = redshift_space_shift_per_velocity(a, Background(cosmology).hubble_rate(info.redshift));
+  log.info("redshift space along " + std::string(axis_name(shift.axis)) + ": " +
+           short_number(shift.per_velocity, 6) + " Mpc/h per km/s of u (Omega_m = " +
+           short_number(cosmology.omega_m, 6) + ", z = " + short_number(info.redshift, 6) + "), " + wrapped);
+  return shift;
+}
+
+// --rsd-axis: this rank's particles moved along the axis by v_pec / (a H(a)), the velocities then
+// dropped. A streamed snapshot is moved chunk by chunk as it is read (density_modes_from_stream).
+// Collective (a rank without velocities for its particles fails every rank).
+void move_to_redshift_space(Source& source, const Log& log, MPI_Comm comm) {
+  if (!source.params.rsd_axis || source.stream) return;
+  ParticleSet& p = source.particles.particles;
+  if (any_rank_failed(comm, p.vel.size() == p.pos.size()))
+    throw Error(source.params.input, "has no velocities: --rsd-axis needs them");
+  const RedshiftSpaceShift shift = redshift_space_shift(source, log, "each particle moved");
+  std::uint64_t crossed = shift_to_redshift_space(p.pos.data(), p.vel.data(), p.size(), shift.axis,
+                                                  shift.per_velocity, source.box);
   MPI_Allreduce(MPI_IN_PLACE, &crossed, 1, MPI_UINT64_T, MPI_SUM, comm);
   std::vector<double>().swap(p.vel);
   std::vector<std::uint64_t>().swap(p.id);
-  log.info("redshift space along " + std::string(axis_name(*source.params.rsd_axis)) + ": " +
-           short_number(shift, 6) + " Mpc/h per km/s of u (Omega_m = " + short_number(cosmology.omega_m, 6) +
-           ", z = " + short_number(info.redshift, 6) + "), " + std::to_string(crossed) + " particles wrapped");
+  log.info("redshift space: " + std::to_string(crossed) + " particles wrapped");
 }
 
 // The read stage of one input (`label` names it in the log when there are several).
@@ -213,8 +223,9 @@ Source read_source(const MeasureParams& params, const std::string& label, const 
     options.mass_max = params.mass_max;
     options.columns = params.columns;
     options.velocities = params.in_redshift_space();
-    // Redshift space moves the particles by their velocities after the read: they are read whole.
-    if (!options.velocities) source.stream = open_particle_stream(format, params.input, options, comm);
+    options.ids = false;
+    // A snapshot is read in chunks with the assignment (in redshift space, each chunk moved as it is read).
+    source.stream = open_particle_stream(format, params.input, options, comm);
     if (source.stream)
       source.particles.info = source.stream->info();
     else
@@ -512,7 +523,10 @@ Measurement estimate(std::vector<Source> sources, Measurement m, const MeasurePa
     if (s.field != static_cast<int>(k)) continue;
     if (s.stream) {
       StreamedRead read;
-      fields.push_back(density_modes_from_stream(*s.stream, chunk_particles, layout, box, s.params, log, comm, read));
+      std::optional<RedshiftSpaceShift> rsd;
+      if (s.params.rsd_axis) rsd = redshift_space_shift(s, log, "each chunk moved as it is read");
+      fields.push_back(density_modes_from_stream(*s.stream, chunk_particles, layout, box, s.params, log, comm,
+                                                 read, rsd ? &*rsd : nullptr));
       s.particles.info = read.info;
       // The read completes the weights (and so the shot noise) of this input and of those that
       // share its field.

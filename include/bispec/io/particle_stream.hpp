@@ -54,6 +54,9 @@ class ParticleStream {
   // read was the same, so that the caller may drop them and take the equal-weight path. Throws the
   // same Error(path, ...) on every rank when no particle was read or the total mass is zero.
   SnapshotInfo finish(MPI_Comm comm, bool* masses_equal = nullptr) const;
+  // Forgets what was read, so that the share can be read again from the start (--rsd-axis all
+  // reads a streamed snapshot once for each axis).
+  void rewind() { tally_ = ParticleTally(); }
 
  protected:
   ParticleStream() = default;

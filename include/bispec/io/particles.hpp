@@ -103,6 +103,7 @@ struct ParticleReadOptions {
   // Also read velocities (into Gadget's u, km/s; docs/conventions.md: Redshift space) and a
   // snapshot's IDs; a file without them is refused, naming what is missing.
   bool velocities = false;
+  bool ids = true;  // with velocities, also the IDs (the evolution needs them, redshift space does not)
   // Catalogues (docs/inputs.md): which objects, what they weigh, the mass cut (M_sun/h; objects
   // with mass_min <= M < mass_max are kept, mass_max 0: no upper limit), the datasets of a generic
   // HDF5 catalogue.

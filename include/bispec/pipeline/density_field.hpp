@@ -11,6 +11,7 @@
 #include "bispec/io/mesh_hdf5.hpp"
 #include "bispec/io/particle_stream.hpp"
 #include "bispec/io/particles.hpp"
+#include "bispec/pipeline/redshift_space_positions.hpp"
 
 namespace bispec {
 
@@ -24,14 +25,19 @@ SlabField<double> density_modes_from_particles(ParticleSet particles, const Slab
 // its meshes and one chunk. `read` receives the snapshot's metadata completed by the read (wraps,
 // weights) and the number of chunks (the same on every rank). The mesh equals that of
 // density_modes_from_particles on the same particles up to the order of the deposit's sums.
+// With `rsd` (the stream opened with velocities), each chunk is moved into redshift space before it
+// is sent (docs/conventions.md: Redshift space) and its velocities dropped; `read` then counts the
+// particles that crossed the box's edge. The stream is rewound first, so it may be read again.
 // Collective; a read error on any rank throws the same Error on every rank.
 struct StreamedRead {
   SnapshotInfo info;
   std::uint64_t chunks = 0;
+  std::uint64_t redshift_space_wrapped = 0;  // over all ranks
 };
 SlabField<double> density_modes_from_stream(ParticleStream& stream, std::uint64_t chunk_particles,
                                             const SlabLayout& layout, double box, const MeasureParams& params,
-                                            const Log& log, MPI_Comm comm, StreamedRead& read);
+                                            const Log& log, MPI_Comm comm, StreamedRead& read,
+                                            const RedshiftSpaceShift* rsd = nullptr);
 
 // Reads the mesh slab by slab. Collective.
 SlabField<double> density_modes_from_mesh(const MeshInfo& mesh, const SlabLayout& layout,
