@@ -53,6 +53,7 @@ import os
 import re
 import subprocess
 import sys
+import textwrap
 
 PROG = "plot_suite.py"
 
@@ -332,10 +333,12 @@ def interpolate_power(zd, column, k):
 
 
 def fixed_layout(fig, bottom=0.5):
-    """Margins in inches, the same for every figure (tight_layout would take half the run time)."""
+    """Margins in inches, the same for every figure (tight_layout would take half the run time); the
+    top one leaves room for the title's lines (title())."""
     width, height = fig.get_size_inches()
+    top = 0.45 + 0.2 * getattr(fig, "bispec_title_lines", 2)
     fig.subplots_adjust(left=1.0 / width, right=1 - 0.15 / width, bottom=bottom / height,
-                        top=1 - 0.85 / height, wspace=1.2 / 3.6, hspace=0.22)
+                        top=1 - top / height, wspace=1.2 / 3.6, hspace=0.22)
     fig.align_ylabels()
 
 
@@ -506,8 +509,30 @@ def render_row(panels, log_row):
             note(ax, text, y)
 
 
+def figure_width(n_cols):
+    """Inches across a figure of n_cols redshift columns."""
+    return 3.8 * n_cols + 1.0
+
+
+def wrapped(lines, width, fontsize):
+    """`lines` broken to fit `width` inches of text at `fontsize` points (about 0.55 em a character),
+    so that a figure of one redshift column does not clip its title or captions."""
+    chars = max(30, int(width * 72 / (0.55 * fontsize)))
+    out = []
+    for line in lines:
+        out.extend(textwrap.wrap(line, chars) or [""])
+    return out
+
+
+def title(fig, *lines):
+    """The figure's title, each line wrapped to the figure's width; fixed_layout leaves it room."""
+    text = wrapped(lines, fig.get_size_inches()[0], 10)
+    fig.suptitle("\n".join(text), fontsize=10)
+    fig.bispec_title_lines = len(text)
+
+
 def new_figure(n_cols, n_rows=5, caption_lines=0):
-    fig, axes = plt.subplots(n_rows, n_cols, figsize=(3.8 * n_cols + 1.0, 2.0 * n_rows + 1.0 + 0.16 * caption_lines),
+    fig, axes = plt.subplots(n_rows, n_cols, figsize=(figure_width(n_cols), 2.0 * n_rows + 1.0 + 0.16 * caption_lines),
                              sharex="col", squeeze=False)
     return fig, axes
 
@@ -566,17 +591,17 @@ def draw_bispectrum_figure(name, zlist, args):
     captions = []
     if is_generic:
         ka, kb = (header_float(first.header, k) for k in ("generic_k1", "generic_k2"))
-        title = ("generic B(k1, k2, θ)" + (f", k1 = {ka:g}, k2 = {kb:g} h/Mpc" if ka and kb else ""))
+        heading = ("generic B(k1, k2, θ)" + (f", k1 = {ka:g}, k2 = {kb:g} h/Mpc" if ka and kb else ""))
         whys = []
         for zd in zlist:
             why = tables[zd.tag].header.get("theta_range")
             if why and why not in whys:
                 whys.append(why)
-        captions = [f"θ range: {why}" for why in whys]
+        captions = wrapped([f"θ range: {why}" for why in whys], figure_width(len(zlist)), 7)
     else:
-        title = SET_TITLES.get(name, name)
+        heading = SET_TITLES.get(name, name)
     fig, axes = new_figure(len(zlist), caption_lines=len(captions))
-    fig.suptitle(f"{title}: {suite_label(zlist)}\n{provenance(zlist[0])}", fontsize=10)
+    title(fig, f"{heading}: {suite_label(zlist)}", provenance(zlist[0]))
     panels = [[Panel(axes[r][c]) for c in range(len(zlist))] for r in range(5)]
     for c, zd in enumerate(zlist):
         table = tables[zd.tag]
@@ -666,9 +691,9 @@ P_EVEN_NOTE = ("even part of P: the one-loop P (paper eq. Pexp) has one fNL term
 
 def draw_power_figure(zlist, args):
     """The paper's P(k) figure: rows P_G, P_G / P_nw, ratio, diff, even."""
-    captions = [P_EVEN_NOTE] if zlist[0].has_minus else []
-    fig, axes = new_figure(len(zlist), caption_lines=2 * len(captions))
-    fig.suptitle(f"P(k): {suite_label(zlist)}\n{provenance(zlist[0])}", fontsize=10)
+    captions = wrapped([P_EVEN_NOTE], figure_width(len(zlist)), 7) if zlist[0].has_minus else []
+    fig, axes = new_figure(len(zlist), caption_lines=len(captions))
+    title(fig, f"P(k): {suite_label(zlist)}", provenance(zlist[0]))
     panels = [[Panel(axes[r][c]) for c in range(len(zlist))] for r in range(5)]
     for c, zd in enumerate(zlist):
         p = zd.p
@@ -731,10 +756,8 @@ def draw_power_figure(zlist, args):
     for r in range(5):
         render_row(panels[r], log_row=(r == 0))
     legend(fig, axes)
-    fixed_layout(fig, bottom=0.5 + 0.32 * len(captions))
-    if captions:
-        import textwrap
-        caption(fig, textwrap.wrap(P_EVEN_NOTE, 150 + 40 * (len(zlist) - 1)))
+    fixed_layout(fig, bottom=0.5 + 0.16 * len(captions))
+    caption(fig, captions)
     path = os.path.join(args.output, f"power.{args.format}")
     fig.savefig(path, dpi=args.dpi)
     plt.close(fig)
@@ -758,8 +781,8 @@ def draw_fisher_figure(zlist, args):
     if not tables:
         return None
     fig, axes = plt.subplots(1, len(zlist), figsize=(3.6 * len(zlist) + 0.8, 3.4), sharey=True, squeeze=False)
-    fig.suptitle(f"σ(fNL) of one realization: Fisher forecast from {zlist[0].n_real} realizations, "
-                 f"fNL = 0, ±{abs(zlist[0].fnl):g}", fontsize=10)
+    title(fig, f"σ(fNL) of one realization: Fisher forecast from {zlist[0].n_real} realizations, "
+          f"fNL = 0, ±{abs(zlist[0].fnl):g}")
     for ax, zd in zip(axes[0], zlist):
         ax.set_title(f"z = {zd.z:g}", fontsize=10)
         ax.set_xlabel("kmax [h/Mpc]")
@@ -809,14 +832,12 @@ def draw_redshift_space_figure(zlist, args):
     los = los.decode() if isinstance(los, bytes) else str(los)
     along = "the mean over the lines of sight x, y, z" if los == "all" else f"line of sight {los}"
     fig, axes = new_figure(len(zlist), n_rows=4)
-    fig.suptitle(f"redshift space, {along}: Gaussian members, {suite_label(zlist)}\n{provenance(first)}",
-                 fontsize=10)
+    title(fig, f"redshift space, {along}: Gaussian members, {suite_label(zlist)}", provenance(first))
     panels = [[Panel(axes[r][c]) for c in range(len(zlist))] for r in range(4)]
     labels = (f"P0 {P_UNIT}", f"P2 {P_UNIT}", f"B0 equilateral {B_UNIT}", f"B2 (leg 1) equilateral\n{B_UNIT}")
     for c, (zd, rz) in enumerate(rlist):
         ax = axes[:, c]
         ax[0].set_title(f"z = {zd.z:g}", fontsize=10)
-        ax[1].set_xlabel("k [h/Mpc]", fontsize=8)
         ax[-1].set_xlabel("k [h/Mpc]")
         for r, label in enumerate(labels):
             ax[r].set_ylabel(label, fontsize=8)
