@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
-# `bispec suite` with rsd = x (docs/conventions.md: Realization suites; docs/redshift-space.md) at a tiny
-# size (16^3 particles, 2 realizations, 2LPT fields, one redshift, z = 1, where H(a) depends on Omega_m): every member's redshift-space file
-# beside its real-space one, with P0 P2 and B0_1 B2_1 B2_2 B2_3 and the root attribute los = x; the
-# member's multipoles equal `bispec measure --rsd-axis x --multipoles 0,2` of the member's own
-# snapshot (written by keep-snapshots, read back with its velocities); the combined redshift-space
-# file, its theory tables and the figure; the real-space products equal an rsd = none suite's;
-# resuming measures only what is missing; rsd = all; refusals (one `bispec:` line, nothing written):
-# rsd = q, another rsd into the same folder, combining with a redshift-space file missing.
+# `bispec suite` with rsd = x (docs/conventions.md: Realization suites; docs/redshift-space.md) at a
+# tiny size (16^3 particles, 2 realizations, 2LPT fields, one redshift, z = 1, where H(a) depends on
+# Omega_m): every member's redshift-space file beside its real-space one, with P0 P2 and B0_1 B2_1
+# B2_2 B2_3 and the root attribute los = x; the member's multipoles equal `bispec measure --rsd-axis x
+# --multipoles 0,2` of the member's own snapshot (written by keep-snapshots, read back with its
+# velocities); the combined redshift-space file, its theory tables and the figure; the real-space
+# products equal an rsd = none suite's; resuming measures only what is missing; rsd = all; one
+# PM-evolved member against its snapshot; refusals (one `bispec:` line, nothing written): rsd = q,
+# another rsd into the same folder, combining with a redshift-space file missing.
 # Usage: bash suite_rsd.sh BISPEC MPIEXEC "MPIEXEC FLAGS"
 set -u
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -180,6 +181,22 @@ if run 2 suite --config ../all.ini --member-index 0 && [ "$(attribute "$f" /los)
   pass "suite rsd = all: z1.rsd_all.h5 with los = all, the mean and each axis's groups"
 else
   fail "suite rsd = all: $(cat "$work/logs/stderr")"
+fi
+
+# --- evolve = pm: the PM run's velocities at the output, one member, against its snapshot.
+sed 's/output-dir = s/output-dir = pm/; s/evolve = none/evolve = pm/' ../real.ini > ../pm.ini
+printf 'steps = 2\nredshift-initial = 9\nrsd = x\nkeep-snapshots = yes\n' >> ../pm.ini
+member=pm/members/r1_fnl0
+if run 2 suite --config ../pm.ini --member-index 0 &&
+   run 2 measure --input "$member/snapshot_z1.hdf5" --ngrid 24 --dk 2 --interlace --rsd-axis x --multipoles 0,2 \
+     --output ../pm_snapshot.h5 --quiet; then
+  if differ=$(same_columns "$member/z1.rsd_x.h5" ../pm_snapshot.h5 /power/P0 /power/P2 /bispectrum/B0_1 /bispectrum/B2_1); then
+    pass "suite rsd = x, evolve = pm: r1_fnl0's P0 P2 B0_1 B2_1 equal measure --rsd-axis x of its evolved snapshot"
+  else
+    fail "suite rsd = x, evolve = pm: $differ differs from measure --rsd-axis x of the evolved snapshot"
+  fi
+else
+  fail "suite rsd = x, evolve = pm: $(cat "$work/logs/stderr")"
 fi
 
 # --- Refusals: one line, nothing written.
