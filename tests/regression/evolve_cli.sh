@@ -13,10 +13,7 @@ source "$here/../support/regression_harness.bash" "$@"
 run_timeout=120
 
 attribute() { h5dump -a "$2" "$1" 2>/dev/null | awk '/\(0\)/ { sub(/.*\(0\): */, ""); print; exit }'; }
-python=""
-for candidate in python3 /usr/bin/python3; do
-  if "$candidate" -c 'import numpy, h5py' 2>/dev/null; then python=$candidate; break; fi
-done
+find_python numpy h5py
 
 mkdir ics out
 if ! run 2 ics --particles 16 --box 400 --seed 4 --fnl 100 --redshift 19 --output ics/snap --quiet; then

@@ -50,17 +50,8 @@ nonempty() {
 is_hdf5() { [ "$(head -c 8 "$1" | od -An -c | tr -d ' \n')" = '211HDF\r\n032\n' ]; }
 is_png() { [ "$(head -c 8 "$1" | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ]; }
 
-# Python with numpy, h5py and matplotlib for the figures: python3 first, then Debian's own
-# (a pyenv or conda python3 earlier in PATH does not see Debian's python3-* packages).
-python=""
-for candidate in python3 /usr/bin/python3; do
-  if command -v "$candidate" > /dev/null &&
-     "$candidate" -c 'import numpy, h5py, matplotlib' > /dev/null 2>&1; then
-    python=$candidate
-    break
-  fi
-done
-[ -n "$python" ] || skip "figures: no python3 with numpy, h5py and matplotlib (Debian: python3-h5py python3-matplotlib)"
+# Python with numpy, h5py and matplotlib for the figures.
+find_python numpy h5py matplotlib || skip "figures: no python3 with numpy, h5py and matplotlib (Debian: python3-h5py python3-matplotlib)"
 has_subcommand() { "$bispec" --help 2>&1 | grep -qE "^[[:space:]]+$1[[:space:]]"; }
 
 # ---------------------------------------------------------------- measure.slurm

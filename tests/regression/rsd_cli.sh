@@ -11,16 +11,8 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 # shellcheck source=../support/regression_harness.bash
 source "$here/../support/regression_harness.bash" "$@"
 
-# Python with numpy and h5py writes the files (python3 first, then Debian's own: a pyenv python3
-# earlier in PATH does not see Debian's python3-* packages; scripts/install-deps.sh installs them).
-python=""
-for candidate in python3 /usr/bin/python3; do
-  if command -v "$candidate" > /dev/null && "$candidate" -c 'import numpy, h5py' > /dev/null 2>&1; then
-    python=$candidate
-    break
-  fi
-done
-if [ -z "$python" ]; then
+# Python with numpy and h5py writes the files.
+if ! find_python numpy h5py; then
   echo "FAIL: no python3 with numpy and h5py to write the inputs (scripts/install-deps.sh installs them)"
   exit 1
 fi

@@ -140,11 +140,7 @@ fi
 
 # --- The figure, when a python with numpy, h5py and matplotlib is here: drawn for the rsd = x
 # suite, not for the rsd = none one.
-python=""
-for candidate in python3 /usr/bin/python3; do
-  if "$candidate" -c 'import numpy, h5py, matplotlib' 2>/dev/null; then python=$candidate; break; fi
-done
-if [ -n "$python" ]; then
+if find_python numpy h5py matplotlib; then
   png=../A/s/plots/redshift_space.png
   if timeout 60 "$python" "$repo/scripts/plot_suite.py" ../A/s --dpi 30 --figures redshift_space > "$work/logs/plot" 2>&1 &&
      [ -s "$png" ] && [ "$(head -c 4 "$png" | od -An -c | tr -d ' ')" = '211PNG' ] &&

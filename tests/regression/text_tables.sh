@@ -10,15 +10,8 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 # shellcheck source=../support/regression_harness.bash
 source "$here/../support/regression_harness.bash" "$@"
 
-# numpy and h5py: python3 first, then Debian's own (a pyenv python3 does not see python3-* packages).
-python=""
-for candidate in python3 /usr/bin/python3; do
-  if command -v "$candidate" > /dev/null && "$candidate" -c 'import numpy, h5py' > /dev/null 2>&1; then
-    python=$candidate
-    break
-  fi
-done
-if [ -z "$python" ]; then
+# numpy and h5py read the files.
+if ! find_python numpy h5py; then
   echo "SKIP text_tables: no python3 with numpy and h5py (Debian: python3-h5py)"
   exit 0
 fi
