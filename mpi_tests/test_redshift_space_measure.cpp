@@ -87,19 +87,7 @@ TEST_F(RedshiftSpaceMeasure, DisplacedByVelocityOverAH) {
   const Measurement real = measure("with_velocities", std::nullopt);
   EXPECT_EQ(rsd.los, "y");  // the line of sight defaults to the --rsd-axis
   EXPECT_EQ(real.los, "z");
-  ASSERT_EQ(rsd.power.size(), expected.power.size());
-  double change = 0;
-  for (std::size_t b = 0; b < rsd.power.size(); ++b) {
-    if (rsd.power.n_modes[b] == 0) continue;
-    EXPECT_NEAR(rsd.power.P[b], expected.power.P[b], 1e-9 * std::abs(expected.power.P[b])) << "bin " << b;
-    change = std::max(change, std::abs(rsd.power.P[b] / real.power.P[b] - 1));
-  }
-  EXPECT_GT(change, 0.05);  // the test sees the displacement
-  ASSERT_EQ(rsd.bispectrum.size(), expected.bispectrum.size());
-  for (std::size_t t = 0; t < rsd.bispectrum.size(); ++t)
-    EXPECT_NEAR(rsd.bispectrum.B[t], expected.bispectrum.B[t],
-                1e-9 * std::abs(expected.bispectrum.B[t]) + 1e-6)
-        << "triangle " << t;
+  testing::expect_displaced_as_by_hand(rsd, expected, real);
 }
 
 // The mean of three values, as the test computes it.

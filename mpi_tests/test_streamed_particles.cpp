@@ -98,6 +98,15 @@ class StreamedParticles : public testing::SharedTempDirTest {
     MPI_Barrier(comm_);
   }
 
+  // `params` in chunks of `chunk` particles, with the root rank's log in `log_text`.
+  Measurement measure_logged(MeasureParams params, long long chunk, std::string& log_text) {
+    params.chunk_particles = chunk;
+    if (root()) ::testing::internal::CaptureStdout();
+    const Measurement m = run_measure(params, comm_);
+    if (root()) log_text = ::testing::internal::GetCapturedStdout();
+    return m;
+  }
+
   // The largest share of any rank, in chunks of `chunk` (the rounds every rank must take).
   std::uint64_t expected_rounds(std::uint64_t chunk) const {
     const auto size = static_cast<std::uint64_t>(size_of(comm_));
@@ -198,17 +207,9 @@ TEST_F(StreamedParticles, MeasuredPowerAndBispectrumDoNotDependOnTheChunks) {
   params.interlace = true;
   params.cache_dir = "none";
   params.quiet = false;
-  const auto measure_logged = [&](long long chunk, std::string& log_text) {
-    MeasureParams p = params;
-    p.chunk_particles = chunk;
-    if (root()) ::testing::internal::CaptureStdout();
-    const Measurement m = run_measure(p, comm_);
-    if (root()) log_text = ::testing::internal::GetCapturedStdout();
-    return m;
-  };
   std::string one_log, many_log;
-  const Measurement one = measure_logged(0, one_log);
-  const Measurement many = measure_logged(50, many_log);
+  const Measurement one = measure_logged(params, 0, one_log);
+  const Measurement many = measure_logged(params, 50, many_log);
   MeasureParams memory = params;
   memory.quiet = true;
   const Measurement whole = measure_particles(read_gadget_hdf5(params.input, {}, comm_), memory, comm_);
@@ -318,17 +319,9 @@ TEST_F(StreamedParticles, RedshiftSpaceChunksEqualTheWholeRead) {
         params.rsd_all_axes = true;
       else
         params.rsd_axis = 1;
-      const auto measure_logged = [&](long long chunk, std::string& log_text) {
-        MeasureParams p = params;
-        p.chunk_particles = chunk;
-        if (root()) ::testing::internal::CaptureStdout();
-        const Measurement m = run_measure(p, comm_);
-        if (root()) log_text = ::testing::internal::GetCapturedStdout();
-        return m;
-      };
       std::string one_log, many_log;
-      const Measurement one = measure_logged(0, one_log);
-      const Measurement many = measure_logged(50, many_log);
+      const Measurement one = measure_logged(params, 0, one_log);
+      const Measurement many = measure_logged(params, 50, many_log);
       ParticleReadOptions options;
       options.velocities = true;
       MeasureParams memory = params;
