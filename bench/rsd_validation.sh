@@ -20,8 +20,9 @@ ranks=${4:-2}
 z=${5:-0}
 dk=${6:-2}
 bin=$(realpath "${BISPEC_BIN:-build/bin/bispec}")
-flags=(--oversubscribe)
-[ "$(id -u)" -eq 0 ] && flags+=(--allow-run-as-root)
+source scripts/mpi-flags.bash
+mpi_flags_for 3  # up to 3 ranks below
+flags=("${mpi_flags[@]}")
 work=${BISPEC_WORK:-$(mktemp -d)}
 mkdir -p "$work"
 python=""

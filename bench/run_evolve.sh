@@ -11,8 +11,9 @@ pms=${2:-"128 256"}
 ranks=${3:-"1 2"}
 steps=${4:-10}
 bin=${BISPEC_BIN:-build/bin/bispec}
-flags=(--oversubscribe)
-[ "$(id -u)" -eq 0 ] && flags+=(--allow-run-as-root)
+source scripts/mpi-flags.bash
+mpi_flags_for 3  # up to 3 ranks below
+flags=("${mpi_flags[@]}")
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 mpirun "${flags[@]}" -np 2 "$bin" ics --particles "$np" --seed 1 --redshift 49 --output "$work/ics" --quiet

@@ -19,9 +19,9 @@ ranks=${3:-"1 2"}
 repeat=${REPEAT:-1}
 bin=${BISPEC_BIN:-build/bin/bispec}
 base=${BASE_BIN:-}
-flags=()
-[ "$(id -u)" -eq 0 ] && flags+=(--allow-run-as-root)
-flags+=(--oversubscribe)
+source scripts/mpi-flags.bash
+mpi_flags_for 3  # up to 3 ranks below
+flags=("${mpi_flags[@]}")
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 mpirun "${flags[@]}" -np 2 "$bin" example --particles "$np" --box 1000 --output "$work/snap" --quiet

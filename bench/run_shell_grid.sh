@@ -20,8 +20,9 @@ kmax=${KMAX:-0.3}
 extra=${EXTRA:-}
 bin=${BISPEC_BIN:-build/bin/bispec}
 python=/usr/bin/python3  # Debian's, with numpy and h5py
-flags=(--oversubscribe)
-[ "$(id -u)" -eq 0 ] && flags+=(--allow-run-as-root)
+source scripts/mpi-flags.bash
+mpi_flags_for 3  # up to 3 ranks below
+flags=("${mpi_flags[@]}")
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 mpirun "${flags[@]}" -np 2 "$bin" example --particles "$np" --box "$box" --output "$work/snap" --quiet

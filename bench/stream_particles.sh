@@ -26,8 +26,9 @@ repeat=${REPEAT:-1}
 box=${BOX:-1000}
 extra=${EXTRA:-"--kmax $(awk -v b=$box 'BEGIN { printf "%.6f", 2 * 3 * 2 * 3.14159265358979 / b * 1.3 }')"}
 bin=${BISPEC_BIN:-build/bin/bispec}
-flags=(--oversubscribe)
-[ "$(id -u)" -eq 0 ] && flags+=(--allow-run-as-root)
+source scripts/mpi-flags.bash
+mpi_flags_for 3  # up to 3 ranks below
+flags=("${mpi_flags[@]}")
 if [ -n "${BISPEC_WORK:-}" ]; then
   work=$BISPEC_WORK
   mkdir -p "$work"

@@ -40,7 +40,7 @@ bispec_set_warnings(bispec_mpi_tests)
 bispec_add_mpi_test(mpi_tests bispec_mpi_tests RANKS 1 2 3)
 # The report of a failure on rank 1 (a disabled test run on purpose) names the rank and the assertion.
 add_test(NAME mpi_failure_report_np2
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/failure_report.sh ${BISPEC_MPIEXEC} "${BISPEC_MPIEXEC_FLAGS}"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/failure_report.sh ${BISPEC_MPI_LAUNCHER}
                  $<TARGET_FILE:bispec_mpi_tests>)
 set_tests_properties(mpi_failure_report_np2 PROPERTIES LABELS mpi PROCESSORS 2 TIMEOUT 300
                      ENVIRONMENT "OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_btl_vader_single_copy_mechanism=none")

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # A failed assertion on rank 1 is shown, prefixed with the rank, and fails the run.
-# Usage: failure_report.sh MPIEXEC "MPIEXEC_FLAGS" bispec_mpi_tests
+# Usage: failure_report.sh LAUNCHER bispec_mpi_tests
+#   LAUNCHER: the build's bispec-mpiexec, which adds the flags this MPI and this user need.
 set -uo pipefail
-mpiexec=$1 flags=${2//;/ } binary=$3  # CMake passes the flags as a list, ";"-separated
-# shellcheck disable=SC2086
-output=$("$mpiexec" $flags -np 2 "$binary" --gtest_also_run_disabled_tests \
+launcher=$1 binary=$2
+output=$("$launcher" -np 2 "$binary" --gtest_also_run_disabled_tests \
   --gtest_filter='FailureReport.DISABLED_FailsOnRankOneOnly' 2>&1)
 status=$?
 fail() {

@@ -12,10 +12,9 @@ if [ ! -x build/bin/bispec ]; then
   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
   cmake --build build -j"$(nproc)" --target bispec
 fi
-mpi_flags=()
-if [ "$(id -u)" -eq 0 ]; then mpi_flags+=(--allow-run-as-root); fi
+source scripts/mpi-flags.bash
 ranks=${BISPEC_EXAMPLE_RANKS:-2}
-if [ "$ranks" -gt "$(nproc)" ]; then mpi_flags+=(--oversubscribe); fi
+mpi_flags_for "$ranks"
 out=${BISPEC_EXAMPLE_DIR:-out/suite}
 
 mpirun "${mpi_flags[@]}" -np "$ranks" build/bin/bispec suite --output-dir "$out" "$@"

@@ -42,8 +42,14 @@ else()
   set_tests_properties(unit_tests PROPERTIES LABELS unit TIMEOUT 300)
 endif()
 
-# End-to-end command-line tests, each run with the built program and the MPI launcher (no extra flags:
-# the launcher adds the configured ones).
+# The refusal checks of the end-to-end scripts run their cases through one MPI job per rank count:
+# the same run_command_line and failure handshake as the program's main (support/cli_case_runner.cpp).
+add_executable(bispec_cli_case_runner support/cli_case_runner.cpp)
+target_link_libraries(bispec_cli_case_runner PRIVATE bispec_core)
+bispec_set_warnings(bispec_cli_case_runner)
+
+# End-to-end command-line tests, each run with the built program, the MPI launcher (no extra flags:
+# the launcher adds the configured ones) and the case runner.
 set(BISPEC_REGRESSION_SCRIPTS
     bad_files.sh
     catalog_errors.sh
@@ -65,10 +71,18 @@ bispec_check_listed(${CMAKE_CURRENT_LIST_FILE} ${CMAKE_CURRENT_SOURCE_DIR}/regre
 foreach(script IN LISTS BISPEC_REGRESSION_SCRIPTS)
   get_filename_component(script_name ${script} NAME_WE)
   add_test(NAME regression_${script_name}
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/regression/${script} $<TARGET_FILE:bispec> ${BISPEC_MPI_LAUNCHER} "")
-  # A hung run fails after 10 minutes (the longest script takes under a minute on 2 cores).
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/regression/${script} $<TARGET_FILE:bispec> ${BISPEC_MPI_LAUNCHER} ""
+                   $<TARGET_FILE:bispec_cli_case_runner>)
+  # A hung run fails after 10 minutes (the longest script takes about a minute on 2 cores). Two
+  # processors: most scripts start 2-rank jobs.
   set_tests_properties(regression_${script_name} PROPERTIES LABELS regression PROCESSORS 2 TIMEOUT 600)
 endforeach()
+
+# Every registered test that starts MPI does so with the flags this user and this MPI need.
+add_test(NAME mpi_launch_flags
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/support/check_mpi_launch.sh ${CMAKE_CTEST_COMMAND}
+                 ${PROJECT_BINARY_DIR} ${BISPEC_MPI_LAUNCHER})
+set_tests_properties(mpi_launch_flags PROPERTIES LABELS regression TIMEOUT 120)
 
 # `cmake --install` into a temporary prefix, then tests/downstream built against it by find_package.
 add_test(NAME downstream_find_package
