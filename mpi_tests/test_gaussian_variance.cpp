@@ -1,5 +1,5 @@
 // The scatter of the bispectrum of Gaussian fields against the Gaussian variance of paper
-// eq. Bvariance / docs/conventions.md: Estimators, over 40 realizations of white noise on a 64^3 mesh with Δk = 2 k_f.
+// eq. 29 / docs/conventions.md: Estimators, over 40 realizations of white noise on a 64^3 mesh with Δk = 2 k_f.
 #include <gtest/gtest.h>
 #include <mpi.h>
 

@@ -26,7 +26,7 @@ labelled with value and error. Titles say what made the fields (the combined fil
 fields_made_by, n_particles, box_size, ngrid). Theory lines (short-dashed: tree level; continuous:
 one loop, when the tables carry one-loop columns; long-dashed green: Scoccimarro & Couchman 2001) are
 evaluated at the effective triangles. At tree level the fNL rows are ratio = 1 + B0/B112, difference
-= B0 and even = 0 (paper eqs. B0, B112I). For P, the one-loop expansion (paper eq. Pexp) has P12 as
+= B0 and even = 0 (paper eqs. 8, 17). For P, the one-loop expansion (paper eq. 12) has P12 as
 its only fNL term, linear in fNL: the even part of P is 0 at that order (drawn, and said so in the
 figure); see docs/plots.md for the terms that make the measured one. A theory table computed for
 another fNL than the combined file is rescaled (B0 and the one-loop terms linear in fNL by the ratio
@@ -683,7 +683,7 @@ def draw_bispectrum_figure(name, zlist, args):
 
 
 # Why the even part of P has a zero line (docs/plots.md says more).
-P_EVEN_NOTE = ("even part of P: the one-loop P (paper eq. Pexp) has one fNL term, P12, linear in fNL, so the "
+P_EVEN_NOTE = ("even part of P: the one-loop P (paper eq. 12) has one fNL term, P12, linear in fNL, so the "
                "prediction at that order is 0 (dashed). The measured signal, growing as D² at low k, is the "
                "fNL² part of the initial power, 2 fNL² M² ∫P_φ P_φ of Φ = φ + fNL(φ² − ⟨φ²⟩), plus two-loop "
                "trispectrum terms: neither is computed by bispec theory.")
@@ -743,7 +743,7 @@ def draw_power_figure(zlist, args):
             panel.hline(1.0 if key == "ratio" else 0.0)
             if zd.theory_p is None:
                 continue
-            # P does not depend on fNL at tree level; P12 is its one-loop fNL term (paper eq. Pexp),
+            # P does not depend on fNL at tree level; P12 is its one-loop fNL term (paper eq. 13),
             # odd in fNL, so the even part is 0 to that order.
             panel.line(k, 1.0 if key == "ratio" else 0.0, "k--")
             if p12 is not None:

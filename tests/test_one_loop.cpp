@@ -1,4 +1,4 @@
-// One-loop power spectrum (paper §2.2 eq. Pexp; docs/conventions.md: Theory) and the primordial templates: the
+// One-loop power spectrum (paper §2.2, eqs. 12–15; docs/conventions.md: Theory) and the primordial templates: the
 // P13 kernel against the F3 recursion, P13 and P22 against their low-k limits, P22 and P12 against an
 // independent crude quadrature in (q, cos) variables, linearity in fNL, and convergence in resolution.
 #include <gtest/gtest.h>
@@ -151,7 +151,7 @@ CrudeModeCoupling crude_mode_coupling(const DirectSpectrum& s, double k, double 
                         2.0 / 7 * dot(sum, sum) * qp / (2 * qq * pp);
       const double p = std::sqrt(pp), Mp = s.M(p), Pp_phi = s.P_phi(p);
       sum22 += F2 * F2 * Pq * Mp * Mp * Pp_phi;
-      // Local B0 (paper eqs. B0, Blc).
+      // Local B0 (paper eqs. 8, 2).
       sum12 += F2 * Mk * Mq * Mp * 2 * fnl * (Pk_phi * Pq_phi + Pk_phi * Pp_phi + Pq_phi * Pp_phi);
     }
     // 2 × [2 ∫ d³q/(2π)³] with d³q = 2π q² dq dμ.
@@ -200,7 +200,7 @@ TEST(OneLoopPower, P12IsLinearInFnlAndTheRestIsNot) {
     EXPECT_EQ(a.P22, g.P22);
     EXPECT_EQ(a.P13, g.P13);
   }
-  // fNL = +100 raises P on mildly nonlinear scales, by ~1% at k = 0.1 h/Mpc and z = 0 (paper §4.1,
+  // fNL = +100 raises P on mildly nonlinear scales, by ~1% at k = 0.1 h/Mpc and z = 0 (paper §3.2,
   // Taruya, Koyama & Matsubara 2008).
   const double ratio = m100.p12(0.1) / power.linear(0.1, 0.0);
   EXPECT_GT(ratio, 0.002);

@@ -1,4 +1,4 @@
-// One-loop bispectrum (paper §2.2 eq. Bexp and eqs. B112II–B114; docs/conventions.md: Theory) and the kernels:
+// One-loop bispectrum (paper §2.2, eq. 16 and eqs. 18–26; docs/conventions.md: Theory) and the kernels:
 // F_n (n ≤ 4) against an independent unsymmetrised recursion symmetrised by permutations, F2/F3 closed
 // forms and limits; each of the nine terms against an independent crude quadrature (midpoint rule in
 // spherical coordinates about the nearest singular point, Voronoi cells) on equilateral, squeezed,
@@ -124,7 +124,7 @@ OneLoopBispectrumTerms crude_terms(const LinearPower& power, double z, double fn
   const auto Pphi = [&](double k) { return table.at(k).P_phi; };
   const auto P = [&](double k) { return table.at(k).P; };
   const auto mag = [](const Vec3& v) { return std::sqrt(dot(v, v)); };
-  const auto B0 = [&](double a, double b, double c) {  // paper eqs. B0, Blc
+  const auto B0 = [&](double a, double b, double c) {  // paper eqs. 8, 2
     return M(a) * M(b) * M(c) * 2 * fnl * (Pphi(a) * Pphi(b) + Pphi(a) * Pphi(c) + Pphi(b) * Pphi(c));
   };
   double Pe[3], Me[3], Phe[3];
@@ -149,7 +149,7 @@ OneLoopBispectrumTerms crude_terms(const LinearPower& power, double z, double fn
       Pplus[a] = P(mag(K[a] + q));
       B0minus[a] = fnl != 0 ? B0(mag(K[a]), qm, mag(K[a] - q)) : 0.0;
     }
-    // B222 (paper eq. B222).
+    // B222 (paper eq. 23).
     s.B222 += w * 8 * kernel_f2(-q, q + K[0]) * kernel_f2(-q - K[0], q - K[1]) * kernel_f2(K[1] - q, q) * Pq *
               Pplus[0] * Pminus[1];
     for (int a = 0; a < 3; ++a)
@@ -167,12 +167,12 @@ OneLoopBispectrumTerms crude_terms(const LinearPower& power, double z, double fn
       const int a = (c + 1) % 3, b = (c + 2) % 3;
       s.B114 += w * 12 * Pe[a] * Pe[b] * kernel_f4(q, -q, -K[a], -K[b]) * Pq;
       if (fnl == 0) continue;
-      // B113^I = 3 B0 ∫ F3(k_c, q, −q) P(q) + 2 perm. (paper eq. B113I).
+      // B113^I = 3 B0 ∫ F3(k_c, q, −q) P(q) + 2 perm. (paper eq. 21).
       s.B113I += w * 3 * B0(t.k1, t.k2, t.k3) * F3qq[c] * Pq;
-      // B122^II (paper eq. B122II) with c as the linear side, a the next.
+      // B122^II (paper eq. 20) with c as the linear side, a the next.
       s.B122II += w * 4 * kernel_f2(q, K[a] - q) * kernel_f2(K[c] + q, K[a] - q) *
                   B0(mag(K[c]), qm, mag(K[c] + q)) * P(mag(K[a] - q));
-      // B112^II (paper eqs. B112II, T0, Tlc): the four momenta k_a, k_b, q, p = k_c − q.
+      // B112^II (paper eqs. 18, 9 and 3): the four momenta k_a, k_b, q, p = k_c − q.
       const Vec3 p = K[c] - q;
       const std::array<Vec3, 4> k4 = {K[a], K[b], q, p};
       const auto cut = [&](double k) { return k < k_ir ? 0.0 : Pphi(k); };
@@ -273,7 +273,7 @@ namespace bispec {
 namespace {
 
 TEST(OneLoopBispectrum, IntegralFormsEqualFactorisedForms) {
-  // B123^II and B122^I as 3-D integrals (paper eqs. B123II, B122I, first forms) against their forms with
+  // B123^II and B122^I as 3-D integrals (paper eqs. 25 and 19, first forms) against their forms with
   // P13 and P12 (second forms), which `evaluate` uses.
   const OneLoopBispectrumModel model(default_power(), 0.0, 100.0, 0.2, kKir);
   for (const TriangleSides& t : {TriangleSides{0.05, 0.07, 0.09}, TriangleSides{0.01, 0.1, 0.105}}) {

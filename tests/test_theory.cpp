@@ -275,7 +275,7 @@ TEST(TreeLevel, PrimordialBispectrumScalesWithFnl) {
   EXPECT_NEAR(m_neg.primordial(t) / m100.primordial(t), -1.0, 1e-12);
   EXPECT_EQ(m0.primordial(t), 0.0);
   EXPECT_EQ(m100.gravitational(t), m0.gravitational(t));
-  // With P_φ = P/M²: B0 = 2 fNL [M3 P1 P2/(M1 M2) + 2 perm.] (paper eq. B0).
+  // With P_φ = P/M²: B0 = 2 fNL [M3 P1 P2/(M1 M2) + 2 perm.] (paper eq. 8).
   const double z = 1.0;
   const double M1 = power.poisson_factor(t.k1, z), M2 = power.poisson_factor(t.k2, z),
                M3 = power.poisson_factor(t.k3, z);

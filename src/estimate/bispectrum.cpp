@@ -110,7 +110,7 @@ BispectrumTable assemble_bispectrum(const std::vector<Triangle>& triangles, cons
       if (shared > 0) b_shot += shared * power(a, c, bins[static_cast<std::size_t>(c)]);
     }
     const double b = volume * volume * mode_sums[r] / static_cast<double>(ntri) - b_shot;
-    // Paper eq. Bvariance with V_f/V_B = V/N_tri in our normalisation, and its form for three fields
+    // Paper eq. 29 with V_f/V_B = V/N_tri in our normalisation, and its form for three fields
     // (docs/conventions.md: Estimators): a product of total (signal + noise) powers
     // P_{X_a X_σ(a)} for every permutation σ of the legs that maps each leg to one of the same bin
     // (6, 2, 1 of them: s_B P^3 for one input).

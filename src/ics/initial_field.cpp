@@ -57,7 +57,7 @@ SlabField<double> primordial_potential_modes(const SlabLayout& layout, double bo
   scale_modes(field, box, [&](double k) { return std::sqrt(power.primordial_power(k) * cells / volume); });
   if (fnl == 0) return field;
 
-  // Φ = φ + fNL (φ² − ⟨φ²⟩) is local in real space (docs/conventions.md: Initial conditions, paper eq. for Φ).
+  // Φ = φ + fNL (φ² − ⟨φ²⟩) is local in real space (docs/conventions.md: Initial conditions, paper eq. 1).
   const SlabFft<double> fft(field, comm, FFTW_ESTIMATE);
   fft.inverse(field);
   double sum_sq = 0;

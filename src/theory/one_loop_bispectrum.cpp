@@ -28,7 +28,7 @@ constexpr double kTailPanelsPerEfold = 0.25;
 constexpr int kCosPanels = 1;
 constexpr int kPhiPanels = 1;
 
-// B0 = M_a M_b M_c 2 fNL [P_φa P_φb + 2 perm.] (paper eqs. B0, Blc).
+// B0 = M_a M_b M_c 2 fNL [P_φa P_φb + 2 perm.] (paper eqs. 8, 2).
 double local_b0(double fnl, const TabulatedLinearPower::Sample& a, const TabulatedLinearPower::Sample& b,
                 const TabulatedLinearPower::Sample& c) {
   return a.M * b.M * c.M * 2.0 * fnl * (a.P_phi * b.P_phi + a.P_phi * c.P_phi + b.P_phi * c.P_phi);
@@ -56,7 +56,7 @@ TriangleVectors triangle_vectors(const TriangleSides& t) {
 void reduce_one_loop(OneLoopBispectrumResult& r) {
   const double* P = r.P_lin;
   const double* d = r.dP;
-  // paper eq. qbs and its one-loop expansion (Sefusatti 2009), see one_loop_bispectrum.hpp.
+  // paper eq. 34 and its one-loop expansion (Sefusatti 2009), see one_loop_bispectrum.hpp.
   const double sigma = P[0] * P[1] + P[0] * P[2] + P[1] * P[2];
   const double dsigma = P[0] * d[1] + d[0] * P[1] + P[0] * d[2] + d[0] * P[2] + P[1] * d[2] + d[1] * P[2];
   r.Q_tree = r.tree.B_tree / sigma;
@@ -95,10 +95,10 @@ OneLoopBispectrumTerms OneLoopBispectrumModel::integrate(const TriangleSides& t,
   TabulatedLinearPower::Sample ext[3];
   for (int a = 0; a < 3; ++a) ext[a] = table.at(tv.mag[a]);
   const bool ng = fnl_ != 0;
-  const double fnl2x4 = 4.0 * fnl_ * fnl_;  // T_Φ = 4 fNL² [P1 P2 (P13 + P14) + 5 perm.] (paper eq. Tlc)
+  const double fnl2x4 = 4.0 * fnl_ * fnl_;  // T_Φ = 4 fNL² [P1 P2 (P13 + P14) + 5 perm.] (paper eq. 3)
   // The ordered pairs (a, b), c the third side.
   static constexpr int kOrdered[6][3] = {{0, 1, 2}, {1, 0, 2}, {0, 2, 1}, {2, 0, 1}, {1, 2, 0}, {2, 1, 0}};
-  // F2(k_a, k_b) of the external pairs (paper eq. B112I).
+  // F2(k_a, k_b) of the external pairs (paper eq. 17).
   double F2ext[3][3];
   for (int a = 0; a < 3; ++a)
     for (int b = 0; b < 3; ++b) F2ext[a][b] = a == b ? 0.0 : kernel_f2(tv.k[a], tv.k[b]);
@@ -181,12 +181,12 @@ OneLoopBispectrumTerms OneLoopBispectrumModel::integrate(const TriangleSides& t,
     double F2m[3];
     for (int b = 0; b < 3; ++b) F2m[b] = kernel_f2(minus[b], q);
 
-    // B222 (paper eq. B222): k1 = k[0], k2 = k[1].
+    // B222 (paper eq. 23): k1 = k[0], k2 = k[1].
     {
       const double f = 8.0 * kernel_f2(mq, plus[0]) * kernel_f2(-plus[0], -minus[1]) * F2m[1];
       sum.B222 += weight * f * sq.P * sp[0].P * sm[1].P;
     }
-    // B123^I (paper eq. B123I), 6 ordered pairs (a linear, b second order). F3(k_a, k_b − q, q) is also
+    // B123^I (paper eq. 24), 6 ordered pairs (a linear, b second order). F3(k_a, k_b − q, q) is also
     // the F3(k_a, q, k_b − q) of B113^II (F3 is symmetric).
     double F3ab[6];
     for (int o = 0; o < 6; ++o) {
@@ -194,21 +194,21 @@ OneLoopBispectrumTerms OneLoopBispectrumModel::integrate(const TriangleSides& t,
       F3ab[o] = kernel_f3(tv.k[a], minus[b], q);
       sum.B123I += weight * 6.0 * ext[a].P * F3ab[o] * F2m[b] * sm[b].P * sq.P;
     }
-    // B114^I (paper eq. B114), 3 pairs.
+    // B114^I (paper eq. 26), 3 pairs.
     for (int c = 0; c < 3; ++c) {
       const int a = (c + 1) % 3, b = (c + 2) % 3;
       const double F4 = kernel_f4(q, mq, -tv.k[a], -tv.k[b]);
       sum.B114 += weight * 12.0 * ext[a].P * ext[b].P * F4 * sq.P;
     }
     if (integral_forms) {
-      // B123^II = Σ_(a,b) 6 P_a P_b F2(k_a, k_b) ∫ F3(k_a, q, −q) P(q) (paper eq. B123II, first form).
+      // B123^II = Σ_(a,b) 6 P_a P_b F2(k_a, k_b) ∫ F3(k_a, q, −q) P(q) (paper eq. 25, first form).
       for (const auto& o : kOrdered) {
         const int a = o[0], b = o[1];
         sum.B123II += weight * 6.0 * ext[a].P * ext[b].P * F2ext[a][b] * kernel_f3(tv.k[a], q, mq) * sq.P;
       }
     }
     if (!ng) return;
-    // B112^II (paper eq. B112II with T0, Tlc): side c at second order, p = k_c − q; the internal P_φ at
+    // B112^II (paper eq. 18 with T0, eqs. 9 and 3): side c at second order, p = k_c − q; the internal P_φ at
     // q, p, |k_a + q|, |k_b + q| cut below k_ir.
     const auto cut = [&](const TabulatedLinearPower::Sample& s, double k2) {
       return k2 < kir2 ? 0.0 : s.P_phi;
@@ -220,22 +220,22 @@ OneLoopBispectrumTerms OneLoopBispectrumModel::integrate(const TriangleSides& t,
       const double Pa = ext[a].P_phi, Pb = ext[b].P_phi, Pc = ext[c].P_phi;
       const double T_phi = fnl2x4 * (Pa * Pb * (phu + phv) + Pa * phq * (Pc + phv) + Pa * php * (Pc + phu) +
                                      Pb * phq * (Pc + phu) + Pb * php * (Pc + phv) + phq * php * (phu + phv));
-      const double T0 = ext[a].M * ext[b].M * sq.M * sm[c].M * T_phi;  // paper eq. T0
+      const double T0 = ext[a].M * ext[b].M * sq.M * sm[c].M * T_phi;  // paper eq. 9
       sum.B112II += weight * F2m[c] * T0;
     }
-    // B122^II (paper eq. B122II): a linear, b the next side.
+    // B122^II (paper eq. 20): a linear, b the next side.
     for (int a = 0; a < 3; ++a) {
       const int b = (a + 1) % 3;
       const double f = 4.0 * F2m[b] * kernel_f2(plus[a], minus[b]);
       sum.B122II += weight * f * local_b0(fnl_, ext[a], sq, sp[a]) * sm[b].P;
     }
-    // B113^II (paper eq. B113II), 6 ordered pairs (a with P, b with B0).
+    // B113^II (paper eq. 22), 6 ordered pairs (a with P, b with B0).
     for (int o = 0; o < 6; ++o) {
       const int a = kOrdered[o][0], b = kOrdered[o][1];
       sum.B113II += weight * 3.0 * ext[a].P * F3ab[o] * local_b0(fnl_, ext[b], sq, sm[b]);
     }
     if (integral_forms) {
-      // B122^I = Σ_(a,c) 2 P_a F2(k_a, k_c) ∫ F2(q, k_c − q) B0(k_c, q, |k_c − q|) (paper eq. B122I).
+      // B122^I = Σ_(a,c) 2 P_a F2(k_a, k_c) ∫ F2(q, k_c − q) B0(k_c, q, |k_c − q|) (paper eq. 19).
       for (const auto& o : kOrdered) {
         const int a = o[0], c = o[1];
         sum.B122I += weight * 2.0 * ext[a].P * F2ext[a][c] * F2m[c] * local_b0(fnl_, ext[c], sq, sm[c]);
@@ -308,10 +308,10 @@ OneLoopBispectrumResult OneLoopBispectrumModel::evaluate(const TriangleSides& t,
   for (int c = 0; c < 3; ++c) {
     const int a = (c + 1) % 3, b = (c + 2) % 3;
     const double F2 = kernel_f2(tv.k[a], tv.k[b]);
-    r.loop.B123II += F2 * (r.P_lin[a] * P13[b] + r.P_lin[b] * P13[a]);  // paper eq. B123II, second form
-    r.loop.B122I += F2 * (r.P_lin[a] * P12[b] + r.P_lin[b] * P12[a]);   // paper eq. B122I, second form
+    r.loop.B123II += F2 * (r.P_lin[a] * P13[b] + r.P_lin[b] * P13[a]);  // paper eq. 25, second form
+    r.loop.B122I += F2 * (r.P_lin[a] * P12[b] + r.P_lin[b] * P12[a]);   // paper eq. 19, second form
   }
-  // B113^I = 3 B0 Σ_a ∫ F3(k_a, q, −q) P(q) with P13 = 6 P ∫ F3(k, q, −q) P(q) (paper eqs. B113I, Pexp).
+  // B113^I = 3 B0 Σ_a ∫ F3(k_a, q, −q) P(q) with P13 = 6 P ∫ F3(k, q, −q) P(q) (paper eqs. 21 and 15).
   r.loop.B113I =
       fnl_ == 0 ? 0.0 : 0.5 * r.tree.B0 * (P13[0] / r.P_lin[0] + P13[1] / r.P_lin[1] + P13[2] / r.P_lin[2]);
   r.B_1loop = r.tree.B_tree + r.loop.loop();

@@ -122,7 +122,7 @@ void OneLoopPowerModel::check_k(double k) const {
 double OneLoopPowerModel::primordial_bispectrum(const TabulatedLinearPower::Sample& s1,
                                                 const TabulatedLinearPower::Sample& s2,
                                                 const TabulatedLinearPower::Sample& s3) const {
-  // B0 = M1 M2 M3 B_Φ (paper eq. B0), B_Φ of the chosen template (eq. Blc for local).
+  // B0 = M1 M2 M3 B_Φ (paper eq. 8), B_Φ of the chosen template (eq. 2 for local).
   return s1.M * s2.M * s3.M * curvature_bispectrum(shape_, fnl_, s1.P_phi, s2.P_phi, s3.P_phi);
 }
 
@@ -157,7 +157,7 @@ void OneLoopPowerModel::mode_coupling(double k, double* p22, double* p12) const 
                                  });
   }
   // d³q = 2π q p dq dp / k, the factor 2 of the definitions and 2 for the half domain:
-  // P22 = (1/(π² k)) ∫∫_{q≤p} q p F2² P(q) P(p) dq dp, and P12 likewise with F2 B0 (paper eq. Pexp).
+  // P22 = (1/(π² k)) ∫∫_{q≤p} q p F2² P(q) P(p) dq dp, and P12 likewise with F2 B0 (paper eqs. 14 and 13).
   if (p22) *p22 = sum22 / (kPi * kPi * k);
   if (p12) *p12 = with_p12 ? sum12 / (kPi * kPi * k) : 0.0;
 }
@@ -176,7 +176,7 @@ double OneLoopPowerModel::p12(double k) const {
 
 double OneLoopPowerModel::p13(double k) const {
   check_k(k);
-  // P13 = k² P(k)/(1008 π²) ∫ dq P(q) f(q/k) (paper eq. Pexp with p13_kernel), in ln q, split at q = k
+  // P13 = k² P(k)/(1008 π²) ∫ dq P(q) f(q/k) (paper eq. 15 with p13_kernel), in ln q, split at q = k
   // where f has its (r − 1)³ ln|r − 1| term.
   const auto integrand = [&](double ln_q) {
     const double q = std::exp(ln_q);

@@ -28,7 +28,7 @@ PrimordialTemplate parse_primordial_template(const std::string& name) {
 
 double curvature_bispectrum(PrimordialTemplate shape, double fnl, double P1, double P2, double P3) {
   const double pairs = P1 * P2 + P1 * P3 + P2 * P3;
-  if (shape == PrimordialTemplate::local) return 2.0 * fnl * pairs;  // paper eq. Blc
+  if (shape == PrimordialTemplate::local) return 2.0 * fnl * pairs;  // paper eq. 2
   const double c1 = std::cbrt(P1), c2 = std::cbrt(P2), c3 = std::cbrt(P3);
   // (P1 P2 P3)^{2/3} and the six P_a^{1/3} P_b^{2/3} P_c, (a, b, c) the permutations of (1, 2, 3).
   const double product = c1 * c1 * c2 * c2 * c3 * c3;

@@ -418,7 +418,7 @@ void add_loop_header(const TheoryParams& params, Table& table, double k_ir, cons
   table.header.emplace_back("loop_resolution", std::to_string(params.loop_resolution));
   table.header.emplace_back("note_1loop",
                             "B_1loop = B_tree + B222 + B123I + B123II + B114 + B112II + B122I + B122II + "
-                            "B113I + B113II (paper eq. Bexp); Q_tree = B_tree/S, S = P1P2 + P1P3 + P2P3 "
+                            "B113I + B113II (paper eq. 16); Q_tree = B_tree/S, S = P1P2 + P1P3 + P2P3 "
                             "(P_lin); Q_1loop = (B_tree + loop)/S - B_tree S'/S^2, S' the one-loop change "
                             "of S with P22 + P13 + P12; B112II has internal P_phi cut below kir");
 }

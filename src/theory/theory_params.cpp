@@ -48,7 +48,7 @@ void TheoryParams::validate() const {
   if (one_loop && action == TheoryAction::bispectrum) {
     if (primordial != PrimordialTemplate::local)
       throw Error("--one-loop",
-                  "the one-loop bispectrum needs --template local (its trispectrum, paper eq. Tlc)");
+                  "the one-loop bispectrum needs --template local (its trispectrum, paper eq. 3)");
     // B112^II, the only term that needs the cutoff, is ∝ fNL² (docs/conventions.md: Theory); --from
     // takes fNL from the file and a default cutoff from its box.
     if (!kir && from.empty() && fnl.value_or(0.0) != 0)

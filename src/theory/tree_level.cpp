@@ -67,17 +67,17 @@ double TreeLevelModel::primordial(const TriangleSides& t, bool no_wiggle) const 
   if (fnl_ == 0) return 0.0;
   const double P1 = power_.primordial_power(t.k1), P2 = power_.primordial_power(t.k2),
                P3 = power_.primordial_power(t.k3);
-  const double B_phi = curvature_bispectrum(shape_, fnl_, P1, P2, P3);  // paper eq. Blc for local
+  const double B_phi = curvature_bispectrum(shape_, fnl_, P1, P2, P3);  // paper eq. 2 for local
   const auto M = [&](double k) {
     return no_wiggle ? power_.poisson_factor_no_wiggle(k, z_) : power_.poisson_factor(k, z_);
   };
-  return M(t.k1) * M(t.k2) * M(t.k3) * B_phi;  // paper eq. B0
+  return M(t.k1) * M(t.k2) * M(t.k3) * B_phi;  // paper eq. 8
 }
 
 double TreeLevelModel::gravitational(const TriangleSides& t, bool no_wiggle) const {
   const auto P = [&](double k) { return no_wiggle ? power_.no_wiggle(k, z_) : power_.linear(k, z_); };
   const double P1 = P(t.k1), P2 = P(t.k2), P3 = P(t.k3);
-  // paper eq. B112I, the three pairs (12), (13), (23).
+  // paper eq. 17, the three pairs (12), (13), (23).
   return 2.0 * (kernel_f2(t.k1, t.k2, cos_between(t.k1, t.k2, t.k3)) * P1 * P2 +
                 kernel_f2(t.k1, t.k3, cos_between(t.k1, t.k3, t.k2)) * P1 * P3 +
                 kernel_f2(t.k2, t.k3, cos_between(t.k2, t.k3, t.k1)) * P2 * P3);

@@ -1,5 +1,5 @@
 #pragma once
-// The FFT bispectrum estimator (paper eq. Best; docs/conventions.md: Estimators):
+// The FFT bispectrum estimator (paper eq. 27; docs/conventions.md: Estimators):
 //   B(i,j,l) = V^2 Σ_{q1+q2+q3=0} Re(a_q1 b_q2 c_q3) / N_tri − B_shot,
 // with the triple sum done as Σ_x A_i(x) B_j(x) C_l(x) / N^3 over the shell fields of three legs
 // (shells/leg.hpp): the same δ on each for the auto-bispectrum, the δ of different inputs for a
@@ -73,8 +73,8 @@ struct InputSpectra {
 // Estimators).
 std::vector<std::array<int, 3>> pairings_within_shells(const std::array<int, 3>& bins);
 
-// Builds the docs/conventions.md: Output file rows: B and B_shot, Q, P1..P3, var_gauss (paper eq.
-// Bvariance and its cross form), bin centres and the effective triangle, for the triangles with
+// Builds the docs/conventions.md: Output file rows: B and B_shot, Q, P1..P3, var_gauss (paper
+// eq. 29 and its cross form), bin centres and the effective triangle, for the triangles with
 // N_tri > 0, for the legs of bins i1, i2, i3 taken from inputs legs[0], legs[1], legs[2].
 BispectrumTable assemble_bispectrum(const std::vector<Triangle>& triangles, const Binning& binning,
                                     const TriangleGeometry& geometry, const std::vector<double>& mode_sums,

@@ -1,7 +1,7 @@
 #pragma once
 // What a triangle bin is made of, independent of the field (docs/conventions.md: Estimators): the exact number of ordered
-// fundamental triangles N_tri, the effective sides k1_eff, k2_eff, k3_eff (paper §3.2, k̃_i) and the
-// effective angle cos12_eff (paper eq. thetaeff). All come from FFT products of unit shells and
+// fundamental triangles N_tri, the effective sides k1_eff, k2_eff, k3_eff (paper §3.1, k̃_i of eq. 31)
+// and the effective angle cos12_eff (paper eq. 33). All come from FFT products of unit shells and
 // weighted unit shells, computed in double so that N_tri rounds to its exact integer. Each leg may
 // carry a mode weight w_a (shells/leg.hpp); the effective quantities are then means over the
 // fundamental triangles weighted by w1(q1) w2(q2) w3(q3) (N_tri stays the unweighted count).

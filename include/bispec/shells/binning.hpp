@@ -41,7 +41,7 @@ struct Triangle {
 // turns out zero are dropped by the caller once counts are known.
 std::vector<Triangle> make_triangles(const Binning& binning, bool open);
 
-// s_B = 6, 2, 1 for equilateral, isosceles and scalene bin triples (paper eq. Bvariance).
+// s_B = 6, 2, 1 for equilateral, isosceles and scalene bin triples (paper eq. 29).
 int symmetry_factor(const Triangle& t);
 
 }  // namespace bispec

@@ -1,5 +1,5 @@
 #pragma once
-// Symmetrised standard-PT kernels F_n, G_n (n ≤ 4) for Einstein–de Sitter growth (paper eq. PTterm),
+// Symmetrised standard-PT kernels F_n, G_n (n ≤ 4) for Einstein–de Sitter growth (paper eq. 11),
 // from the recursion of Goroff et al. (1986) and Jain & Bertschinger (1994, eqs. 10–11; Bernardeau
 // et al. 2002 eq. 43), with α(a, b) = (a+b)·a / a², β(a, b) = |a+b|² a·b / (2 a² b²):
 //   F_n = Σ_m G_m(q1..qm) [(2n+1) α(k_a, k_b) F_{n−m}(q_{m+1}..qn) + 2 β(k_a, k_b) G_{n−m}] / ((2n+3)(n−1)),

@@ -1,7 +1,7 @@
 #pragma once
-// One-loop matter bispectrum with local primordial non-Gaussianity (paper §2.2, eq. Bexp; docs/conventions.md: Theory):
+// One-loop matter bispectrum with local primordial non-Gaussianity (paper §2.2, eq. 16; docs/conventions.md: Theory):
 // the nine one-loop terms B222 B123^I B123^II B114^I (Gaussian) and B112^II B122^I B122^II B113^I
-// B113^II (from the initial bispectrum B0 and trispectrum T0, paper eqs. B0, T0, Tlc), in the (2π)³
+// B113^II (from the initial bispectrum B0 and trispectrum T0, paper eqs. 8, 9 and 3), in the (2π)³
 // convention of one_loop_power.hpp (the paper's ∫d³q is ∫d³q/(2π)³ here), with the EdS kernels F_n of
 // kernels.hpp and P the linear spectrum at z (with wiggles). With k1 + k2 + k3 = 0 and (a, b, c) the
 // sides in any order:
@@ -47,7 +47,7 @@ struct OneLoopBispectrumResult {
   double Q_tree = 0, Q_1loop = 0;
 };
 
-// Q_tree = B_tree/Σ, Σ = P1P2 + P1P3 + P2P3 (paper eq. qbs with P_lin), and its one-loop expansion
+// Q_tree = B_tree/Σ, Σ = P1P2 + P1P3 + P2P3 (paper eq. 34 with P_lin), and its one-loop expansion
 // (Sefusatti 2009): Q_1loop = [B_tree + B_loop]/Σ − B_tree Σ'/Σ², Σ' = Σ_{a<b} (P_a ΔP_b + ΔP_a P_b),
 // ΔP = P22 + P13 + P12.
 void reduce_one_loop(OneLoopBispectrumResult& r);
@@ -60,7 +60,7 @@ OneLoopBispectrumTerms growth_scaled(const OneLoopBispectrumTerms& at_ref, doubl
 
 class OneLoopBispectrumModel {
  public:
-  // Local template only (T0, paper eq. Tlc). `k_max`: the largest side that will be evaluated;
+  // Local template only (T0, paper eq. 3). `k_max`: the largest side that will be evaluated;
   // `k_ir` > 0 the infrared cutoff of B112^II (0, none, is allowed only at fnl = 0, where it vanishes);
   // `resolution` >= 1 multiplies every panel count.
   OneLoopBispectrumModel(const LinearPower& power, double z, double fnl, double k_max, double k_ir,

@@ -1,11 +1,11 @@
 #pragma once
 // One-loop matter power spectrum in standard perturbation theory with primordial non-Gaussianity
-// (paper §2.2, eq. Pexp; docs/conventions.md: Theory): P_1loop = P_lin + P22 + P13 + P12 in the (2π)³ convention
+// (paper §2.2, eqs. 12–15; docs/conventions.md: Theory): P_1loop = P_lin + P22 + P13 + P12 in the (2π)³ convention
 // ⟨δ_k δ_k'⟩ = (2π)³ δ_D(k + k') P(k), so that the paper's ∫d³q reads ∫d³q/(2π)³ here:
 //   P22 = 2 ∫d³q/(2π)³ F2²(q, k−q) P(q) P(|k−q|),
 //   P13 = 6 P(k) ∫d³q/(2π)³ F3(k, q, −q) P(q),
 //   P12 = 2 ∫d³q/(2π)³ F2(q, k−q) B0(k, q, |k−q|),
-// with P the linear spectrum at z (with wiggles, from --transfer) and B0 = M1 M2 M3 B_Φ (paper eq. B0).
+// with P the linear spectrum at z (with wiggles, from --transfer) and B0 = M1 M2 M3 B_Φ (paper eq. 8).
 // Method (docs/theory.md): P22 and P12 in the variables (q, p = |k−q|), d³q = 2π q p dq dp / k, on the
 // half q ≤ p of the domain (the integrands are symmetric under q ↔ p, so the p → 0 pole is never
 // approached), composite 8-point Gauss–Legendre in ln q (outer) and p (inner); P13 by its angular

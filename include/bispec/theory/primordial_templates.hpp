@@ -1,7 +1,7 @@
 #pragma once
 // Shapes of the primordial curvature bispectrum B_Φ(k1,k2,k3) in terms of P_φ, for the initial
-// bispectrum B0 = M1 M2 M3 B_Φ (paper eq. B0). Local is the paper's model (eqs. phiNG, Blc). The
-// equilateral and orthogonal templates are in neither the paper nor SPEC: they are the standard
+// bispectrum B0 = M1 M2 M3 B_Φ (paper eq. 8). Local is the paper's model (eqs. 1 and 2). The
+// equilateral and orthogonal templates are not in the paper: they are the standard
 // factorisable forms of Creminelli et al. (2006, JCAP 05, 004) and Senatore, Smith & Zaldarriaga
 // (2010, JCAP 01, 028), normalised like local: all three equal 6 fNL P_φ(k)² at k1 = k2 = k3.
 #include <string>
@@ -14,7 +14,7 @@ const char* to_string(PrimordialTemplate shape);
 PrimordialTemplate parse_primordial_template(const std::string& name);
 
 // B_Φ from P_φ at the three sides (any units; the result has units of P_φ²):
-//   local:        2 fNL [P1 P2 + 2 perm.]                                                (paper eq. Blc)
+//   local:        2 fNL [P1 P2 + 2 perm.]                                                (paper eq. 2)
 //   equilateral:  6 fNL [−(P1 P2 + 2 perm.) − 2 (P1 P2 P3)^{2/3} + (P1^{1/3} P2^{2/3} P3 + 5 perm.)]
 //   orthogonal:   6 fNL [−3 (P1 P2 + 2 perm.) − 8 (P1 P2 P3)^{2/3} + 3 (P1^{1/3} P2^{2/3} P3 + 5 perm.)]
 double curvature_bispectrum(PrimordialTemplate shape, double fnl, double P1, double P2, double P3);

@@ -33,8 +33,8 @@ double kernel_f2_sc01(double k1, double k2, double mu, const Sc01Coefficients& c
                       const Sc01Coefficients& c2);
 
 struct TreeLevelBispectrum {
-  double B0 = 0;      // primordial, paper eq. B0 with eq. Blc
-  double B112 = 0;    // gravitational, paper eq. B112I
+  double B0 = 0;      // primordial, paper eq. 8 with eq. 2
+  double B112 = 0;    // gravitational, paper eq. 17
   double B_tree = 0;  // B0 + B112
   double B_sc01 = 0;  // SC01, Gaussian initial conditions (no B0 term)
   // B0 + B112 with the no-wiggle linear spectrum (M and P from EH98's no-wiggle T): the smooth
@@ -49,10 +49,10 @@ class TreeLevelModel {
   TreeLevelModel(const LinearPower& power, double z, double fnl,
                  PrimordialTemplate shape = PrimordialTemplate::local);
 
-  // B0 = M1 M2 M3 B_Φ (paper eq. B0), for local B_Φ = 2 fNL [P_φ1 P_φ2 + 2 perm.] (eq. Blc; docs/conventions.md: Initial conditions).
+  // B0 = M1 M2 M3 B_Φ (paper eq. 8), for local B_Φ = 2 fNL [P_φ1 P_φ2 + 2 perm.] (eq. 2; docs/conventions.md: Initial conditions).
   // With `no_wiggle`, M from the no-wiggle transfer function.
   double primordial(const TriangleSides& t, bool no_wiggle = false) const;
-  // B112^I = 2 F2(k1,k2) P(k1) P(k2) + 2 perm. with the linear P (paper eq. B112I), or P_nowiggle.
+  // B112^I = 2 F2(k1,k2) P(k1) P(k2) + 2 perm. with the linear P (paper eq. 17), or P_nowiggle.
   double gravitational(const TriangleSides& t, bool no_wiggle = false) const;
   // 2 F2_eff(k1,k2) P(k1) P(k2) + 2 perm. with F2_eff of SC01 and the linear P with wiggles (docs/conventions.md: Theory).
   double sc01(const TriangleSides& t) const;
