@@ -89,3 +89,8 @@ add_test(NAME downstream_find_package
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run.sh ${PROJECT_BINARY_DIR} ${CMAKE_COMMAND}
                  ${CMAKE_C_COMPILER} ${CMAKE_CXX_COMPILER})
 set_tests_properties(downstream_find_package PROPERTIES LABELS "python;install" TIMEOUT 600)
+
+# The docs keep up with the code: paper equations by their printed numbers, every src/ folder in
+# docs/development.md, docs/performance.md without a lab notebook's narrative.
+add_test(NAME docs_consistency COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/support/check_docs.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs_consistency PROPERTIES LABELS unit TIMEOUT 60)
