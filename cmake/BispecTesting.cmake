@@ -28,7 +28,12 @@ if(_bispec_open_mpi)
   if(_bispec_uid STREQUAL "0")
     list(APPEND BISPEC_MPIEXEC_PREFLAGS --allow-run-as-root)
   endif()
-  set(BISPEC_MPI_TEST_ENVIRONMENT "OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_btl_vader_single_copy_mechanism=none")
+  # The tests run on one node: shared memory only (pml ob1 over btl self,vader) and singletons that
+  # start no daemon. Probing the network transports otherwise costs each process 0.3-0.4 s, which
+  # hundreds of short end-to-end runs pay.
+  set(BISPEC_MPI_TEST_ENVIRONMENT
+      "OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_btl_vader_single_copy_mechanism=none"
+      "OMPI_MCA_pml=ob1;OMPI_MCA_btl=self,vader;OMPI_MCA_ess_singleton_isolated=1")
 endif()
 message(STATUS "MPI tests: ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} N ${BISPEC_MPIEXEC_PREFLAGS} PROGRAM "
                "${MPIEXEC_POSTFLAGS} (Open MPI: ${_bispec_open_mpi})")

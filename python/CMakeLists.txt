@@ -54,7 +54,8 @@ if(BISPEC_BUILD_TESTS)
                          "BISPEC_CACHE_DIR=${PROJECT_BINARY_DIR}/python/test-cache")
   add_test(NAME python_tests
            COMMAND ${_bispec_pytest} --ignore=${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(python_tests PROPERTIES LABELS python TIMEOUT 300 ENVIRONMENT "${_bispec_python_env}")
+  set_tests_properties(python_tests PROPERTIES LABELS python TIMEOUT 300
+                       ENVIRONMENT "${_bispec_python_env};${BISPEC_MPI_TEST_ENVIRONMENT}")
   add_test(NAME python_mpi_np2
            COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${BISPEC_MPIEXEC_PREFLAGS} ${Python3_EXECUTABLE}
                    ${MPIEXEC_POSTFLAGS} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi)

@@ -7,4 +7,6 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 bash scripts/install-deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DBISPEC_BUILD_BENCH=ON  # the benchmarks are built (not run) so they keep compiling
 cmake --build build -j"$(nproc)"
-ctest --test-dir build --output-on-failure
+# Independent tests run side by side, as many at once as the machine has cores (each test says how
+# many processors it takes).
+ctest --test-dir build --output-on-failure --parallel "$(nproc)"

@@ -36,6 +36,9 @@ target_compile_definitions(bispec_unit_tests PRIVATE BISPEC_SOURCE_DIR="${PROJEC
 bispec_set_warnings(bispec_unit_tests)
 # The units still call MPI (one rank), so the binary has its own main that initialises it.
 add_test(NAME unit_tests COMMAND bispec_unit_tests)
+if(BISPEC_MPI_TEST_ENVIRONMENT)
+  set_tests_properties(unit_tests PROPERTIES ENVIRONMENT "${BISPEC_MPI_TEST_ENVIRONMENT}")
+endif()
 if(BISPEC_SANITIZE)
   set_tests_properties(unit_tests PROPERTIES LABELS unit TIMEOUT 1200)  # several times slower sanitized
 else()
@@ -73,9 +76,13 @@ foreach(script IN LISTS BISPEC_REGRESSION_SCRIPTS)
   add_test(NAME regression_${script_name}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/regression/${script} $<TARGET_FILE:bispec> ${BISPEC_MPI_LAUNCHER} ""
                    $<TARGET_FILE:bispec_cli_case_runner>)
-  # A hung run fails after 10 minutes (the longest script takes about a minute on 2 cores). Two
-  # processors: most scripts start 2-rank jobs.
-  set_tests_properties(regression_${script_name} PROPERTIES LABELS regression PROCESSORS 2 TIMEOUT 600)
+  # A hung run fails after 10 minutes (the longest script takes about a minute on 2 cores). One
+  # processor: the scripts run one thread per process (the harness sets OMP_NUM_THREADS=1) and spend
+  # most of their time starting short runs, so two of them share 2 cores well.
+  set_tests_properties(regression_${script_name} PROPERTIES LABELS regression PROCESSORS 1 TIMEOUT 600)
+  if(BISPEC_MPI_TEST_ENVIRONMENT)
+    set_tests_properties(regression_${script_name} PROPERTIES ENVIRONMENT "${BISPEC_MPI_TEST_ENVIRONMENT}")
+  endif()
 endforeach()
 
 # Every registered test that starts MPI does so with the flags this user and this MPI need.

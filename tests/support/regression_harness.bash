@@ -26,6 +26,9 @@ cd "$work/run" || exit 1
 # Open MPI's mpirun adds its own multi-line notice when a rank exits non-zero; what is tested here is
 # the program's output, so that notice is switched off (`mpirun -q` does the same by hand).
 export OMPI_MCA_orte_execute_quiet=1
+# One thread per process: ctest counts each script as one processor, and threads of two scripts
+# sharing 2 cores would wait on each other at every parallel region.
+export OMP_NUM_THREADS=1
 # Triangle-count caches go to the test's own folder, never to the user's cache.
 export BISPEC_CACHE_DIR="$work/cache"
 
