@@ -1,3 +1,8 @@
+# The PM force on a displaced lattice against the fluid limit (docs/evolve.md), MPI only.
+add_executable(bispec_pm_force_error pm_force_error.cpp)
+target_link_libraries(bispec_pm_force_error PRIVATE bispec_core)
+bispec_set_warnings(bispec_pm_force_error)
+
 # Google Benchmark kernels (Debian's libbenchmark-dev). Build with -DBISPEC_BUILD_BENCH=ON.
 find_package(benchmark REQUIRED)
 add_executable(bispec_bench_kernels bench_kernels.cpp machine_limits.cpp triangle_sums_reference.cpp)

@@ -1,10 +1,12 @@
 // `bispec evolve`'s PM solver (docs/conventions.md: Evolution) at 1, 2 and 3 ranks: the force of a
-// displaced lattice against linear theory's F = (3/2) Ωm ψ, the same run on every rank count and
+// displaced lattice against linear theory's F = (3/2) Ωm ψ on 1x, 2x and 3x meshes, the solver against
+// direct Fourier sums of its kernel, the same run on every rank count and
 // thread count giving the same particles, and the exchange carrying velocities and IDs.
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <random>
@@ -19,68 +21,84 @@
 namespace bispec {
 namespace {
 
-// This rank's planes of an np^3 lattice in `box`, displaced by ψ_x = A sin(k_f n x) along x.
-ParticleSet wave_lattice(int np, double box, int n, double amplitude, MPI_Comm comm) {
+// This rank's planes of an np^3 lattice (spacing box/np) displaced by ψ = A ê sin(k·q), k = k_f n d
+// and ê = d/|d|.
+ParticleSet wave_lattice(int np, double box, std::array<int, 3> d, int n, double amplitude, MPI_Comm comm) {
   int rank = 0, size = 1;
   MPI_Comm_rank(comm, &rank);
   MPI_Comm_size(comm, &size);
   ParticleSet p;
-  const double cell = box / np, k = 2 * M_PI * n / box;
+  const double cell = box / np, kf = 2 * M_PI * n / box;
+  const double len = std::sqrt(double(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]));
   for (int ix = rank; ix < np; ix += size)
     for (int iy = 0; iy < np; ++iy)
       for (int iz = 0; iz < np; ++iz) {
-        const double qx = ix * cell;
-        p.pos.insert(p.pos.end(),
-                     {std::fmod(qx + amplitude * std::sin(k * qx) + box, box), iy * cell, iz * cell});
+        const double q[3] = {ix * cell, iy * cell, iz * cell};
+        const double s = amplitude * std::sin(kf * (d[0] * q[0] + d[1] * q[1] + d[2] * q[2]));
+        for (int c = 0; c < 3; ++c) p.pos.push_back(std::fmod(q[c] + s * d[c] / len + box, box));
         p.vel.insert(p.vel.end(), {0.0, 0.0, 0.0});
         p.id.push_back(static_cast<std::uint64_t>((ix * np + iy) * np + iz) + 1);
       }
   return p;
 }
 
-// A lattice displaced by a plane wave at k_f and 2 k_f: the force is (3/2) Ωm ψ (the growing
-// mode's), within (kH)² effects, on a 1x and a 2x mesh.
+// The force on a displaced lattice against the fluid limit F = (3/2) Ωm ψ (docs/evolve.md: "The PM
+// force", where bench/pm_force_error.cpp gives the whole curves): fitted as F·ψ / (ψ·ψ) over every
+// particle, for waves along an axis, a face and a body diagonal at kH ≤ 0.5 on meshes of 1, 2 and 3
+// times the lattice. On the 2x mesh the force is within 0.5% of the fluid limit (measured: within
+// 0.3%); on 1x and 3x within the measured bounds of docs/evolve.md with a margin.
 TEST(PmForce, DisplacedLatticeFeelsTheLinearForce) {
   MPI_Comm comm = MPI_COMM_WORLD;
-  const int np = 16;
-  const double box = 400, omega_m = 0.3;
-  for (const int mesh : {16, 32})
-    for (const int n : {1, 2}) {
-      const double amplitude = 0.01 * box / np;
-      ParticleSet p = wave_lattice(np, box, n, amplitude, comm);
+  const int mesh = 36;
+  const double box = 360, omega_m = 0.3;
+  struct Wave {
+    std::array<int, 3> d;
+    int n;
+  };
+  const Wave waves[] = {{{1, 0, 0}, 1}, {{1, 0, 0}, 2}, {{1, 1, 0}, 1}, {{1, 1, 0}, 2}, {{1, 1, 1}, 1}};
+  for (const int r : {1, 2, 3}) {
+    const int np = mesh / r;
+    // [low, high] of F / F_fluid at kH ≤ 0.5 (docs/evolve.md).
+    const double low = r == 2 ? 0.995 : r == 1 ? 0.955 : 0.99, high = r == 2 ? 1.01 : 1.02;
+    for (const Wave& w : waves) {
+      const double amplitude = 1e-3 * box / np;
+      ParticleSet p = wave_lattice(np, box, w.d, w.n, amplitude, comm);
       PmForce force(mesh, box, omega_m, comm);
       p = exchange_to_slab_owners(std::move(p), force.owners(), box, comm);
       std::vector<double> acc;
       force.compute(p, acc);
-      // Fit F_x = c ψ_x over every particle (ψ from the ID's lattice site); expect c = 1.5 Ωm.
+      const double len = std::sqrt(double(w.d[0] * w.d[0] + w.d[1] * w.d[1] + w.d[2] * w.d[2]));
+      const double kf = 2 * M_PI * w.n / box, cell = box / np;
       double num = 0, den = 0, transverse = 0;
-      const double k = 2 * M_PI * n / box, cell = box / np;
       for (std::size_t i = 0; i < p.size(); ++i) {
         const std::uint64_t site = p.id[i] - 1;
-        const double qx = static_cast<double>(site / (np * np)) * cell;
-        const double psi = amplitude * std::sin(k * qx);
-        num += acc[3 * i] * psi;
-        den += psi * psi;
-        transverse = std::max({transverse, std::abs(acc[3 * i + 1]), std::abs(acc[3 * i + 2])});
+        const double q[3] = {double(site / (np * np)) * cell, double((site / np) % np) * cell, double(site % np) * cell};
+        const double s = amplitude * std::sin(kf * (w.d[0] * q[0] + w.d[1] * q[1] + w.d[2] * q[2]));
+        for (int c = 0; c < 3; ++c) {
+          num += acc[3 * i + c] * s * w.d[c] / len;
+          den += s * s * w.d[c] * w.d[c] / (len * len);
+        }
+        if (w.d[1] == 0) transverse = std::max({transverse, std::abs(acc[3 * i + 1]), std::abs(acc[3 * i + 2])});
       }
       double sums[2] = {num, den};
       MPI_Allreduce(MPI_IN_PLACE, sums, 2, MPI_DOUBLE, MPI_SUM, comm);
       MPI_Allreduce(MPI_IN_PLACE, &transverse, 1, MPI_DOUBLE, MPI_MAX, comm);
       const double ratio = sums[0] / sums[1] / (1.5 * omega_m);
-      const double kh = k * box / mesh;
-      // The residual is second order in kH (docs/evolve.md): measured −1.4% and −6.3% on the 1x mesh
-      // (kH = 0.39, 0.79), +1.3% and +4.9% on the 2x mesh (kH = 0.20, 0.39), where the lattice sits
-      // mid-cell; the exact Fourier gradient's trap is 11% at k_f on the 2x mesh.
-      EXPECT_NEAR(ratio, 1.0, 0.35 * kh * kh + 2e-3) << "mesh " << mesh << ", n = " << n;
-      EXPECT_LT(transverse, 1e-9 * 1.5 * omega_m * amplitude) << "mesh " << mesh;
+      const double kh = kf * len * box / mesh;
+      ASSERT_LE(kh, 0.5);
+      EXPECT_GE(ratio, low) << "r = " << r << ", kH = " << kh << ", direction " << w.d[0] << w.d[1] << w.d[2];
+      EXPECT_LE(ratio, high) << "r = " << r << ", kH = " << kh << ", direction " << w.d[0] << w.d[1] << w.d[2];
+      EXPECT_LT(transverse, 1e-9 * 1.5 * omega_m * amplitude) << "r = " << r;
     }
+  }
 }
 
-// The PM force of docs/conventions.md (Evolution) by direct sums on a tiny mesh, with none of the
-// solver's pieces: CIC deposit at x + H/2, δ_k = (1/M³) Σ_x δ(x) e^{−ik·x}, F_d,k = i k_eff,d (3/2) Ωm
-// δ_k / (W k²) with k_eff,d H = [8 sin(k_d H) − sin(2 k_d H)] / 6 and W = Π_d sinc²(k_d H/2),
-// F_d(x) = Σ_k F_d,k e^{ik·x} over the full grid, CIC interpolation at x + H/2. Returns 3 per particle.
-std::vector<double> direct_sum_force(const std::vector<double>& pos, int m, double box, double omega_m) {
+// A PM force by direct sums on a tiny mesh, with none of the solver's pieces but its kernel's
+// Fourier factors: CIC deposit at x + sH, δ_k = (1/M³) Σ_x δ(x) e^{−ik·x}, F_d,k = i D_d(k) G(k)
+// (3/2) Ωm δ_k (evolve/influence_function.hpp), F_d(x) = Σ_k F_d,k e^{ik·x} over the full grid, CIC
+// interpolation at x + sH. Returns 3 per particle.
+std::vector<double> direct_sum_force(const std::vector<double>& pos, int m, double box, double omega_m,
+                                     const PmKernel& kernel) {
   using cplx = std::complex<double>;
   const double h = box / m;
   const std::size_t m3 = static_cast<std::size_t>(m) * m * m;
@@ -95,7 +113,7 @@ std::vector<double> direct_sum_force(const std::vector<double>& pos, int m, doub
   const auto stencil = [&](std::size_t i) {
     Stencil s{};
     for (int d = 0; d < 3; ++d) {
-      const double u = pos[3 * i + static_cast<std::size_t>(d)] / h + 0.5;
+      const double u = pos[3 * i + static_cast<std::size_t>(d)] / h + kernel.mesh_shift;
       s.lo[d] = static_cast<int>(std::floor(u));
       const double t = u - s.lo[d];
       s.w[d][0] = 1 - t;
@@ -134,6 +152,7 @@ std::vector<double> direct_sum_force(const std::vector<double>& pos, int m, doub
   for (int axis = 0; axis < 3; ++axis) transform_axis(field, axis, -1);
   for (cplx& v : field) v /= static_cast<double>(m3);
   const auto signed_index = [m](int i) { return i < m / 2 ? i : i - m; };
+  const InfluenceFunction g(m, kernel);
   std::vector<double> force(3 * count, 0.0);
   for (int d = 0; d < 3; ++d) {
     std::vector<cplx> f(m3);
@@ -141,18 +160,8 @@ std::vector<double> direct_sum_force(const std::vector<double>& pos, int m, doub
       for (int y = 0; y < m; ++y)
         for (int z = 0; z < m; ++z) {
           const int n[3] = {signed_index(x), signed_index(y), signed_index(z)};
-          double k2 = 0, window = 1;
-          for (int e = 0; e < 3; ++e) {
-            const double k = 2 * M_PI * n[e] / box;
-            k2 += k * k;
-            const double arg = M_PI * n[e] / m;
-            const double sinc = n[e] == 0 ? 1.0 : std::sin(arg) / arg;
-            window *= sinc * sinc;
-          }
-          if (k2 == 0) continue;
-          const double w = 2 * M_PI * n[d] / m;
-          const double k_eff = (8 * std::sin(w) - std::sin(2 * w)) / (6 * h);
-          f[at(x, y, z)] = cplx(0, k_eff) * 1.5 * omega_m * field[at(x, y, z)] / (window * k2);
+          const double grad = gradient_kernel(kernel.gradient, n[d], m) / h;
+          f[at(x, y, z)] = cplx(0, grad) * h * h * g(n[0], n[1], n[2]) * 1.5 * omega_m * field[at(x, y, z)];
         }
     for (int axis = 0; axis < 3; ++axis) transform_axis(f, axis, +1);
     for (std::size_t i = 0; i < count; ++i) {
@@ -167,9 +176,28 @@ std::vector<double> direct_sum_force(const std::vector<double>& pos, int m, doub
   return force;
 }
 
+// The kernels compared in docs/evolve.md, one of each code path: `bispec evolve`'s, FastPM's (mesh
+// on the lattice), the spectral gradient with the H&E optimal G, the 4-point gradient with windows.
+std::vector<PmKernel> kernels_to_check() {
+  PmKernel fastpm;
+  fastpm.gradient = PmGradient::FourPoint;
+  fastpm.potential = PmPotential::Exact;
+  fastpm.anisotropy = 0;
+  fastpm.mesh_shift = 0;
+  PmKernel optimal = fastpm;
+  optimal.gradient = PmGradient::Spectral;
+  optimal.potential = PmPotential::Optimal;
+  optimal.mesh_shift = 0.5;
+  PmKernel windows = fastpm;
+  windows.windows = 2;
+  windows.anisotropy = 0.3;
+  windows.mesh_shift = 0.25;
+  return {PmKernel{}, fastpm, optimal, windows};
+}
+
 // Random particles (the same on every rank; this rank takes every size-th): the solver's force at each
 // equals the direct sums' to rounding, on meshes whose slabs at 3 ranks are thinner than the
-// potential's ghost planes (8: 3, 3, 2 planes) and not (12).
+// potential's ghost planes (8: 3, 3, 2 planes) and not (12), for every code path of the kernel.
 TEST(PmForce, EqualsTheDirectFourierSumOfItsKernel) {
   MPI_Comm comm = MPI_COMM_WORLD;
   const int rank = testing::rank_of(comm), size = testing::size_of(comm);
@@ -179,26 +207,27 @@ TEST(PmForce, EqualsTheDirectFourierSumOfItsKernel) {
   std::uniform_real_distribution<double> uniform(0.0, box);
   std::vector<double> all(3 * count);
   for (double& x : all) x = uniform(rng);
-  for (const int mesh : {8, 12}) {
-    ParticleSet p;
-    for (std::size_t i = static_cast<std::size_t>(rank); i < count; i += static_cast<std::size_t>(size)) {
-      p.pos.insert(p.pos.end(), {all[3 * i], all[3 * i + 1], all[3 * i + 2]});
-      p.vel.insert(p.vel.end(), {0.0, 0.0, 0.0});
-      p.id.push_back(i);
+  for (const PmKernel& kernel : kernels_to_check())
+    for (const int mesh : {8, 12}) {
+      ParticleSet p;
+      for (std::size_t i = static_cast<std::size_t>(rank); i < count; i += static_cast<std::size_t>(size)) {
+        p.pos.insert(p.pos.end(), {all[3 * i], all[3 * i + 1], all[3 * i + 2]});
+        p.vel.insert(p.vel.end(), {0.0, 0.0, 0.0});
+        p.id.push_back(i);
+      }
+      PmForce force(mesh, box, omega_m, comm, kernel);
+      p = exchange_to_slab_owners(std::move(p), force.owners(), box, comm);
+      std::vector<double> acc;
+      force.compute(p, acc);
+      const std::vector<double> expected = direct_sum_force(all, mesh, box, omega_m, kernel);
+      double largest = 0;
+      for (const double f : expected) largest = std::max(largest, std::abs(f));
+      ASSERT_GT(largest, 0.0);
+      for (std::size_t i = 0; i < p.size(); ++i)
+        for (std::size_t d = 0; d < 3; ++d)
+          EXPECT_NEAR(acc[3 * i + d], expected[3 * p.id[i] + d], 1e-11 * largest)
+              << kernel.label() << ", mesh " << mesh << ", particle " << p.id[i] << ", axis " << d;
     }
-    PmForce force(mesh, box, omega_m, comm);
-    p = exchange_to_slab_owners(std::move(p), force.owners(), box, comm);
-    std::vector<double> acc;
-    force.compute(p, acc);
-    const std::vector<double> expected = direct_sum_force(all, mesh, box, omega_m);
-    double largest = 0;
-    for (const double f : expected) largest = std::max(largest, std::abs(f));
-    ASSERT_GT(largest, 0.0);
-    for (std::size_t i = 0; i < p.size(); ++i)
-      for (std::size_t d = 0; d < 3; ++d)
-        EXPECT_NEAR(acc[3 * i + d], expected[3 * p.id[i] + d], 1e-11 * largest)
-            << "mesh " << mesh << ", particle " << p.id[i] << ", axis " << d;
-  }
 }
 
 // Every particle of every rank on world rank 0, by ID: position and velocity.
@@ -277,7 +306,7 @@ TEST(PmEvolution, SameParticlesOnEveryRankCountAndThreadCount) {
 
 TEST(SlabExchange, CarriesVelocitiesAndIdsWithPositions) {
   MPI_Comm comm = MPI_COMM_WORLD;
-  ParticleSet p = wave_lattice(8, 100, 1, 3.0, comm);
+  ParticleSet p = wave_lattice(8, 100, {1, 0, 0}, 1, 3.0, comm);
   for (std::size_t i = 0; i < p.size(); ++i)
     for (int c = 0; c < 3; ++c) p.vel[3 * i + c] = p.pos[3 * i + c] * 10 + c;  // a function of the position
   const SlabLayout layout = make_slab_layout(16, comm);

@@ -39,6 +39,7 @@ set(BISPEC_CORE_SOURCES
     estimate/triangle_geometry.cpp
     evolve/evolve_params.cpp
     evolve/fastpm_steps.cpp
+    evolve/influence_function.cpp
     evolve/pm_evolution.cpp
     evolve/pm_force.cpp
     evolve/run_evolve.cpp

@@ -82,17 +82,49 @@ TEST(FastPmSteps, EveryOutputEndsAStep) {
   EXPECT_THROW(step_scale_factors(0.5, {0.4}, 5), Error);
 }
 
-TEST(PmForceKernel, FourPointGradientMatchesItsStencilAndVanishesAtNyquist) {
-  // The stencil [8(f(x+H) − f(x−H)) − (f(x+2H) − f(x−2H))]/(12H) on f = e^{ikx}, evaluated directly.
+TEST(PmForceKernel, FiniteDifferenceGradientsMatchTheirStencilsAndVanishAtNyquist) {
+  // The stencils [8(f(x+H) − f(x−H)) − (f(x+2H) − f(x−2H))]/(12H) and [f(x+H) − f(x−H)]/(2H) on
+  // f = e^{ikx}, evaluated directly.
   const std::ptrdiff_t m = 32;
   for (std::ptrdiff_t n = -m / 2; n < m / 2; ++n) {
     const double w = 2 * M_PI * static_cast<double>(n) / static_cast<double>(m);
     const auto f = [&](double j) { return std::sin(w * j); };  // imaginary part of e^{i w j} at x = 0
-    const double stencil = (8 * (f(1) - f(-1)) - (f(2) - f(-2))) / 12;
-    EXPECT_NEAR(fd_gradient_kernel(n, m), stencil, 1e-14) << n;
+    EXPECT_NEAR(gradient_kernel(PmGradient::FourPoint, n, m), (8 * (f(1) - f(-1)) - (f(2) - f(-2))) / 12, 1e-14)
+        << n;
+    EXPECT_NEAR(gradient_kernel(PmGradient::TwoPoint, n, m), (f(1) - f(-1)) / 2, 1e-14) << n;
+    EXPECT_NEAR(gradient_kernel(PmGradient::Spectral, n, m), n == -m / 2 ? 0.0 : w, 1e-14) << n;
   }
-  EXPECT_NEAR(fd_gradient_kernel(m / 2, m), 0.0, 1e-14);
-  EXPECT_NEAR(fd_gradient_kernel(1, 1024) / (2 * M_PI / 1024), 1.0, 1e-9);
+  for (const PmGradient g : {PmGradient::FourPoint, PmGradient::TwoPoint, PmGradient::Spectral}) {
+    EXPECT_NEAR(gradient_kernel(g, m / 2, m), 0.0, 1e-14);
+    EXPECT_NEAR(gradient_kernel(g, 1, 1024) / (2 * M_PI / 1024), 1.0, 1e-4);
+  }
+}
+
+TEST(PmForceKernel, InfluenceFunctionsTendToOneOverKSquared) {
+  // G H² → 1/(kH)² at small k for every potential; the anisotropy factor is 1 on the axes and on the
+  // centres of the Nyquist planes; the H&E optimal G with the spectral gradient is the classic one.
+  const std::ptrdiff_t m = 256;
+  const double w = 2 * M_PI / static_cast<double>(m);
+  for (const PmPotential p : {PmPotential::Exact, PmPotential::SevenPoint, PmPotential::Optimal}) {
+    PmKernel kernel;
+    kernel.potential = p;
+    kernel.gradient = PmGradient::FourPoint;
+    const InfluenceFunction g(m, kernel);
+    EXPECT_NEAR(g(1, 0, 0) * w * w, 1.0, 1e-3) << kernel.label();
+    EXPECT_NEAR(g(1, 1, 1) * 3 * w * w, 1.0, 1e-3) << kernel.label();
+    EXPECT_EQ(g(0, 0, 0), 0.0);
+  }
+  PmKernel plain;
+  plain.anisotropy = 0;
+  PmKernel corrected = plain;
+  corrected.anisotropy = 0.5;
+  const InfluenceFunction a(m, plain), b(m, corrected);
+  EXPECT_DOUBLE_EQ(a(5, 0, 0), b(5, 0, 0));
+  EXPECT_DOUBLE_EQ(a(0, -m / 2, 0), b(0, -m / 2, 0));
+  // Off the axes, 1 + c 2 Σ s_d s_e / Σ s_d with s = 4 sin²(kH/2).
+  const double s = 4 * std::pow(std::sin(5 * w / 2), 2);
+  EXPECT_NEAR(b(5, 5, 0) / a(5, 5, 0), 1 + 0.5 * 2 * s * s / (2 * s), 1e-12);
+  EXPECT_NEAR(a(5, 5, 0), 1 / (2 * s), 1e-12);
 }
 
 }  // namespace

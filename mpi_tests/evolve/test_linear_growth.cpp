@@ -2,15 +2,21 @@
 // particles (2LPT) at z = 49, 64^3 in 1600 Mpc/h, evolved to z = 0 with 10 and with 40 steps on a
 // 128^3 PM mesh. P at k < 0.02 h/Mpc, from a direct Fourier sum over the particles mode by mode
 // (the ICs' own modes: cosmic variance cancels), must grow by (D(0)/D(49))² of the project's D(z)
-// within 1%.
+// within 0.5%. The DISABLED_ cases measure the other force kernels of docs/evolve.md the same way
+// (--gtest_also_run_disabled_tests); they print and assert nothing.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <sstream>
+#include <string>
+#include <tuple>
+#include <vector>
 
 #include "bispec/evolve/pm_evolution.hpp"
 #include "bispec/theory/cosmology.hpp"
 #include "evolve_support.hpp"
+#include "mpi_test_support.hpp"
 
 namespace bispec {
 namespace {
@@ -19,7 +25,7 @@ constexpr int kParticles = 64;
 constexpr double kBox = 1600;
 constexpr double kStart = 49;
 
-double power_growth(int steps, int pm_grid, double* cross) {
+double power_growth(int steps, int pm_grid, const PmKernel& kernel, double* cross) {
   MPI_Comm comm = MPI_COMM_WORLD;
   const std::uint64_t n_total = static_cast<std::uint64_t>(kParticles) * kParticles * kParticles;
   ParticleSet particles = testing::ics_particles(kParticles, kBox, 7, kStart, comm);
@@ -33,6 +39,7 @@ double power_growth(int steps, int pm_grid, double* cross) {
   run.z_out = {0};
   run.steps = steps;
   run.pm_grid = pm_grid;
+  run.kernel = kernel;
   const Log log(comm, true);
   std::vector<std::complex<double>> final_modes;
   evolve_particles(particles, run, log, comm, [&](double, const ParticleSet& p, const std::vector<float>&) {
@@ -54,7 +61,7 @@ TEST_P(LinearGrowth, LowKPowerGrowsAsTheGrowthFactorSquared) {
   const Background background{CosmologyParams{}};
   const double expected = std::pow(background.growth_factor(0) / background.growth_factor(kStart), 2);
   double cross = 0;
-  const double ratio = power_growth(GetParam(), 2 * kParticles, &cross);
+  const double ratio = power_growth(GetParam(), 2 * kParticles, PmKernel{}, &cross);
   RecordProperty("ratio_over_expected", std::to_string(ratio / expected));
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
@@ -62,10 +69,46 @@ TEST_P(LinearGrowth, LowKPowerGrowsAsTheGrowthFactorSquared) {
     std::printf(
         "[ growth ] %d steps: P(k<0.02) ratio / (D0/D49)^2 = %.5f, delta cross ratio / (D0/D49) = %.5f\n",
         GetParam(), ratio / expected, cross / std::sqrt(expected));
-  EXPECT_NEAR(ratio / expected, 1.0, 0.01);
+  EXPECT_NEAR(ratio / expected, 1.0, 0.005);
 }
 
 INSTANTIATE_TEST_SUITE_P(Steps, LinearGrowth, ::testing::Values(10, 40));
+
+// The candidates of docs/evolve.md's comparison, by the spec of bench/pm_force_error.cpp
+// (gradient:potential:windows:tau:shift).
+PmKernel candidate(const std::string& spec) {
+  PmKernel k;
+  std::vector<std::string> f;
+  std::stringstream in(spec);
+  for (std::string item; std::getline(in, item, ':');) f.push_back(item);
+  k.gradient = f[0] == "2pt" ? PmGradient::TwoPoint : f[0] == "4pt" ? PmGradient::FourPoint : PmGradient::Spectral;
+  k.potential = f[1] == "exact" ? PmPotential::Exact : f[1] == "7pt" ? PmPotential::SevenPoint : PmPotential::Optimal;
+  k.windows = std::stoi(f[2]);
+  k.anisotropy = std::stod(f[3]);
+  k.mesh_shift = std::stod(f[4]);
+  return k;
+}
+
+class KernelGrowth : public ::testing::TestWithParam<std::tuple<const char*, int>> {};
+
+TEST_P(KernelGrowth, Measure) {
+  const Background background{CosmologyParams{}};
+  const double expected = std::pow(background.growth_factor(0) / background.growth_factor(kStart), 2);
+  double cross = 0;
+  const PmKernel kernel = candidate(std::get<0>(GetParam()));
+  const double ratio = power_growth(std::get<1>(GetParam()), 2 * kParticles, kernel, &cross);
+  if (testing::rank_of(MPI_COMM_WORLD) == 0)
+    std::printf("[ kernel ] %s, %d steps: P ratio %.5f, delta cross ratio %.5f\n", kernel.label().c_str(),
+                std::get<1>(GetParam()), ratio / expected, cross / std::sqrt(expected));
+}
+
+INSTANTIATE_TEST_SUITE_P(DISABLED_Candidates, KernelGrowth,
+                         ::testing::Combine(::testing::Values("4pt:exact:0:0:0", "4pt:exact:1:0:0.5",
+                                                              "4pt:exact:0:0:0.5", "4pt:exact:2:0:0.5",
+                                                              "4pt:optimal:0:0:0.5", "spectral:optimal:0:0:0.5",
+                                                              "2pt:7pt:0:0:0.5", "2pt:7pt:0:0.5:0.5",
+                                                              "4pt:exact:0:0.351:0.5"),
+                                            ::testing::Values(10, 40)));
 
 }  // namespace
 }  // namespace bispec

@@ -76,7 +76,7 @@ void evolve_particles(ParticleSet& particles, const PmRun& run, const Log& log, 
                                          " the PM run needs; use more ranks or a smaller --pm-grid");
   }
 
-  PmForce force(run.pm_grid, run.box, run.cosmology.omega_m, comm);
+  PmForce force(run.pm_grid, run.box, run.cosmology.omega_m, comm, run.kernel);
   particles = exchange_to_slab_owners(std::move(particles), force.owners(), run.box, comm);
   // u (km/s) → p = a^{3/2} u / 100 (docs/conventions.md: Evolution).
   {

@@ -15,8 +15,6 @@ namespace bispec {
 
 namespace {
 
-constexpr double kTwoPi = 6.283185307179586476925;
-constexpr double kMeshShift = 0.5;  // cells
 
 // One axis's CIC weights at u = x/H: nodes base and base + 1 (wrapped), as the deposit computes them.
 struct CicAxis {
@@ -49,20 +47,28 @@ inline std::ptrdiff_t wrap_index(std::ptrdiff_t i, std::ptrdiff_t n) {
 
 }  // namespace
 
-double fd_gradient_kernel(std::ptrdiff_t n, std::ptrdiff_t m) {
-  const double w = kTwoPi * static_cast<double>(n) / static_cast<double>(m);
-  return (8 * std::sin(w) - std::sin(2 * w)) / 6;
-}
-
-PmForce::PmForce(int mesh, double box, double omega_m, MPI_Comm comm)
+PmForce::PmForce(int mesh, double box, double omega_m, MPI_Comm comm, const PmKernel& kernel)
     : comm_(comm),
       box_(box),
       omega_m_(omega_m),
+      kernel_(kernel),
+      influence_(mesh, kernel),
       layout_(make_transposed_slab_layout(mesh, comm)),
       owners_(plane_owners(layout_, comm)),
       delta_(layout_),
       fft_(delta_, comm, FFTW_ESTIMATE) {
-  if (mesh < 4) throw Error("PM force", "the four-point gradient needs a mesh of at least 4 per side");
+  if (mesh < 4) throw Error("PM force", "the finite-difference gradient needs a mesh of at least 4 per side");
+  if (!(kernel.mesh_shift >= 0 && kernel.mesh_shift < 1)) throw Error("PM force", "the mesh shift must be in [0, 1)");
+  if (kernel.potential == PmPotential::Optimal) {
+    // The H&E sum costs 125 terms a mode: once, for this rank's modes.
+    const TransposedModesLayout& t = fft_.modes_layout();
+    influence_table_.resize(static_cast<std::size_t>(t.local_n1 * t.n * t.nz_complex()));
+    for (std::ptrdiff_t yl = 0; yl < t.local_n1; ++yl)
+      for (std::ptrdiff_t x = 0; x < t.n; ++x)
+        for (std::ptrdiff_t kz = 0; kz < t.nz_complex(); ++kz)
+          influence_table_[t.complex_index(yl, x, kz)] =
+              influence_(signed_mode(x, t.n), signed_mode(t.local_1_start + yl, t.n), kz);
+  }
 }
 
 double PmForce::mesh_bytes(const SlabLayout& widest) {
@@ -70,72 +76,101 @@ double PmForce::mesh_bytes(const SlabLayout& widest) {
   return 8.0 * static_cast<double>(widest.real_alloc()) + 6 * plane;
 }
 
+void PmForce::potential_modes() {
+  // ψ_k = G(k) (3/2) Ωm δ_k = −φ_k in place (evolve/influence_function.hpp; docs/conventions.md:
+  // Evolution); G is 0 at k = 0, which carries no force.
+  const std::ptrdiff_t n = layout_.n;
+  const double h = box_ / static_cast<double>(n);
+  const double source = 1.5 * omega_m_ * h * h / std::pow(static_cast<double>(n), 3);  // G is in units of H²
+  std::complex<double>* modes = delta_.modes();
+  const TransposedModesLayout& t = fft_.modes_layout();  // ky slabs, [ky][kx][kz]
+  const bool tabulated = !influence_table_.empty();
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t yl = 0; yl < t.local_n1; ++yl) {
+    const std::ptrdiff_t ny = signed_mode(t.local_1_start + yl, n);
+    for (std::ptrdiff_t x = 0; x < n; ++x) {
+      const std::ptrdiff_t nx = signed_mode(x, n);
+      for (std::ptrdiff_t kz = 0; kz < t.nz_complex(); ++kz) {
+        const std::size_t at = t.complex_index(yl, x, kz);
+        modes[at] *= source * (tabulated ? influence_table_[at] : influence_(nx, ny, kz));
+      }
+    }
+  }
+}
+
 void PmForce::compute(const ParticleSet& particles, std::vector<double>& acc) {
-  const SlabLayout& l = layout_;
-  const std::ptrdiff_t n = l.n;
   double t = MPI_Wtime();
   const auto lap = [&t](double& into) {
     const double now = MPI_Wtime();
     into += now - t;
     t = now;
   };
-  // δ_k (docs/conventions.md: Units and Fourier convention) of the CIC deposit.
-  // The mesh sits half a cell off the particles' frame (docs/conventions.md: Evolution): a lattice
-  // whose nodes coincide with the mesh's would put its reciprocal vectors on the Nyquist planes.
-  const double shift = kMeshShift;
-  const double total = assign_mass(particles, box_, MassAssignment::CIC, shift, delta_, owners_, comm_);
+  // δ_k (docs/conventions.md: Units and Fourier convention) of the CIC deposit, the mesh shifted
+  // against the particles' frame (docs/conventions.md: Evolution).
+  const double total =
+      assign_mass(particles, box_, MassAssignment::CIC, kernel_.mesh_shift, delta_, owners_, comm_);
   to_density_contrast(delta_, total);
   lap(times_.deposit);
   fft_.forward(delta_);
   lap(times_.forward_fft);
-
-  // ψ_k = (3/2) Ωm δ_k / (W k²) = −φ_k, in place: the exact Laplacian and one of the two CIC windows
-  // (assignment, interpolation), W = Π_d sinc²(k_d H/2), divided out (docs/conventions.md: Evolution).
-  // k = 0 carries no force.
-  const double norm = 1.0 / std::pow(static_cast<double>(n), 3);
-  const double kf = kTwoPi / box_, h = box_ / static_cast<double>(n);
-  std::vector<double> window(static_cast<std::size_t>(n));
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    const double x = M_PI * static_cast<double>(signed_mode(i, n)) / static_cast<double>(n);
-    const double sinc = x == 0 ? 1.0 : std::sin(x) / x;
-    window[static_cast<std::size_t>(i)] = sinc * sinc;
-  }
-  std::complex<double>* modes = delta_.modes();
-  const double source = 1.5 * omega_m_ * norm;
-  const TransposedModesLayout& t_layout = fft_.modes_layout();  // ky slabs, [ky][kx][kz]
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t yl = 0; yl < t_layout.local_n1; ++yl) {
-    const std::ptrdiff_t iy = t_layout.local_1_start + yl;
-    const double ky = kf * static_cast<double>(signed_mode(iy, n));
-    for (std::ptrdiff_t x = 0; x < n; ++x) {
-      const double kx = kf * static_cast<double>(signed_mode(x, n));
-      const double wxy = window[static_cast<std::size_t>(x)] * window[static_cast<std::size_t>(iy)];
-      for (std::ptrdiff_t kz = 0; kz < t_layout.nz_complex(); ++kz) {
-        const std::size_t at = t_layout.complex_index(yl, x, kz);
-        const double kzv = kf * static_cast<double>(kz);
-        const double k2 = kx * kx + ky * ky + kzv * kzv;
-        modes[at] = k2 == 0 ? 0.0 : modes[at] * (source / (wxy * window[static_cast<std::size_t>(kz)] * k2));
-      }
-    }
-  }
+  potential_modes();
   lap(times_.potential);
-  fft_.inverse(delta_);  // ψ(x) = Σ_k ψ_k e^{ik·x}
-  lap(times_.inverse_fft);
+  acc.resize(3 * particles.size());
+  if (kernel_.gradient != PmGradient::Spectral) {
+    fft_.inverse(delta_);  // ψ(x) = Σ_k ψ_k e^{ik·x}
+    lap(times_.inverse_fft);
+    interpolate(particles, acc, 0, 3);
+    return;
+  }
+  // The spectral gradient: F_d,k = i k_d ψ_k (zero on the Nyquist plane of axis d), one inverse
+  // transform per axis.
+  const TransposedModesLayout& tl = fft_.modes_layout();
+  const std::size_t count = static_cast<std::size_t>(tl.local_n1 * tl.n * tl.nz_complex());
+  std::complex<double>* modes = delta_.modes();
+  const std::vector<std::complex<double>> psi(modes, modes + count);
+  const std::ptrdiff_t n = layout_.n;
+  const double inv_h = static_cast<double>(n) / box_;
+  for (int d = 0; d < 3; ++d) {
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t yl = 0; yl < tl.local_n1; ++yl)
+      for (std::ptrdiff_t x = 0; x < n; ++x)
+        for (std::ptrdiff_t kz = 0; kz < tl.nz_complex(); ++kz) {
+          const std::ptrdiff_t axis_mode = d == 0 ? x : d == 1 ? tl.local_1_start + yl : kz;
+          const std::size_t at = tl.complex_index(yl, x, kz);
+          modes[at] = psi[at] * std::complex<double>(0, inv_h * gradient_kernel(PmGradient::Spectral, axis_mode, n));
+        }
+    fft_.inverse(delta_);
+    lap(times_.inverse_fft);
+    interpolate(particles, acc, d, d + 1);
+  }
+}
 
-  // F = ∇ψ with FastPM's four-point gradient taken in real space: the stencil
+void PmForce::interpolate(const ParticleSet& particles, std::vector<double>& acc, int first, int last) {
+  double t = MPI_Wtime();
+  const auto lap = [&t](double& into) {
+    const double now = MPI_Wtime();
+    into += now - t;
+    t = now;
+  };
+  const SlabLayout& l = layout_;
+  const std::ptrdiff_t n = l.n;
+  const double h = box_ / static_cast<double>(n);
+  // A finite-difference gradient is taken in real space: the stencil
   // [8 (ψ(x+H) − ψ(x−H)) − (ψ(x+2H) − ψ(x−2H))] / (12 H) along an axis multiplies ψ_k by exactly
-  // i k_eff = i [8 sin(kH) − sin(2kH)] / (6H) (fd_gradient_kernel), so one inverse transform of ψ
-  // gives the same force as three of i k_eff ψ_k, to rounding. The force is taken at the eight CIC
-  // nodes of each particle (the owned planes and the one above), so ψ is needed on two planes below
-  // and four above.
+  // i [8 sin(kH) − sin(2kH)] / (6H), and [ψ(x+H) − ψ(x−H)] / (2H) by i sin(kH) / H
+  // (gradient_kernel), so one inverse transform of ψ gives the same force as three of i D ψ_k, to
+  // rounding. The force is taken at the eight CIC nodes of each particle (the owned planes and the one
+  // above), so ψ is needed on two planes below and four above.
+  const bool spectral = kernel_.gradient == PmGradient::Spectral;
+  const double near = kernel_.gradient == PmGradient::FourPoint ? 8.0 / (12.0 * h) : 1.0 / (2.0 * h);
+  const double far = kernel_.gradient == PmGradient::FourPoint ? 1.0 / (12.0 * h) : 0.0;
   GhostSlab potential(delta_, 2, 4, owners_, comm_);
   potential.fill_ghosts();
   lap(times_.ghosts);
 
   const std::size_t count = particles.size();
-  acc.resize(3 * count);
   const double inv_h = 1.0 / h;
-  const double near = 8.0 / (12.0 * h), far = 1.0 / (12.0 * h);
+  const double shift = kernel_.mesh_shift;
   const std::ptrdiff_t stride = potential.row_stride();
   const std::ptrdiff_t planes = potential.extended_planes();
   const std::ptrdiff_t first_extended = potential.left() - l.local_0_start;
@@ -160,21 +195,25 @@ void PmForce::compute(const ParticleSet& particles, std::vector<double>& acc) {
       row[k] = wrap_index(ay.lo + k - 2, n) * stride;
       col[k] = wrap_index(az.lo + k - 2, n);
     }
-    // The force at node (lo_x + a, lo_y + b, lo_z + c).
+    // The force at node (lo_x + a, lo_y + b, lo_z + c): the stencil on ψ, or the mesh's F_first.
     const auto node_force = [&](int a, int b, int c, double out[3]) {
       const double* at = plane[2 + a];
       const std::ptrdiff_t r = row[2 + b], z = col[2 + c];
+      if (spectral) {
+        out[first] = at[r + z];
+        return;
+      }
       out[0] =
           near * (plane[3 + a][r + z] - plane[1 + a][r + z]) - far * (plane[4 + a][r + z] - plane[a][r + z]);
       out[1] = near * (at[row[3 + b] + z] - at[row[1 + b] + z]) - far * (at[row[4 + b] + z] - at[row[b] + z]);
       out[2] = near * (at[r + col[3 + c]] - at[r + col[1 + c]]) - far * (at[r + col[4 + c]] - at[r + col[c]]);
     };
-    double f[2][2][2][3];
+    double f[2][2][2][3] = {};
     for (int a = 0; a < 2; ++a)
       for (int b = 0; b < 2; ++b)
         for (int c = 0; c < 2; ++c) node_force(a, b, c, f[a][b][c]);
     // CIC interpolation, the deposit's own kernel (momentum is conserved: no self-force).
-    for (int d = 0; d < 3; ++d) {
+    for (int d = first; d < last; ++d) {
       const auto bilinear = [&](int a) {
         return ay.w_lo * (az.w_lo * f[a][0][0][d] + az.w_hi * f[a][0][1][d]) +
                ay.w_hi * (az.w_lo * f[a][1][0][d] + az.w_hi * f[a][1][1][d]);

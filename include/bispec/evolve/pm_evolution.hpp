@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "bispec/core/log.hpp"
+#include "bispec/evolve/influence_function.hpp"
 #include "bispec/grid/slab_layout.hpp"
 #include "bispec/io/particles.hpp"
 #include "bispec/theory/cosmology.hpp"
@@ -25,6 +26,7 @@ struct PmRun {
   CosmologyParams cosmology;    // flat ΛCDM: Ωm sets the force and the growth
   bool progress = true;         // one log line per step
   double memory_budget_gb = 0;  // per rank; 0: none
+  PmKernel kernel;              // the force's (the default is `bispec evolve`'s)
 };
 
 // Bytes per rank the run holds at its peak with `local_particles` on the busiest rank and the

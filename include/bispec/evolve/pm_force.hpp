@@ -1,32 +1,28 @@
 #pragma once
 // The particle-mesh force of `bispec evolve` (docs/conventions.md: Evolution): CIC deposit onto an
-// M^3 mesh shifted by half a cell, Poisson's equation in Fourier space with one CIC window divided
-// out, FastPM's four-point finite-difference gradient, and CIC interpolation back to the particles,
-// in a periodic box.
+// M^3 mesh shifted against the particles' frame, the mesh potential ψ_k = G(k) (3/2) Ωm δ_k
+// (evolve/influence_function.hpp), a finite-difference gradient of ψ in real space (or the spectral
+// one), and CIC interpolation back to the particles, in a periodic box.
 #include <mpi.h>
 
 #include <vector>
 
+#include "bispec/evolve/influence_function.hpp"
 #include "bispec/fft/transposed_slab_fft.hpp"
 #include "bispec/grid/slab_field.hpp"
 #include "bispec/io/particles.hpp"
 
 namespace bispec {
 
-// The gradient kernel along one axis, in units of 1/H (H = L/M the mesh cell), for the integer mode
-// n of an M-point axis: FastPM's four-point finite difference (Feng et al. 2016, §2.2),
-// i k_eff H = i [8 sin(w) − sin(2w)] / 6 with w = 2π n / M, which is exact to O(w^5) and vanishes on
-// the Nyquist plane, where the exact gradient i k jumps.
-double fd_gradient_kernel(std::ptrdiff_t n, std::ptrdiff_t m);
 
 // Wall seconds a PmForce spent in each part of compute(), summed over its calls (rank 0's are logged).
 struct PmForceTimes {
   double deposit = 0;        // CIC assignment, ghost planes folded, δ = ρ/ρ̄ − 1
   double forward_fft = 0;    // δ(x) → δ_k
-  double potential = 0;      // ψ_k = (3/2) Ωm δ_k / (W k²)
-  double inverse_fft = 0;    // ψ_k → ψ(x)
+  double potential = 0;      // ψ_k = G(k) (3/2) Ωm δ_k
+  double inverse_fft = 0;    // ψ_k → ψ(x) (three transforms of i k ψ_k for the spectral gradient)
   double ghosts = 0;         // ψ's ghost planes from their owners
-  double interpolation = 0;  // the four-point gradient at the CIC nodes, interpolated to the particles
+  double interpolation = 0;  // the gradient at the CIC nodes, interpolated to the particles
   double total() const { return deposit + forward_fft + potential + inverse_fft + ghosts + interpolation; }
 };
 
@@ -34,8 +30,9 @@ struct PmForceTimes {
 // mesh's x-planes (exchange_to_slab_owners with owners()).
 class PmForce {
  public:
-  // Collective. `omega_m` sets the source of Poisson's equation.
-  PmForce(int mesh, double box, double omega_m, MPI_Comm comm);
+  // Collective. `omega_m` sets the source of Poisson's equation; `kernel` the force's Fourier pieces
+  // (the default is `bispec evolve`'s).
+  PmForce(int mesh, double box, double omega_m, MPI_Comm comm, const PmKernel& kernel = PmKernel{});
   PmForce(const PmForce&) = delete;
   PmForce& operator=(const PmForce&) = delete;
 
@@ -51,10 +48,19 @@ class PmForce {
   static double mesh_bytes(const SlabLayout& widest);
 
   const PmForceTimes& times() const { return times_; }
+  const PmKernel& kernel() const { return kernel_; }
 
  private:
+  void potential_modes();  // δ_k → ψ_k in place
+  // acc[3 i + d] for the axes d in [first, last) from the mesh in delta_ (ψ(x) for a finite-difference
+  // gradient, F_first(x) for the spectral one).
+  void interpolate(const ParticleSet& particles, std::vector<double>& acc, int first, int last);
+
   MPI_Comm comm_;
   double box_, omega_m_;
+  PmKernel kernel_;
+  InfluenceFunction influence_;
+  std::vector<double> influence_table_;  // G of this rank's modes, for the H&E optimal G only
   SlabLayout layout_;
   std::vector<int> owners_;
   SlabField<double> delta_;        // δ, then ψ_k, then ψ(x)
