@@ -22,7 +22,7 @@ double kdk_linear(const FastPmGrowth& g, double omega_m, const std::vector<doubl
   // F = G_f ψ = (3/2) Ωm x: what the mesh gives for the particle's own displacement, not D(a).
   const auto force = [&](double position) { return 1.5 * omega_m * position; };
   for (std::size_t s = 0; s + 1 < a.size(); ++s) {
-    const double a0 = a[s], a1 = a[s + 1], ah = 0.5 * (a0 + a1);
+    const double a0 = a[s], a1 = a[s + 1], ah = half_step(a0, a1);
     p += g.kick_factor(a0, ah, a0) * force(x);
     x += g.drift_factor(a0, a1, ah) * p;
     p += g.kick_factor(ah, a1, a1) * force(x);
@@ -42,6 +42,11 @@ TEST(FastPmSteps, LinearGrowthIsExactAtAnyStepCount) {
   }
   const Background background(cosmology);
   EXPECT_NEAR(growth.growth(1.0), background.growth_factor(0.0), 1e-14);
+}
+
+TEST(FastPmSteps, HalfStepIsTheMidpointInLogA) {
+  EXPECT_DOUBLE_EQ(half_step(0.25, 1.0), 0.5);
+  EXPECT_NEAR(std::log(half_step(0.02, 0.069)), 0.5 * (std::log(0.02) + std::log(0.069)), 1e-15);
 }
 
 TEST(FastPmSteps, GrowthFunctionsSatisfyTheLinearGrowthEquation) {

@@ -28,6 +28,8 @@ double FastPmGrowth::kick_factor(double a0, double a1, double ac) const {
   return (momentum_growth(a1) - momentum_growth(a0)) / force_growth(ac);
 }
 
+double half_step(double a0, double a1) { return std::sqrt(a0 * a1); }
+
 std::vector<double> step_scale_factors(double a_start, std::vector<double> a_outputs, int steps) {
   std::sort(a_outputs.begin(), a_outputs.end());
   a_outputs.erase(std::unique(a_outputs.begin(), a_outputs.end()), a_outputs.end());

@@ -95,8 +95,9 @@ void evolve_particles(ParticleSet& particles, const PmRun& run, const Log& log, 
   std::sort(outputs.begin(), outputs.end());
   for (int s = 0; s < steps; ++s) {
     const double a0 = a[static_cast<std::size_t>(s)], a1 = a[static_cast<std::size_t>(s) + 1];
-    const double ah = 0.5 * (a0 + a1);
-    // Kick a0 → ah with F(a0), drift a0 → a1 with p(ah), kick ah → a1 with F(a1) (FastPM §2.3).
+    const double ah = half_step(a0, a1);
+    // Kick a0 → ah with F(a0), drift a0 → a1 with p(ah), kick ah → a1 with F(a1) (FastPM §2.3), with
+    // ah = √(a0 a1) (docs/conventions.md: Evolution).
     const double kick1 = growth.kick_factor(a0, ah, a0), drift = growth.drift_factor(a0, a1, ah);
     const std::size_t n3 = particles.pos.size();
     double* pos = particles.pos.data();

@@ -34,6 +34,13 @@ class FastPmGrowth {
   double omega_m_;
 };
 
+// The half step of a kick-drift-kick step from a0 to a1, where the drift takes the momentum and the
+// two kicks meet: the geometric mean √(a0 a1), the midpoint in ln a, as FastPM takes it (its step
+// table interpolates between the ends of a step in ln a). The growing mode stays exact whatever it is
+// (drift_factor and kick_factor); the nonlinear part converges faster in steps with it
+// (docs/evolve.md: Convergence).
+double half_step(double a0, double a1);
+
 // The scale factors at the ends of the steps, from a_start to the smallest requested output: `steps`
 // steps uniform in a, except that every output scale factor ends a step. The steps are shared out
 // among the intervals between outputs in proportion to their length in a, each getting at least one,
