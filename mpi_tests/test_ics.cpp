@@ -6,8 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <complex>
+#include <cstdio>
 #include <numeric>
+#include <string>
 
 #include "bispec/estimate/bispectrum.hpp"
 #include "bispec/estimate/power_spectrum.hpp"
@@ -61,6 +65,123 @@ TEST(Ics, SameSeedGivesTheSameParticlesAtAnyRankCount) {
   EXPECT_LT(worst_pos, 1e-8);  // Mpc/h; only FFT round-off differs between decompositions
   EXPECT_LE(worst_vel, 1e-6 * vel_scale);
   EXPECT_GT(vel_scale, 10.0);  // km/s: the particles did move
+}
+
+// The white noise drawn in Fourier space (docs/conventions.md: Initial conditions, "Phases") is
+// Hermitian: a real-space round trip (c2r, then r2c) gives it back; a non-Hermitian kz = 0 or Nyquist
+// plane, or a complex self-conjugate mode, would not survive it. Its modes have ⟨|w_k|²⟩ N³ = 1, and
+// the real-space field is unit white noise.
+TEST(Ics, WhiteNoiseModesAreHermitianWithTheVarianceOfRealUnitNoise) {
+  const int n = 24;
+  const SlabLayout layout = make_slab_layout(n, MPI_COMM_WORLD);
+  const SlabField<double> w = white_noise_modes(layout, 9);
+  SlabField<double> round_trip = real_space_copy(w, MPI_COMM_WORLD);
+  double sums[4] = {0, 0, 0, 0};  // Σ|w|² N³, modes, Σ w(x)², cells
+  for (std::ptrdiff_t x = 0; x < layout.local_n0; ++x)
+    for (std::ptrdiff_t y = 0; y < n; ++y)
+      for (std::ptrdiff_t z = 0; z < n; ++z) {
+        sums[2] += std::pow(round_trip.real()[layout.real_index(x, y, z)], 2);
+        sums[3] += 1;
+      }
+  forward_transform_normalised(round_trip, MPI_COMM_WORLD);
+  double worst = 0;
+  for (std::ptrdiff_t x = 0; x < layout.local_n0; ++x)
+    for (std::ptrdiff_t y = 0; y < n; ++y)
+      for (std::ptrdiff_t kz = 0; kz <= n / 2; ++kz) {
+        const std::size_t at = layout.complex_index(x, y, kz);
+        worst = std::max(worst, std::abs(round_trip.modes()[at] - w.modes()[at]));
+        if (kz > 0 && kz < n / 2) {  // modes with a distinct, unstored partner: each counted once
+          sums[0] += std::norm(w.modes()[at]) * n * n * n;
+          sums[1] += 1;
+        }
+      }
+  MPI_Allreduce(MPI_IN_PLACE, &worst, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  MPI_Allreduce(MPI_IN_PLACE, sums, 4, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+  EXPECT_LT(worst, 1e-14);  // |w_k| ~ N^{-3/2} ~ 0.01
+  EXPECT_NEAR(sums[0] / sums[1], 1.0, 5.0 / std::sqrt(sums[1]));
+  EXPECT_NEAR(sums[2] / sums[3], 1.0, 5.0 * std::sqrt(2.0 / sums[3]));
+}
+
+// The modes of a field with |n_i| <= m_max, in a dense cube on rank 0 (zero elsewhere): index
+// ((nx + m) (2m + 1) + ny + m) (m + 1) + nz for nz in [0, m].
+std::vector<std::complex<double>> low_modes_on_root(const SlabField<double>& field, int m) {
+  const SlabLayout& l = field.layout();
+  const int side = 2 * m + 1;
+  std::vector<double> dense(static_cast<std::size_t>(2 * side * side * (m + 1)), 0.0);
+  for (std::ptrdiff_t x = 0; x < l.local_n0; ++x)
+    for (std::ptrdiff_t y = 0; y < l.n; ++y)
+      for (std::ptrdiff_t kz = 0; kz <= m; ++kz) {
+        const std::ptrdiff_t nx = signed_mode(l.local_0_start + x, l.n), ny = signed_mode(y, l.n);
+        if (std::abs(nx) > m || std::abs(ny) > m) continue;
+        const auto at = static_cast<std::size_t>(((nx + m) * side + ny + m) * (m + 1) + kz);
+        const std::complex<double> v = field.modes()[l.complex_index(x, y, kz)];
+        dense[2 * at] = v.real();
+        dense[2 * at + 1] = v.imag();
+      }
+  MPI_Allreduce(MPI_IN_PLACE, dense.data(), static_cast<int>(dense.size()), MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+  std::vector<std::complex<double>> out(dense.size() / 2);
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = {dense[2 * i], dense[2 * i + 1]};
+  return out;
+}
+
+// r = Re Σ a b* / √(Σ|a|² Σ|b|²) over the modes of each shell s k_f <= |k| < (s + 1) k_f, s < m_max,
+// and (last entry) over all of |k| < m_max k_f; the kz = 0 plane counts once per stored mode.
+std::vector<double> shell_correlations(const std::vector<std::complex<double>>& a,
+                                       const std::vector<std::complex<double>>& b, int m) {
+  const int side = 2 * m + 1;
+  std::vector<std::array<double, 3>> sums(static_cast<std::size_t>(m + 1), {0.0, 0.0, 0.0});
+  for (int nx = -m; nx <= m; ++nx)
+    for (int ny = -m; ny <= m; ++ny)
+      for (int nz = 0; nz <= m; ++nz) {
+        const double k = std::sqrt(static_cast<double>(nx * nx + ny * ny + nz * nz));
+        if (k == 0 || k >= m) continue;
+        const auto at = static_cast<std::size_t>(((nx + m) * side + ny + m) * (m + 1) + nz);
+        for (const std::size_t s : {static_cast<std::size_t>(k), static_cast<std::size_t>(m)}) {
+          sums[s][0] += (a[at] * std::conj(b[at])).real();
+          sums[s][1] += std::norm(a[at]);
+          sums[s][2] += std::norm(b[at]);
+        }
+      }
+  std::vector<double> r;
+  for (std::size_t s = 1; s < sums.size(); ++s) r.push_back(sums[s][0] / std::sqrt(sums[s][1] * sums[s][2]));
+  return r;
+}
+
+// One seed's ICs at 32³ and 64³ particles (docs/conventions.md: Initial conditions, "Phases"): their
+// linear δ_L(k) (fNL term included) and the δ of their particles at z = 99, measured on one 32³
+// mesh, correlate to r >= 0.999 in every shell below half the coarse lattice's Nyquist frequency.
+// Fields drawn in real space cell by cell correlate at r ~ 0 ± 0.1 here.
+TEST(Ics, OneSeedGivesTheSameLowModesAtAnyParticleCount) {
+  const double box = 1600.0, fnl = 100.0, z = 99.0;
+  const int coarse = 32, fine = 64, m = coarse / 4;  // k < k_Ny(coarse)/2 = (coarse/4) k_f
+  const MemberField a = make_member_field(coarse, box, 42, fnl, 2, default_power(), MPI_COMM_WORLD);
+  const MemberField b = make_member_field(fine, box, 42, fnl, 2, default_power(), MPI_COMM_WORLD);
+  const std::vector<double> r_linear =
+      shell_correlations(low_modes_on_root(*a.delta0, m), low_modes_on_root(*b.delta0, m), m);
+
+  MeasureParams params;
+  params.ngrid = coarse;
+  params.interlace = true;
+  params.cache_dir = "none";
+  params.quiet = true;
+  const SlabLayout mesh = make_slab_layout(coarse, MPI_COMM_WORLD);
+  std::vector<std::vector<std::complex<double>>> particle_modes;
+  for (const MemberField* member : {&a, &b}) {
+    const LatticeParticles p = displace_lattice(member->displacement, box, lpt_growth(CosmologyParams{}, z, 0.0));
+    ParticleSet set;
+    set.pos = p.pos;
+    particle_modes.push_back(low_modes_on_root(
+        density_modes_from_particles(std::move(set), mesh, box, params, Log(MPI_COMM_WORLD, true), MPI_COMM_WORLD), m));
+  }
+  const std::vector<double> r_particles = shell_correlations(particle_modes[0], particle_modes[1], m);
+  if (rank_of(MPI_COMM_WORLD) != 0) return;
+  for (std::size_t s = 0; s < r_linear.size(); ++s) {
+    const std::string where = s + 1 < r_linear.size() ? "shell " + std::to_string(s + 1) + " k_f" : "all k < k_Ny/2";
+    std::printf("[ics] 32^3 vs 64^3, %s: r(delta_L) = %.7f, r(particles, z = 99) = %.7f\n", where.c_str(),
+                r_linear[s], r_particles[s]);
+    EXPECT_GE(r_linear[s], 0.999) << where;
+    EXPECT_GE(r_particles[s], 0.999) << where;
+  }
 }
 
 TEST(Ics, FnlFieldIsPhiPlusFnlTimesPhiSquaredMinusMean) {

@@ -4,9 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
+#include <tuple>
 #include <vector>
 
 #include "bispec/core/counter_rng.hpp"
+#include "bispec/core/error.hpp"
 #include "bispec/fft/slab_fft.hpp"
 
 namespace bispec {
@@ -37,20 +40,50 @@ void scale_modes(SlabField<double>& field, double box, Factor factor) {
   }
 }
 
+// The counter of mode n in the white noise's stream (docs/conventions.md: Initial conditions,
+// "Phases"): each signed component offset by 2^20 into 21 bits, so the key depends on n alone, not on
+// the grid, for |n_i| < 2^20.
+std::uint64_t mode_key(std::ptrdiff_t nx, std::ptrdiff_t ny, std::ptrdiff_t nz) {
+  constexpr std::ptrdiff_t offset = std::ptrdiff_t{1} << 20;
+  return (static_cast<std::uint64_t>(nx + offset) << 42) | (static_cast<std::uint64_t>(ny + offset) << 21) |
+         static_cast<std::uint64_t>(nz + offset);
+}
+
 }  // namespace
+
+SlabField<double> white_noise_modes(const SlabLayout& layout, std::uint64_t seed) {
+  const std::ptrdiff_t n = layout.n, half = n / 2;
+  if (half >= (std::ptrdiff_t{1} << 20)) throw Error("--particles", "must be below 2^21 per side");
+  // −n, except that a Nyquist component (N/2 ≡ −N/2) is its own negative.
+  const auto negated = [half](std::ptrdiff_t c) { return c == half || c == -half ? c : -c; };
+  const double complex_scale = 1.0 / std::sqrt(2.0 * std::pow(static_cast<double>(n), 3));
+  const double real_scale = std::sqrt(2.0) * complex_scale;
+  SlabField<double> field(layout);
+  std::complex<double>* modes = field.modes();
+  for (std::ptrdiff_t xl = 0; xl < layout.local_n0; ++xl) {
+    const std::ptrdiff_t nx = signed_mode(layout.local_0_start + xl, n), px = negated(nx);
+    for (std::ptrdiff_t y = 0; y < n; ++y) {
+      const std::ptrdiff_t ny = signed_mode(y, n), py = negated(ny);
+      for (std::ptrdiff_t nz = 0; nz <= half; ++nz) {
+        const std::ptrdiff_t pz = negated(nz);
+        std::complex<double>& w = modes[layout.complex_index(xl, y, nz)];
+        if (px == nx && py == ny && pz == nz) {
+          w = real_scale * counter_complex_normal(seed, mode_key(nx, ny, nz)).real();
+        } else if (std::make_tuple(nz, ny, nx) > std::make_tuple(pz, py, px)) {
+          w = complex_scale * counter_complex_normal(seed, mode_key(nx, ny, nz));
+        } else {
+          w = complex_scale * std::conj(counter_complex_normal(seed, mode_key(px, py, pz)));
+        }
+      }
+    }
+  }
+  return field;
+}
 
 SlabField<double> primordial_potential_modes(const SlabLayout& layout, double box, std::uint64_t seed,
                                              double fnl, const LinearPower& power, MPI_Comm comm) {
   const std::ptrdiff_t n = layout.n;
-  SlabField<double> field(layout);
-  field.fill_zero();
-  for (std::ptrdiff_t xl = 0; xl < layout.local_n0; ++xl)
-    for (std::ptrdiff_t y = 0; y < n; ++y)
-      for (std::ptrdiff_t z = 0; z < n; ++z) {
-        const auto index = static_cast<std::uint64_t>(((layout.local_0_start + xl) * n + y) * n + z);
-        field.real()[layout.real_index(xl, y, z)] = counter_normal(seed, index);
-      }
-  forward_transform_normalised(field, comm);
+  SlabField<double> field = white_noise_modes(layout, seed);
 
   // ⟨|w_k|²⟩ = 1/N³ for unit white noise, so √(P_φ N³/V) gives ⟨|φ_k|²⟩ = P_φ/V (docs/conventions.md: Units and Fourier convention and Initial conditions).
   const double cells = std::pow(static_cast<double>(n), 3), volume = box * box * box;

@@ -89,7 +89,11 @@ GadgetHdf5WriteSpec snapshot_spec(const IcsParams& params, double z, double sigm
                         {"BispecK0PerMpc", params.cosmology.k0_mpc},
                         {"BispecTCmb", params.cosmology.T_cmb},
                         {"BispecSigma8", sigma8}};
-  spec.extra_strings = {{"BispecTransfer", params.transfer}, {"BispecVersion", version_string}};
+  // How the seed became modes (docs/conventions.md: Initial conditions, Phases): files of earlier
+  // versions, which drew the white noise in real space, lack the attribute.
+  spec.extra_strings = {{"BispecTransfer", params.transfer},
+                        {"BispecPhases", "fourier-per-mode"},
+                        {"BispecVersion", version_string}};
   return spec;
 }
 

@@ -3,6 +3,7 @@
 // of (seed, index), so a field drawn on a slab grid is the same at any rank count (docs/conventions.md: Initial conditions, "same
 // seed => same φ for every fNL, any rank count").
 #include <cmath>
+#include <complex>
 #include <cstdint>
 
 namespace bispec {
@@ -26,6 +27,14 @@ inline double counter_normal(std::uint64_t seed, std::uint64_t index) {
   constexpr double two_pi = 6.283185307179586476925;
   const double u1 = counter_uniform(seed, 2 * index), u2 = counter_uniform(seed, 2 * index + 1);
   return std::sqrt(-2 * std::log(u1)) * std::cos(two_pi * u2);
+}
+
+// Two independent standard normal deviates from the same counters, as one complex number: Box–Muller's
+// pair (r cos θ, r sin θ); the real part is counter_normal(seed, index). ⟨|z|²⟩ = 2.
+inline std::complex<double> counter_complex_normal(std::uint64_t seed, std::uint64_t index) {
+  constexpr double two_pi = 6.283185307179586476925;
+  const double u1 = counter_uniform(seed, 2 * index), u2 = counter_uniform(seed, 2 * index + 1);
+  return std::polar(std::sqrt(-2 * std::log(u1)), two_pi * u2);
 }
 
 }  // namespace bispec
