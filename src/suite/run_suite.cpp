@@ -63,7 +63,13 @@ void prepare_results_tree(const SuiteParams& params) {
   const std::string settings = params.settings_ini();
   const std::string ini = params.output_dir + "/suite.ini";
   if (fs::exists(ini)) {
-    if (read_text(ini) != settings)
+    const std::string existing = read_text(ini);
+    // suite.ini files of earlier versions lack the phases line (SuiteParams::settings_ini).
+    if (existing.find("\n# phases:") == std::string::npos)
+      throw Error(ini, "was written by an earlier version of bispec, whose members have other phases for every "
+                       "seed (docs/conventions.md: Initial conditions, Phases); use another --output-dir or "
+                       "remove the folder");
+    if (existing != settings)
       throw Error(ini, "holds a different suite (its settings differ from these); use another --output-dir "
                        "or remove the folder");
   }
@@ -391,23 +397,41 @@ void forecast_all(const SuiteParams& params, const Log& log, MPI_Comm comm) {
 
 }  // namespace
 
-// What the members' measurements do about shot noise, and why (docs/conventions.md: Estimators).
-constexpr const char* kSuiteShotNoise =
-    "shot noise: none subtracted (shot_noise_mode = none): the members are LPT-displaced lattices, whose\n"
-    "                             discreteness noise is far below Poisson (docs/conventions.md: Estimators)";
+namespace {
+
+// What the members' measurements do about shot noise, and why (docs/conventions.md: Estimators and
+// Evolution): the members start as displaced lattices, evolved by the PM solver or not.
+std::string suite_shot_noise(const SuiteParams& params) {
+  return std::string("shot noise: none subtracted (shot_noise_mode = none): the members are displaced lattices") +
+         (params.evolves() ? " evolved by\n"
+                             "                             the PM solver (evolve = pm), whose discreteness noise "
+                             "stays below Poisson\n"
+                             "                             on the scales the mesh resolves (docs/conventions.md: "
+                             "Evolution)"
+                           : " (evolve = none,\n"
+                             "                             no N-body), whose discreteness noise is far below "
+                             "Poisson\n"
+                             "                             (docs/conventions.md: Estimators)");
+}
+
+}  // namespace
 
 std::string results_tree_readme(const SuiteParams& params) {
   std::ostringstream out;
   out << "Results of `bispec suite` (bispec " << version_string << "; docs/conventions.md: Realization suites).\n"
       << "Fields: " << params.fields_made_by() << " (suite keys evolve, steps, pm-grid, redshift-initial;\n"
       << "docs/conventions.md: Evolution). Every member and combined file says the same in its root\n"
-      << "attribute fields_made_by, with the numbers in fields_particles, fields_box, fields_pm_steps, ...\n\n"
+      << "attribute fields_made_by, with the numbers in fields_particles, fields_box, fields_pm_steps, ...\n"
+      << "Seeds: each realization's Gaussian modes are drawn one per Fourier mode from its seed\n"
+      << "(docs/conventions.md: Initial conditions, Phases), the same at any particle count. This changed\n"
+      << "every seed's field relative to earlier versions of bispec, which drew it cell by cell: members\n"
+      << "made by those are other realizations and must not be combined with these.\n\n"
       << "suite.ini                    the settings of this suite; a rerun into this folder must match them\n"
       << "                             (finished members are skipped, so a killed job resumes)\n"
       << "cache/                       triangle counts and effective triangles, computed once per grid/binning\n"
       << "members/rR_fnlF/zZ.h5        `bispec measure` result (docs/conventions.md: Output file) of realization R (seed first-seed+R-1)\n"
       << "                             at fNL = F and redshift Z; attributes fnl and seed say the same;\n"
-      << "                             " << kSuiteShotNoise << "\n";
+      << "                             " << suite_shot_noise(params) << "\n";
   if (params.keep_snapshots)
     out << "members/rR_fnlF/snapshot_zZ.hdf5  the member's particles at Z (Gadget-4 HDF5 layout, Mpc/h)\n";
   if (params.mesh_out) out << "members/rR_fnlF/linear_zZ.h5 the member's linear delta_L(x, Z) on the particle grid\n";

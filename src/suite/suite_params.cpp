@@ -66,7 +66,10 @@ std::string SuiteParams::settings_ini() const {
   std::ostringstream out;
   std::string zs;
   for (const double z : redshifts) zs += (zs.empty() ? "" : ",") + exact_number(z);
+  // A comment, so the file still reads as a config; a folder made by a version that drew other phases
+  // for every seed lacks it and is refused (docs/conventions.md: Initial conditions, Phases).
   out << "[suite]\n"
+      << "# phases: one per Fourier mode of each seed, the same at any particle count\n"
       << "realizations = " << realizations << "\n"
       << "first-seed = " << first_seed << "\n"
       << "fnl = " << exact_number(fnl) << "\n"

@@ -2,8 +2,9 @@
 # End-to-end `bispec ics` and `bispec suite` (docs/conventions.md: Initial conditions and Realization suites) at tiny sizes: the snapshot's
 # Header and files, the suite's results tree, resuming a killed suite without redoing finished
 # members, one member per call (array jobs) then --combine-only, and refusals (one `bispec:` line,
-# nothing written): an existing snapshot, a different suite in the same folder, a member out of range,
-# combining before every member is there.
+# nothing written): an existing snapshot, a different suite in the same folder, a folder whose
+# suite.ini an earlier version wrote (without the phases line: other phases for every seed), a member
+# out of range, combining before every member is there.
 # Usage: bash ics_suite.sh BISPEC MPIEXEC "MPIEXEC FLAGS"
 set -u
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -142,4 +143,9 @@ fi
 check_command plain "suite: member index out of range" "--member-index" suite --config array.ini --member-index 6
 check_command plain "suite: different suite in the same folder" "suite.ini" suite --config array.ini --realizations 3
 check_command plain "suite: unknown key" "dkk" suite --config array.ini --dkk 3
+# The same suite, but its suite.ini written before the seeds' modes were drawn per Fourier mode.
+mkdir -p before
+grep -v '^# phases:' array/suite.ini > before/suite.ini
+check_command plain "suite: a folder of an earlier version" "earlier version of bispec" \
+  suite --config array.ini --output-dir before
 finish ics_suite
