@@ -1,6 +1,9 @@
 // Option table of `bispec evolve` (docs/conventions.md: Evolution).
 #include "bispec/cli/evolve_options.hpp"
 
+#include <stdexcept>
+#include <utility>
+
 #include "option_table.hpp"
 
 namespace bispec {
@@ -9,12 +12,31 @@ namespace {
 
 using namespace cli;
 
+// The shared cosmology flags, each also recorded in EvolveParams::cosmology_given when applied, so
+// that run_evolve can tell a flag given from a default (docs/evolve.md: Cosmology).
+constexpr std::size_t kCosmologyOptions = 7;
+
+template <std::size_t I>
+void apply_recorded(EvolveParams& p, const std::string& value) {
+  const OptionSpec<EvolveParams> spec = cosmology_options<EvolveParams>().at(I);
+  spec.apply(p, value);
+  p.cosmology_given.emplace_back(spec.name);
+}
+
+template <std::size_t... I>
+OptionTable<EvolveParams> recorded_cosmology_options(std::index_sequence<I...>) {
+  OptionTable<EvolveParams> table = cosmology_options<EvolveParams>();
+  if (table.size() != sizeof...(I)) throw std::logic_error("evolve: the cosmology option table changed size");
+  ((table[I].apply = &apply_recorded<I>), ...);
+  return table;
+}
+
 const OptionTable<EvolveParams>& evolve_options() {
   static const OptionTable<EvolveParams> table = joined<EvolveParams>(
       {
           {"input", "ICS",
-           "initial conditions with velocities: `bispec ics` output, Gadget-1/2 binary or Gadget HDF5; "
-           "required",
+           "initial conditions with velocities, a particle snapshot of equal masses: `bispec ics` output, "
+           "Gadget-1/2 binary or Gadget HDF5 (never a group or object catalogue); required",
            [](EvolveParams& p, const std::string& v) { p.input = v; }},
           {"format", "auto|gadget-hdf5|gadget", "input format (default auto: detected from the file)",
            [](EvolveParams& p, const std::string& v) { p.format = parse_input_format(v); }},
@@ -47,8 +69,12 @@ const OptionTable<EvolveParams>& evolve_options() {
            "peak memory per rank allowed; refused with the amount needed when it is not enough",
            [](EvolveParams& p, const std::string& v) { p.memory_budget_gb = parse_double(v); }},
       },
-      joined<EvolveParams>(cosmology_options<EvolveParams>(),
-                           {{"config", "FILE.ini", "read options from an INI file ([evolve] section) first",
+      joined<EvolveParams>(recorded_cosmology_options(std::make_index_sequence<kCosmologyOptions>()),
+                           {{"cosmology-from-flags", nullptr,
+                             "the cosmology flags given replace the ICs' header values (without it, a flag "
+                             "that contradicts the header is refused)",
+                             [](EvolveParams& p, const std::string& v) { p.cosmology_from_flags = parse_bool(v); }},
+                            {"config", "FILE.ini", "read options from an INI file ([evolve] section) first",
                              [](EvolveParams& p, const std::string& v) { p.config_file = v; }}}));
   return table;
 }

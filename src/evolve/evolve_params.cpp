@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -25,6 +26,17 @@ void EvolveParams::validate() const {
   if (input.empty()) throw Error("--input", "is required (initial conditions with velocities)");
   if (output.empty()) throw Error("--output", "is required (snapshots are written to STEM_zZ.hdf5)");
   if (format == InputFormat::MeshHdf5) throw Error("--format", "mesh-hdf5 holds no particles to evolve");
+  if (format != InputFormat::Auto && format != InputFormat::GadgetHdf5 && format != InputFormat::Gadget)
+    throw Error("--format", std::string(to_string(format)) +
+                                " is a catalogue format; evolve needs a particle snapshot (auto, gadget-hdf5 or gadget)");
+  // The ICs fix the primordial power; the PM run uses Ωm (and h, for the header) alone.
+  for (const char* unused : {"ns", "A-phi", "sigma8", "T-cmb"})
+    if (given(unused))
+      throw Error(std::string("--") + unused,
+                  "has no effect on evolve: the initial conditions fix the primordial power (evolve uses "
+                  "--omega-m, --h and --omega-b only)");
+  if (cosmology_from_flags && !given("omega-m") && !given("h") && !given("omega-b"))
+    throw Error("--cosmology-from-flags", "needs the cosmology flags it is to apply (--omega-m, --h, --omega-b)");
   check_redshift_list(redshifts);
   if (steps <= 0) throw Error("--steps", "must be > 0, got " + std::to_string(steps));
   if (steps < static_cast<int>(redshifts.size()))
@@ -37,6 +49,10 @@ void EvolveParams::validate() const {
   if (threads < 0) throw Error("--threads", "must be >= 0");
   if (!(memory_budget_gb >= 0)) throw Error("--memory-budget", "must be >= 0 GB");
   cosmology.validate();
+}
+
+bool EvolveParams::given(const std::string& cosmology_flag) const {
+  return std::find(cosmology_given.begin(), cosmology_given.end(), cosmology_flag) != cosmology_given.end();
 }
 
 void EvolveParams::check_outputs() const {

@@ -1,6 +1,8 @@
 #include "bispec/evolve/run_evolve.hpp"
 
 #include <cmath>
+#include <memory>
+#include <optional>
 #include <sstream>
 
 #include "bispec/core/collective.hpp"
@@ -10,7 +12,7 @@
 #include "bispec/core/threads.hpp"
 #include "bispec/evolve/pm_evolution.hpp"
 #include "bispec/io/input_format.hpp"
-#include "bispec/io/particle_reader.hpp"
+#include "bispec/io/particle_stream.hpp"
 #include "bispec/version.hpp"
 
 namespace bispec {
@@ -20,16 +22,68 @@ namespace {
 // ρ_crit = 27.7536627 × 1e10 Msun/h per (Mpc/h)³, Gadget's mass unit (as `bispec ics` writes it).
 constexpr double kCriticalDensity = 27.7536627;
 
-// The cosmology of the run: the ICs' header where it has one (docs/conventions.md: Evolution), the
-// flags and their defaults otherwise. Only flat ΛCDM is integrated.
-CosmologyParams run_cosmology(const SnapshotInfo& info, CosmologyParams flags) {
-  if (info.omega0) flags.omega_m = *info.omega0;
-  if (info.hubble_param && *info.hubble_param > 0) flags.h = *info.hubble_param;
-  if (info.omega_lambda && std::abs(*info.omega_lambda + flags.omega_m - 1) > 1e-6)
+// The cosmology of the run (docs/evolve.md: Cosmology): the ICs' header where it has one, the flags
+// and their defaults otherwise. A flag given that contradicts the header is refused, naming both
+// values, unless --cosmology-from-flags lets the given flags replace the header's. Only flat ΛCDM is
+// integrated.
+CosmologyParams run_cosmology(const SnapshotInfo& info, const EvolveParams& params) {
+  CosmologyParams c = params.cosmology;
+  const auto take = [&](const char* flag, const char* attribute, const std::optional<double>& header, double& value) {
+    if (!header) return;
+    const bool given = params.given(flag);
+    // Header values may have been stored in single precision.
+    if (given && std::abs(value - *header) > 1e-6 * std::abs(*header) && !params.cosmology_from_flags)
+      throw Error(info.path, std::string("Header ") + attribute + " = " + short_number(*header, 8) + " but --" + flag +
+                                 " " + short_number(value, 8) + "; drop --" + flag +
+                                 " to evolve with the header's value, or add --cosmology-from-flags to evolve with --" +
+                                 flag + " " + short_number(value, 8));
+    if (!given || !params.cosmology_from_flags) value = *header;
+  };
+  take("omega-m", "Omega0", info.omega0, c.omega_m);
+  std::optional<double> hubble = info.hubble_param;
+  if (hubble && !(*hubble > 0)) hubble.reset();  // HubbleParam 0: not given (docs/inputs.md)
+  take("h", "HubbleParam", hubble, c.h);
+  const bool omega_m_from_flag = params.cosmology_from_flags && params.given("omega-m");
+  if (info.omega_lambda && !omega_m_from_flag && std::abs(*info.omega_lambda + c.omega_m - 1) > 1e-6)
     throw Error(info.path,
-                "Header Omega0 + OmegaLambda = " + short_number(flags.omega_m + *info.omega_lambda, 8) +
+                "Header Omega0 + OmegaLambda = " + short_number(c.omega_m + *info.omega_lambda, 8) +
                     ": only a flat universe can be evolved");
-  return flags;
+  return c;
+}
+
+// What `evolve` can start from (docs/evolve.md: What evolve refuses): a particle snapshot, never a
+// catalogue of groups or objects. Throws Error naming the file.
+void check_snapshot_format(const std::string& path, InputFormat format) {
+  switch (format) {
+    case InputFormat::GadgetHdf5:
+    case InputFormat::Gadget:
+      return;
+    case InputFormat::MeshHdf5:
+      throw Error(path, "is a mesh, not particles with velocities");
+    case InputFormat::GadgetGroups:
+      throw Error(path, "is a group catalogue, not a particle snapshot: evolve needs the particles of equal "
+                        "mass of a snapshot (Gadget HDF5 or Gadget binary)");
+    default:
+      throw Error(path, std::string("is a ") + to_string(format) +
+                            " catalogue, not a particle snapshot: evolve needs the particles of equal mass of a "
+                            "snapshot (Gadget HDF5 or Gadget binary)");
+  }
+}
+
+// Every output redshift must lie below the file's by more than 1e-6 in a (docs/evolve.md: What evolve
+// refuses): a file whose Time is an output's to that precision (an evolved z = 0 snapshot whose
+// Redshift reads 2.2e-16) has nothing left to evolve to it, and one below an output cannot go back.
+void check_output_redshifts(const SnapshotInfo& info, const std::vector<double>& redshifts) {
+  const double a_file = 1 / (1 + info.redshift);
+  const std::string at = "is at z = " + short_number(info.redshift, 6);
+  for (const double z : redshifts) {
+    const double a = 1 / (1 + z);
+    if (std::abs(a / a_file - 1) <= 1e-6)
+      throw Error(info.path, at + ", already at the output redshift z = " + redshift_label(z) + ": nothing to evolve");
+    if (a < a_file)
+      throw Error(info.path, at + "; cannot evolve to z = " + redshift_label(z) +
+                                 " (every --redshifts value must be below the file's)");
+  }
 }
 
 // NP with NP^3 = n, or 0.
@@ -81,28 +135,36 @@ void run_evolve(const EvolveParams& params, MPI_Comm comm) {
     if (rank == 0) params.check_outputs();
   });
 
+  // What the file is, and everything its header decides, is settled before any particle is read:
+  // the format on rank 0 (the file system may look different from other nodes), the header read by
+  // rank 0 and broadcast by the stream, so every rank refuses alike.
   InputFormat format = params.format;
-  if (format == InputFormat::Auto) collective_try(comm, [&] { format = detect_format(params.input); });
-  if (format == InputFormat::MeshHdf5) throw Error(params.input, "is a mesh, not particles with velocities");
-  StageTimer read_timer(log, comm, "read");
+  if (format == InputFormat::Auto)
+    format = static_cast<InputFormat>(
+        root_decides<int>(comm, [&] { return static_cast<int>(detect_format(params.input)); }));
+  check_snapshot_format(params.input, format);
   ParticleReadOptions options;
   options.length_unit = params.length_unit;
   options.ptypes = params.ptypes;
   options.velocities = true;
-  ParticleInput input = read_particles(format, params.input, options, comm);
+  const std::unique_ptr<ParticleStream> stream = open_particle_stream(format, params.input, options, comm);
+  check_output_redshifts(stream->info(), params.redshifts);
+  const CosmologyParams cosmology = run_cosmology(stream->info(), params);
+
+  StageTimer read_timer(log, comm, "read");
+  ParticleInput input;
+  collective_try(comm, [&] { stream->read(0, stream->local_count(), input.particles); });
+  bool masses_equal = false;
+  input.info = stream->finish(comm, &masses_equal);
   const SnapshotInfo& info = input.info;
   read_timer.done(std::to_string(info.n_total) + " particles at z = " + short_number(info.redshift, 6) +
                   ", box " + short_number(info.box, 6) + " Mpc/h");
-  if (!input.particles.mass.empty())
+  // The same answer on every rank: the header's mass table, and the masses' range over all ranks.
+  if (stream->per_particle_mass() && !masses_equal)
     throw Error(params.input, "holds particles of different masses; the PM solver evolves equal masses only");
-  for (const double z : params.redshifts)
-    if (!(z < info.redshift))
-      throw Error(params.input, "is at z = " + short_number(info.redshift, 6) +
-                                    "; cannot evolve to z = " + redshift_label(z) +
-                                    " (every --redshifts value must be below the file's)");
+  input.particles.mass.clear();
+  input.particles.mass.shrink_to_fit();
 
-  CosmologyParams cosmology;
-  collective_try(comm, [&] { cosmology = run_cosmology(info, params.cosmology); });
   int pm_grid = params.pm_grid;
   if (pm_grid == 0) {
     const int lattice = cube_root(info.n_total);
@@ -115,7 +177,10 @@ void run_evolve(const EvolveParams& params, MPI_Comm comm) {
     std::ostringstream banner;
     banner << "bispec " << version_string << " evolve: " << n_ranks << " rank(s), " << threads
            << " thread(s) each; " << pm_provenance(params.steps, info.redshift, pm_grid) << ", Omega_m "
-           << cosmology.omega_m << (info.omega0 ? " (from the header)" : " (--omega-m)");
+           << cosmology.omega_m
+           << (info.omega0 && !(params.cosmology_from_flags && params.given("omega-m"))
+                   ? " (from the header)"
+                   : params.given("omega-m") ? " (--omega-m)" : " (the default)");
     log.info(banner.str());
   }
 

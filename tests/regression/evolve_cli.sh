@@ -4,7 +4,10 @@
 # both evolve, to the same particles; the snapshots' Header (redshift, cosmology, fnl, seed, no
 # lattice-ICs claim) and IDs; `measure` reads them; and refusals (one `bispec:` line, nothing
 # written): no velocities, a redshift above the file's, steps <= 0, an odd PM grid, an unwritable
-# output, an existing output.
+# output, an existing output; and, at 1 and 2 ranks, what evolve cannot evolve (docs/evolve.md: What
+# evolve refuses): a group catalogue, a text catalogue, a snapshot of unequal masses, a file already at
+# the lowest output redshift (Redshift 0, and 2.2e-16 as Gadget writes z = 0), cosmology flags that
+# contradict the header (and --cosmology-from-flags, which lets them replace it).
 # Usage: bash evolve_cli.sh BISPEC MPIEXEC "MPIEXEC FLAGS"
 set -u
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -118,5 +121,91 @@ check_command 2 "evolve: output under a file" "snap.hdf5/x" evolve --input ics/s
 check_command 2 "evolve: existing output" "ev_z0.hdf5" evolve --input ics/snap.hdf5 --output out/ev --steps 2
 check_command plain "evolve: memory budget too small" "--memory-budget" evolve --input ics/snap.hdf5 --output out/x --steps 2 --memory-budget 0.001
 check_command plain "evolve: no input" "--input" evolve --output out/x
+
+# --- what evolve cannot evolve, at 1 and 2 ranks (docs/evolve.md: What evolve refuses).
+if [ -n "$python" ]; then
+  "$python" - <<'PY'
+import h5py, numpy as np, shutil
+# A Gadget-4 group catalogue at z = 0 (Gadget writes Redshift 2.2e-16 there), with group velocities.
+rng = np.random.default_rng(3)
+n = 200
+with h5py.File("ics/fof_subhalo_tab_000.hdf5", "w") as f:
+    h = f.create_group("Header")
+    h.attrs["BoxSize"] = 400.0
+    h.attrs["Time"] = 1.0
+    h.attrs["Redshift"] = 2.2e-16
+    h.attrs["Omega0"] = 0.279
+    h.attrs["OmegaLambda"] = 0.721
+    h.attrs["HubbleParam"] = 0.7
+    h.attrs["NumFiles"] = np.int32(1)
+    for key in ("Ngroups_ThisFile", "Ngroups_Total"):
+        h.attrs[key] = np.int64(n)
+    for key in ("Nsubhalos_ThisFile", "Nsubhalos_Total", "Nids_ThisFile", "Nids_Total"):
+        h.attrs[key] = np.int64(0)
+    g = f.create_group("Group")
+    g["GroupPos"] = rng.uniform(0, 400, (n, 3)).astype(np.float32)
+    g["GroupMass"] = np.full(n, 10.0, np.float32)
+    g["GroupVel"] = rng.normal(0, 300, (n, 3)).astype(np.float32)
+np.savetxt("ics/objects.txt", rng.uniform(0, 400, (n, 3)), header="x y z")
+# The ics snapshot at z = 2.2e-16, and with per-particle masses that differ.
+shutil.copy("ics/snap.hdf5", "ics/snap_z0.hdf5")
+with h5py.File("ics/snap_z0.hdf5", "r+") as f:
+    f["Header"].attrs["Redshift"] = 2.2e-16
+    f["Header"].attrs["Time"] = 1.0
+shutil.copy("ics/snap.hdf5", "ics/unequal.hdf5")
+with h5py.File("ics/unequal.hdf5", "r+") as f:
+    table = f["Header"].attrs["MassTable"].copy()
+    count = f["PartType1/ParticleIDs"].shape[0]
+    f["PartType1/Masses"] = np.linspace(0.5, 1.5, count) * table[1]
+    table[1] = 0
+    f["Header"].attrs["MassTable"] = table
+PY
+  for ranks in 1 2; do
+    check_command "$ranks" "evolve: a group catalogue" "fof_subhalo_tab_000.hdf5: is a group catalogue" \
+      evolve --input ics/fof_subhalo_tab_000.hdf5 --output out/x
+    check_command "$ranks" "evolve: a group catalogue as gadget-hdf5" "fof_subhalo_tab_000.hdf5" \
+      evolve --input ics/fof_subhalo_tab_000.hdf5 --format gadget-hdf5 --output out/x
+    check_command "$ranks" "evolve: --format groups" "--format" \
+      evolve --input ics/fof_subhalo_tab_000.hdf5 --format gadget-groups --output out/x
+    check_command "$ranks" "evolve: a text catalogue" "objects.txt: is a text catalogue" \
+      evolve --input ics/objects.txt --output out/x
+    check_command "$ranks" "evolve: unequal masses" "unequal.hdf5: holds particles of different masses" \
+      evolve --input ics/unequal.hdf5 --output out/x --pm-grid 32
+    check_command "$ranks" "evolve: a file at Redshift 2.2e-16" "snap_z0.hdf5: is at z = 2.2e-16, already at the output redshift z = 0: nothing to evolve" \
+      evolve --input ics/snap_z0.hdf5 --output out/x
+    check_command "$ranks" "evolve: an evolved z = 0 snapshot" "ev_z0.hdf5: is at z = 0, already at the output redshift z = 0" \
+      evolve --input out/ev_z0.hdf5 --output out/x
+    check_command "$ranks" "evolve: an evolved z = 0 snapshot to z = 1" "ev_z0.hdf5: is at z = 0; cannot evolve to z = 1" \
+      evolve --input out/ev_z0.hdf5 --output out/x --redshifts 1
+    check_command "$ranks" "evolve: --omega-m against Omega0" "Header Omega0 = 0.279 but --omega-m 0.3; drop --omega-m" \
+      evolve --input ics/snap.hdf5 --output out/x --omega-m 0.3
+    check_command "$ranks" "evolve: --h against HubbleParam" "add --cosmology-from-flags to evolve with --h 0.68" \
+      evolve --input ics/snap.hdf5 --output out/x --h 0.68
+    check_command "$ranks" "evolve: --sigma8 has no effect" "--sigma8" \
+      evolve --input ics/snap.hdf5 --output out/x --sigma8 0.9
+    check_command "$ranks" "evolve: --cosmology-from-flags alone" "--cosmology-from-flags" \
+      evolve --input ics/snap.hdf5 --output out/x --cosmology-from-flags
+  done
+else
+  echo "SKIP group catalogue, unequal masses, Redshift 2.2e-16: no python3 with numpy and h5py"
+fi
+# A flag that agrees with the header runs; --cosmology-from-flags makes a contradicting one the run's.
+if run 2 evolve --input ics/snap.hdf5 --output out/agree --steps 2 --pm-grid 32 --omega-m 0.279 --h 0.7 --quiet; then
+  pass "evolve: --omega-m 0.279 --h 0.7 agree with the header and run"
+else
+  fail "evolve: flags that agree with the header: $(cat "$work/logs/stderr")"
+fi
+if run 2 evolve --input ics/snap.hdf5 --output out/flags --steps 2 --pm-grid 32 --omega-m 0.3 --cosmology-from-flags; then
+  omega=$(attribute out/flags_z0.hdf5 /Header/Omega0)
+  lambda=$(attribute out/flags_z0.hdf5 /Header/OmegaLambda)
+  hubble=$(attribute out/flags_z0.hdf5 /Header/HubbleParam)
+  if [ "$omega" = 0.3 ] && [ "$lambda" = 0.7 ] && [ "$hubble" = 0.7 ] && grep -q "Omega_m 0.3 (--omega-m)" "$work/logs/stdout"; then
+    pass "evolve --omega-m 0.3 --cosmology-from-flags: Omega0 $omega, OmegaLambda $lambda, HubbleParam $hubble (from the header)"
+  else
+    fail "evolve --omega-m 0.3 --cosmology-from-flags: Omega0=$omega OmegaLambda=$lambda HubbleParam=$hubble; $(grep Omega_m "$work/logs/stdout")"
+  fi
+else
+  fail "evolve --omega-m 0.3 --cosmology-from-flags: $(cat "$work/logs/stderr")"
+fi
 
 finish evolve_cli

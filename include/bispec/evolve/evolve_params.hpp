@@ -25,13 +25,19 @@ struct EvolveParams {
   int threads = 0;
   double memory_budget_gb = 0;  // per rank; 0: no limit
   CosmologyParams cosmology;    // used where the ICs' header has none
+  // The cosmology flags given (command line or --config), by name without "--": a value that
+  // contradicts the ICs' header is refused unless cosmology_from_flags (docs/evolve.md: Cosmology).
+  std::vector<std::string> cosmology_given;
+  bool cosmology_from_flags = false;  // the flags given override the header's values
   std::string config_file;
 
   // STEM_z{label}.hdf5 (or STEM_z{label}.i.hdf5 for nfiles > 1) for redshift z.
   std::string snapshot_stem(double z) const;
   std::vector<std::string> snapshot_files(double z) const;
-  // Ranges and required options (the file-system checks are check_outputs). Throws Error naming the flag.
+  // Ranges and required options (the file-system checks are check_outputs); a format that is not a
+  // particle snapshot, and cosmology flags evolve has no use for. Throws Error naming the flag.
   void validate() const;
+  bool given(const std::string& cosmology_flag) const;
   // Existing outputs (without --overwrite), a missing or unwritable folder. Throws Error naming the file.
   void check_outputs() const;
 };
