@@ -9,6 +9,7 @@ set(BISPEC_UNIT_TEST_SOURCES
     test_combine.cpp
     test_fastpm_steps.cpp
     test_fftw_plan.cpp
+    test_fisher_inputs.cpp
     test_fuzz_corpus.cpp
     test_gadget_binary.cpp
     test_hdf5_io.cpp

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 
@@ -36,10 +37,17 @@ std::string stem_for(const std::string& output, double redshift, bool several) {
   return stem_of(output) + (several ? ".z" + redshift_label(redshift) : "");
 }
 
+// In a suite's tree only members/rR_fnlF/zZ.h5 is a real-space member: not linear_zZ.h5 (a mesh), nor
+// zZ.rsd_x.h5 or zZ.rsd_all.h5 (the same member in redshift space, whose data vector is another one).
 bool is_member_name(const fs::path& file, bool suite_tree) {
   const std::string name = file.filename().string();
   if (file.extension() != ".h5" || name.find(".tmp.") != std::string::npos) return false;
-  return !suite_tree || name.front() == 'z';  // members/rR_fnlF/zZ.h5, not linear_zZ.h5
+  if (!suite_tree) return true;
+  const std::string label = file.stem().string();
+  if (label.size() < 2 || label.front() != 'z') return false;
+  char* end = nullptr;
+  std::strtod(label.c_str() + 1, &end);
+  return end == label.c_str() + label.size();
 }
 
 fs::path canonical_name(const std::string& path) {
