@@ -7,6 +7,7 @@ set(BISPEC_UNIT_TEST_SOURCES
     test_catalog_formats.cpp
     test_cell_folding.cpp
     test_combine.cpp
+    test_command_line_forms.cpp
     test_fastpm_steps.cpp
     test_fftw_plan.cpp
     test_fisher_inputs.cpp

@@ -991,7 +991,9 @@ TEST(CombineOptions, PositionalFilesAndRepeatedGeneric) {
 
   EXPECT_EQ(error_of([] { parse_combine_args({"--outptu", "o.h5"}); }).where(), "--outptu");
   EXPECT_TRUE(contains(error_of([] { parse_combine_args({"--generic", "0.1"}); }).message(), "K1,K2"));
-  EXPECT_EQ(error_of([] { parse_combine_args({"--tables", "maybe"}); }).where(), "--tables");
+  EXPECT_EQ(error_of([] { parse_combine_args({"--tables=maybe"}); }).where(), "--tables");
+  // A switch takes the next word only when it is a boolean: "maybe" is a member file.
+  EXPECT_EQ(parse_combine_args({"--tables", "maybe"}).inputs, (std::vector<std::string>{"maybe"}));
   // Other subcommands still refuse positional arguments.
   EXPECT_EQ(error_of([] { parse_measure_args({"stray.h5"}); }).where(), "stray.h5");
 }

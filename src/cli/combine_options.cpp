@@ -15,7 +15,7 @@ const OptionTable<CombineParams> kCombineOptions = {
      [](CombineParams& p, const std::string& v) { p.output = v; }},
     {"overwrite", nullptr, "replace existing outputs",
      [](CombineParams& p, const std::string& v) { p.overwrite = parse_bool(v); }},
-    {"tables", "yes|no", "write the shape-set tables (default yes)",
+    {"tables", nullptr, "write the shape-set tables (default yes)",
      [](CombineParams& p, const std::string& v) { p.tables = parse_bool(v); }},
     {"generic", "K1,K2",
      "add a generic set B(k1,k2,theta), h/Mpc (default 0.094,0.141 and 0.14,0.15)",

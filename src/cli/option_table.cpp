@@ -1,5 +1,7 @@
 #include "option_table.hpp"
 
+#include "bispec/core/measure_params.hpp"
+
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -94,6 +96,15 @@ std::pair<double, double> parse_pair(const std::string& text) {
   if (comma == std::string::npos || text.find(',', comma + 1) != std::string::npos)
     throw Error("'" + text + "' is not K1,K2 (two wavenumbers in h/Mpc separated by a comma)");
   return {parse_double(trim(text.substr(0, comma))), parse_double(trim(text.substr(comma + 1)))};
+}
+
+bool is_boolean_word(const std::string& text) {
+  try {
+    parse_bool(text);
+    return true;
+  } catch (const Error&) {
+    return false;
+  }
 }
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {

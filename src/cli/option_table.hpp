@@ -25,6 +25,8 @@ int parse_int(const std::string& text);
 double parse_double(const std::string& text);
 // "K1,K2": two wavenumbers in h/Mpc (a generic shape set's sides).
 std::pair<double, double> parse_pair(const std::string& text);
+// One of the words parse_bool takes (true, false, yes, no, 1, 0, any case).
+bool is_boolean_word(const std::string& text);
 // Optimal-string-alignment distance: a swapped pair of letters ("ngird") counts as one edit.
 std::size_t edit_distance(const std::string& a, const std::string& b);
 
@@ -33,7 +35,9 @@ std::size_t edit_distance(const std::string& a, const std::string& b);
 template <class P>
 struct OptionSpec {
   const char* name;     // long flag without "--", also the INI key
-  const char* metavar;  // nullptr: a switch, true when given without "=value"
+  // nullptr: a switch (a boolean), true when given alone; "--flag=no", "--flag no" and the INI line
+  // "flag = no" set it explicitly.
+  const char* metavar;
   const char* help;
   void (*apply)(P&, const std::string& value);
 };
@@ -131,7 +135,9 @@ P parse_options(const OptionTable<P>& table, const std::string& subcommand,
       value = token.substr(equals + 1);
       if (value.empty()) throw Error(flag, "missing value after '='");
     } else if (spec->metavar == nullptr) {
-      value = "true";
+      // A switch: alone it is true; the next word sets it when that word is a boolean, so that
+      // "--interlace no" means what "--interlace=no" and the INI line "interlace = no" mean.
+      value = i + 1 < args.size() && is_boolean_word(args[i + 1]) ? args[++i] : "true";
     } else {
       // "--input --ngrid 64" is a forgotten value, not an input file named "--ngrid".
       if (i + 1 == args.size() || starts_with(args[i + 1], "--"))

@@ -19,6 +19,8 @@ const OptionTable<TheoryParams> kTheoryCommonOptions = joined<TheoryParams>({
      [](TheoryParams& p, const std::string& v) { p.power_table = v; }},
     {"transfer", "eh98|eh98-nowiggle|FILE", "transfer function, or a CAMB transfer file (default eh98)",
      [](TheoryParams& p, const std::string& v) { p.transfer = v; }},
+    {"quiet", nullptr, "no progress lines on stderr (the summary and the tables are still written)",
+     [](TheoryParams& p, const std::string& v) { p.quiet = parse_bool(v); }},
     {"config", "FILE.ini", "read options from an INI file ([theory] section) first; flags override it",
      [](TheoryParams& p, const std::string& v) { p.config_file = v; }},
 }, cosmology_options<TheoryParams>());

@@ -305,6 +305,7 @@ void write_theory_tables(const SuiteParams& params, double z, const SuiteMeasure
   if (kind.redshift_space()) theory.fnl = 0.0;  // f(z) from the cosmology at the file's redshift
   theory.output = stem + ".theory.txt";
   theory.overwrite = true;
+  theory.quiet = params.quiet;
   // The redshifts share their effective triangles: the one loop is integrated at the first and
   // scaled by the growth factor at the others (theory/run_theory.hpp).
   run_theory(validated(theory), comm, &loop_cache);

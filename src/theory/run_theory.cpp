@@ -362,7 +362,7 @@ std::vector<double> one_loop_bispectrum_rows(const TheoryParams& params,
     double d_ratio = 1;
     if (reuse) {
       d_ratio = power.background().growth_factor(z) / power.background().growth_factor(cache->z);
-      if (rank == 0)
+      if (rank == 0 && !params.quiet)
         std::fprintf(stderr, "theory bispectrum: one loop, the 3-D integrals of z = %g scaled by (D(z)/D(%g))^n\n",
                      cache->z, cache->z);
     }
@@ -390,7 +390,7 @@ std::vector<double> one_loop_bispectrum_rows(const TheoryParams& params,
       }
       ++done;
       const double now = MPI_Wtime();
-      if (rank == 0 && !reuse && (now - last_report > 10 || done == mine)) {
+      if (rank == 0 && !params.quiet && !reuse && (now - last_report > 10 || done == mine)) {
         last_report = now;
         std::fprintf(stderr, "theory bispectrum: one loop, %zu/%zu triangles on rank 0 (%d ranks), %.1f s\n",
                      done, mine, ranks, now - start);

@@ -38,6 +38,7 @@ struct TheoryParams {
 
   std::string output;  // T.h5 or T.hdf5: HDF5, one dataset per column; anything else: a text table
   bool overwrite = false;
+  bool quiet = false;  // no progress lines on stderr (the summary and the tables are the results)
   std::string config_file;
 
   // Ranges, required options, and the output file rules of docs/conventions.md: Command line (an existing output needs
