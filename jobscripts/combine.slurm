@@ -49,7 +49,7 @@ output_dir=()
 case "${PLOT:-yes}" in no | false | 0) exit 0 ;; esac
 
 # The results directory: SUITE_DIR, else the configuration's output-dir (as the program resolves
-# it: relative to the working directory; the configuration's folder is tried second).
+# it: a relative one is relative to the configuration's folder).
 dir=${SUITE_DIR:-}
 if [ -z "$dir" ]; then
   dir=$(awk -F'=' '
@@ -60,9 +60,7 @@ if [ -z "$dir" ]; then
     echo "combine: no output-dir in $suite and no SUITE_DIR: cannot find the results to plot" >&2
     exit 1
   fi
-  if [ ! -d "$dir/combined" ] && [ -d "$(dirname "$suite")/$dir/combined" ]; then
-    dir=$(dirname "$suite")/$dir
-  fi
+  case $dir in /*) ;; *) dir=$(dirname "$suite")/$dir ;; esac
 fi
 read -r -a plot_options <<< "${PLOT_OPTIONS:-}"
 # --bispec: the power-spectrum theory (and any missing table) is computed with the same program.

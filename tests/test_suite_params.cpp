@@ -83,6 +83,38 @@ TEST_F(SuiteIni, SettingsFileParsesBackToTheSameSuite) {
   EXPECT_EQ(back.redshifts, (std::vector<double>{0, 0.5}));
 }
 
+// A folder named in the INI file is relative to that file; a flag's to the working directory.
+TEST_F(SuiteIni, FoldersInTheFileAreRelativeToIt) {
+  std::filesystem::create_directories(path("conf"));
+  const std::string ini = path("conf/small.ini");
+  std::ofstream(ini) << "[suite]\noutput-dir = out/small\ncache-dir = ../cache\n";
+  const SuiteParams p = parse_suite_args({"--config", ini});
+  EXPECT_EQ(p.output_dir, path("conf/out/small"));
+  EXPECT_EQ(p.cache_dir, path("cache"));
+  const SuiteParams flag = parse_suite_args({"--config", ini, "--output-dir", "here"});
+  EXPECT_EQ(flag.output_dir, "here");
+  EXPECT_EQ(flag.cache_dir, path("cache"));
+  EXPECT_EQ(parse_suite_args({"--config", ini, "--output-dir=here"}).output_dir, "here");
+  std::ofstream(ini) << "[suite]\noutput-dir = /abs/out\n";
+  EXPECT_EQ(parse_suite_args({"--config", ini}).output_dir, "/abs/out");
+  std::ofstream(ini) << "[suite]\nrealizations = 2\n";
+  EXPECT_EQ(parse_suite_args({"--config", ini}).output_dir, "out/suite");  // the default, not from the file
+}
+
+// A refused folder says what differs; realizations may change.
+TEST(SuiteSettings, DifferingSettingsAreNamed) {
+  SuiteParams folder;
+  folder.realizations = 3;
+  SuiteParams here = folder;
+  here.realizations = 4;
+  EXPECT_TRUE(differing_settings(folder.settings_ini(), here.settings_ini()).empty());
+  EXPECT_EQ(setting_value(folder.settings_ini(), "realizations"), "3");
+  here.box = 200;
+  here.rsd = "x";
+  EXPECT_EQ(differing_settings(folder.settings_ini(), here.settings_ini()),
+            (std::vector<std::string>{"box: 1600 in the folder, 200 here", "rsd: not set in the folder, x here"}));
+}
+
 TEST(SuiteOptions, ListsAndMembersParse) {
   const SuiteParams p = parse_suite_args({"--redshifts", "0, 1,3", "--member", "2,+100", "--minus-fnl", "no"});
   EXPECT_EQ(p.redshifts, (std::vector<double>{0, 1, 3}));

@@ -1,6 +1,8 @@
 // Option table of `bispec suite` (docs/conventions.md: Realization suites and Default cosmology).
 #include "bispec/cli/suite_options.hpp"
 
+#include <filesystem>
+
 #include "option_table.hpp"
 
 namespace bispec {
@@ -93,8 +95,32 @@ const OptionTable<SuiteParams>& suite_options() {
 
 }  // namespace
 
+namespace {
+
+// "--output-dir" or "--output-dir=..." among the flags.
+bool given_as_flag(const std::vector<std::string>& args, const std::string& name) {
+  return std::any_of(args.begin(), args.end(), [&](const std::string& arg) {
+    return arg == "--" + name || starts_with(arg, "--" + name + "=");
+  });
+}
+
+}  // namespace
+
 SuiteParams parse_suite_args(const std::vector<std::string>& args) {
-  return parse_options(suite_options(), "suite", args);
+  SuiteParams params = parse_options(suite_options(), "suite", args);
+  // A folder named in an INI file is relative to the file's folder, so that a configuration names
+  // the same results wherever the job starts; a flag's is relative to the working directory.
+  const std::filesystem::path ini_folder = std::filesystem::path(params.config_file).parent_path();
+  if (!params.config_file.empty() && !ini_folder.empty()) {
+    for (auto [name, value] : {std::pair<const char*, std::string*>{"output-dir", &params.output_dir},
+                               std::pair<const char*, std::string*>{"cache-dir", &params.cache_dir}}) {
+      if (value->empty() || given_as_flag(args, name) || std::filesystem::path(*value).is_absolute()) continue;
+      bool in_file = false;
+      for (const IniEntry& entry : read_ini_file(params.config_file)) in_file = in_file || entry.key == name;
+      if (in_file) *value = (ini_folder / *value).lexically_normal().string();
+    }
+  }
+  return params;
 }
 
 std::string suite_options_help() { return options_help(suite_options()); }

@@ -58,22 +58,36 @@ void write_text_atomically(const std::string& path, const std::string& text) {
 }
 
 // Root only: the folders, README.txt, and suite.ini — which must match a suite already in the folder,
-// so that a rerun resumes the same suite and never mixes two.
-void prepare_results_tree(const SuiteParams& params) {
+// so that a rerun resumes the same suite and never mixes two. Only `realizations` may change: more
+// add members (seeds first-seed + r - 1 go on), fewer leave the others' files alone; suite.ini then
+// says the new number. Returns a note for the log when it changed.
+std::string prepare_results_tree(const SuiteParams& params) {
   const std::string settings = params.settings_ini();
   const std::string ini = params.output_dir + "/suite.ini";
-  if (fs::exists(ini)) {
-    if (read_text(ini) != settings)
-      throw Error(ini, "holds a different suite (its settings differ from these); use another --output-dir "
-                       "or remove the folder");
+  std::string note;
+  const bool exists = fs::exists(ini);
+  if (exists) {
+    const std::string previous = read_text(ini);
+    const std::vector<std::string> differ = differing_settings(previous, settings);
+    if (!differ.empty()) {
+      std::string list;
+      for (const std::string& d : differ) list += (list.empty() ? "" : "; ") + d;
+      throw Error(ini, "holds a different suite: " + list +
+                           "; use another --output-dir or remove the folder (only realizations may change)");
+    }
+    const std::string before = setting_value(previous, "realizations");
+    if (before != std::to_string(params.realizations))
+      note = "realizations " + before + " -> " + std::to_string(params.realizations) + " in " + ini +
+             ": finished members are kept, missing ones measured";
   }
   std::error_code ec;
   for (const char* sub : {"members", "combined", "cache"}) {
     fs::create_directories(params.output_dir + "/" + sub, ec);
     if (ec) throw Error(params.output_dir + "/" + sub, "cannot be created: " + ec.message());
   }
-  if (!fs::exists(ini)) write_text_atomically(ini, settings);
+  if (!exists || !note.empty()) write_text_atomically(ini, settings);
   write_text_atomically(params.output_dir + "/README.txt", results_tree_readme(params));
+  return note;
 }
 
 // Root decides, every rank learns: is this member's measurement at z finished (a readable file)?
@@ -461,6 +475,7 @@ void run_suite(const SuiteParams& params, MPI_Comm comm) {
     return;
   }
   const double t_start = MPI_Wtime();
+  std::string tree_note;  // rank 0's
   const int threads = resolve_threads(params.threads, comm);
   set_threads(threads);
   warn_if_oversubscribed(threads, log, comm);
@@ -469,8 +484,9 @@ void run_suite(const SuiteParams& params, MPI_Comm comm) {
     const std::string ini = params.output_dir + "/suite.ini";
     if (params.combine_only && !fs::exists(ini))
       throw Error(ini, "not found: --combine-only needs a suite started in --output-dir " + params.output_dir);
-    prepare_results_tree(params);
+    tree_note = prepare_results_tree(params);
   });
+  if (!tree_note.empty()) log.info(tree_note);
   const std::vector<SuiteMember> selected = params.selected_members();
   {
     std::ostringstream banner;

@@ -1,5 +1,6 @@
 #include "bispec/suite/suite_params.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -90,6 +91,45 @@ std::string SuiteParams::settings_ini() const {
   for (const auto& [key, value] : cosmology.describe())
     if (key != "omega-lambda" && key != "k0_mpc") out << (key == "sigma8-target" ? "sigma8" : key) << " = " << value << "\n";
   return out.str();
+}
+
+namespace {
+
+// The `key = value` lines of a suite.ini text, in order.
+std::vector<std::pair<std::string, std::string>> setting_lines(const std::string& text) {
+  std::vector<std::pair<std::string, std::string>> lines;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto equals = line.find(" = ");
+    if (equals != std::string::npos) lines.emplace_back(line.substr(0, equals), line.substr(equals + 3));
+  }
+  return lines;
+}
+
+}  // namespace
+
+std::string setting_value(const std::string& ini_text, const std::string& key) {
+  for (const auto& [k, v] : setting_lines(ini_text))
+    if (k == key) return v;
+  return "";
+}
+
+std::vector<std::string> differing_settings(const std::string& existing, const std::string& wanted) {
+  const auto there = setting_lines(existing), here = setting_lines(wanted);
+  std::vector<std::string> keys;
+  for (const auto* lines : {&here, &there})
+    for (const auto& entry : *lines)
+      if (std::find(keys.begin(), keys.end(), entry.first) == keys.end()) keys.push_back(entry.first);
+  std::vector<std::string> differ;
+  for (const std::string& key : keys) {
+    if (key == "realizations") continue;
+    const std::string a = setting_value(existing, key), b = setting_value(wanted, key);
+    if (a != b)
+      differ.push_back(key + ": " + (a.empty() ? std::string("not set") : a) + " in the folder, " +
+                       (b.empty() ? std::string("not set") : b) + " here");
+  }
+  return differ;
 }
 
 std::vector<SuiteMeasurement> SuiteParams::measurements() const {

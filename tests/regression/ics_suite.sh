@@ -140,6 +140,7 @@ else
 fi
 
 check_command plain "suite: member index out of range" "--member-index" suite --config array.ini --member-index 6
-check_command plain "suite: different suite in the same folder" "suite.ini" suite --config array.ini --realizations 3
+check_command plain "suite: different suite in the same folder" "suite.ini: holds a different suite: fnl: 100 in the folder, 50 here" \
+  suite --config array.ini --fnl 50
 check_command plain "suite: unknown key" "dkk" suite --config array.ini --dkk 3
 finish ics_suite

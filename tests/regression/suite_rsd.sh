@@ -59,10 +59,13 @@ one-loop = no
 INI
 cp real.ini rsd.ini
 printf 'rsd = x\nkeep-snapshots = yes\n' >> rsd.ini
+# An INI file's output-dir is relative to the file: each folder gets its own copies.
+cp real.ini rsd.ini A/
+cp real.ini rsd.ini B/
 
 # --- The rsd = x suite, whole, at 2 ranks.
 cd A || exit 1
-if run 2 suite --config ../rsd.ini; then
+if run 2 suite --config rsd.ini; then
   n_real=$(ls s/members/*/z1.h5 2>/dev/null | wc -l)
   n_rsd=$(ls s/members/*/z1.rsd_x.h5 2>/dev/null | wc -l)
   bad=""
@@ -122,7 +125,7 @@ fi
 
 # --- The real-space products are those of an rsd = none suite: the same files, attributes included.
 cd ../B || exit 1
-if run 2 suite --config ../real.ini; then
+if run 2 suite --config real.ini; then
   differ=""
   for f in s/members/*/z1.h5 s/combined/z1.h5; do
     h5diff -q "$f" "../A/$f" > /dev/null 2>&1 || differ="$differ $f"
@@ -160,8 +163,8 @@ cd ../A || exit 1
 before=$(md5sum s/members/r2_fnl0/z1.h5)
 rm -f s/members/r2_fnl0/z1.rsd_x.h5
 check_command plain "suite rsd = x: combine with a redshift-space file missing" "in redshift space" \
-  suite --config ../rsd.ini --combine-only
-if run 2 suite --config ../rsd.ini && [ "$(grep -c 'finished earlier, skipped' "$work/logs/stdout")" -eq 5 ] &&
+  suite --config rsd.ini --combine-only
+if run 2 suite --config rsd.ini && [ "$(grep -c 'finished earlier, skipped' "$work/logs/stdout")" -eq 5 ] &&
    [ -s s/members/r2_fnl0/z1.rsd_x.h5 ] && [ "$before" = "$(md5sum s/members/r2_fnl0/z1.h5)" ]; then
   pass "suite rsd = x resumed: 5 members skipped, r2_fnl0's redshift-space file measured again, its real-space file kept"
 else
@@ -169,10 +172,10 @@ else
 fi
 
 # --- rsd = all: one member, the mean over x, y, z and each axis's groups.
-sed 's/output-dir = s/output-dir = all/' ../real.ini > ../all.ini
-echo 'rsd = all' >> ../all.ini
+sed 's/output-dir = s/output-dir = all/' real.ini > all.ini
+echo 'rsd = all' >> all.ini
 f=all/members/r1_fnl0/z1.rsd_all.h5
-if run 2 suite --config ../all.ini --member-index 0 && [ "$(attribute "$f" /los)" = all ] &&
+if run 2 suite --config all.ini --member-index 0 && [ "$(attribute "$f" /los)" = all ] &&
    has_datasets "$f" power P2 && has_datasets "$f" power_los_z P2 && has_datasets "$f" bispectrum B2_1; then
   pass "suite rsd = all: z1.rsd_all.h5 with los = all, the mean and each axis's groups"
 else
@@ -180,10 +183,10 @@ else
 fi
 
 # --- evolve = pm: the PM run's velocities at the output, one member, against its snapshot.
-sed 's/output-dir = s/output-dir = pm/; s/evolve = none/evolve = pm/' ../real.ini > ../pm.ini
-printf 'steps = 2\nredshift-initial = 9\nrsd = x\nkeep-snapshots = yes\n' >> ../pm.ini
+sed 's/output-dir = s/output-dir = pm/; s/evolve = none/evolve = pm/' real.ini > pm.ini
+printf 'steps = 2\nredshift-initial = 9\nrsd = x\nkeep-snapshots = yes\n' >> pm.ini
 member=pm/members/r1_fnl0
-if run 2 suite --config ../pm.ini --member-index 0 &&
+if run 2 suite --config pm.ini --member-index 0 &&
    run 2 measure --input "$member/snapshot_z1.hdf5" --ngrid 24 --dk 2 --interlace --rsd-axis x --multipoles 0,2 \
      --output ../pm_snapshot.h5 --quiet; then
   if differ=$(same_columns "$member/z1.rsd_x.h5" ../pm_snapshot.h5 /power/P0 /power/P2 /bispectrum/B0_1 /bispectrum/B2_1); then
@@ -196,7 +199,7 @@ else
 fi
 
 # --- Refusals: one line, nothing written.
-check_command plain "suite: rsd = q" "--rsd" suite --config ../real.ini --output-dir fresh --rsd q
-check_command plain "suite: rsd = none into an rsd = x folder" "suite.ini" suite --config ../rsd.ini --rsd none
-check_command plain "suite: rsd = all into an rsd = x folder" "suite.ini" suite --config ../rsd.ini --rsd all
+check_command plain "suite: rsd = q" "--rsd" suite --config real.ini --output-dir fresh --rsd q
+check_command plain "suite: rsd = none into an rsd = x folder" "suite.ini" suite --config rsd.ini --rsd none
+check_command plain "suite: rsd = all into an rsd = x folder" "suite.ini" suite --config rsd.ini --rsd all
 finish suite_rsd

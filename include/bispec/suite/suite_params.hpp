@@ -106,6 +106,13 @@ struct SuiteParams {
   std::string fields_made_by() const;
 };
 
+// The settings of suite.ini (SuiteParams::settings_ini) that differ between a results folder's
+// `existing` text and the `wanted` one, as "box: 400 in the folder, 200 here", in the order of the
+// keys; `realizations` is left out (a suite may grow or shrink in place).
+std::vector<std::string> differing_settings(const std::string& existing, const std::string& wanted);
+// The value of `key` in a suite.ini text; "" when it has none.
+std::string setting_value(const std::string& ini_text, const std::string& key);
+
 // The multipoles of a suite's redshift-space measurements: P0 P2 and B0, B2 on each leg. ℓ = 4 is
 // left out: it would add a third weighted shell field per shell and three kernel sums for a signal
 // the suite's few realizations do not resolve (docs/redshift-space.md: Cost).
