@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "bispec/core/error.hpp"
+#include "bispec/io/atomic_output.hpp"
 #include "bispec/core/format.hpp"
 #include "bispec/core/redshift_list.hpp"
 
@@ -44,11 +45,7 @@ void EvolveParams::check_outputs() const {
   for (const double z : redshifts)
     for (const std::string& file : snapshot_files(z)) {
       if (!overwrite && fs::exists(file)) throw Error(file, "exists; use --overwrite to replace it");
-      const fs::path parent = fs::path(file).parent_path();
-      const std::string folder = parent.empty() ? "." : parent.string();
-      if (!fs::is_directory(folder)) throw Error(file, "its folder " + folder + " does not exist");
-      if (::access(folder.c_str(), W_OK) != 0)
-        throw Error(file, "cannot be written: folder " + folder + " is not writable");
+      check_output_folder(file);
     }
 }
 

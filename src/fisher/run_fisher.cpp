@@ -144,6 +144,8 @@ void FisherParams::validate() const {
     throw Error("fisher",
                 "no members given; list the `bispec measure` outputs (or a suite folder) after the options");
   if (!(kmax >= 0) || !std::isfinite(kmax)) throw Error("--kmax", "must be >= 0 (h/Mpc; 0: every point)");
+  // Before any member is read: the folder of OUT.txt, OUT.h5 (and OUT.zZ.*) must take files.
+  check_output_folder(fisher_table_path(output, 0, false));
 }
 
 std::string fisher_table_path(const std::string& output, double redshift, bool several) {

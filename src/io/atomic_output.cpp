@@ -1,5 +1,6 @@
 #include "bispec/io/atomic_output.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -22,10 +23,25 @@ void check_output_folder(const std::string& path) {
   std::filesystem::path folder = std::filesystem::path(path).parent_path();
   if (folder.empty()) folder = ".";
   std::error_code ec;
-  if (!std::filesystem::is_directory(folder, ec))
+  if (!std::filesystem::is_directory(folder, ec)) {
+    if (std::filesystem::exists(folder, ec))
+      throw Error(path, "cannot be written: '" + folder.string() + "' is not a folder");
     throw Error(path, "cannot be written: folder '" + folder.string() + "' does not exist");
+  }
   if (::access(folder.c_str(), W_OK) != 0)
     throw Error(path, "cannot be written: folder '" + folder.string() + "' is not writable");
+  // access() answers from the permission bits, which do not bind root and do not know a read-only
+  // mount, an NFS server's root squash or a filesystem that takes no files (/proc): the temporary
+  // name the output will be written under is created and removed again, now, before any work.
+  const std::string probe = path + ".tmp." + std::to_string(static_cast<long>(::getpid()));
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0600);
+  if (fd < 0) {
+    if (errno == EEXIST) return;  // a leftover of this process id: the folder takes files
+    throw Error(path, "cannot be written: folder '" + folder.string() + "' takes no new file (" +
+                          std::strerror(errno) + ")");
+  }
+  ::close(fd);
+  ::unlink(probe.c_str());
 }
 
 void create_cache_folder_for(const std::string& file, const Log& log) {
