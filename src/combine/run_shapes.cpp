@@ -1,6 +1,7 @@
 // `bispec shapes`: the tables of `combine` for any single output (docs/conventions.md: Realization suites).
 #include "bispec/combine/run_shapes.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -20,7 +21,18 @@ std::vector<std::pair<double, double>> ShapesParams::generic_pairs() const {
   return generic.empty() ? paper_generic_pairs() : generic;
 }
 
-std::string ShapesParams::stem() const { return output.empty() ? input : output; }
+std::string ShapesParams::stem() const {
+  if (!output.empty()) return output;
+  if (combination.empty()) return input;
+  std::string stem = input;
+  for (const std::string extension : {".h5", ".hdf5"})
+    if (stem.size() > extension.size() &&
+        stem.compare(stem.size() - extension.size(), extension.size(), extension) == 0) {
+      stem.resize(stem.size() - extension.size());
+      break;
+    }
+  return stem + "." + combination;
+}
 
 std::vector<std::string> ShapesParams::output_files() const {
   return shape_set_paths(stem(), generic_pairs());
@@ -28,18 +40,53 @@ std::vector<std::string> ShapesParams::output_files() const {
 
 void ShapesParams::validate() const {
   if (input.empty()) throw Error("--input", "is required (a `bispec measure` or `bispec combine` output)");
+  if (!combination.empty() && (combination.size() != 3 || combination.find_first_not_of("ABC") != std::string::npos))
+    throw Error("--combination", "'" + combination + "' is not three of the letters A, B, C (e.g. AAB)");
   for (const auto& [k1, k2] : generic)
     if (!(k1 > 0 && k2 > 0 && std::isfinite(k1) && std::isfinite(k2)))
       throw Error("--generic", "wavenumbers must be > 0 (h/Mpc)");
   if (!std::filesystem::exists(input)) throw Error(input, "no such file");
   if (std::filesystem::is_directory(input)) throw Error(input, "is a directory, not a measurement file");
   for (const std::string& file : output_files()) {
-    const std::filesystem::path folder = std::filesystem::path(file).parent_path();
-    if (!folder.empty() && !std::filesystem::is_directory(folder))
-      throw Error(file, "cannot be written: directory '" + folder.string() + "' does not exist");
+    check_output_folder(file);
     ensure_can_write(file, overwrite);
   }
 }
+
+namespace {
+
+// The measurement as one input's file: bispectrum_XYZ (--combination) as its bispectrum, the binning
+// of its power groups; a file of one input as it is.
+Measurement selected_spectra(Measurement m, const ShapesParams& params) {
+  std::string list;
+  for (const auto& b : m.cross_bispectrum) list += (list.empty() ? "" : ",") + b.letters;
+  if (m.cross_bispectrum.empty()) {
+    if (!params.combination.empty())
+      throw Error("--combination", params.input +
+                                       " is a measurement of one input; --combination chooses among the "
+                                       "bispectra of --input2/--input3");
+    return m;
+  }
+  if (params.combination.empty())
+    throw Error(params.input, "holds the bispectra of several inputs (" + list +
+                                  "); choose one with --combination, e.g. --combination " +
+                                  m.cross_bispectrum.front().letters);
+  const auto chosen = std::find_if(m.cross_bispectrum.begin(), m.cross_bispectrum.end(),
+                                   [&](const auto& b) { return b.letters == params.combination; });
+  if (chosen == m.cross_bispectrum.end())
+    throw Error("--combination", params.combination + " is not measured in " + params.input +
+                                     " (its combinations: " + list + ")");
+  m.bispectrum = chosen->table;
+  if (!m.cross_power.empty()) m.power = m.cross_power.front().table;  // every group has the same bins
+  std::string inputs;
+  for (const InputSummary& in : m.inputs)
+    if (params.combination.find(in.letter) != std::string::npos)
+      inputs += (inputs.empty() ? "" : ", ") + in.letter + " = " + in.input;
+  m.input = params.input + " (bispectrum_" + params.combination + "; " + inputs + ")";
+  return m;
+}
+
+}  // namespace
 
 void run_shapes(const ShapesParams& params, MPI_Comm comm) {
   const Log log(comm, params.quiet);
@@ -54,6 +101,8 @@ void run_shapes(const ShapesParams& params, MPI_Comm comm) {
       const h5::Id file = h5::open_file(params.input);
       combined = h5::has_attribute(file.get(), "n_realizations");
     }
+    if (combined && !params.combination.empty())
+      throw Error("--combination", params.input + " is a combined file (one bispectrum per row set)");
     if (combined) {
       const CombinedMeasurement c = read_combined_hdf5(params.input);
       notes.push_back("combined file: " + std::to_string(c.n_realizations) + " realization(s), " +
@@ -61,8 +110,9 @@ void run_shapes(const ShapesParams& params, MPI_Comm comm) {
       const auto written = write_shape_set_tables(c, params.stem(), params.generic_pairs(), params.overwrite);
       notes.insert(notes.end(), written.begin(), written.end());
     } else {
-      const Measurement m = read_measurement_hdf5(params.input);
-      notes.push_back("measurement: " + std::to_string(m.bispectrum.size()) + " triangles");
+      const Measurement m = selected_spectra(read_measurement_hdf5(params.input), params);
+      const std::string what = params.combination.empty() ? "measurement" : "bispectrum_" + params.combination;
+      notes.push_back(what + ": " + std::to_string(m.bispectrum.size()) + " triangles");
       const auto written = write_shape_set_tables(m, params.stem(), params.generic_pairs(), params.overwrite);
       notes.insert(notes.end(), written.begin(), written.end());
     }

@@ -17,11 +17,15 @@ struct ShapesParams {
   // --generic K1,K2 pairs in h/Mpc; empty: the paper's two (paper_generic_pairs()).
   std::vector<std::pair<double, double>> generic;
   std::string config_file;
+  // --combination XYZ: the bispectrum_XYZ group of a measurement of several inputs (required for one).
+  std::string combination;
 
   // Required options, ranges, and the file rules of docs/conventions.md: Command line for every table.
   void validate() const;
   std::vector<std::pair<double, double>> generic_pairs() const;
-  std::string stem() const;  // what shape_set_path() appends the set names to
+  // What shape_set_path() appends the set names to: --output, else the input without .h5/.hdf5 and,
+  // with --combination XYZ, ".XYZ" after it.
+  std::string stem() const;
   std::vector<std::string> output_files() const;
 };
 
