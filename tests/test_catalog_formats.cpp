@@ -2,12 +2,16 @@
 // written by hand as NumPy's format description gives them) and the --columns list.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <string>
 
 #include "bispec/core/error.hpp"
 #include "bispec/core/measure_params.hpp"
+#include "bispec/io/gadget_hdf5_reader.hpp"
+#include "bispec/io/input_format.hpp"
 #include "bispec/io/npy_reader.hpp"
 #include "error_of.hpp"
+#include "temp_dir_test.hpp"
 
 namespace bispec {
 namespace {
@@ -56,6 +60,53 @@ TEST(NpyHeader, DamagedHeadersAreErrorsNamingTheFile) {
   const Error no_shape = error_of(
       [] { parse_npy_header(npy_header(1, "{'descr': '<f8', 'fortran_order': False}\n"), "n.npy"); });
   EXPECT_STREQ(no_shape.what(), "the .npy header has no 'shape' entry");
+}
+
+class TextDetection : public testing::TempDirTest {
+ protected:
+  TextDetection() : TempDirTest("bispec_text_detection") {}
+};
+
+// A text table is recognised whatever its column count, so that the reader names a count it does
+// not take (as with --format text) instead of "not a recognised file".
+TEST_F(TextDetection, AnyCountOfNumbersIsATextTable) {
+  for (const char* line : {"1 2 3", "1 2 3 4", "1 2 3 4 5", "1 2", "1 2 3 4 5 6 7 8"}) {
+    const std::string file = path("t.txt");
+    std::ofstream(file) << "# a table\n\n" << line << "\n";
+    EXPECT_EQ(detect_format(file), InputFormat::Text) << line;
+  }
+  std::ofstream(path("words.txt")) << "not a table\n";
+  EXPECT_NE(std::string(error_of([&] { detect_format(path("words.txt")); }).what()).find("not a recognised"),
+            std::string::npos);
+}
+
+// --box and --length-unit must agree with the header unless --override-header (docs/conventions.md:
+// Command line).
+TEST(HeaderOverrides, ContradictionsAreRefusedUnlessForced) {
+  constexpr double mpc_in_cm = 3.085678e24, kpc_in_cm = 3.085678e21;
+  ParticleReadOptions o;
+  EXPECT_NO_THROW(check_header_overrides(o, 200, mpc_in_cm, "snap.hdf5"));
+  o.box_override = 200;
+  EXPECT_NO_THROW(check_header_overrides(o, 200, mpc_in_cm, "snap.hdf5"));
+  EXPECT_NO_THROW(check_header_overrides(o, 200000, kpc_in_cm, "snap.hdf5"));  // 200000 kpc/h = 200 Mpc/h
+  EXPECT_NO_THROW(check_header_overrides(o, 0, 0, "table.txt"));               // no box in the file
+  o.box_override = 200000;
+  const Error box = error_of([&] { check_header_overrides(o, 200, mpc_in_cm, "snap.hdf5"); });
+  EXPECT_EQ(box.where(), "--box");
+  EXPECT_NE(std::string(box.what()).find("snap.hdf5"), std::string::npos) << box.what();
+  EXPECT_NE(std::string(box.what()).find("--override-header"), std::string::npos) << box.what();
+  o.box_override = 0;
+  o.length_unit = LengthUnit::Kpc;
+  EXPECT_EQ(error_of([&] { check_header_overrides(o, 200, mpc_in_cm, "snap.hdf5"); }).where(), "--length-unit");
+  EXPECT_NO_THROW(check_header_overrides(o, 200000, kpc_in_cm, "snap.hdf5"));
+  EXPECT_NO_THROW(check_header_overrides(o, 200, 0, "snap"));  // no unit in the header: the user's word
+  o.override_header = true;
+  o.box_override = 200000;
+  EXPECT_NO_THROW(check_header_overrides(o, 200, mpc_in_cm, "snap.hdf5"));
+  EXPECT_FALSE(o.refuses_outside_box());
+  o.override_header = false;
+  EXPECT_TRUE(o.refuses_outside_box());
+  EXPECT_FALSE(ParticleReadOptions().refuses_outside_box());
 }
 
 TEST(CatalogColumns, ParsePrintAndRefuse) {

@@ -235,10 +235,31 @@ TEST_F(Hdf5IoTest, BoxOverrideReplacesTheHeaderBox) {
   write_gadget_hdf5(path("snap"), spec_for(100.0), {10, 20, 30, 60, 70, 80});
   ParticleReadOptions options;
   options.box_override = 50;
+  // A box that contradicts the header is refused unless forced (docs/conventions.md: Command line).
+  EXPECT_EQ(error_of([&] { read(path("snap"), options); }).where(), "--box");
+  options.override_header = true;
   const ParticleInput input = read(path("snap"), options);
   EXPECT_DOUBLE_EQ(input.info.box, 50);
   EXPECT_EQ(input.particles.pos, (std::vector<double>{10, 20, 30, 10, 20, 30}));
   EXPECT_EQ(input.info.n_wrapped, 1u);
+}
+
+// With --box or --length-unit given, a position outside [0, box) is an error naming the file and the
+// row; without either (or with --override-header) it is wrapped.
+TEST_F(Hdf5IoTest, PositionsOutsideAnOverriddenBoxAreRefused) {
+  write_gadget_hdf5(path("snap"), spec_for(100.0), {10, 20, 30, 120, 5, 5});
+  EXPECT_EQ(read(path("snap"), ParticleReadOptions()).info.n_wrapped, 1u);
+  ParticleReadOptions options;
+  options.box_override = 100;
+  const Error outside = error_of([&] { read(path("snap"), options); });
+  EXPECT_NE(outside.where().find("snap"), std::string::npos) << outside.where();
+  EXPECT_NE(std::string(outside.what()).find("row 1"), std::string::npos) << outside.what();
+  EXPECT_NE(std::string(outside.what()).find("outside the box [0, 100)"), std::string::npos) << outside.what();
+  options.override_header = true;
+  EXPECT_EQ(read(path("snap"), options).info.n_wrapped, 1u);
+  ParticleReadOptions unit;
+  unit.length_unit = LengthUnit::Mpc;  // the header's own unit: no contradiction, but the user's word
+  EXPECT_EQ(error_of([&] { read(path("snap"), unit); }).where(), outside.where());
 }
 
 TEST_F(Hdf5IoTest, PieceAndStemNamesResolveToAllPieces) {

@@ -402,6 +402,7 @@ const std::vector<std::pair<std::string, std::string>> kOneChangePerOption = {
     {"open-triangles", "true"},
     {"allow-aliasing", "true"},
     {"length-unit", "mpc"},
+    {"override-header", "true"},
     {"shot-noise", "poisson"},
     {"ptype", "0,1"},
     {"catalog", "subhalo"},

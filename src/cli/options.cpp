@@ -114,6 +114,10 @@ const OptionTable<MeasureParams> kMeasureOptions = joined(joined(OptionTable<Mea
      [](MeasureParams& p, const std::string& v) { p.allow_aliasing = parse_bool(v); }},
     {"length-unit", "auto|mpc|kpc", "length unit of the input (default auto: from the header)",
      [](MeasureParams& p, const std::string& v) { p.length_unit = parse_length_unit(v); }},
+    {"override-header", nullptr,
+     "use --box and --length-unit even where they contradict the input's header, and wrap positions outside "
+     "the box they give (both are errors otherwise)",
+     [](MeasureParams& p, const std::string& v) { p.override_header = parse_bool(v); }},
     {"shot-noise", "auto|poisson|none", "shot noise (default auto: none for a mesh or a lattice)",
      [](MeasureParams& p, const std::string& v) { p.shot_noise = parse_shot_noise_mode(v); }},
     {"ptype", "LIST", "Gadget particle types read: comma list or all (default 1)",

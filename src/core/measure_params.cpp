@@ -410,6 +410,7 @@ std::vector<std::pair<std::string, std::string>> MeasureParams::as_attributes() 
       {"open-triangles", format_bool(open_triangles)},
       {"allow-aliasing", format_bool(allow_aliasing)},
       {"length-unit", to_string(length_unit)},
+      {"override-header", format_bool(override_header)},
       {"shot-noise", to_string(shot_noise)},
       {"ptype", join_ptypes(ptypes)},
       {"catalog", to_string(catalog)},

@@ -140,6 +140,7 @@ SnapshotLayout read_layout(const std::string& path, const ParticleReadOptions& o
   if (info.n_total == 0) throw Error(path, "no particles of type " + type_list(options.ptypes));
 
   // No unit in the file: docs/conventions.md: Command line's BoxSize rule, unless --length-unit says otherwise.
+  check_header_overrides(options, first.box, 0, path);
   info.length_to_mpc = length_to_mpc_factor(options.length_unit, 0, first.box);
   info.box = options.box_override > 0 ? options.box_override : first.box * info.length_to_mpc;
   info.redshift = first.redshift;
@@ -234,7 +235,7 @@ std::uint64_t read_share_range(const SnapshotLayout& layout, const ParticleReadO
           detail::to_box_coordinates(pos, rows, info.length_to_mpc, info.box, path, [&](std::uint64_t i) {
             return "of type " + std::to_string(ptype) + " particle " + std::to_string(row + i) +
                    " in the POS block";
-          });
+          }, options.refuses_outside_box());
       if (options.velocities) {
         Real* vel = particles.vel.data() + 3 * filled;
         read_values(in, path, piece.vel_offset + (segment.pos_first + row) * pos_row_bytes, 3 * rows,

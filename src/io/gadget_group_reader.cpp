@@ -155,6 +155,7 @@ CatalogLayout read_layout(const std::string& path, const ParticleReadOptions& op
   if (options.box_override == 0 && (!(box > 0) || !std::isfinite(box)))
     throw Error(info.files[0], "Header/BoxSize = " + std::to_string(box) + " is not a positive length");
   info.n_total = sum;
+  check_header_overrides(options, box > 0 ? box : 0, unit_length_in_cm, path);
   info.length_to_mpc =
       length_to_mpc_factor(options.length_unit, unit_length_in_cm, box > 0 ? box : options.box_override);
   info.box = options.box_override > 0 ? options.box_override : box * info.length_to_mpc;
@@ -212,7 +213,7 @@ ParticleInput read_gadget_groups(const std::string& path, const ParticleReadOpti
       n_wrapped += detail::to_box_coordinates(
           pos, slice.rows, info.length_to_mpc, info.box, file_path, [&](std::uint64_t i) {
             return "in " + names.position + " row " + std::to_string(slice.first_row + i);
-          });
+          }, options.refuses_outside_box());
       if (options.velocities) {
         double* vel = input.particles.vel.data() + 3 * slice.offset;
         h5::read_rows(file.get(), names.velocity, slice.first_row, slice.rows, 3, vel, file_path);

@@ -7,6 +7,8 @@
 
 #include "bispec/core/collective.hpp"
 #include "bispec/core/error.hpp"
+#include "bispec/core/format.hpp"
+#include "bispec/core/measure_params.hpp"
 #include "bispec/io/hdf5_handle.hpp"
 #include "bispec/io/input_format.hpp"
 #include "broadcast_buffer.hpp"
@@ -224,6 +226,7 @@ SnapshotLayout read_layout(const std::string& path, const ParticleReadOptions& o
 
   if (options.box_override == 0 && (!(first.box > 0) || !std::isfinite(first.box)))
     throw Error(info.files[0], "Header/BoxSize = " + std::to_string(first.box) + " is not a positive length");
+  check_header_overrides(options, first.box > 0 ? first.box : 0, unit_length_in_cm, info.files[0]);
   info.length_to_mpc = length_to_mpc_factor(options.length_unit, unit_length_in_cm,
                                             first.box > 0 ? first.box : options.box_override);
   info.box = options.box_override > 0 ? options.box_override : first.box * info.length_to_mpc;
@@ -275,7 +278,8 @@ std::uint64_t read_share_range(const SnapshotLayout& layout, const ParticleReadO
     h5::read_rows(file.get(), group + "/Coordinates", first_row, rows, 3, pos, path);
     n_wrapped += detail::to_box_coordinates(
         pos, rows, info.length_to_mpc, info.box, path,
-        [&](std::uint64_t i) { return "in " + group + "/Coordinates row " + std::to_string(first_row + i); });
+        [&](std::uint64_t i) { return "in " + group + "/Coordinates row " + std::to_string(first_row + i); },
+        options.refuses_outside_box());
     if (options.velocities) {
       Real* vel = particles.vel.data() + 3 * slice.offset;
       h5::read_rows(file.get(), group + "/Velocities", first_row, rows, 3, vel, path);
@@ -354,6 +358,30 @@ double length_to_mpc_factor(LengthUnit requested, double unit_length_in_cm, doub
     return unit_length_in_cm / mpc_in_cm;
   }
   return header_box > kpc_box_threshold ? 1e-3 : 1.0;
+}
+
+void check_header_overrides(const ParticleReadOptions& options, double header_box, double unit_length_in_cm,
+                            const std::string& path) {
+  if (options.override_header) return;
+  const auto unit_name = [](double factor) {
+    return factor == 1e-3 ? std::string("kpc/h") : factor == 1.0 ? std::string("Mpc/h") : short_number(factor) + " Mpc/h";
+  };
+  const std::string override_hint = "; add --override-header to use it anyway";
+  if (options.length_unit != LengthUnit::Auto && unit_length_in_cm > 0) {
+    const double file_factor = length_to_mpc_factor(LengthUnit::Auto, unit_length_in_cm, header_box);
+    const double asked = length_to_mpc_factor(options.length_unit, 0, header_box);
+    if (!nearly_equal(file_factor, asked, 1e-6))
+      throw Error("--length-unit", std::string(to_string(options.length_unit)) + " contradicts " + path +
+                                       ", whose UnitLength_in_cm = " + short_number(unit_length_in_cm) + " cm is " +
+                                       unit_name(file_factor) + override_hint);
+  }
+  if (options.box_override > 0 && header_box > 0) {
+    const double in_mpc = header_box * length_to_mpc_factor(options.length_unit, unit_length_in_cm, header_box);
+    if (!nearly_equal(options.box_override, in_mpc, 1e-6))
+      throw Error("--box", short_number(options.box_override) + " Mpc/h contradicts " + path +
+                               ", whose header says BoxSize = " + short_number(header_box) + " (" +
+                               short_number(in_mpc) + " Mpc/h)" + override_hint);
+  }
 }
 
 std::unique_ptr<ParticleStream> open_gadget_hdf5_stream(const std::string& path, const ParticleReadOptions& options,

@@ -79,7 +79,9 @@ ColumnsLayout read_layout(const std::string& path, const ParticleReadOptions& op
   info.n_total = n;
   info.redshift = redshift;
   info.omega0 = detail::find_omega0(file.get(), path);
-  info.length_to_mpc = length_to_mpc_factor(options.length_unit, detail::find_unit_length(file.get(), path),
+  const double unit_length_in_cm = detail::find_unit_length(file.get(), path);
+  check_header_overrides(options, box_found && box > 0 ? box : 0, unit_length_in_cm, path);
+  info.length_to_mpc = length_to_mpc_factor(options.length_unit, unit_length_in_cm,
                                             box_found ? box : options.box_override);
   info.box = options.box_override > 0 ? options.box_override : box * info.length_to_mpc;
   // A catalogue's velocities are peculiar (km/s) unless the dataset's a_scaling or a-scale exponent
@@ -133,7 +135,7 @@ ParticleInput read_hdf5_columns(const std::string& path, const ParticleReadOptio
       double* pos = input.particles.pos.data() + 3 * (first - begin);
       h5::read_rows(file.get(), options.columns.position, first, rows, 3, pos, path);
       n_wrapped += detail::to_box_coordinates(pos, rows, info.length_to_mpc, info.box, path,
-                                              where(options.columns.position));
+                                              where(options.columns.position), options.refuses_outside_box());
       if (options.velocities) {
         double* vel = input.particles.vel.data() + 3 * (first - begin);
         h5::read_rows(file.get(), options.columns.velocity, first, rows, 3, vel, path);

@@ -232,7 +232,8 @@ ParticleInput read_npy_catalog(const std::string& path, const ParticleReadOption
       read_block(in, h, first, rows, pos, weight, path);
       const auto where = [&](std::uint64_t i) { return "in row " + std::to_string(first + i); };
       n_wrapped +=
-          detail::to_box_coordinates(pos, rows, layout.info.length_to_mpc, layout.info.box, path, where);
+          detail::to_box_coordinates(pos, rows, layout.info.length_to_mpc, layout.info.box, path, where,
+                                     options.refuses_outside_box());
       if (weight != nullptr) detail::check_weights(weight, rows, path, "weight", where);
     }
   });

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 #include "bispec/core/error.hpp"
 
@@ -104,6 +105,15 @@ bool uniform_table_mass(const std::vector<std::uint64_t>& counts, const std::vec
     if (table_masses[i] != common) return false;
   }
   return true;
+}
+
+void throw_outside_box(double x, double box, const std::string& path, const std::string& where) {
+  std::ostringstream message;
+  message.precision(7);
+  message << (where.empty() ? std::string("a coordinate") : "coordinate " + where) << " is " << x << " Mpc/h, outside the box [0, " << box
+          << ") given by --box/--length-unit: they do not fit this file (add --override-header to wrap "
+             "such positions into the box)";
+  throw Error(path, message.str());
 }
 
 void pack_snapshot_info(const SnapshotInfo& info, BroadcastBuffer& buffer) {

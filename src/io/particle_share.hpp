@@ -41,15 +41,23 @@ std::vector<ShareSlice> slices_in_range(const std::vector<ShareSlice>& slices, s
 // i the row within this call.
 // Float positions (a float snapshot read in chunks) are converted and wrapped in double and kept
 // in float; one that rounds up to the box side becomes 0, its periodic image.
+// With `refuse_outside` (an override of the box or unit, ParticleReadOptions::refuses_outside_box),
+// a position outside [0, box) by more than rounding (1e-6 box) throws Error(path, ...) instead.
+void throw_outside_box(double x, double box, const std::string& path, const std::string& where);
 template <class Real, class Where>
 std::uint64_t to_box_coordinates(Real* pos, std::uint64_t rows, double length_to_mpc, double box,
-                                 const std::string& path, Where where) {
+                                 const std::string& path, Where where, bool refuse_outside = false) {
   std::uint64_t n_wrapped = 0;
+  const double slack = 1e-6 * box;
   for (std::uint64_t i = 0; i < rows; ++i) {
     bool wrapped = false;
     for (std::uint64_t d = 0; d < 3; ++d) {
       Real& x = pos[3 * i + d];
       if (!std::isfinite(x)) throw Error(path, "non-finite coordinate " + where(i));
+      if (refuse_outside) {
+        const double mpc = static_cast<double>(x) * length_to_mpc;
+        if (mpc < -slack || mpc >= box + slack) throw_outside_box(mpc, box, path, where(i));
+      }
       x = static_cast<Real>(wrap_periodic(static_cast<double>(x) * length_to_mpc, box, wrapped));
       if (static_cast<double>(x) >= box) x = 0;
     }

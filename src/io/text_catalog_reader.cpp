@@ -225,7 +225,8 @@ RangeParse parse_range(const std::string& path, std::uint64_t begin, std::uint64
 }  // namespace
 
 bool looks_like_text_catalog(const std::string& path) {
-  return known_columns(first_line_columns(path, 1000));
+  // Any count of numbers: the reader then names a count it does not take, as with --format text.
+  return first_line_columns(path, 1000) > 0;
 }
 
 ParticleInput read_text_catalog(const std::string& path, const ParticleReadOptions& options, MPI_Comm comm) {
@@ -265,9 +266,13 @@ ParticleInput read_text_catalog(const std::string& path, const ParticleReadOptio
     if (parse.bad_line > 0)
       throw Error(path, "line " + std::to_string(lines_before + parse.bad_line) + parse.problem);
   });
-  std::uint64_t n_wrapped = detail::to_box_coordinates(input.particles.pos.data(), input.particles.size(),
-                                                       layout.info.length_to_mpc, layout.info.box, path,
-                                                       [](std::uint64_t) { return std::string(); });
+  std::uint64_t n_wrapped = 0;
+  collective_try(comm, [&] {  // a position outside an overridden box is an error (on any rank)
+    n_wrapped = detail::to_box_coordinates(input.particles.pos.data(), input.particles.size(),
+                                           layout.info.length_to_mpc, layout.info.box, path,
+                                           [](std::uint64_t) { return std::string(); },
+                                           options.refuses_outside_box());
+  });
   detail::finish_catalog(input, value, options, n_wrapped, path, comm);
   return input;
 }

@@ -206,6 +206,11 @@ Source read_source(const MeasureParams& params, const std::string& label, const 
                                     std::to_string(source.ngrid) + " was given");
     }
     source.ngrid = mesh.ngrid;
+    if (params.box > 0 && mesh.box > 0 && !params.override_header &&
+        std::abs(params.box - mesh.box) > 1e-6 * mesh.box)
+      throw Error("--box", short_number(params.box, 12) + " Mpc/h contradicts " + params.input +
+                               ", whose BoxSize attribute says " + short_number(mesh.box, 12) +
+                               " Mpc/h; add --override-header to use it anyway");
     source.box = params.box > 0 ? params.box : mesh.box;
     source.redshift = mesh.redshift;
     source.fnl = mesh.fnl;
@@ -216,6 +221,7 @@ Source read_source(const MeasureParams& params, const std::string& label, const 
     ParticleReadOptions options;
     options.length_unit = params.length_unit;
     options.box_override = params.box;
+    options.override_header = params.override_header;
     options.ptypes = params.ptypes;
     options.catalog = params.catalog;
     options.weight = params.weight;

@@ -69,6 +69,9 @@ struct MeasureParams {
   bool open_triangles = false;
   bool allow_aliasing = false;
   LengthUnit length_unit = LengthUnit::Auto;
+  // --override-header: use --box and --length-unit even where they contradict the input's header,
+  // and wrap positions outside the box they give (otherwise both are errors).
+  bool override_header = false;
   ShotNoiseMode shot_noise = ShotNoiseMode::Auto;
   std::vector<int> ptypes = {1};  // Gadget particle types read
   CatalogKind catalog = CatalogKind::Group;

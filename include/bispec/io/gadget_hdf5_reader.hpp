@@ -27,4 +27,11 @@ std::unique_ptr<ParticleStream> open_gadget_hdf5_stream(const std::string& path,
 // when present (`unit_length_in_cm` > 0), else BoxSize > 20000 means kpc/h, else Mpc/h.
 double length_to_mpc_factor(LengthUnit requested, double unit_length_in_cm, double header_box);
 
+// Unless options.override_header: throws Error("--length-unit", ...) when an explicit unit contradicts
+// the file's UnitLength_in_cm (`unit_length_in_cm` > 0), and Error("--box", ...) when --box differs
+// (beyond 1e-6) from the header's `header_box` (file units; 0: the file has none) taken to Mpc/h.
+// `path` names the file in the message.
+void check_header_overrides(const ParticleReadOptions& options, double header_box, double unit_length_in_cm,
+                            const std::string& path);
+
 }  // namespace bispec

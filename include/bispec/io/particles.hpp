@@ -111,7 +111,15 @@ struct ParticleReadOptions {
   WeightChoice weight = WeightChoice::Auto;
   double mass_min = 0, mass_max = 0;
   CatalogColumns columns;
+  // --override-header: box_override and length_unit win over a header that says otherwise, and
+  // positions outside the box are wrapped (docs/conventions.md: Command line).
+  bool override_header = false;
   bool mass_cut() const { return mass_min > 0 || mass_max > 0; }
+  // Positions outside [0, box) are an error when the box or the unit is the user's, not the file's:
+  // they show that the override does not fit the file.
+  bool refuses_outside_box() const {
+    return !override_header && (box_override > 0 || length_unit != LengthUnit::Auto);
+  }
 };
 
 struct ParticleInput {

@@ -16,7 +16,8 @@ namespace bispec {
 // ("line 17 has 5 columns, expected 4 (x y z w)") and are the same bispec::Error on every rank.
 ParticleInput read_text_catalog(const std::string& path, const ParticleReadOptions& options, MPI_Comm comm);
 
-// True if `path` is text whose first line that is not blank or a comment holds 3 or 4 numbers.
+// True if `path` is text whose first line that is not blank or a comment holds numbers (any count:
+// read_text_catalog says which counts it takes).
 bool looks_like_text_catalog(const std::string& path);
 
 }  // namespace bispec
