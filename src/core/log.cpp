@@ -15,6 +15,13 @@ void Log::info(const std::string& message) const {
   }
 }
 
+void Log::warning(const std::string& message) const {
+  if (rank_ != 0) return;
+  std::fflush(stdout);
+  std::fprintf(stderr, "bispec: warning: %s\n", message.c_str());
+  std::fflush(stderr);
+}
+
 StageTimer::StageTimer(const Log& log, MPI_Comm comm, std::string name)
     : log_(log), comm_(comm), name_(std::move(name)), start_(MPI_Wtime()) {}
 

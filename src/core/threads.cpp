@@ -69,8 +69,8 @@ NodeLoad busiest_node(int threads, MPI_Comm comm) {
 void warn_if_oversubscribed(int threads, const Log& log, MPI_Comm comm) {
   const NodeLoad load = busiest_node(threads, comm);
   if (!load.oversubscribed()) return;
-  log.info(
-      "warning: " + std::to_string(load.threads) + " threads in " + std::to_string(load.ranks) +
+  log.warning(
+      std::to_string(load.threads) + " threads in " + std::to_string(load.ranks) +
       " rank(s) on a node whose ranks may use " + std::to_string(load.cores) +
       " core(s): threads will share cores and run slower; use fewer --threads or ranks, or give each rank "
       "more cores");

@@ -99,6 +99,7 @@ struct Source {
   int ngrid = 0;
   double box = 0;
   bool lattice = false;
+  bool catalog = false;  // objects of a catalogue (haloes, galaxies), not a snapshot's particles
   WeightSums weights;
   std::uint64_t n_particles = 0;
   double redshift = 0;
@@ -138,6 +139,51 @@ double start_run(const Log& log, const MeasureParams& params, MPI_Comm comm) {
   log_banner(log, params, threads, comm);
   warn_if_oversubscribed(threads, log, comm);
   return t_start;
+}
+
+// The log line of one input's shot noise (docs/conventions.md: Estimators): what is subtracted, why
+// (the choice of --shot-noise, and for auto what decided it), and the formula with its numbers.
+std::string shot_noise_line(const Source& s, const ShotNoise& shot, double volume, const std::string& which) {
+  const std::string objects = s.catalog ? "objects" : "particles";
+  std::string why;
+  switch (s.params.shot_noise) {
+    case ShotNoiseMode::Poisson:
+      why = "--shot-noise poisson";
+      break;
+    case ShotNoiseMode::None:
+      why = "--shot-noise none";
+      break;
+    case ShotNoiseMode::Auto:
+      if (s.is_mesh)
+        why = "auto: a mesh has no particles";
+      else if (s.lattice)
+        why = std::string("auto: ") +
+              (s.particles.info.lattice_evolved ? "a PM run from lattice ICs (Header BispecLatticeEvolved = 1)"
+                                                : "particles near a displaced lattice (Header BispecLatticeICs = 1)") +
+              ", far less noisy than Poisson";
+      else
+        why = std::string("auto: ") +
+              (s.catalog ? "objects of a catalogue" : "particles whose header has no lattice flag") +
+              ", taken as a Poisson sample";
+      break;
+  }
+  std::ostringstream line;
+  line << "shot noise" << which << ": ";
+  if (!shot.poisson) {
+    line << "none subtracted (" << why << "): P_shot = 0, B_shot = 0";
+    return line.str();
+  }
+  const double n = static_cast<double>(s.n_particles);
+  const bool equal_weights = std::abs(s.weights.n_effective() - n) <= 1e-9 * n;
+  line << "Poisson (" << why << "): ";
+  if (equal_weights)
+    line << "P_shot = V/N = " << short_number(volume, 6) << " / " << s.n_particles << " " << objects << " = "
+         << short_number(shot.p_shot, 6) << " (Mpc/h)^3, B_shot = (P1 + P2 + P3) P_shot + P_shot^2";
+  else
+    line << "P_shot = V Sum w^2 / (Sum w)^2 = " << short_number(shot.p_shot, 6) << " (Mpc/h)^3 (" << s.n_particles
+         << " " << objects << " weighing as " << short_number(s.weights.n_effective(), 6)
+         << " equal ones), B_shot = (P1 + P2 + P3) P_shot + V^2 Sum w^3 / (Sum w)^3";
+  return line.str();
 }
 
 // The particle half of the read stage's bookkeeping, shared by files and particles in memory.
@@ -194,6 +240,8 @@ Source read_source(const MeasureParams& params, const std::string& label, const 
   source.params = params;
   const InputFormat format = resolve_format(params, comm);
   source.is_mesh = format == InputFormat::MeshHdf5;
+  source.catalog = format == InputFormat::GadgetGroups || format == InputFormat::Hdf5Columns ||
+                   format == InputFormat::Text || format == InputFormat::Npy;
   source.ngrid = params.ngrid;
   StageTimer timer(log, comm, "read" + label);
   if (source.is_mesh && params.in_redshift_space())
@@ -240,7 +288,8 @@ Source read_source(const MeasureParams& params, const std::string& label, const 
     move_to_redshift_space(source, log, comm);
     const SnapshotInfo& info = source.particles.info;
     std::ostringstream detail;
-    detail << info.n_total << " particles " << (source.stream ? "in " : "from ") << info.files.size()
+    detail << info.n_total << (source.catalog ? " objects " : " particles ") << (source.stream ? "in " : "from ")
+           << info.files.size()
            << " file(s), box " << source.box << " Mpc/h";
     if (source.stream) detail << " (headers; the particles are read in chunks with the assignment)";
     if (info.n_wrapped > 0) detail << ", " << info.n_wrapped << " wrapped into the box";
@@ -538,7 +587,8 @@ Measurement estimate(std::vector<Source> sources, Measurement m, const MeasurePa
       // share its field.
       take_particle_info(s);
       if (s.particles.info.n_wrapped > 0)
-        log.info(std::to_string(s.particles.info.n_wrapped) + " particles wrapped into the box");
+        log.info(std::to_string(s.particles.info.n_wrapped) + (s.catalog ? " objects" : " particles") +
+                 " wrapped into the box");
     } else {
       fields.push_back(!s.is_mesh ? density_modes_from_particles(std::move(s.particles.particles), layout, box,
                                                                  s.params, log, comm)
@@ -555,9 +605,11 @@ Measurement estimate(std::vector<Source> sources, Measurement m, const MeasurePa
 
   const double volume = box * box * box;
   InputSpectra spectra;
-  for (const Source& s : sources) {
+  for (std::size_t k = 0; k < sources.size(); ++k) {
+    const Source& s = sources[k];
     spectra.shot.push_back(choose_shot_noise(s.params.shot_noise, !s.is_mesh, s.lattice, s.weights, volume));
     spectra.tracer.push_back(s.tracer);
+    log.info(shot_noise_line(s, spectra.shot.back(), volume, several ? std::string(" of input ") + "ABC"[k] : ""));
   }
   const auto field_of = [&](std::size_t k) -> const SlabField<double>& {
     return fields[static_cast<std::size_t>(sources[k].field)];
@@ -584,10 +636,19 @@ Measurement estimate(std::vector<Source> sources, Measurement m, const MeasurePa
       if (several) warning << "input " << "ABC"[k] << ": ";
       warning << "P_shot = " << short_number(shot.p_shot, 4) << " (Mpc/h)^3 exceeds the measured power in "
               << excess.bins << " of " << power.size() << " P bins, from k = " << short_number(excess.first_k, 4)
-              << " h/Mpc: these particles are less noisy than a Poisson sample (a displaced or evolved lattice?); "
-                 "consider --shot-noise"
-              << (several && k > 0 ? std::to_string(k + 1) : std::string()) << " none (docs/conventions.md: Estimators)";
-      log.info("warning: " + warning.str());
+              << " h/Mpc: ";
+      if (sources[k].catalog)
+        // Haloes are sub-Poisson on small scales for a physical reason; the Poisson term stays right.
+        warning << "these objects are less noisy than a Poisson sample there, as haloes are (halo exclusion: "
+                   "haloes do not overlap, so pairs closer than their size are missing and the small-scale "
+                   "noise falls below 1/n); the Poisson subtraction is kept, as is usual for haloes "
+                   "(docs/conventions.md: Estimators)";
+      else
+        warning << "these particles are less noisy than a Poisson sample (a displaced or evolved lattice?); "
+                   "consider --shot-noise"
+                << (several && k > 0 ? std::to_string(k + 1) : std::string())
+                << " none (docs/conventions.md: Estimators)";
+      log.warning(warning.str());
       if (k == 0) m.shot_noise_warning = warning.str();
     }
     if (k == 0) m.shot_noise_exceeds_power = excess.bins;

@@ -11,6 +11,8 @@ class Log {
   Log(MPI_Comm comm, bool quiet);
   // Prints `message` on rank 0 (unless quiet).
   void info(const std::string& message) const;
+  // Prints "bispec: warning: MESSAGE" on rank 0's stderr, quiet or not: a warning is not log output.
+  void warning(const std::string& message) const;
   bool is_root() const { return rank_ == 0; }
 
  private:
