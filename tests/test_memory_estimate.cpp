@@ -75,5 +75,57 @@ TEST(MemoryEstimate, ShellStagesOnTheShellGrid) {
   EXPECT_DOUBLE_EQ(e.bispectrum, (8.0 + 4.0 * 25) * shell_points);
   EXPECT_DOUBLE_EQ(folded_field_bytes(shell), 8.0 * 112 * 113 * 114 / 2);
 }
+
+// The number of GB in `message` after `marker`.
+double gigabytes_after(const std::string& message, const std::string& marker) {
+  const auto at = message.find(marker);
+  if (at == std::string::npos) {
+    ADD_FAILURE() << "no '" << marker << "' in: " << message;
+    return 0;
+  }
+  return std::stod(message.substr(at + marker.size()));
+}
+
+// A refused --memory-budget names an amount that is enough: the need rounded up, never down
+// (0.0712 GB needed is "at least 0.08 GB", not 0.07).
+TEST(MemoryEstimate, TheAmountARefusalNamesIsEnough) {
+  // The chunk of streamed particles: room for 65536 of them beside a 0.0351 GB mesh, 0.1012 GB in all.
+  const double mesh = 0.0351e9, per_particle = 12;
+  const double chunk_need = process_baseline_bytes + mesh + (2 * per_particle + 8) * min_budget_chunk_particles;
+  try {
+    choose_chunk_particles(0, 0.05e9, mesh, per_particle, 1u << 30);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    const double asked = gigabytes_after(e.message(), "at least ");
+    EXPECT_GE(asked * 1e9, chunk_need) << e.message();
+    EXPECT_LT(asked * 1e9, chunk_need + 1e7) << e.message();
+    EXPECT_NO_THROW(choose_chunk_particles(0, asked * 1e9, mesh, per_particle, 1u << 30));
+  }
+
+  // The assignment stage and the bispectrum's shells on a 64^3 mesh at 1 rank.
+  SlabLayout slab;
+  slab.n = 64;
+  slab.local_n0 = 64;
+  slab.alloc_complex = 64 * 64 * 33;
+  MemoryEstimate e = estimate_memory(slab, 20, 0, false, false, Precision::Single, true);
+  e.assignment = 0.0712e9;
+  try {
+    plan_shell_groups(slab, 20, Precision::Single, e, 0.05e9);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& error) {
+    EXPECT_GE(gigabytes_after(error.message(), "stage's ") * 1e9, e.assignment) << error.message();
+  }
+  e.assignment = 0;
+  const double mesh_values = static_cast<double>(slab.real_alloc());
+  const double shells_need = 8.0 * mesh_values + 4.0 * mesh_values + 3 * 4.0 * mesh_values;
+  try {
+    plan_shell_groups(slab, 20, Precision::Single, e, 0.5 * shells_need);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& error) {
+    const double asked = gigabytes_after(error.message(), "at least ");
+    EXPECT_GE(asked * 1e9, shells_need) << error.message();
+    EXPECT_NO_THROW(plan_shell_groups(slab, 20, Precision::Single, e, asked * 1e9));
+  }
+}
 }  // namespace
 }  // namespace bispec

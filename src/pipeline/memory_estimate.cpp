@@ -56,6 +56,10 @@ std::string gigabytes(double bytes) {
   return text;
 }
 
+// An amount needed, rounded up to the 0.01 GB printed, so that the number given as --memory-budget
+// is enough (a byte more than needed, so that the decimal number read back is not an ulp short).
+std::string gigabytes_needed(double bytes) { return gigabytes(std::ceil((bytes + 1) / 1e7) * 1e7); }
+
 // Group size for one stage; `peak` receives the stage's peak with it.
 int group_size(double budget, double fixed, double per_bin, int n_bins, const char* stage, double& peak) {
   peak = fixed + per_bin * n_bins;
@@ -63,7 +67,7 @@ int group_size(double budget, double fixed, double per_bin, int n_bins, const ch
   const int g = static_cast<int>(std::floor((budget - fixed) / (3.0 * per_bin)));
   if (g < 1)
     throw Error("--memory-budget", gigabytes(budget) + " per rank is too small for the " + stage + ": at least " +
-                                       gigabytes(fixed + 3.0 * per_bin) + " (3 shells at once), or use more ranks");
+                                       gigabytes_needed(fixed + 3.0 * per_bin) + " (3 shells at once), or use more ranks");
   if (3 * g >= n_bins) return 0;
   peak = fixed + per_bin * 3.0 * g;
   return g;
@@ -82,7 +86,7 @@ std::uint64_t choose_chunk_particles(std::uint64_t requested, double budget_byte
     throw Error("--memory-budget",
                 gigabytes(budget_bytes) + " per rank leaves no room for particles beside the assignment's meshes (" +
                     gigabytes(mesh_bytes) + "): at least " +
-                    gigabytes(process_baseline_bytes + mesh_bytes + in_flight * min_budget_chunk_particles) + ", or use more ranks");
+                    gigabytes_needed(process_baseline_bytes + mesh_bytes + in_flight * min_budget_chunk_particles) + ", or use more ranks");
   return room >= static_cast<double>(most) ? most : static_cast<std::uint64_t>(room);
 }
 
@@ -93,7 +97,7 @@ ShellGroupPlan plan_shell_groups(const SlabLayout& slab, int n_bispec_shells, Pr
   const double shell_value = precision == Precision::Single ? 4.0 : 8.0;
   if (budget_bytes > 0 && estimate.assignment > budget_bytes)
     throw Error("--memory-budget", gigabytes(budget_bytes) + " per rank is below the assignment stage's " +
-                                       gigabytes(estimate.assignment) + " (particles and mesh); use more ranks");
+                                       gigabytes_needed(estimate.assignment) + " (particles and mesh); use more ranks");
   ShellGroupPlan plan;
   // As estimate_memory: the counts hold 3 folded double fields per shell beside the mesh, the mesh
   // they are built in and the pruned FFT's buffers (one field each); the bispectrum 1 field per shell
