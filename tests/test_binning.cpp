@@ -55,6 +55,29 @@ TEST(Binning, EveryModeAgreesWithIntegerEdgeArithmetic) {
   }
 }
 
+// docs/conventions.md: Shells: P shells run up to and including the one that holds k_Ny, also when an
+// edge falls on k_Ny: every mode with |n| <= N/2 is in a written shell, whatever the binning.
+TEST(Binning, ThePowerShellsHoldEveryModeUpToNyquist) {
+  const double box = 100.0, kf = 2 * kPi / box;
+  struct Case {
+    double dk, kmin;  // kmin in h/Mpc (0: the default dk/2)
+    int n_power;
+  };
+  // --dk 1 --kmin k_f: edges 1, 2, ..., 8 = N/2, so the last shell is [8, 9).
+  for (const Case c : {Case{1, kf, 8}, Case{2, 2 * kf, 4}, Case{1, 0, 8}, Case{3, 0, 3}, Case{0.5, 0.5 * kf, 16}}) {
+    const Binning b = make_binning(16, box, c.dk, c.kmin, 0.0, false);
+    EXPECT_EQ(b.n_power, c.n_power) << "dk " << c.dk << ", kmin " << c.kmin / kf << " k_f";
+    EXPECT_LE(b.lo(b.n_power - 1), 8.0 + 1e-12);
+    EXPECT_GT(b.hi(b.n_power - 1), 8.0);
+    for (int n2 = 1; n2 <= 64; ++n2) {
+      if (n2 < b.kmin_f * b.kmin_f) continue;
+      EXPECT_GE(b.bin_of(n2), 0) << "|n|^2 = " << n2 << " with dk " << c.dk << ", kmin " << c.kmin / kf << " k_f";
+    }
+  }
+  // The modes at |n| = N/2 (|n|^2 = 64) go to the shell starting there.
+  EXPECT_EQ(make_binning(16, box, 1, kf, 0.0, false).bin_of(64), 7);
+}
+
 TEST(Binning, KmaxAboveTheAliasFreeLimitNeedsPermission) {
   const double kf = 2 * kPi / 1000.0;
   EXPECT_THROW(make_binning(64, 1000.0, 3.0, 0.0, 25 * kf, false), Error);

@@ -48,8 +48,10 @@ Binning make_binning(int ngrid, double box, double dk, double kmin, double kmax,
     return Error(std::string("--") + name, msg.str());
   };
   if (b.kmin_f >= nyquist_f) throw above_nyquist("kmin", b.kmin_f * b.kf(), "at or above");
-  // P(k) bins run up to the bin that holds k_Ny.
-  b.n_power = static_cast<int>(std::ceil((nyquist_f - b.kmin_f) / b.dk_f - 1e-12));
+  // P(k) bins run up to and including the bin that holds k_Ny, with the tie rule of bin_of(): when an
+  // edge falls on k_Ny (--dk 1 --kmin k_f, say), that is the bin starting there, so the modes at
+  // |n| = N/2 are counted.
+  b.n_power = static_cast<int>(std::floor((nyquist_f - b.kmin_f) / b.dk_f + 1e-9)) + 1;
   if (b.n_power < 1) b.n_power = 1;
 
   const double alias_free_f = ngrid / 3.0;
