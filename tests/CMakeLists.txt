@@ -53,6 +53,7 @@ set(BISPEC_REGRESSION_SCRIPTS
     combine_cli.sh
     evolve_cli.sh
     first_run.sh
+    new_user_cli.sh
     fisher_cli.sh
     gadget_binary.sh
     ics_suite.sh
