@@ -7,8 +7,10 @@ set(BISPEC_UNIT_TEST_SOURCES
     test_catalog_formats.cpp
     test_cell_folding.cpp
     test_combine.cpp
+    test_command_line_forms.cpp
     test_fastpm_steps.cpp
     test_fftw_plan.cpp
+    test_fisher_inputs.cpp
     test_fuzz_corpus.cpp
     test_gadget_binary.cpp
     test_hdf5_io.cpp
@@ -60,6 +62,7 @@ set(BISPEC_REGRESSION_SCRIPTS
     combine_cli.sh
     evolve_cli.sh
     first_run.sh
+    new_user_cli.sh
     fisher_cli.sh
     gadget_binary.sh
     ics_suite.sh

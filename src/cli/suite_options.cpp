@@ -1,6 +1,8 @@
 // Option table of `bispec suite` (docs/conventions.md: Realization suites and Default cosmology).
 #include "bispec/cli/suite_options.hpp"
 
+#include <filesystem>
+
 #include "option_table.hpp"
 
 namespace bispec {
@@ -20,7 +22,7 @@ const OptionTable<SuiteParams>& suite_options() {
            [](SuiteParams& p, const std::string& v) { p.first_seed = parse_long(v); }},
           {"fnl", "F", "members at fNL = 0, +F and -F (default 100)",
            [](SuiteParams& p, const std::string& v) { p.fnl = parse_double(v); }},
-          {"minus-fnl", "yes|no", "include the -F members (needed for the even combination; default yes)",
+          {"minus-fnl", nullptr, "include the -F members (needed for the even combination; default yes)",
            [](SuiteParams& p, const std::string& v) { p.minus_fnl = parse_bool(v); }},
           {"redshifts", "Z1,Z2,...", "redshifts measured (default 0,1,2)",
            [](SuiteParams& p, const std::string& v) {
@@ -52,17 +54,17 @@ const OptionTable<SuiteParams>& suite_options() {
            [](SuiteParams& p, const std::string& v) { p.rsd = v; }},
           {"mas", "ngp|cic|tsc|pcs", "mass assignment of the measurement (default cic)",
            [](SuiteParams& p, const std::string& v) { p.mas = parse_mass_assignment(v); }},
-          {"interlace", "yes|no", "interlaced assignment (default yes)",
+          {"interlace", nullptr, "interlaced assignment (default yes)",
            [](SuiteParams& p, const std::string& v) { p.interlace = parse_bool(v); }},
           {"dk", "X", "bin width in units of k_f (default 3)",
            [](SuiteParams& p, const std::string& v) { p.dk = parse_double(v); }},
           {"kmax", "K", "largest bispectrum k in h/Mpc (default: largest edge <= N k_f / 3)",
            [](SuiteParams& p, const std::string& v) { p.kmax = parse_double(v); }},
-          {"keep-snapshots", "yes|no", "also write every member's snapshot at every z (default no)",
+          {"keep-snapshots", nullptr, "also write every member's snapshot at every z (default no)",
            [](SuiteParams& p, const std::string& v) { p.keep_snapshots = parse_bool(v); }},
-          {"mesh-out", "yes|no", "also write every member's linear delta_L(x, z) mesh (default no)",
+          {"mesh-out", nullptr, "also write every member's linear delta_L(x, z) mesh (default no)",
            [](SuiteParams& p, const std::string& v) { p.mesh_out = parse_bool(v); }},
-          {"one-loop", "yes|no",
+          {"one-loop", nullptr,
            "one-loop bispectrum in the theory tables (default yes; ~60 ms per triangle)",
            [](SuiteParams& p, const std::string& v) { p.one_loop = parse_bool(v); }},
           {"threads", "T", "threads per rank (default 0: the cores the rank may use)",
@@ -93,8 +95,32 @@ const OptionTable<SuiteParams>& suite_options() {
 
 }  // namespace
 
+namespace {
+
+// "--output-dir" or "--output-dir=..." among the flags.
+bool given_as_flag(const std::vector<std::string>& args, const std::string& name) {
+  return std::any_of(args.begin(), args.end(), [&](const std::string& arg) {
+    return arg == "--" + name || starts_with(arg, "--" + name + "=");
+  });
+}
+
+}  // namespace
+
 SuiteParams parse_suite_args(const std::vector<std::string>& args) {
-  return parse_options(suite_options(), "suite", args);
+  SuiteParams params = parse_options(suite_options(), "suite", args);
+  // A folder named in an INI file is relative to the file's folder, so that a configuration names
+  // the same results wherever the job starts; a flag's is relative to the working directory.
+  const std::filesystem::path ini_folder = std::filesystem::path(params.config_file).parent_path();
+  if (!params.config_file.empty() && !ini_folder.empty()) {
+    for (auto [name, value] : {std::pair<const char*, std::string*>{"output-dir", &params.output_dir},
+                               std::pair<const char*, std::string*>{"cache-dir", &params.cache_dir}}) {
+      if (value->empty() || given_as_flag(args, name) || std::filesystem::path(*value).is_absolute()) continue;
+      bool in_file = false;
+      for (const IniEntry& entry : read_ini_file(params.config_file)) in_file = in_file || entry.key == name;
+      if (in_file) *value = (ini_folder / *value).lexically_normal().string();
+    }
+  }
+  return params;
 }
 
 std::string suite_options_help() { return options_help(suite_options()); }
