@@ -69,8 +69,7 @@ std::string prepare_results_tree(const SuiteParams& params) {
   if (exists) {
     const std::string previous = read_text(ini);
     // suite.ini files of earlier versions lack the phases line (SuiteParams::settings_ini).
-    if (previous.find("
-# phases:") == std::string::npos)
+    if (previous.find("\n# phases:") == std::string::npos)
       throw Error(ini, "was written by an earlier version of bispec, whose members have other phases for every "
                        "seed (docs/conventions.md: Initial conditions, Phases); use another --output-dir or "
                        "remove the folder");
