@@ -25,11 +25,8 @@ ranks=${RANKS:-2}
 configs=${CONFIGS:-"2:20 1:20 3:20 2:10 2:40"}
 source scripts/mpi-flags.bash
 mpi_flags_for "$ranks"
-python=""
-for candidate in python3 /usr/bin/python3; do
-  if "$candidate" -c 'import h5py, numpy' 2> /dev/null; then python=$candidate; break; fi
-done
-[ -n "$python" ] || { echo "nbody_comparison: needs python3 with numpy and h5py"; exit 1; }
+source scripts/find-python.bash
+find_python h5py numpy || { echo "nbody_comparison: needs python3 with numpy and h5py"; exit 1; }
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 run() { mpirun "${mpi_flags[@]}" -np "$ranks" "$bin" "$@"; }

@@ -36,34 +36,6 @@ std::vector<std::string> split(const std::string& text, char by) {
   return out;
 }
 
-PmKernel parse_kernel(const std::string& name) {
-  PmKernel k;
-  if (name == "chosen") return k;
-  if (name == "fastpm") {  // FastPM's 1_4 kernel: mesh on the lattice, exact 1/k², 4-point gradient
-    k.gradient = PmGradient::FourPoint;
-    k.potential = PmPotential::Exact;
-    k.windows = 0;
-    k.anisotropy = 0;
-    k.mesh_shift = 0;
-    return k;
-  }
-  if (name == "previous") {  // the kernel `bispec evolve` used before this comparison
-    k.gradient = PmGradient::FourPoint;
-    k.potential = PmPotential::Exact;
-    k.windows = 1;
-    k.anisotropy = 0;
-    k.mesh_shift = 0.5;
-    return k;
-  }
-  const std::vector<std::string> f = split(name, ':');
-  if (f.size() != 5) throw std::runtime_error("kernel " + name + ": expected grad:pot:windows:tau:shift");
-  k.gradient = f[0] == "2pt" ? PmGradient::TwoPoint : f[0] == "4pt" ? PmGradient::FourPoint : PmGradient::Spectral;
-  k.potential = f[1] == "exact" ? PmPotential::Exact : f[1] == "7pt" ? PmPotential::SevenPoint : PmPotential::Optimal;
-  k.windows = std::stoi(f[2]);
-  k.anisotropy = std::stod(f[3]);
-  k.mesh_shift = std::stod(f[4]);
-  return k;
-}
 
 // The force ratio for one wave: n waves along `dir` in a box of M cells, lattice spacing r cells.
 double force_ratio(const PmKernel& kernel, int mesh, int r, const int dir[3], int n, MPI_Comm comm) {
@@ -138,7 +110,7 @@ int main(int argc, char** argv) {
     if (kernels.empty()) kernels = {"chosen"};
     const int dirs[4][3] = {{1, 0, 0}, {1, 1, 0}, {1, 1, 1}, {2, 1, 0}};
     for (const std::string& name : kernels) {
-      const PmKernel kernel = parse_kernel(name);
+      const PmKernel kernel = bispec::pm_kernel_from_spec(name);
       if (rank == 0) {
         std::printf("\n%s (%s): F / F_fluid\n\n| r = M/Np | direction |", name.c_str(), kernel.label().c_str());
         for (const double t : targets) std::printf(" %g |", t);

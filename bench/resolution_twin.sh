@@ -17,11 +17,8 @@ ranks=${RANKS:-2} steps=${STEPS:-20} twin_steps=${TWIN_STEPS:-${STEPS:-20}} seed
 factor=${PM_FACTOR:-2} redshifts=${REDSHIFTS:-2,1,0} dk=${DK:-3}
 source scripts/mpi-flags.bash
 mpi_flags_for "$ranks"
-python=""
-for candidate in python3 /usr/bin/python3; do
-  if "$candidate" -c 'import h5py, numpy' 2> /dev/null; then python=$candidate; break; fi
-done
-[ -n "$python" ] || { echo "resolution_twin: needs python3 with numpy and h5py"; exit 1; }
+source scripts/find-python.bash
+find_python h5py numpy || { echo "resolution_twin: needs python3 with numpy and h5py"; exit 1; }
 work=${KEEP:-$(mktemp -d)}
 mkdir -p "$work"
 [ -n "${KEEP:-}" ] || trap 'rm -rf "$work"' EXIT

@@ -19,12 +19,8 @@ out=${BISPEC_EXAMPLE_DIR:-out/suite}
 
 mpirun "${mpi_flags[@]}" -np "$ranks" build/bin/bispec suite --output-dir "$out" "$@"
 
-# Debian's python3 has python3-matplotlib and python3-h5py; a python3 earlier on PATH (pyenv, conda)
-# may not see them.
-python=""
-for candidate in ${PYTHON:-} python3 /usr/bin/python3; do
-  if "$candidate" -c 'import h5py, matplotlib' 2>/dev/null; then python=$candidate; break; fi
-done
+source scripts/find-python.bash
+find_python h5py matplotlib || true
 if [ -n "$python" ]; then
   "$python" scripts/plot_suite.py "$out" --bispec build/bin/bispec
 else

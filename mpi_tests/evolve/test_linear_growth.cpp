@@ -74,20 +74,7 @@ TEST_P(LinearGrowth, LowKPowerGrowsAsTheGrowthFactorSquared) {
 
 INSTANTIATE_TEST_SUITE_P(Steps, LinearGrowth, ::testing::Values(10, 40));
 
-// The candidates of docs/evolve.md's comparison, by the spec of bench/pm_force_error.cpp
-// (gradient:potential:windows:tau:shift).
-PmKernel candidate(const std::string& spec) {
-  PmKernel k;
-  std::vector<std::string> f;
-  std::stringstream in(spec);
-  for (std::string item; std::getline(in, item, ':');) f.push_back(item);
-  k.gradient = f[0] == "2pt" ? PmGradient::TwoPoint : f[0] == "4pt" ? PmGradient::FourPoint : PmGradient::Spectral;
-  k.potential = f[1] == "exact" ? PmPotential::Exact : f[1] == "7pt" ? PmPotential::SevenPoint : PmPotential::Optimal;
-  k.windows = std::stoi(f[2]);
-  k.anisotropy = std::stod(f[3]);
-  k.mesh_shift = std::stod(f[4]);
-  return k;
-}
+// The candidates of docs/evolve.md's comparison, by pm_kernel_from_spec's names.
 
 class KernelGrowth : public ::testing::TestWithParam<std::tuple<const char*, int>> {};
 
@@ -95,7 +82,7 @@ TEST_P(KernelGrowth, Measure) {
   const Background background{CosmologyParams{}};
   const double expected = std::pow(background.growth_factor(0) / background.growth_factor(kStart), 2);
   double cross = 0;
-  const PmKernel kernel = candidate(std::get<0>(GetParam()));
+  const PmKernel kernel = pm_kernel_from_spec(std::get<0>(GetParam()));
   const double ratio = power_growth(std::get<1>(GetParam()), 2 * kParticles, kernel, &cross);
   if (testing::rank_of(MPI_COMM_WORLD) == 0)
     std::printf("[ kernel ] %s, %d steps: P ratio %.5f, delta cross ratio %.5f\n", kernel.label().c_str(),

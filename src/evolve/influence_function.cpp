@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <sstream>
+#include <vector>
 
+#include "bispec/core/error.hpp"
 #include "bispec/grid/slab_layout.hpp"
 
 namespace bispec {
@@ -19,6 +21,42 @@ inline std::size_t wrapped(std::ptrdiff_t n, std::ptrdiff_t m) {
 inline double sinc(double x) { return x == 0 ? 1.0 : std::sin(x) / x; }
 
 }  // namespace
+
+PmKernel pm_kernel_from_spec(const std::string& spec) {
+  PmKernel k;
+  if (spec == "chosen") return k;
+  if (spec == "fastpm" || spec == "previous") {
+    k.gradient = PmGradient::FourPoint;
+    k.potential = PmPotential::Exact;
+    k.windows = spec == "fastpm" ? 0 : 1;
+    k.anisotropy = 0;
+    k.mesh_shift = spec == "fastpm" ? 0 : 0.5;
+    return k;
+  }
+  std::vector<std::string> f;
+  std::stringstream in(spec);
+  for (std::string item; std::getline(in, item, ':');) f.push_back(item);
+  const auto refuse = [&spec] {
+    return Error("PM kernel", "'" + spec + "': expected chosen, fastpm, previous or GRADIENT:POTENTIAL:WINDOWS:TAU:SHIFT");
+  };
+  if (f.size() != 5) throw refuse();
+  if (f[0] == "2pt") k.gradient = PmGradient::TwoPoint;
+  else if (f[0] == "4pt") k.gradient = PmGradient::FourPoint;
+  else if (f[0] == "spectral") k.gradient = PmGradient::Spectral;
+  else throw refuse();
+  if (f[1] == "exact") k.potential = PmPotential::Exact;
+  else if (f[1] == "7pt") k.potential = PmPotential::SevenPoint;
+  else if (f[1] == "optimal") k.potential = PmPotential::Optimal;
+  else throw refuse();
+  try {
+    k.windows = std::stoi(f[2]);
+    k.anisotropy = std::stod(f[3]);
+    k.mesh_shift = std::stod(f[4]);
+  } catch (const std::exception&) {
+    throw refuse();
+  }
+  return k;
+}
 
 std::string PmKernel::label() const {
   std::ostringstream out;

@@ -35,21 +35,9 @@ export BISPEC_CACHE_DIR="$work/cache"
 # Names and checksums of everything in the run directory, hidden files included.
 directory_state() { find . -type f -exec md5sum {} + | sort -k 2; }
 
-# find_python MODULE...: sets $python to the first of python3 and Debian's /usr/bin/python3 that
-# imports every MODULE, else to "" (and returns 1). A pyenv or conda python3 earlier in PATH does not
-# see Debian's python3-* packages, which scripts/install-deps.sh installs.
-find_python() {
-  local modules candidate
-  modules=$(IFS=,; echo "$*")
-  python=""
-  for candidate in python3 /usr/bin/python3; do
-    if command -v "$candidate" > /dev/null && "$candidate" -c "import $modules" > /dev/null 2>&1; then
-      python=$candidate
-      return 0
-    fi
-  done
-  return 1
-}
+# find_python MODULE...: sets $python to a python3 that imports every MODULE (scripts/find-python.bash).
+# shellcheck source=../../scripts/find-python.bash
+source "$(dirname "${BASH_SOURCE[0]}")/../../scripts/find-python.bash"
 
 failures=0
 

@@ -35,6 +35,13 @@ struct PmKernel {
   std::string label() const;  // e.g. "2-pt gradient, 7-pt Laplacian, 0 windows, tau 0.5, shift 0.5"
 };
 
+// A kernel by name, for the comparisons of docs/evolve.md (bench/pm_force_error.cpp and the growth
+// test's candidates): "chosen" (the default above), "fastpm" (FastPM's 1_4: mesh on the lattice, exact
+// 1/k², four-point gradient, no window), "previous" (four-point, 1/k², one window, half-cell shift), or
+// "GRADIENT:POTENTIAL:WINDOWS:TAU:SHIFT" with GRADIENT 2pt|4pt|spectral and POTENTIAL exact|7pt|optimal.
+// Throws Error("PM kernel") for anything else.
+PmKernel pm_kernel_from_spec(const std::string& spec);
+
 // D(k) H along one axis for the integer mode n (signed or not) of an m-point axis.
 double gradient_kernel(PmGradient gradient, std::ptrdiff_t n, std::ptrdiff_t m);
 
