@@ -7,7 +7,7 @@
 #   FASTPM_DIR  optional: FastPM runs of the same ics.hdf5 converted to the same layout, one folder per
 #               run named fastpm_nc{MESH FACTOR}_s{STEPS}, each with fastpm_a{A}.hdf5 at the snapshots' a
 # Environment: BISPEC_BIN (default build/bin/bispec), RANKS (2), CONFIGS ("2:20 1:20 3:20 2:10 2:40",
-#   mesh factor:steps for the bispec runs), SOFTENING (the tree code's comoving softening in Mpc/h, for
+#   mesh factor:steps[:kernel] for the bispec runs, kernel as evolve --pm-kernel), SOFTENING (the tree code's comoving softening in Mpc/h, for
 #   the discreteness prediction; default 1/40 of the lattice spacing).
 #
 # Every field is measured as in the tree code's comparison: the tree snapshot as input A and the other
@@ -72,11 +72,13 @@ PY
 }
 results=()
 for config in $configs; do
-  factor=${config%%:*} steps=${config##*:}
-  tag="bispec_pm${factor}x_s$steps"
+  IFS=: read -r factor steps kernel <<< "$config"
+  kernel=${kernel:-chosen}
+  tag="bispec_pm${factor}x_s${steps}"
+  [ "$kernel" = chosen ] || tag="${tag}_$kernel"
   start=$(date +%s.%N)
   run evolve --input "$tree/ics.hdf5" --output "$work/$tag" --redshifts "$redshifts" --steps "$steps" \
-    --pm-grid $((factor * particles)) --quiet
+    --pm-grid $((factor * particles)) --pm-kernel "$kernel" --quiet
   echo "$tag: evolved in $(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }') s"
   measure_all "$tag" "$work/${tag}_z*.hdf5"
 done
@@ -97,6 +99,7 @@ from lattice_growth import tree_over_fluid
 
 work, snapshots, particles, box, softening, a_start, *tags = sys.argv[1:]
 particles, box, softening, a_start = int(particles), float(box), float(softening), float(a_start)
+kmax = 1.01 * np.pi * particles / box / 2  # half the lattice's Nyquist: where linear theory of the lattice holds
 outs = [line.split() for line in open(snapshots)]
 for path, a, z in outs:
     tables = {}
@@ -105,8 +108,9 @@ for path, a, z in outs:
         if not os.path.exists(name):
             continue
         with h5py.File(name) as f:
-            k = f["power_AA/k_eff"][:]
-            pa, pb, pab = f["power_AA/P"][:], f["power_BB/P"][:], f["power_AB/P"][:]
+            keep = f["power_AA/k_eff"][:] <= kmax
+            k = f["power_AA/k_eff"][:][keep]
+            pa, pb, pab = (f[g + "/P"][:][keep] for g in ("power_AA", "power_BB", "power_AB"))
             ta, tb = f["bispectrum_AAA"], f["bispectrum_BBB"]
             eq = (ta["i1"][:] == ta["i2"][:]) & (ta["i2"][:] == ta["i3"][:])
             tables[tag] = (k, pb / pa, pab / np.sqrt(pa * pb), ta["k1_eff"][:][eq], tb["Q"][:][eq] / ta["Q"][:][eq])

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "bispec/evolve/influence_function.hpp"
 #include "option_table.hpp"
 
 namespace bispec {
@@ -57,6 +58,13 @@ const OptionTable<EvolveParams>& evolve_options() {
            [](EvolveParams& p, const std::string& v) { p.steps = parse_int(v); }},
           {"pm-grid", "M", "PM mesh points per side, even (default 0: twice the particle lattice)",
            [](EvolveParams& p, const std::string& v) { p.pm_grid = parse_int(v); }},
+          {"pm-kernel", "NAME",
+           "the PM force's kernel (docs/evolve.md): chosen (default), fastpm, previous, or "
+           "GRADIENT:POTENTIAL:WINDOWS:TAU:SHIFT",
+           [](EvolveParams& p, const std::string& v) {
+             pm_kernel_from_spec(v);  // refuse a bad name while the options are read
+             p.pm_kernel = v;
+           }},
           {"nfiles", "K", "pieces per snapshot STEM_zZ.0.hdf5 ... (default 1)",
            [](EvolveParams& p, const std::string& v) { p.nfiles = parse_int(v); }},
           {"overwrite", nullptr, "replace existing outputs",

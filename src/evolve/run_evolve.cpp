@@ -10,6 +10,7 @@
 #include "bispec/core/format.hpp"
 #include "bispec/core/log.hpp"
 #include "bispec/core/threads.hpp"
+#include "bispec/evolve/influence_function.hpp"
 #include "bispec/evolve/pm_evolution.hpp"
 #include "bispec/io/input_format.hpp"
 #include "bispec/io/particle_stream.hpp"
@@ -190,6 +191,7 @@ void run_evolve(const EvolveParams& params, MPI_Comm comm) {
   run.z_out = params.redshifts;
   run.steps = params.steps;
   run.pm_grid = pm_grid;
+  run.kernel = pm_kernel_from_spec(params.pm_kernel);
   run.cosmology = cosmology;
   run.memory_budget_gb = params.memory_budget_gb;
   evolve_particles(input.particles, run, log, comm,

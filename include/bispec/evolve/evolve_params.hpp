@@ -19,6 +19,7 @@ struct EvolveParams {
   std::vector<double> redshifts = {0};  // each ends a step; all below the file's redshift
   int steps = 20;                       // in total, uniform in a (docs/evolve.md: Convergence)
   int pm_grid = 0;                      // PM mesh per side, even; 0: twice the particle lattice
+  std::string pm_kernel = "chosen";     // the force's kernel, by pm_kernel_from_spec's names
   int nfiles = 1;                       // pieces per snapshot
   bool overwrite = false;
   bool quiet = false;
