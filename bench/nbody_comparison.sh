@@ -29,7 +29,8 @@ source scripts/find-python.bash
 find_python h5py numpy || { echo "nbody_comparison: needs python3 with numpy and h5py"; exit 1; }
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-run() { mpirun "${mpi_flags[@]}" -np "$ranks" "$bin" "$@"; }
+# mpirun reads standard input: keep it away from the loops that read their lists from it.
+run() { mpirun "${mpi_flags[@]}" -np "$ranks" "$bin" "$@" < /dev/null; }
 
 # The tree run's outputs: file, a, z; and the lattice.
 "$python" - "$tree" > "$work/snapshots" <<'PY'

@@ -7,14 +7,15 @@
 # Usage: bench/resolution_twin.sh [PARTICLES] [BOX] [NGRID]
 #   PARTICLES (default 128), BOX (1600 Mpc/h), NGRID (the measurement mesh, 128): the suite's settings.
 # Environment: BISPEC_BIN (build/bin/bispec), RANKS (2), STEPS (20), TWIN_STEPS (STEPS), SEED (1),
-#   PM_FACTOR (2: the PM mesh per side over the lattice, for both runs), REDSHIFTS (2,1,0), DK (3),
+#   PM_FACTOR (2: the PM mesh per side over the lattice, for both runs), PM_KERNEL (evolve's
+#   --pm-kernel, default chosen), REDSHIFTS (2,1,0), DK (3),
 #   KEEP (a folder to keep the measurements in).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 np=${1:-128} box=${2:-1600} ngrid=${3:-128}
 bin=$(realpath "${BISPEC_BIN:-build/bin/bispec}")
 ranks=${RANKS:-2} steps=${STEPS:-20} twin_steps=${TWIN_STEPS:-${STEPS:-20}} seed=${SEED:-1}
-factor=${PM_FACTOR:-2} redshifts=${REDSHIFTS:-2,1,0} dk=${DK:-3}
+factor=${PM_FACTOR:-2} kernel=${PM_KERNEL:-chosen} redshifts=${REDSHIFTS:-2,1,0} dk=${DK:-3}
 source scripts/mpi-flags.bash
 mpi_flags_for "$ranks"
 source scripts/find-python.bash
@@ -30,7 +31,7 @@ for n in "$np" $((2 * np)); do
   start=$(date +%s.%N)
   run ics --particles "$n" --box "$box" --seed "$seed" --fnl 0 --redshift 49 --output "$work/ics$n" --quiet --overwrite
   run evolve --input "$work/ics$n.hdf5" --output "$work/ev$n" --redshifts "$redshifts" --steps "$s" \
-    --pm-grid $((factor * n)) --quiet --overwrite
+    --pm-grid $((factor * n)) --pm-kernel "$kernel" --quiet --overwrite
   rm -f "$work/ics$n.hdf5"
   for z in ${redshifts//,/ }; do
     run measure --input "$work/ev${n}_z$z.hdf5" --ngrid "$ngrid" --interlace --dk "$dk" \
