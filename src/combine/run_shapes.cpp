@@ -24,14 +24,7 @@ std::vector<std::pair<double, double>> ShapesParams::generic_pairs() const {
 std::string ShapesParams::stem() const {
   if (!output.empty()) return output;
   if (combination.empty()) return input;
-  std::string stem = input;
-  for (const std::string extension : {".h5", ".hdf5"})
-    if (stem.size() > extension.size() &&
-        stem.compare(stem.size() - extension.size(), extension.size(), extension) == 0) {
-      stem.resize(stem.size() - extension.size());
-      break;
-    }
-  return stem + "." + combination;
+  return without_hdf5_extension(input) + "." + combination;
 }
 
 std::vector<std::string> ShapesParams::output_files() const {

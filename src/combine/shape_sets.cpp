@@ -201,15 +201,19 @@ std::vector<ShapeSet> shape_sets(const ShapeSetSource& c,
   return sets;
 }
 
-std::string shape_set_path(const std::string& output, const std::string& name) {
-  std::string stem = output;
+std::string without_hdf5_extension(const std::string& path) {
+  std::string stem = path;
   for (const std::string extension : {".h5", ".hdf5"})
     if (stem.size() > extension.size() &&
         stem.compare(stem.size() - extension.size(), extension.size(), extension) == 0) {
       stem.resize(stem.size() - extension.size());
       break;
     }
-  return stem + "." + name + ".txt";
+  return stem;
+}
+
+std::string shape_set_path(const std::string& output, const std::string& name) {
+  return without_hdf5_extension(output) + "." + name + ".txt";
 }
 
 std::vector<std::string> shape_set_paths(const std::string& output,

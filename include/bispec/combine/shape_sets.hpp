@@ -59,6 +59,8 @@ std::vector<ShapeSet> shape_sets(const ShapeSetSource& c,
 
 // OUT.NAME.txt beside OUT.h5 (OUT: `output` without a trailing .h5 or .hdf5).
 std::string shape_set_path(const std::string& output, const std::string& name);
+// `path` less a trailing .h5 or .hdf5.
+std::string without_hdf5_extension(const std::string& path);
 // Every table shape_sets() would name for `output`, in its order.
 std::vector<std::string> shape_set_paths(const std::string& output,
                                          const std::vector<std::pair<double, double>>& generic);
