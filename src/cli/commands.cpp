@@ -174,10 +174,12 @@ std::string evolve_usage() {
          "\n"
          "Particle-mesh N-body (docs/conventions.md: Evolution): kick-drift-kick steps with FastPM's\n"
          "growth-based kick and drift factors (Feng et al. 2016; linear growth is exact at any step count),\n"
-         "CIC assignment onto the PM mesh, Poisson's equation in Fourier space with a four-point\n"
-         "finite-difference gradient, CIC force interpolation, a periodic box. Reads initial conditions with\n"
-         "velocities; the cosmology comes from their header where it has one. Writes one Gadget-4-layout\n"
-         "HDF5 snapshot STEM_zZ.hdf5 per redshift (Mpc/h, km/s as u = v/sqrt(a), IDs kept).\n"
+         "CIC assignment onto a PM mesh shifted by half a cell, Poisson's equation in Fourier space with a\n"
+         "kernel that is exact on the particle lattice and becomes FastPM's four-point finite differences as\n"
+         "the lattice dissolves (docs/evolve.md: The PM force), CIC force interpolation, a periodic box.\n"
+         "Reads initial conditions with velocities; the cosmology comes from their header where it has\n"
+         "one. Writes one Gadget-4-layout HDF5 snapshot STEM_zZ.hdf5 per redshift (Mpc/h, km/s as\n"
+         "u = v/sqrt(a), IDs kept).\n"
          "Options (also INI keys for --config, section [evolve]):\n"
          "\n" +
          evolve_options_help();
