@@ -20,6 +20,7 @@ set(BISPEC_MPI_TEST_SOURCES
     test_mesh_pipeline.cpp
     test_parallel_read.cpp
     test_parallel_writers.cpp
+    test_power_only.cpp
     test_pruned_shell_fft.cpp
     test_rank_consistency.cpp
     test_rank_decisions.cpp

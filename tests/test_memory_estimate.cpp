@@ -31,6 +31,24 @@ TEST(MemoryEstimate, MatchesTheReadmeModel) {
   EXPECT_DOUBLE_EQ(warm.assignment, (2 * 24.0 + 8) * 8388608 + 16 * points);
 }
 
+// The power spectra alone (no bispectrum shells): the assignment stage is the peak, the shell stages
+// hold nothing and no shell groups are planned, whatever the budget.
+TEST(MemoryEstimate, PowerOnlyHasNoShellStages) {
+  SlabLayout slab;
+  slab.n = 256;
+  slab.local_n0 = 128;
+  slab.alloc_complex = 128 * 256 * 129;
+  const MemoryEstimate full = estimate_memory(slab, 27, 8388608, false, false, Precision::Single, false);
+  const MemoryEstimate power = estimate_memory(slab, 0, 8388608, false, false, Precision::Single, false);
+  EXPECT_EQ(power.triangle_counts, 0.0);
+  EXPECT_EQ(power.bispectrum, 0.0);
+  EXPECT_DOUBLE_EQ(power.assignment, full.assignment);
+  EXPECT_DOUBLE_EQ(power.peak(), power.assignment);
+  const ShellGroupPlan groups = plan_shell_groups(slab, 0, Precision::Single, power, 1.01 * power.assignment);
+  EXPECT_EQ(groups.counts, 0);
+  EXPECT_EQ(groups.bispectrum, 0);
+}
+
 // Streamed particles: the chunk that fits the budget beside the meshes, two copies of each particle.
 TEST(MemoryEstimate, ChunksFitTheBudgetBesideTheMeshes) {
   const double mesh = 1e9, per_particle = 12;  // float positions, no masses

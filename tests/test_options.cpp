@@ -396,6 +396,7 @@ const std::vector<std::pair<std::string, std::string>> kOneChangePerOption = {
     {"interlace", "true"},
     {"deconvolve", "true"},
     {"no-deconvolve", "true"},
+    {"no-bispectrum", "true"},
     {"dk", "1.5"},
     {"kmin", "0.005"},
     {"kmax", "0.25"},
@@ -521,6 +522,33 @@ TEST_F(OptionsTest, RsdAxisAllAndItsRefusals) {
     EXPECT_EQ(e.where(), "--rsd-axis");
     EXPECT_NE(e.message().find("x, y, z, all"), std::string::npos) << e.message();
   }
+}
+
+// --no-bispectrum (docs/conventions.md: Power only): the options that shape only the bispectrum are
+// refused with it, named; their defaults, and every power option, are accepted.
+TEST_F(OptionsTest, NoBispectrumRefusesBispectrumOptions) {
+  const auto where = [](std::vector<std::string> args) {
+    args.insert(args.end(), {"--input", "a", "--ngrid", "16", "--no-bispectrum"});
+    try {
+      parse_measure_args(args).validate_settings();
+    } catch (const Error& e) {
+      EXPECT_NE(e.message().find("not with --no-bispectrum"), std::string::npos) << e.message();
+      return e.where();
+    }
+    return std::string("accepted");
+  };
+  EXPECT_FALSE(parse_measure_args({"--no-bispectrum"}).bispectrum);
+  EXPECT_TRUE(MeasureParams().bispectrum);
+  EXPECT_EQ(where({"--open-triangles"}), "--open-triangles");
+  EXPECT_EQ(where({"--kmax", "0.1"}), "--kmax");
+  EXPECT_EQ(where({"--allow-aliasing"}), "--allow-aliasing");
+  EXPECT_EQ(where({"--shapes"}), "--shapes");
+  EXPECT_EQ(where({"--shell-grid", "full"}), "--shell-grid");
+  EXPECT_EQ(where({"--precision", "double"}), "--precision");
+  EXPECT_EQ(where({"--input2", "b", "--combinations", "AAB"}), "--combinations");
+  EXPECT_EQ(where({"--shell-grid", "auto", "--precision", "single", "--multipoles", "0,2", "--input2", "b",
+                   "--memory-budget", "2", "--dk", "1"}),
+            "accepted");
 }
 
 TEST_F(OptionsTest, AsAttributesCoversEveryOption) {

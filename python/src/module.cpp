@@ -144,7 +144,8 @@ py::dict measurement_attrs(const Measurement& m) {
   py::dict a;
   a["box_size"] = m.box_size;
   a["ngrid"] = m.ngrid;
-  a["shell_grid"] = m.shell_grid;
+  a["bispectrum_measured"] = m.bispectrum_measured ? 1 : 0;
+  if (m.bispectrum_measured) a["shell_grid"] = m.shell_grid;
   a["n_particles"] = m.n_particles;
   a["mas"] = m.mas;
   a["interlacing"] = m.interlacing ? 1 : 0;
@@ -177,18 +178,18 @@ py::dict measurement_attrs(const Measurement& m) {
     a[py::str("shot_noise_mode" + x)] = in.shot_noise_mode;
   }
   for (const auto& b : m.cross_bispectrum) combinations += (combinations.empty() ? "" : ",") + b.letters;
-  if (!m.inputs.empty()) a["combinations"] = combinations;
+  if (!m.inputs.empty() && m.bispectrum_measured) a["combinations"] = combinations;
   return a;
 }
 
 // Every spectrum of a measurement by the name of its group in the output file, in the file's order:
 // power and bispectrum (then power_los_x ... with --rsd-axis all) for one input, power_AB,
-// bispectrum_AAB ... for several.
+// bispectrum_AAB ... for several; the power groups alone when the bispectrum was not measured.
 py::dict measurement_groups(const Measurement& m) {
   py::dict groups;
   if (m.inputs.empty()) {
     groups["power"] = power_dict(m.power);
-    groups["bispectrum"] = bispectrum_dict(m.bispectrum);
+    if (m.bispectrum_measured) groups["bispectrum"] = bispectrum_dict(m.bispectrum);
     for (const auto& p : m.los_power) groups[py::str("power_" + p.letters)] = power_dict(p.table);
     for (const auto& b : m.los_bispectrum) groups[py::str("bispectrum_" + b.letters)] = bispectrum_dict(b.table);
     return groups;

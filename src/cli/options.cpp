@@ -203,6 +203,10 @@ const OptionTable<MeasureParams> kMeasureOptions = joined(
                p.multipoles.clear();
                for (const std::string& item : split_commas(v)) p.multipoles.push_back(parse_int(item));
              }},
+            {"no-bispectrum", nullptr,
+             "the power spectra alone (P, P_ell, every cross P): no triangle counts, shell fields or "
+             "triangle cache; the file has only the power groups",
+             [](MeasureParams& p, const std::string& v) { p.bispectrum = !parse_bool(v); }},
         },
         more_input_options<2>()),
     more_input_options<3>());

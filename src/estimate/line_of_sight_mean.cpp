@@ -62,7 +62,7 @@ Measurement mean_over_lines_of_sight(const std::vector<Measurement>& runs) {
   for (std::size_t a = 0; a < runs.size(); ++a) {
     const std::string letters = std::string("los_") + axis_name(static_cast<int>(a));
     m.los_power.push_back({letters, runs[a].power});
-    m.los_bispectrum.push_back({letters, runs[a].bispectrum});
+    if (m.bispectrum_measured) m.los_bispectrum.push_back({letters, runs[a].bispectrum});
     if (runs[a].shot_noise_exceeds_power > m.shot_noise_exceeds_power) {
       m.shot_noise_exceeds_power = runs[a].shot_noise_exceeds_power;
       m.shot_noise_warning = runs[a].shot_noise_warning;

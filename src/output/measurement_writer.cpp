@@ -28,9 +28,12 @@ void check_rows(const Table& table, const Columns<Table>& columns, const std::st
 
 // Calls power(group name, table) and bispectrum(group name, table) for every spectrum, in the file's
 // order: `power` and `bispectrum` for one input (then power_los_x ... with --rsd-axis all), power_XY
-// and bispectrum_XYZ for several.
+// and bispectrum_XYZ for several; the power groups alone when the bispectrum was not measured.
 template <class PowerFn, class BispectrumFn>
-void for_each_table(const Measurement& m, PowerFn power, BispectrumFn bispectrum) {
+void for_each_table(const Measurement& m, PowerFn power, BispectrumFn bispectrum_fn) {
+  const auto bispectrum = [&](const std::string& name, const BispectrumTable& b) {
+    if (m.bispectrum_measured) bispectrum_fn(name, b);
+  };
   if (m.inputs.empty()) {
     power("power", m.power);
     bispectrum("bispectrum", m.bispectrum);
@@ -56,7 +59,8 @@ std::string joined_letters(const Measurement& m) {
 
 void write_hdf5_contents(hid_t file, const Measurement& m, const std::string& path) {
   write_grid_binning(file, grid_binning_of(m), path);
-  h5::write_attribute(file, "shell_grid", m.shell_grid, path);
+  h5::write_attribute(file, "bispectrum_measured", m.bispectrum_measured ? 1 : 0, path);
+  if (m.bispectrum_measured) h5::write_attribute(file, "shell_grid", m.shell_grid, path);
   h5::write_attribute(file, "n_particles", static_cast<std::uint64_t>(m.n_particles), path);
   h5::write_attribute(file, "shot_noise", m.shot_noise, path);
   h5::write_attribute(file, "shot_noise_mode", m.shot_noise_mode, path);
@@ -80,7 +84,8 @@ void write_hdf5_contents(hid_t file, const Measurement& m, const std::string& pa
     h5::write_attribute(file, "shot_noise" + x, in.shot_noise, path);
     h5::write_attribute(file, "shot_noise_mode" + x, in.shot_noise_mode, path);
   }
-  if (!m.inputs.empty()) h5::write_attribute(file, "combinations", joined_letters(m), path);
+  if (!m.inputs.empty() && m.bispectrum_measured)
+    h5::write_attribute(file, "combinations", joined_letters(m), path);
 
   const h5::Id options = h5::create_group(file, "options", path, /*track_attribute_order=*/true);
   for (const auto& [name, value] : m.options) h5::write_attribute(options.get(), name, value, path);
@@ -115,7 +120,8 @@ void print_table(std::FILE* out, const Table& table, const Columns<Table>& all_c
 void write_text_header(std::FILE* out, const Measurement& m, const char* table) {
   std::fprintf(out, "# bispec %s measurement of %s: %s\n", m.version.c_str(), m.input.c_str(), table);
   write_grid_lines(out, m.box_size, m.ngrid, static_cast<std::uint64_t>(m.n_particles));
-  std::fprintf(out, "# shell_grid = %d\n", m.shell_grid);
+  std::fprintf(out, "# bispectrum_measured = %d\n", m.bispectrum_measured ? 1 : 0);
+  if (m.bispectrum_measured) std::fprintf(out, "# shell_grid = %d\n", m.shell_grid);
   write_assignment_lines(out, grid_binning_of(m));
   write_binning_lines(out, grid_binning_of(m));
   std::fprintf(out, "# shot_noise = %.17g\n# shot_noise_mode = %s\n", m.shot_noise,
@@ -135,7 +141,8 @@ void write_text_header(std::FILE* out, const Measurement& m, const char* table) 
                  in.letter.c_str(), in.input.c_str(), in.letter.c_str(), in.n_particles, in.letter.c_str(),
                  in.mas.c_str(), in.letter.c_str(), in.interlacing ? 1 : 0, in.letter.c_str(), in.shot_noise,
                  in.letter.c_str(), in.shot_noise_mode.c_str());
-  if (!m.inputs.empty()) std::fprintf(out, "# combinations = %s\n", joined_letters(m).c_str());
+  if (!m.inputs.empty() && m.bispectrum_measured)
+    std::fprintf(out, "# combinations = %s\n", joined_letters(m).c_str());
   for (const auto& [name, value] : m.options)
     std::fprintf(out, "# option %s = %s\n", name.c_str(), value.c_str());
 }
@@ -192,14 +199,23 @@ std::string power_table_path(const std::string& text_path) {
   return (has_txt ? text_path.substr(0, text_path.size() - txt.size()) : text_path) + ".power.txt";
 }
 
+std::vector<std::string> text_table_paths(const std::string& text_path, bool bispectrum_measured) {
+  if (!bispectrum_measured) return {power_table_path(text_path)};
+  return {text_path, power_table_path(text_path)};
+}
+
 void write_measurement_text(const Measurement& m, const std::string& path, bool overwrite) {
   check_tables(m, path);
   const std::string power_path = power_table_path(path);
-  ensure_can_write(path, overwrite);
-  ensure_can_write(power_path, overwrite);
-  TemporaryOutput triangles(path), power(power_path);
-  write_text_table(triangles, m, write_bispectrum_text);
+  for (const std::string& table : text_table_paths(path, m.bispectrum_measured)) ensure_can_write(table, overwrite);
+  TemporaryOutput power(power_path);
   write_text_table(power, m, write_power_text);
+  if (!m.bispectrum_measured) {
+    power.commit();
+    return;
+  }
+  TemporaryOutput triangles(path);
+  write_text_table(triangles, m, write_bispectrum_text);
   power.commit();
   triangles.commit();
 }
@@ -232,6 +248,9 @@ Measurement read_measurement_hdf5(const std::string& path) {
   Measurement m;
   set_grid_binning(m, read_grid_binning(root, path));
   // Files written before the shell grid existed ran every stage on the mesh.
+  // Files written before power-only runs existed all hold the bispectrum.
+  if (h5::has_attribute(root, "bispectrum_measured"))
+    m.bispectrum_measured = h5::read_attribute_integer(root, "bispectrum_measured", "", path) != 0;
   m.shell_grid = h5::has_attribute(root, "shell_grid")
                      ? static_cast<int>(h5::read_attribute_integer(root, "shell_grid", "", path))
                      : m.ngrid;
@@ -263,13 +282,14 @@ Measurement read_measurement_hdf5(const std::string& path) {
 
   if (!h5::has_attribute(root, "input_A")) {
     m.power = read_table(root, "power", power_columns(), path);
-    m.bispectrum = read_table(root, "bispectrum", bispectrum_columns(), path);
+    if (m.bispectrum_measured) m.bispectrum = read_table(root, "bispectrum", bispectrum_columns(), path);
     if (m.los == "all")
       for (const char* axis : {"x", "y", "z"}) {
         const std::string letters = std::string("los_") + axis;
         m.los_power.push_back({letters, read_table(root, "power_" + letters, power_columns(), path)});
-        m.los_bispectrum.push_back(
-            {letters, read_table(root, "bispectrum_" + letters, bispectrum_columns(), path)});
+        if (m.bispectrum_measured)
+          m.los_bispectrum.push_back(
+              {letters, read_table(root, "bispectrum_" + letters, bispectrum_columns(), path)});
       }
   } else {
     for (const char* letter : {"A", "B", "C"}) {
@@ -290,7 +310,9 @@ Measurement read_measurement_hdf5(const std::string& path) {
         const std::string letters = m.inputs[a].letter + m.inputs[b].letter;
         m.cross_power.push_back({letters, read_table(root, "power_" + letters, power_columns(), path)});
       }
-    for (const std::string& letters : split_commas(h5::read_attribute_string(root, "combinations", "", path)))
+    const std::string combinations =
+        m.bispectrum_measured ? h5::read_attribute_string(root, "combinations", "", path) : std::string();
+    for (const std::string& letters : combinations.empty() ? std::vector<std::string>() : split_commas(combinations))
       m.cross_bispectrum.push_back({letters, read_table(root, "bispectrum_" + letters, bispectrum_columns(), path)});
   }
   check_tables(m, path);

@@ -48,13 +48,19 @@ int start_run(const Log& log, const MeasureParams& params, MPI_Comm comm) {
 }
 
 // Every spectrum of the sources (nothing written): plan → fields → power → counts and geometry →
-// bispectrum sums → assemble (measure_stages.hpp), the same stages for one input and several.
+// bispectrum sums → assemble (measure_stages.hpp), the same stages for one input and several. A plan
+// without the bispectrum (docs/conventions.md: Power only) goes from the power stage to assemble.
 Measurement estimate(std::vector<MeasureSource> sources, Measurement m, const MeasureParams& params, const Log& log,
                      MPI_Comm comm) {
   record_first_input(m, sources.front(), params);
   const MeasurePlan plan = plan_measurement(sources, params, log, comm);
   DensityFields fields = density_fields(sources, plan, log, comm);
   const InputSpectra spectra = power_spectra(sources, fields, plan, m, log, comm);
+  if (!plan.bispectrum) {
+    fields = {};  // freed before assemble, as the shell stages would
+    assemble_measurement(m, sources, plan, spectra, TriangleGeometry(), BispectrumSums());
+    return m;
+  }
   reduce_to_shell_grid(fields, plan, log, comm);
   const ShellModes shells = collect_shell_modes(plan.shell_layout, plan.shell_binning);
   const TriangleGeometry geometry = triangle_geometry(plan, shells, log, comm);

@@ -69,7 +69,8 @@ void assemble_measurement(Measurement& m, const std::vector<MeasureSource>& sour
   m.kmax = plan.binning.kmax();
   std::vector<InputSummary> inputs = summarise_inputs(m, sources, spectra);
 
-  // Every spectrum by its letters: P of each pair x <= y, B of each combination.
+  // Every spectrum by its letters: P of each pair x <= y, B of each combination (none without the
+  // bispectrum).
   std::vector<NamedTable<PowerSpectrumTable>> power;
   for (std::size_t x = 0; x < plan.n_inputs; ++x)
     for (std::size_t y = x; y < plan.n_inputs; ++y)
@@ -82,6 +83,7 @@ void assemble_measurement(Measurement& m, const std::vector<MeasureSource>& sour
     if (!plan.multipoles.empty()) add_multipoles(bispectra.back().table, c, plan, spectra, geometry, sums);
   }
   if (!plan.multipoles.empty()) m.los = axis_name(plan.los_axis);
+  m.bispectrum_measured = plan.bispectrum;
 
   // The file's layout (docs/conventions.md: Output file): one input's spectra are the groups power
   // and bispectrum; several inputs' are named by their letters, beside the inputs.
@@ -91,7 +93,7 @@ void assemble_measurement(Measurement& m, const std::vector<MeasureSource>& sour
     m.cross_bispectrum = std::move(bispectra);
   } else {
     m.power = std::move(power.front().table);
-    m.bispectrum = std::move(bispectra.front().table);
+    if (plan.bispectrum) m.bispectrum = std::move(bispectra.front().table);
   }
 }
 

@@ -83,6 +83,25 @@ int parse_rsd_axis(const std::string& name, const std::string& where) {
 }
 
 
+namespace {
+
+// The options that only shape the bispectrum, refused with --no-bispectrum when they ask for anything
+// but their default (docs/conventions.md: Power only).
+void refuse_bispectrum_options(const MeasureParams& p) {
+  const auto refuse = [](const char* option, const std::string& what) {
+    throw Error(option, what + "; not with --no-bispectrum (the power spectra alone)");
+  };
+  if (p.open_triangles) refuse("--open-triangles", "bins triangles");
+  if (p.kmax > 0) refuse("--kmax", "ends the bispectrum shells (P is measured up to k_Ny)");
+  if (p.allow_aliasing) refuse("--allow-aliasing", "allows a bispectrum --kmax above N k_f/3");
+  if (p.shapes) refuse("--shapes", "writes the shape sets of the bispectrum");
+  if (!p.combinations.empty()) refuse("--combinations", "chooses bispectra");
+  if (p.shell_grid != ShellGridChoice::Auto) refuse("--shell-grid", "is the grid of the shell fields");
+  if (p.precision != Precision::Single) refuse("--precision", "is the floating type of the shell fields");
+}
+
+}  // namespace
+
 int MeasureParams::los_axis() const { return los ? *los : rsd_axis ? *rsd_axis : 2; }
 
 void MeasureParams::validate() const {
@@ -97,8 +116,9 @@ void MeasureParams::validate() const {
   for (int k = 0; k < n_inputs(); ++k) check_not_input("--output", output, input_path(k));
   check_writable_output("--output", output, overwrite);
   if (!text.empty()) {
-    // --text writes two tables: TEXT and its power-spectrum twin (docs/conventions.md: Output file).
-    for (const std::string& table : {text, power_table_path(text)}) {
+    // --text writes two tables: TEXT and its power-spectrum twin, or that twin alone without the
+    // bispectrum (docs/conventions.md: Output file).
+    for (const std::string& table : text_table_paths(text, bispectrum)) {
       for (int k = 0; k < n_inputs(); ++k) check_not_input("--text", table, input_path(k));
       if (fs::weakly_canonical(table) == fs::weakly_canonical(output))
         throw Error("--text", "'" + table + "' is also the --output file");
@@ -180,6 +200,7 @@ void MeasureParams::validate_settings() const {
     throw Error("--rsd-axis", "all measures one input; it cannot be combined with --input2 or --input3");
   if (rsd_all_axes && los)
     throw Error("--los", "cannot be given with --rsd-axis all (the line of sight is each axis in turn)");
+  if (!bispectrum) refuse_bispectrum_options(*this);
   const std::string letters = std::string("ABC").substr(0, static_cast<std::size_t>(n_inputs()));
   for (std::size_t c = 0; c < combinations.size(); ++c) {
     const std::string& combo = combinations[c];
@@ -294,6 +315,7 @@ std::vector<std::pair<std::string, std::string>> MeasureParams::as_attributes() 
       {"rsd-axis", rsd_all_axes ? "all"
                    : rsd_axis   ? axis_name(*rsd_axis)
                                 : ""},
+      {"no-bispectrum", format_bool(!bispectrum)},
       {"config", config_file},
   };
   // The other inputs' settings before "config", which stays last.

@@ -44,9 +44,16 @@ void plan_grids(MeasurePlan& plan, const MeasureParams& params, const Log& log, 
   {
     std::ostringstream msg;
     msg << "grid " << plan.ngrid << "^3, box " << plan.box << " Mpc/h, k_f = " << binning.kf() << " h/Mpc, "
-        << binning.n_power << " P bins, " << binning.n_bispec << " B bins up to kmax = " << binning.kmax()
-        << " h/Mpc";
+        << binning.n_power << " P bins";
+    if (plan.bispectrum) msg << ", " << binning.n_bispec << " B bins up to kmax = " << binning.kmax() << " h/Mpc";
     log.info(msg.str());
+  }
+  if (!plan.bispectrum) {
+    log.info("power spectra only (--no-bispectrum): no shell grid, triangle counts or bispectrum sums");
+    plan.shell_n = plan.ngrid;
+    plan.shell_binning = binning;
+    plan.shell_layout = plan.layout;
+    return;
   }
   plan.shell_n = shell_grid_size(binning, params.shell_grid, params.kmax);
   plan.reduced = plan.shell_n < plan.ngrid;
@@ -132,7 +139,9 @@ void plan_memory(MeasurePlan& plan, const std::vector<MeasureSource>& sources, c
         particle_bytes(1, with_masses, position_bytes), largest_share);
     most_particles += plan.chunk_particles;
   }
-  const MemoryEstimate memory = estimate_memory(widest, plan.binning.n_bispec, static_cast<std::size_t>(most_particles),
+  // No bispectrum shells: the shell stages hold nothing (memory_estimate.hpp).
+  const int n_bispec = plan.bispectrum ? plan.binning.n_bispec : 0;
+  const MemoryEstimate memory = estimate_memory(widest, n_bispec, static_cast<std::size_t>(most_particles),
                                                 with_masses, interlace, params.precision, plan.cached.has_value(),
                                                 plan.n_fields, position_bytes, &widest_shell);
   const std::string chunks =
@@ -140,12 +149,13 @@ void plan_memory(MeasurePlan& plan, const std::vector<MeasureSource>& sources, c
                          : " with particles in " +
                                std::to_string((largest_share + plan.chunk_particles - 1) / plan.chunk_particles) +
                                " chunk(s) of up to " + std::to_string(plan.chunk_particles);
+  const std::string shell_stages =
+      !plan.bispectrum ? std::string(", power only")
+                       : ", triangle counts " + (plan.cached ? std::string("cached") : gigabytes(memory.triangle_counts)) +
+                             ", bispectrum " + gigabytes(memory.bispectrum);
   log.info("memory estimate per rank: " + gigabytes(memory.peak()) + " (assignment " + gigabytes(memory.assignment) +
-           chunks + ", triangle counts " +
-           (plan.cached ? std::string("cached") : gigabytes(memory.triangle_counts)) + ", bispectrum " +
-           gigabytes(memory.bispectrum) + ")");
-  plan.groups =
-      plan_shell_groups(widest_shell, plan.binning.n_bispec, params.precision, memory, budget, plan.n_fields);
+           chunks + shell_stages + ")");
+  plan.groups = plan_shell_groups(widest_shell, n_bispec, params.precision, memory, budget, plan.n_fields);
   const ShellGroupPlan& groups = plan.groups;
   if (groups.counts > 0)
     log_shell_groups(plan, params.memory_budget_gb, "triangle counts", groups.counts, groups.counts_bytes, true, log);
@@ -164,12 +174,14 @@ MeasurePlan plan_measurement(const std::vector<MeasureSource>& sources, const Me
   plan.n_inputs = sources.size();
   plan.n_fields = 0;
   for (const MeasureSource& s : sources) plan.n_fields = std::max(plan.n_fields, s.field + 1);
-  plan.combinations = plan.several() ? params.combinations_measured() : std::vector<std::string>{"AAA"};
+  plan.bispectrum = params.bispectrum;
+  if (plan.bispectrum)
+    plan.combinations = plan.several() ? params.combinations_measured() : std::vector<std::string>{"AAA"};
   plan.multipoles = params.multipoles;
   plan.los_axis = params.los_axis();
   plan.precision = params.precision;
   plan_grids(plan, params, log, comm);
-  plan_cache(plan, params, log, comm);
+  if (plan.bispectrum) plan_cache(plan, params, log, comm);
   plan_memory(plan, sources, params, log, comm);
   return plan;
 }

@@ -28,6 +28,9 @@ struct MeasurePlan {
   double box = 0;   // L in Mpc/h
   std::size_t n_inputs = 1;
   int n_fields = 1;  // distinct density fields (inputs of one file with one setting share theirs)
+  // False with --no-bispectrum (docs/conventions.md: Power only): the power stage alone, no shell
+  // grid, triangles, cache or shell groups, and no combinations.
+  bool bispectrum = true;
   // The bispectra measured, by the inputs their legs come from ("AAB"); "AAA" alone for one input.
   std::vector<std::string> combinations;
   // The multipoles ell about the line of sight `los_axis` (docs/conventions.md: Redshift space), of

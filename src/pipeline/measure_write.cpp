@@ -21,8 +21,9 @@ void write_outputs(const Measurement& m, const MeasureParams& params, const Log&
     if (rank != 0) return;
     // Refuse before writing anything, so that a refused text file cannot leave a new HDF5 file behind.
     if (!params.output.empty()) ensure_can_write(params.output, params.overwrite);
-    if (!params.text.empty()) ensure_can_write(params.text, params.overwrite);
-    if (!params.text.empty()) ensure_can_write(power_table_path(params.text), params.overwrite);
+    if (!params.text.empty())
+      for (const std::string& table : text_table_paths(params.text, params.bispectrum))
+        ensure_can_write(table, params.overwrite);
     for (const std::string& table : params.shape_files()) ensure_can_write(table, params.overwrite);
     if (!params.output.empty()) write_measurement_hdf5(m, params.output, params.overwrite);
     if (!params.text.empty()) write_measurement_text(m, params.text, params.overwrite);
@@ -35,10 +36,13 @@ void write_outputs(const Measurement& m, const MeasureParams& params, const Log&
   MPI_Reduce(&peak, &peak_max, 1, MPI_DOUBLE, MPI_MAX, 0, comm);
   const bool several = !m.inputs.empty();
   std::ostringstream done;
-  done << "done: " << (several ? m.cross_bispectrum.front().table.size() : m.bispectrum.size())
-       << " triangles"
-       << (several ? " in each of " + std::to_string(m.cross_bispectrum.size()) + " combinations, " : ", ")
-       << (several ? m.cross_power.front().table.size() : m.power.size()) << " P bins"
+  done << "done: ";
+  if (!m.bispectrum_measured)
+    done << "no bispectrum (--no-bispectrum), ";
+  else
+    done << (several ? m.cross_bispectrum.front().table.size() : m.bispectrum.size()) << " triangles"
+         << (several ? " in each of " + std::to_string(m.cross_bispectrum.size()) + " combinations, " : ", ");
+  done << (several ? m.cross_power.front().table.size() : m.power.size()) << " P bins"
        << (m.los_power.empty() ? "" : " (the mean over x, y, z)") << " in " << MPI_Wtime() - t_start
        << " s; peak memory per rank " << gigabytes(peak_max);
   log.info(done.str());

@@ -43,6 +43,7 @@ MemoryEstimate estimate_memory(const SlabLayout& slab, int n_bispec_shells, std:
   // As read plus the exchanged copy, while the mesh (and its interlaced twin) is filled.
   e.assignment = exchange_bytes(local_particles, with_masses, position_bytes) +
                  assignment_mesh_bytes(slab, interlace, n_fields);
+  if (n_bispec_shells == 0) return e;  // the power spectra alone: no shell stages
   e.triangle_counts =
       counts_cached ? 0.0 : (n_fields + 2.0) * shell_field + 3.0 * n_bispec_shells * folded_field_bytes(shell);
   e.bispectrum = n_fields * shell_field + shell_value * mesh_values * (n_fields * n_bispec_shells + 1.0);

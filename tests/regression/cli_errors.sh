@@ -33,6 +33,14 @@ for launch in plain 1 2; do
     --input snap_005 --ngrid 16 --output bk.h5 --multipoles 6
   check "$launch" "every line of sight with several inputs" "--rsd-axis" \
     --input snap_005 --input2 snap_005 --ngrid 16 --output bk.h5 --rsd-axis all --multipoles 2
+  for bispectrum_option in --open-triangles --shapes "--kmax 0.2" --allow-aliasing "--shell-grid full" \
+                           "--precision double"; do
+    # shellcheck disable=SC2086
+    check "$launch" "$bispectrum_option with --no-bispectrum" "${bispectrum_option%% *}: " \
+      --input snap_005 --ngrid 16 --output bk.h5 --no-bispectrum $bispectrum_option
+  done
+  check "$launch" "--combinations with --no-bispectrum" "--combinations: chooses bispectra; not with --no-bispectrum" \
+    --input snap_005 --input2 snap_005 --ngrid 16 --output bk.h5 --no-bispectrum --combinations AAB
   check "$launch" "malformed number" "--ngrid" \
     --input snap_005 --ngrid 12abc --output bk.h5
   check "$launch" "nonexistent input" "no_such_snapshot.hdf5" \

@@ -96,6 +96,10 @@ struct Measurement {
   PrimordialTemplate fnl_template = PrimordialTemplate::local;  // written with fnl; absent: local
   std::optional<long long> seed;
   FieldProvenance provenance;  // root attributes fields_made_by, fields_* (when known)
+  // False for the power spectra alone (--no-bispectrum, docs/conventions.md: Power only): every
+  // bispectrum table stays empty, and the file has only the power groups (root attribute
+  // `bispectrum_measured` = 0).
+  bool bispectrum_measured = true;
   // Every option as used (written as attributes of the group "options").
   std::vector<std::pair<std::string, std::string>> options;
 

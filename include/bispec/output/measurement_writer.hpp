@@ -3,6 +3,7 @@
 #include <hdf5.h>
 
 #include <string>
+#include <vector>
 
 #include "bispec/estimate/measurement.hpp"
 
@@ -17,6 +18,10 @@ void write_measurement_hdf5(const Measurement& m, const std::string& path, bool 
 // any other name gets ".power.txt" appended (docs/conventions.md: Output file).
 std::string power_table_path(const std::string& text_path);
 
+// The text tables write_measurement_text writes for `text_path`: `text_path` and its power table, or
+// the power table alone when the bispectrum was not measured (docs/conventions.md: Power only).
+std::vector<std::string> text_table_paths(const std::string& text_path, bool bispectrum_measured);
+
 // Root only, same file rules for both files (neither is written if either exists without
 // `overwrite`). One table per file, so that numpy.loadtxt and pandas.read_csv read each as it is:
 // `path` holds the triangle rows under
@@ -25,7 +30,7 @@ std::string power_table_path(const std::string& text_path);
 //   # columns: k_lo k_hi k_center k_eff P n_modes
 // each after '#' lines with the attributes and options. With several inputs every bispectrum_XYZ
 // table is in `path` and every power_XY table in the power file, each after a blank line and a
-// '# NAME' line. Columns: estimate/columns.hpp.
+// '# NAME' line. Without the bispectrum only the power file is written. Columns: estimate/columns.hpp.
 void write_measurement_text(const Measurement& m, const std::string& path, bool overwrite);
 
 // Reads a file written by write_measurement_hdf5. Throws Error naming the file for anything missing.

@@ -92,6 +92,9 @@ struct MeasureParams {
   // --rsd-axis all: measured along x, y and z in turn (the line of sight each time that axis); the
   // usual tables hold the mean over the three, the groups power_los_x ... each axis's own.
   bool rsd_all_axes = false;
+  // --no-bispectrum sets it false: the power spectra alone (docs/conventions.md: Power only), with no
+  // triangle counts, shell fields or triangle sums.
+  bool bispectrum = true;
 
   // --rsd-axis given (one axis or all): the particles need velocities.
   bool in_redshift_space() const { return rsd_axis.has_value() || rsd_all_axes; }

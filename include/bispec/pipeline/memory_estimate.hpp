@@ -29,7 +29,8 @@ struct MemoryEstimate {
 // `slab` is the largest slab of any rank; `local_particles` the most particles a rank holds at once
 // (0 for a mesh; one chunk when the particles are streamed), with positions of `position_bytes`
 // each (8, or 4 for a float snapshot streamed); `counts_cached` drops the triangle-count stage;
-// `shell_slab`, if given, is the largest slab of the shell grid.
+// `shell_slab`, if given, is the largest slab of the shell grid. No bispectrum shells (the power
+// spectra alone, --no-bispectrum) leave the assignment stage only.
 MemoryEstimate estimate_memory(const SlabLayout& slab, int n_bispec_shells, std::size_t local_particles,
                                bool with_masses, bool interlace, Precision precision, bool counts_cached,
                                int n_fields = 1, int position_bytes = 8, const SlabLayout* shell_slab = nullptr);
