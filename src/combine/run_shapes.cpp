@@ -51,6 +51,9 @@ namespace {
 // The measurement as one input's file: bispectrum_XYZ (--combination) as its bispectrum, the binning
 // of its power groups; a file of one input as it is.
 Measurement selected_spectra(Measurement m, const ShapesParams& params) {
+  if (!m.bispectrum_measured)
+    throw Error(params.input, "holds power spectra only (measured with --no-bispectrum); shape sets need its "
+                              "bispectrum");
   std::string list;
   for (const auto& b : m.cross_bispectrum) list += (list.empty() ? "" : ",") + b.letters;
   if (m.cross_bispectrum.empty()) {

@@ -206,6 +206,10 @@ PairedSuite pair_suite_members(const std::vector<Member>& members, GaussianOnlyS
   for (std::size_t i = 0; i < members.size(); ++i) by_path[i] = static_cast<int>(i);
   std::stable_sort(by_path.begin(), by_path.end(),
                    [&](int a, int b) { return members[a].first < members[b].first; });
+  for (const int m : by_path)
+    if (!members[m].second.bispectrum_measured)
+      throw Error(members[m].first, "holds power spectra only (measured with --no-bispectrum); a suite's members "
+                                    "need their bispectrum");
   PairedSuite suite;
   suite.has_ng = std::any_of(by_path.begin(), by_path.end(), [&](int m) {
     const std::optional<double>& fnl = members[m].second.fnl;

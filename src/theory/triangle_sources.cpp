@@ -63,6 +63,9 @@ EffectiveTriangles read_effective_triangles(const std::string& path) {
   if (h5::has_attribute(root, "fnl_template"))
     t.fnl_template =
         primordial_template_attribute(h5::read_attribute_string(root, "fnl_template", "", path), path);
+  if (h5::has_attribute(root, "bispectrum_measured") &&
+      h5::read_attribute_integer(root, "bispectrum_measured", "", path) == 0)
+    throw Error(path, "holds power spectra only (measured with --no-bispectrum): it has no triangles");
   if (!h5::is_group(root, "bispectrum"))
     throw Error(path, "no group bispectrum: not a `bispec measure` or `bispec combine` file");
   const h5::Id group = h5::open_group(root, "bispectrum", path);

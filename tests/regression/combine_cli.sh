@@ -34,6 +34,7 @@ member f50 101 50 1
 member dup 1 0 1
 "$bispec" measure --input snap1.hdf5 --ngrid 32 --output nolabel.h5 --quiet
 member shaped 1 0 1 --shapes
+"$bispec" measure --input snap3.hdf5 --ngrid 32 --fnl 0 --seed 4 --output xpower.h5 --no-bispectrum --quiet
 rm -f snap*.hdf5
 members=(g1.h5 g2.h5 g3.h5 p1.h5 p2.h5 p3.h5 m1.h5 m2.h5 m3.h5)
 
@@ -234,6 +235,12 @@ for launch in plain 2; do
     p3.h5 m1.h5 m2.h5 tsc.h5
   check_command "$launch" "two nonzero |fnl|" "f50.h5" combine --output bad.h5 "${members[@]}" f50.h5
   check_command "$launch" "duplicate seed and fnl" "dup.h5" combine --output bad.h5 "${members[@]}" dup.h5
+  check_command "$launch" "member without its bispectrum" "xpower.h5: holds power spectra only" combine \
+    --output bad.h5 "${members[@]}" xpower.h5
+  check_command "$launch" "shapes of a power-only file" "xpower.h5: holds power spectra only" shapes \
+    --input xpower.h5 --output bad
+  check_command "$launch" "theory from a power-only file" "xpower.h5: holds power spectra only" theory \
+    bispectrum --from xpower.h5 --output bad.txt
   check_command "$launch" "seed without a Gaussian member" "seed 2 has no Gaussian" combine --output bad.h5 \
     g1.h5 g3.h5 p1.h5 p2.h5 p3.h5
   check_command "$launch" "-f missing for one seed" "seed 2 has no member with fnl = -100" combine \
