@@ -60,6 +60,7 @@ FILE_OPTION_HINTS = {
     "overwrite": _TO_HDF5,
     "shapes": "write the result with Result.to_hdf5(path) and run `bispec shapes --input path` on it",
     "no-deconvolve": "pass deconvolve=False",
+    "no-bispectrum": "pass bispectrum=False (the power spectra alone)",
 }
 
 # Per-field settings that arrays take as lists, one value per field (mas=["tsc", "cic"]).

@@ -20,6 +20,10 @@ class Result:
     and ``_var_gauss``; for a combined file ``NAME_mean``/``NAME_err``). ``attrs`` holds the root
     attributes (with several inputs also ``input_A``, ``mas_B``, ... and ``combinations``),
     ``options`` (measurements) every option as used.
+
+    A measurement of the power spectra alone (``measure(..., bispectrum=False)``, ``bispec measure
+    --no-bispectrum``) has only the power groups, and ``attrs["bispectrum_measured"] == 0``;
+    ``bispectrum`` then raises ValueError saying so (it is never an empty table).
     """
 
     def __init__(self, native, kind):
@@ -34,6 +38,9 @@ class Result:
             self.options = {}
 
     def _one(self, name):
+        if name.startswith("bispectrum") and self.attrs.get("bispectrum_measured", 1) == 0:
+            raise ValueError(f"{name}: not measured (bispectrum=False, or bispec measure --no-bispectrum); "
+                             f"this result holds the power spectra only: {', '.join(self.groups)}")
         if name not in self.groups:
             raise ValueError(f"{name}: this measurement has several inputs; its spectra are "
                              f"Result.groups[...]: {', '.join(self.groups)}")
@@ -113,6 +120,17 @@ def _per_field_arrays(value, name, n):
     if not isinstance(value, (list, tuple)):
         raise ValueError(f"{name}: with {n} fields pass a list of {n} arrays (None for a field without)")
     return _per_field(value, name, n)
+
+
+def _refuse_bispectrum_settings(**settings):
+    """ValueError naming the first keyword that shapes only the bispectrum and asks for more than its
+    default, with bispectrum=False (as the program refuses them with --no-bispectrum)."""
+    defaults = dict(open_triangles=False, allow_aliasing=False, kmax=0.0, combinations=None, precision="single",
+                    shell_grid="auto")
+    for name, value in settings.items():
+        if value != defaults[name]:
+            raise ValueError(f"{name}: shapes the bispectrum only; not with bispectrum=False (the power spectra "
+                             "alone)")
 
 
 def _refuse_unusable(mesh, several, n, *, weights, velocities, velocity_units, rsd_axis, omega_m, interlace,
@@ -220,10 +238,17 @@ def measure(positions: Union[np.ndarray, Sequence[np.ndarray], None] = None,
             threads: int = 0,
             cache_dir: Optional[str] = None,
             memory_budget: float = 0.0,
+            bispectrum: bool = True,
             comm=None,
             quiet: bool = True,
             **program_options) -> Result:
     """Power spectrum and bispectrum of particles or of a mesh, as ``bispec measure``.
+
+    bispectrum=False measures the power spectra alone (P, and P_ell with multipoles=, every cross P
+    of several fields), as ``bispec measure --no-bispectrum``: no triangle counts, shell fields or
+    triangle cache. The Result then has only the power groups, and ``Result.bispectrum`` raises
+    ValueError. open_triangles, allow_aliasing, kmax, combinations, precision and shell_grid shape
+    the bispectrum only and raise ValueError with it unless left at their defaults.
 
     Inputs (exactly one of positions and delta):
       positions: (N, 3) array of this rank's particles in Mpc/h (float32 or float64; others are
@@ -259,7 +284,8 @@ def measure(positions: Union[np.ndarray, Sequence[np.ndarray], None] = None,
 
     Labels and performance: fnl, seed, fields_made_by label the result; precision "single" or
     "double" (shell fields), shell_grid "auto" or "full", threads (0: the cores this rank may use),
-    cache_dir (triangle counts; "none": no cache), memory_budget (GB per rank, 0: no limit).
+    cache_dir (triangle counts; "none": no cache), memory_budget (GB per rank, 0: no limit);
+    bispectrum (default True; False: the power spectra alone, see above).
     comm: an mpi4py communicator (default: MPI_COMM_WORLD, one process without mpirun).
     quiet: the program's log on stdout when False.
 
@@ -278,6 +304,9 @@ def measure(positions: Union[np.ndarray, Sequence[np.ndarray], None] = None,
     several = _fields(positions if delta is None else delta, "positions" if delta is None else "delta")
     n = len(several) if several else 1
     mesh = delta is not None
+    if not bispectrum:
+        _refuse_bispectrum_settings(open_triangles=open_triangles, allow_aliasing=allow_aliasing, kmax=kmax,
+                                    combinations=combinations, precision=precision, shell_grid=shell_grid)
     _refuse_unusable(mesh, several is not None, n, weights=weights, velocities=velocities,
                      velocity_units=velocity_units, rsd_axis=rsd_axis, omega_m=omega_m, interlace=interlace,
                      deconvolve=deconvolve, mesh_kind=mesh_kind, multipoles=multipoles, los=los,
@@ -288,6 +317,8 @@ def measure(positions: Union[np.ndarray, Sequence[np.ndarray], None] = None,
         threads=threads, cache_dir=cache_dir, memory_budget=memory_budget, quiet=quiet, mesh_kind=mesh_kind,
         deconvolve=deconvolve, rsd_axis=rsd_axis, multipoles=multipoles, los=los, combinations=combinations),
         dict(mas=mas, interlace=interlace, shot_noise=shot_noise))
+    if not bispectrum:
+        pairs.append(("no-bispectrum", "true"))
 
     def moving(v, name):
         if v is None:

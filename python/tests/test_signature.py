@@ -10,9 +10,10 @@ def test_measure_signature():
     parameters = inspect.signature(bispec.measure).parameters
     for name in ("positions", "box", "ngrid", "weights", "delta", "velocities", "velocity_units", "rsd_axis",
                  "mas", "interlace", "deconvolve", "dk", "kmin", "kmax", "shot_noise", "multipoles", "los",
-                 "combinations", "redshift", "threads", "cache_dir", "comm", "quiet"):
+                 "combinations", "redshift", "threads", "cache_dir", "bispectrum", "comm", "quiet"):
         assert name in parameters, name
     assert parameters["dk"].default == 3.0 and parameters["interlace"].default is False
+    assert parameters["bispectrum"].default is True and parameters["bispectrum"].annotation is bool
     assert parameters["box"].annotation is not inspect.Parameter.empty
     text = pydoc.render_doc(bispec.measure, renderer=pydoc.plaintext)
     assert "rsd_axis: Union[str, int, NoneType] = None" in text or "rsd_axis: Union[str, int, None] = None" in text
