@@ -33,8 +33,9 @@ void log_banner(const Log& log, const MeasureParams& params, int threads, MPI_Co
   int n_ranks = 1;
   MPI_Comm_size(comm, &n_ranks);
   std::ostringstream banner;
-  banner << "bispec " << version_string << " measure: " << n_ranks << " rank(s), " << threads
-         << " thread(s) each, shell fields in " << to_string(params.precision) << " precision";
+  banner << "bispec " << version_string << " measure: " << n_ranks << " rank(s), " << threads << " thread(s) each, "
+         << (params.bispectrum ? "shell fields in " + std::string(to_string(params.precision)) + " precision"
+                               : std::string("power spectra only"));
   log.info(banner.str());
 }
 
