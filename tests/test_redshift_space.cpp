@@ -120,11 +120,26 @@ TEST(RedshiftSpace, KaiserMultipolesAreTheLegendreIntegralsOfKaiser) {
   }
 }
 
+// The closed forms of L_0 ... L_6 and L_8 (Abramowitz & Stegun Table 22.9).
+double legendre_closed_form(int ell, double mu) {
+  const double m2 = mu * mu, m4 = m2 * m2, m6 = m4 * m2;
+  switch (ell) {
+    case 0: return 1;
+    case 1: return mu;
+    case 2: return (3 * m2 - 1) / 2;
+    case 3: return (5 * m2 - 3) * mu / 2;
+    case 4: return (35 * m4 - 30 * m2 + 3) / 8;
+    case 5: return (63 * m4 - 70 * m2 + 15) * mu / 8;
+    case 6: return (231 * m6 - 315 * m4 + 105 * m2 - 5) / 16;
+    default: return (6435 * m6 * m2 - 12012 * m6 + 6930 * m4 - 1260 * m2 + 35) / 128;  // ell = 8
+  }
+}
+
 TEST(RedshiftSpace, LegendrePolynomialsAndUnsupportedOrders) {
-  for (const double mu : {-1.0, -0.3, 0.0, 0.6, 1.0})
-    for (const int ell : {0, 2, 4}) EXPECT_NEAR(legendre(ell, mu), legendre_by_recursion(ell, mu), 1e-15);
-  EXPECT_THROW(legendre(1, 0.5), Error);
-  EXPECT_THROW(legendre(6, 0.5), Error);
+  for (const double mu : {-1.0, -0.7, -0.3, 0.0, 0.25, 0.6, 0.9, 1.0})
+    for (const int ell : {0, 1, 2, 3, 4, 5, 6, 8})
+      EXPECT_NEAR(legendre(ell, mu), legendre_closed_form(ell, mu), 1e-14) << "ell " << ell << " mu " << mu;
+  EXPECT_THROW(legendre(-1, 0.5), Error);
 }
 
 TEST(RedshiftSpace, LegCosinesAreThoseOfTheVectors) {

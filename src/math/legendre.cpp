@@ -7,17 +7,16 @@
 namespace bispec {
 
 double legendre(int ell, double mu) {
-  const double m2 = mu * mu;
-  switch (ell) {
-    case 0:
-      return 1;
-    case 2:
-      return 0.5 * (3 * m2 - 1);
-    case 4:
-      return (35 * m2 * m2 - 30 * m2 + 3) / 8;
-    default:
-      throw Error("multipole", "ell = " + std::to_string(ell) + " is not supported: 0, 2 or 4");
+  if (ell < 0) throw Error("multipole", "ell = " + std::to_string(ell) + " is not a Legendre order (ell >= 0)");
+  // Bonnet's recursion, (n + 1) L_{n+1} = (2n + 1) μ L_n − n L_{n−1}, from L_0 = 1 and L_1 = μ.
+  double previous = 1, current = mu;
+  if (ell == 0) return previous;
+  for (int n = 1; n < ell; ++n) {
+    const double next = ((2 * n + 1) * mu * current - n * previous) / (n + 1);
+    previous = current;
+    current = next;
   }
+  return current;
 }
 
 }  // namespace bispec

@@ -3,7 +3,7 @@
 
 namespace bispec {
 
-// Legendre polynomial L_ℓ(μ) for ℓ = 0, 2, 4 (throws bispec::Error for any other ℓ).
+// Legendre polynomial L_ℓ(μ) for any ℓ ≥ 0, by Bonnet's recursion (throws bispec::Error for ℓ < 0).
 double legendre(int ell, double mu);
 
 }  // namespace bispec
