@@ -235,7 +235,7 @@ TEST(DirectSum, WeightedLegsMatchModeSums) {
 int expect_multipoles_match(const CrossFields& f, const TriangleGeometry& geometry, const BispectrumTable& table,
                             const std::vector<MultipoleLeg>& multipoles, const std::array<int, 3>& legs, int axis) {
   const double volume = kBox * kBox * kBox;
-  EXPECT_EQ(table.B0_1, table.B);
+  EXPECT_EQ(table.multipoles.at("B0_1"), table.B);
   std::size_t row = 0;
   int checked = 0;
   for (std::size_t t = 0; t < f.triangles.size(); ++t) {
@@ -255,9 +255,9 @@ int expect_multipoles_match(const CrossFields& f, const TriangleGeometry& geomet
       // A cross sum of independent fields may be near zero: the scale of CrossBispectraMatchModeSums.
       const double scale =
           norm * (std::sqrt(static_cast<double>(ref.count)) * 1e-3 + std::abs(ref.sum_re)) + std::abs(table.B[row]);
-      EXPECT_NEAR((table.*bispectrum_multipole_column(m.ell, m.leg))[row], b_ref, 1e-6 * scale)
+      EXPECT_NEAR(bispectrum_multipole(table, m.ell, m.leg)[row], b_ref, 1e-6 * scale)
           << "ell " << m.ell << " leg " << m.leg;
-      EXPECT_EQ((table.*bispectrum_multipole_shot_column(m.ell, m.leg))[row], 0.0);
+      EXPECT_EQ(bispectrum_multipole(table, m.ell, m.leg, MultipolePart::shot)[row], 0.0);
       ++checked;
     }
     ++row;
@@ -278,13 +278,13 @@ TEST(DirectSum, MultipolesMatchModeSums) {
     SCOPED_TRACE("line of sight " + std::to_string(axis));
     PowerSpectrumTable power = measure_power_spectrum(f.delta[0], f.binning, 0.0, MPI_COMM_WORLD);
     add_power_multipoles(power, f.delta[0], f.binning, 0.0, axis, ells, MPI_COMM_WORLD);
-    ASSERT_EQ(power.P0.size(), power.P.size());
+    ASSERT_EQ(power.multipoles.at("P0").size(), power.P.size());
     for (int b = 0; b < f.binning.n_power; ++b) {
-      EXPECT_EQ(power.P0[b], power.P[b]);
+      EXPECT_EQ(power.multipoles.at("P0")[b], power.P[b]);
       const auto shell = shell_of(b);
       for (const int ell : {2, 4}) {
         const double ref = (2 * ell + 1) * a.cross_power(a, shell, volume, testing::legendre_reference(ell, axis));
-        EXPECT_NEAR((power.*power_multipole_column(ell))[b], ref, 1e-6 * power.P[b]) << "bin " << b << " ell " << ell;
+        EXPECT_NEAR(power_multipole(power, ell)[b], ref, 1e-6 * power.P[b]) << "bin " << b << " ell " << ell;
       }
     }
 
@@ -324,13 +324,13 @@ TEST(DirectSum, CrossMultipolesMatchModeSums) {
     }
   const PowerSpectrumTable& ab = inputs.power[0][1];
   for (int b = 0; b < f.binning.n_power; ++b) {
-    EXPECT_EQ(ab.P0[b], ab.P[b]);
+    EXPECT_EQ(ab.multipoles.at("P0")[b], ab.P[b]);
     const auto shell = shell_of(b);
     for (const int ell : {2, 4}) {
       const double ref = (2 * ell + 1) * cross_direct(0).cross_power(cross_direct(1), shell, volume,
                                                                      testing::legendre_reference(ell, axis));
       // Independent fields: P_AB,ell scatters around 0, so compare with the scale of P_AA.
-      EXPECT_NEAR((ab.*power_multipole_column(ell))[b], ref, 1e-6 * inputs.power[0][0].P[b])
+      EXPECT_NEAR(power_multipole(ab, ell)[b], ref, 1e-6 * inputs.power[0][0].P[b])
           << "bin " << b << " ell " << ell;
     }
   }

@@ -145,11 +145,11 @@ TEST(MeshPipeline, CrossSpectraMatchDirectSumsAtEveryRankCount) {
       const auto modes = shell(static_cast<int>(b));
       EXPECT_NEAR(pab.P[b], direct[0].cross_power(direct[1], modes, volume), 1e-6 * paa.P[b]) << "bin " << b;
       EXPECT_NEAR(power_of(m, "BC").P[b], direct[1].cross_power(direct[2], modes, volume), 1e-6 * paa.P[b]);
-      EXPECT_EQ(pab.P0[b], pab.P[b]);
+      EXPECT_EQ(pab.multipoles.at("P0")[b], pab.P[b]);
       for (const int ell : {2, 4}) {
         const double ref = (2 * ell + 1) * direct[0].cross_power(direct[1], modes, volume, testing::legendre_reference(ell, 2));
-        EXPECT_NEAR((pab.*power_multipole_column(ell))[b], ref, 1e-6 * paa.P[b]) << "bin " << b << " ell " << ell;
-        EXPECT_GT((pab.*power_multipole_variance_column(ell))[b], 0.0);
+        EXPECT_NEAR(power_multipole(pab, ell)[b], ref, 1e-6 * paa.P[b]) << "bin " << b << " ell " << ell;
+        EXPECT_GT(power_multipole(pab, ell, MultipolePart::var_gauss)[b], 0.0);
       }
     }
     ASSERT_EQ(m.cross_bispectrum.size(), 5u);
@@ -169,7 +169,7 @@ TEST(MeshPipeline, CrossSpectraMatchDirectSumsAtEveryRankCount) {
         EXPECT_NEAR(t.B[r], b_ref, 1e-6 * scale) << letters << " " << i << j << l;
         EXPECT_EQ(t.B_shot[r], 0.0);
         // The multipoles with L_ell about z on each sorted leg (docs/conventions.md: Redshift space).
-        EXPECT_EQ(t.B0_1[r], t.B[r]);
+        EXPECT_EQ(t.multipoles.at("B0_1")[r], t.B[r]);
         for (const int ell : {2, 4})
           for (int leg = 0; leg < 3; ++leg) {
             std::array<testing::DirectWeight, 3> w;
@@ -178,10 +178,10 @@ TEST(MeshPipeline, CrossSpectraMatchDirectSumsAtEveryRankCount) {
                                                    1.0 + 2 * l, 3.0 + 2 * l, w[0], w[1], w[2]);
             const double ref_ell = (2 * ell + 1) * volume * volume * weighted.sum_re / static_cast<double>(ref.count);
             const double scale_ell = std::abs(ref_ell) + (2 * ell + 1) * std::sqrt(t.var_gauss[r]) * 1e-3;
-            EXPECT_NEAR((t.*bispectrum_multipole_column(ell, leg))[r], ref_ell, 1e-6 * scale_ell)
+            EXPECT_NEAR(bispectrum_multipole(t, ell, leg)[r], ref_ell, 1e-6 * scale_ell)
                 << letters << " " << i << j << l << " ell " << ell << " leg " << leg;
-            EXPECT_EQ((t.*bispectrum_multipole_shot_column(ell, leg))[r], 0.0);
-            EXPECT_GT((t.*bispectrum_multipole_variance_column(ell, leg))[r], 0.0);
+            EXPECT_EQ(bispectrum_multipole(t, ell, leg, MultipolePart::shot)[r], 0.0);
+            EXPECT_GT(bispectrum_multipole(t, ell, leg, MultipolePart::var_gauss)[r], 0.0);
           }
         ++checked;
       }
@@ -202,12 +202,12 @@ TEST(MeshPipeline, CrossSpectraMatchDirectSumsAtEveryRankCount) {
         // The multipoles of a field crossed with its copy are its auto multipoles, variances too.
         for (const int ell : {2, 4})
           for (int leg = 0; leg < 3; ++leg) {
-            const double auto_ell = (one.bispectrum.*bispectrum_multipole_column(ell, leg))[r];
-            const double auto_var = (one.bispectrum.*bispectrum_multipole_variance_column(ell, leg))[r];
-            EXPECT_NEAR((t.*bispectrum_multipole_column(ell, leg))[r], auto_ell,
+            const double auto_ell = bispectrum_multipole(one.bispectrum, ell, leg)[r];
+            const double auto_var = bispectrum_multipole(one.bispectrum, ell, leg, MultipolePart::var_gauss)[r];
+            EXPECT_NEAR(bispectrum_multipole(t, ell, leg)[r], auto_ell,
                         1e-6 * (std::abs(auto_ell) + std::sqrt(auto_var)))
                 << letters << " ell " << ell << " leg " << leg;
-            EXPECT_NEAR((t.*bispectrum_multipole_variance_column(ell, leg))[r], auto_var, 1e-6 * auto_var)
+            EXPECT_NEAR(bispectrum_multipole(t, ell, leg, MultipolePart::var_gauss)[r], auto_var, 1e-6 * auto_var)
                 << letters << " ell " << ell << " leg " << leg;
           }
       }
@@ -215,10 +215,10 @@ TEST(MeshPipeline, CrossSpectraMatchDirectSumsAtEveryRankCount) {
     for (std::size_t b = 0; b < one.power.size(); ++b) {
       EXPECT_NEAR(power_of(twice, "AB").P[b], one.power.P[b], 1e-6 * one.power.P[b]);
       for (const int ell : {2, 4}) {
-        const double auto_var = (one.power.*power_multipole_variance_column(ell))[b];
-        EXPECT_NEAR((power_of(twice, "AB").*power_multipole_column(ell))[b], (one.power.*power_multipole_column(ell))[b],
+        const double auto_var = power_multipole(one.power, ell, MultipolePart::var_gauss)[b];
+        EXPECT_NEAR(power_multipole(power_of(twice, "AB"), ell)[b], power_multipole(one.power, ell)[b],
                     1e-6 * one.power.P[b]);
-        EXPECT_NEAR((power_of(twice, "AB").*power_multipole_variance_column(ell))[b], auto_var, 1e-6 * auto_var);
+        EXPECT_NEAR(power_multipole(power_of(twice, "AB"), ell, MultipolePart::var_gauss)[b], auto_var, 1e-6 * auto_var);
       }
     }
   }

@@ -124,21 +124,23 @@ TEST_F(RedshiftSpaceMeasure, EveryAxisStoresTheMeanOfThreeSingleAxisRuns) {
     if (all.power.n_modes[b] == 0) continue;
     const auto &x = single[0].power, &y = single[1].power, &z = single[2].power;
     EXPECT_PRED2(near, all.power.P[b], mean3(x.P[b], y.P[b], z.P[b])) << "bin " << b;
-    EXPECT_PRED2(near, all.power.P0[b], mean3(x.P0[b], y.P0[b], z.P0[b])) << "bin " << b;
-    EXPECT_PRED2(near, all.power.P2[b], mean3(x.P2[b], y.P2[b], z.P2[b])) << "bin " << b;
+    EXPECT_PRED2(near, all.power.multipoles.at("P0")[b], mean3(x.multipoles.at("P0")[b], y.multipoles.at("P0")[b], z.multipoles.at("P0")[b])) << "bin " << b;
+    EXPECT_PRED2(near, all.power.multipoles.at("P2")[b], mean3(x.multipoles.at("P2")[b], y.multipoles.at("P2")[b], z.multipoles.at("P2")[b])) << "bin " << b;
     EXPECT_EQ(all.power.k_eff[b], x.k_eff[b]);
-    spread = std::max(spread, std::abs(x.P2[b] - y.P2[b]) / std::abs(x.P0[b]));
+    spread = std::max(spread, std::abs(x.multipoles.at("P2")[b] - y.multipoles.at("P2")[b]) / std::abs(x.multipoles.at("P0")[b]));
   }
   EXPECT_GT(spread, 0.05);  // the three lines of sight differ: the mean is not one of them
   ASSERT_EQ(all.bispectrum.size(), single[0].bispectrum.size());
   ASSERT_GE(all.bispectrum.size(), 1u);  // 16^3 with dk = 3: the one equilateral bin
   for (std::size_t t = 0; t < all.bispectrum.size(); ++t) {
     const auto &x = single[0].bispectrum, &y = single[1].bispectrum, &z = single[2].bispectrum;
-    for (const auto column :
-         {&BispectrumTable::B, &BispectrumTable::Q, &BispectrumTable::var_gauss, &BispectrumTable::B0_1,
-          &BispectrumTable::B2_1, &BispectrumTable::B2_2, &BispectrumTable::B2_3})
+    for (const auto column : {&BispectrumTable::B, &BispectrumTable::Q, &BispectrumTable::var_gauss})
       EXPECT_PRED2(near, (all.bispectrum.*column)[t], mean3((x.*column)[t], (y.*column)[t], (z.*column)[t]))
           << "triangle " << t;
+    for (const char* name : {"B0_1", "B2_1", "B2_2", "B2_3"}) {
+      const auto column = [&](const BispectrumTable& b) { return b.multipoles.at(name)[t]; };
+      EXPECT_PRED2(near, column(all.bispectrum), mean3(column(x), column(y), column(z))) << name << " triangle " << t;
+    }
     EXPECT_EQ(all.bispectrum.ntri[t], x.ntri[t]);
   }
   // Each axis's own tables, in memory and in the file.
@@ -149,12 +151,12 @@ TEST_F(RedshiftSpaceMeasure, EveryAxisStoresTheMeanOfThreeSingleAxisRuns) {
     ASSERT_EQ(m->los_bispectrum.size(), 3u);
     for (std::size_t a = 0; a < 3; ++a) {
       EXPECT_EQ(m->los_power[a].letters, std::string("los_") + "xyz"[a]);
-      expect_near(m->los_power[a].table.P2, single[a].power.P2);
+      expect_near(m->los_power[a].table.multipoles.at("P2"), single[a].power.multipoles.at("P2"));
       expect_near(m->los_bispectrum[a].table.B, single[a].bispectrum.B);
-      expect_near(m->los_bispectrum[a].table.B2_3, single[a].bispectrum.B2_3);
+      expect_near(m->los_bispectrum[a].table.multipoles.at("B2_3"), single[a].bispectrum.multipoles.at("B2_3"));
     }
-    expect_near(m->power.P2, all.power.P2);
-    expect_near(m->bispectrum.B2_1, all.bispectrum.B2_1);
+    expect_near(m->power.multipoles.at("P2"), all.power.multipoles.at("P2"));
+    expect_near(m->bispectrum.multipoles.at("B2_1"), all.bispectrum.multipoles.at("B2_1"));
   }
 }
 

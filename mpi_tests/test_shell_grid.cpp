@@ -105,30 +105,32 @@ TEST_F(ShellGrid, MultipolesGiveTheFullMeshResults) {
   const Measurement full = run_measure(full_params, comm_), reduced = run_measure(reduced_params, comm_);
   EXPECT_EQ(reduced.shell_grid, 27);
   expect_same(reduced, full, 1e-12);
-  ASSERT_EQ(reduced.power.P2.size(), full.power.size());
+  ASSERT_EQ(reduced.power.multipoles.at("P2").size(), full.power.size());
   for (std::size_t b = 0; b < full.power.size(); ++b) {
-    EXPECT_EQ(reduced.power.P2[b], full.power.P2[b]) << b;
-    EXPECT_EQ(reduced.power.P4[b], full.power.P4[b]) << b;
+    EXPECT_EQ(reduced.power.multipoles.at("P2")[b], full.power.multipoles.at("P2")[b]) << b;
+    EXPECT_EQ(reduced.power.multipoles.at("P4")[b], full.power.multipoles.at("P4")[b]) << b;
   }
   const auto& r = reduced.bispectrum;
   const auto& f = full.bispectrum;
-  ASSERT_EQ(r.B2_1.size(), f.size());
+  ASSERT_EQ(r.multipoles.at("B2_1").size(), f.size());
   // Every weighted multipole, B2_1 ... B4_3, and its Gaussian variance.
   for (const int ell : {2, 4})
     for (int leg = 0; leg < 3; ++leg) {
-      const auto column = bispectrum_multipole_column(ell, leg);
-      const auto variance = bispectrum_multipole_variance_column(ell, leg);
+      const std::vector<double>& column_f = bispectrum_multipole(f, ell, leg);
+      const std::vector<double>& variance_f = bispectrum_multipole(f, ell, leg, MultipolePart::var_gauss);
+      const std::vector<double>& column_r = bispectrum_multipole(r, ell, leg);
+      const std::vector<double>& variance_r = bispectrum_multipole(r, ell, leg, MultipolePart::var_gauss);
       double largest = 0, largest_variance = 0;
       for (std::size_t t = 0; t < f.size(); ++t) {
-        largest = std::max(largest, std::abs((f.*column)[t]));
-        largest_variance = std::max(largest_variance, (f.*variance)[t]);
+        largest = std::max(largest, std::abs(column_f[t]));
+        largest_variance = std::max(largest_variance, variance_f[t]);
       }
       ASSERT_GT(largest, 0);
-      ASSERT_EQ((r.*column).size(), f.size());
+      ASSERT_EQ(column_r.size(), f.size());
       for (std::size_t t = 0; t < f.size(); ++t) {
-        EXPECT_NEAR((r.*column)[t], (f.*column)[t], 1e-12 * largest)
+        EXPECT_NEAR(column_r[t], column_f[t], 1e-12 * largest)
             << "B" << ell << "_" << leg + 1 << " triangle " << t;
-        EXPECT_NEAR((r.*variance)[t], (f.*variance)[t], 1e-12 * largest_variance)
+        EXPECT_NEAR(variance_r[t], variance_f[t], 1e-12 * largest_variance)
             << "B" << ell << "_" << leg + 1 << "_var_gauss triangle " << t;
       }
     }

@@ -350,7 +350,7 @@ TEST_F(StreamedParticles, RedshiftSpaceChunksEqualTheWholeRead) {
         ASSERT_EQ(other->power.size(), one.power.size()) << what;
         for (std::size_t i = 0; i < one.power.size(); ++i) {
           EXPECT_NEAR(other->power.P[i] / one.power.P[i], 1.0, 1e-5) << what << " P bin " << i;
-          EXPECT_NEAR(other->power.P2[i], one.power.P2[i], 1e-5 * std::abs(one.power.P0[i]))
+          EXPECT_NEAR(other->power.multipoles.at("P2")[i], one.power.multipoles.at("P2")[i], 1e-5 * std::abs(one.power.multipoles.at("P0")[i]))
               << what << " P2 bin " << i;
           change = std::max(change, std::abs(one.power.P[i] / real_space.power.P[i] - 1));
         }

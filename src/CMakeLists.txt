@@ -33,6 +33,7 @@ set(BISPEC_CORE_SOURCES
     estimate/columns.cpp
     estimate/line_of_sight_mean.cpp
     estimate/multipole_variance.cpp
+    estimate/multipole_orders.cpp
     estimate/multipoles.cpp
     estimate/power_spectrum.cpp
     estimate/triangle_geometry.cpp

@@ -490,10 +490,10 @@ Members three_realizations_with_multipoles() {
   for (auto& [name, m] : members) {
     m.los = "x";
     for (const double b : m.bispectrum.B) {
-      m.bispectrum.B2_1.push_back(3 * b);
-      m.bispectrum.B2_1_shot.push_back(1);
+      m.bispectrum.multipoles["B2_1"].push_back(3 * b);
+      m.bispectrum.multipoles["B2_1_shot"].push_back(1);
     }
-    for (const double p : m.power.P) m.power.P2.push_back(-2 * p);
+    for (const double p : m.power.P) m.power.multipoles["P2"].push_back(-2 * p);
   }
   return members;
 }
@@ -530,12 +530,12 @@ TEST(CombineMembers, MultipolesAreCombinedLikeBWithoutARatio) {
 
 TEST(CombineMembers, RefusesMembersWithDifferentMultipolesOrLineOfSight) {
   Members members = three_realizations_with_multipoles();
-  members[4].second.bispectrum.B2_1.clear();  // p20.h5 measured without ell = 2 on that leg
+  members[4].second.bispectrum.multipoles.at("B2_1").clear();  // p20.h5 measured without ell = 2 on that leg
   Error e = error_of([&] { combine_members(members); });
   EXPECT_EQ(e.where(), "p20.h5");
   EXPECT_TRUE(contains(e.message(), "B2_1")) << e.message();
   members = three_realizations_with_multipoles();
-  members[0].second.power.P2.clear();  // g10.h5 lacks it: the others are named against it
+  members[0].second.power.multipoles.at("P2").clear();  // g10.h5 lacks it: the others are named against it
   e = error_of([&] { combine_members(members); });
   EXPECT_EQ(e.where(), "g10.h5");
   members = three_realizations_with_multipoles();

@@ -32,8 +32,8 @@ PowerSpectrumTable shells(double f) {
     t.k_center.push_back(0.01 * (b + 1));
     t.n_modes.push_back(100 * (b + 1));
     t.P.push_back((1 + 2 * f / 3 + f * f / 5) * p);
-    t.P2.push_back((4 * f / 3 + 4 * f * f / 7) * p);
-    t.P4.push_back(8 * f * f / 35 * p);
+    t.multipoles["P2"].push_back((4 * f / 3 + 4 * f * f / 7) * p);
+    t.multipoles["P4"].push_back(8 * f * f / 35 * p);
   }
   return t;
 }
@@ -63,14 +63,14 @@ double cos_between(double a, double b, double c) { return (c * c - a * a - b * b
 
 TEST(MultipoleVariance, IsotropicPowerGivesTheRealSpaceVarianceTimesTheAdditionTheorem) {
   PowerSpectrumTable power = shells(0.0);
-  power.P2.clear();
-  power.P4.clear();
+  power.multipoles.at("P2").clear();
+  power.multipoles.at("P4").clear();
   add_power_multipole_variances(power, {0, 2, 4}, kShot);
   for (std::size_t b = 0; b < 3; ++b) {
     const double total = power.P[b] + kShot, plain = 2 * total * total / static_cast<double>(power.n_modes[b]);
-    EXPECT_NEAR(power.P0_var_gauss[b], plain, 1e-12 * plain);  // (2ℓ+1)² ⟨L_ℓ²⟩ = 2ℓ + 1
-    EXPECT_NEAR(power.P2_var_gauss[b], 5 * plain, 1e-12 * plain);
-    EXPECT_NEAR(power.P4_var_gauss[b], 9 * plain, 1e-12 * plain);
+    EXPECT_NEAR(power.multipoles.at("P0_var_gauss")[b], plain, 1e-12 * plain);  // (2ℓ+1)² ⟨L_ℓ²⟩ = 2ℓ + 1
+    EXPECT_NEAR(power.multipoles.at("P2_var_gauss")[b], 5 * plain, 1e-12 * plain);
+    EXPECT_NEAR(power.multipoles.at("P4_var_gauss")[b], 9 * plain, 1e-12 * plain);
   }
   BispectrumTable t = rows();
   add_bispectrum_multipole_variances(t, {0, 2, 4}, power, kShot, kVolume);
@@ -82,7 +82,7 @@ TEST(MultipoleVariance, IsotropicPowerGivesTheRealSpaceVarianceTimesTheAdditionT
     const double base = kVolume * product / static_cast<double>(t.ntri[r]);
     // s_B: 1, 2 or 6 permutations keep the legs in their shells.
     const int s_b = bins[0] == bins[2] ? 6 : (bins[0] == bins[1] || bins[1] == bins[2]) ? 2 : 1;
-    EXPECT_NEAR(t.B0_1_var_gauss[r], s_b * base, 1e-9 * s_b * base) << "row " << r;
+    EXPECT_NEAR(t.multipoles.at("B0_1_var_gauss")[r], s_b * base, 1e-9 * s_b * base) << "row " << r;
     for (int j = 0; j < 3; ++j) {
       // Σ_σ (2ℓ+1)² L_ℓ(k̂_j·k̂_σ(j))/(2ℓ+1): σ(j) = j for the identity, the other leg of j's shell
       // for the swap, and (equilateral) each leg twice.
@@ -99,7 +99,7 @@ TEST(MultipoleVariance, IsotropicPowerGivesTheRealSpaceVarianceTimesTheAdditionT
           sum += ell == 2 ? l2(c) : l4(c);
         } while (std::next_permutation(sigma.begin(), sigma.end()));
         const double want = (2 * ell + 1) * sum * base;
-        const double got = (t.*bispectrum_multipole_variance_column(ell, j))[r];
+        const double got = bispectrum_multipole(t, ell, j, MultipolePart::var_gauss)[r];
         EXPECT_NEAR(got, want, 1e-9 * (2 * ell + 1) * s_b * base) << "row " << r << " ell " << ell << " leg " << j;
       }
     }
@@ -115,7 +115,7 @@ TEST(MultipoleVariance, KaiserPowerVarianceIsTheClosedForm) {
     // ⟨(1 + fμ²)⁴⟩ = 1 + 4f/3 + 6f²/5 + 4f³/7 + f⁴/9.
     const double moment = 1 + 4 * f / 3 + 6 * f * f / 5 + 4 * f * f * f / 7 + f * f * f * f / 9;
     const double want = 2 * p * p * moment / static_cast<double>(power.n_modes[b]);
-    EXPECT_NEAR(power.P0_var_gauss[b], want, 1e-10 * want);
+    EXPECT_NEAR(power.multipoles.at("P0_var_gauss")[b], want, 1e-10 * want);
   }
 }
 
@@ -165,7 +165,7 @@ TEST(MultipoleVariance, KaiserBispectrumVarianceIsTheDirectionAverage) {
         return w * w * product;
       });
       const double want = (2 * ell + 1) * (2 * ell + 1) * kVolume / 500.0 * average;
-      EXPECT_NEAR((t.*bispectrum_multipole_variance_column(ell, j))[0], want, 2e-5 * want)
+      EXPECT_NEAR(bispectrum_multipole(t, ell, j, MultipolePart::var_gauss)[0], want, 2e-5 * want)
           << "ell " << ell << " leg " << j;
     }
 }
@@ -180,7 +180,7 @@ InputSpectra two_tracers(double f) {
   for (std::size_t x = 0; x < 2; ++x)
     for (std::size_t y = 0; y < 2; ++y) {
       PowerSpectrumTable p = shells(f);
-      for (auto* column : {&p.P, &p.P2, &p.P4})
+      for (auto* column : {&p.P, &p.multipoles.at("P2"), &p.multipoles.at("P4")})
         for (double& v : *column) v *= c[x][y];
       in.power[x][y] = p;
     }
@@ -218,7 +218,7 @@ TEST(MultipoleVariance, CrossVariancesPairTheInputsOfTheLegs) {
         average += l * l * (p_tot(0, 0, b, mu) * p_tot(1, 1, b, mu) + p_tot(0, 1, b, mu) * p_tot(0, 1, b, mu)) / n;
       }
       const double want = (2 * ell + 1) * (2 * ell + 1) * average / static_cast<double>(in.power[0][1].n_modes[b]);
-      EXPECT_NEAR((in.power[0][1].*power_multipole_variance_column(ell))[b], want, 1e-6 * want)
+      EXPECT_NEAR(power_multipole(in.power[0][1], ell, MultipolePart::var_gauss)[b], want, 1e-6 * want)
           << "bin " << b << " ell " << ell;
     }
 
@@ -260,7 +260,7 @@ TEST(MultipoleVariance, CrossVariancesPairTheInputsOfTheLegs) {
                                                     static_cast<std::size_t>(bins[a]), mu[a]);
                                  return product;
                                });
-          EXPECT_NEAR((t.*bispectrum_multipole_variance_column(ell, j))[r], want, 2e-5 * scale)
+          EXPECT_NEAR(bispectrum_multipole(t, ell, j, MultipolePart::var_gauss)[r], want, 2e-5 * scale)
               << "legs " << legs[0] << legs[1] << legs[2] << " row " << r << " ell " << ell << " leg " << j;
         }
     }
@@ -288,7 +288,7 @@ TEST(MultipoleVariance, CrossShotNoiseHasATermForTheLegsOnOneTracer) {
        {std::array<int, 3>{0, 0, 1}, std::array<int, 3>{0, 1, 0}, std::array<int, 3>{0, 1, 1}}) {
     BispectrumTable t = assemble_bispectrum(triangles, binning, geometry, std::vector<double>(2, 0.0), in, legs);
     add_bispectrum_multipoles(t, triangles, binning, geometry, ells, multipoles, zero, in, legs);
-    EXPECT_EQ(t.B0_1_shot, t.B_shot);
+    EXPECT_EQ(t.multipoles.at("B0_1_shot"), t.B_shot);
     // The leg c opposite the two A legs, if there are two.
     const int c = legs == std::array<int, 3>{0, 0, 1} ? 2 : legs == std::array<int, 3>{0, 1, 0} ? 1 : -1;
     for (std::size_t r = 0; r < t.size(); ++r) {
@@ -299,12 +299,12 @@ TEST(MultipoleVariance, CrossShotNoiseHasATermForTheLegsOnOneTracer) {
         if (c >= 0) {
           const std::size_t cc = static_cast<std::size_t>(c), jj = static_cast<std::size_t>(m.leg);
           const double cosine = c == m.leg ? 1.0 : cos_between(k[jj], k[cc], k[3 - cc - jj]);
-          const double p_ell = (in.power[0][1].*power_multipole_column(m.ell))[static_cast<std::size_t>(bins[cc])];
+          const double p_ell = power_multipole(in.power[0][1], m.ell)[static_cast<std::size_t>(bins[cc])];
           want = kShot * p_ell * (m.ell == 2 ? l2(cosine) : l4(cosine));
         }
-        const double got = (t.*bispectrum_multipole_shot_column(m.ell, m.leg))[r];
+        const double got = bispectrum_multipole(t, m.ell, m.leg, MultipolePart::shot)[r];
         EXPECT_NEAR(got, want, 1e-12 * (std::abs(want) + 1)) << "row " << r << " ell " << m.ell << " leg " << m.leg;
-        EXPECT_EQ((t.*bispectrum_multipole_column(m.ell, m.leg))[r], -got);
+        EXPECT_EQ(bispectrum_multipole(t, m.ell, m.leg)[r], -got);
       }
     }
   }

@@ -124,7 +124,7 @@ py::array_t<T> to_numpy(const std::vector<T>& values) {
 template <class Table>
 void add_columns(py::dict& d, const Table& table, const Columns<Table>& columns) {
   for (const Column<Table>& c : present_columns(table, columns))
-    std::visit([&](auto member) { d[py::str(c.name)] = to_numpy(table.*member); }, c.member);
+    visit_column(table, c, [&](const auto& values) { d[py::str(c.name)] = to_numpy(values); });
 }
 
 py::dict power_dict(const PowerSpectrumTable& p) {

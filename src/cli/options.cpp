@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "bispec/core/error.hpp"
+#include "bispec/estimate/multipole_orders.hpp"
 #include "option_table.hpp"
 
 namespace bispec {
@@ -73,6 +74,11 @@ OptionTable<MeasureParams> more_input_options() {
        [](MeasureParams& p, const std::string& v) { p.more_inputs[k].columns = parse_catalog_columns(v); }},
   };
 }
+
+// The orders --multipoles takes, from their one list (estimate/multipole_orders.hpp).
+const std::string kMultipolesHelp = "also P_ell and B_ell with L_ell(mu) on each sorted leg, e.g. 0,2,4 (of " +
+                                    multipole_orders_text() +
+                                    "); with several inputs of every cross power and combination";
 
 // The order is the order of `bispec measure --help`.
 const OptionTable<MeasureParams> kMeasureOptions = joined(
@@ -196,9 +202,7 @@ const OptionTable<MeasureParams> kMeasureOptions = joined(
              }},
             {"los", "x|y|z", "line of sight of the multipoles (default: --rsd-axis if given, else z)",
              [](MeasureParams& p, const std::string& v) { p.los = parse_axis(v); }},
-            {"multipoles", "LIST",
-             "also P_ell and B_ell with L_ell(mu) on each sorted leg, e.g. 0,2,4 (even, <= 4); with several inputs of "
-             "every cross power and combination",
+            {"multipoles", "LIST", kMultipolesHelp.c_str(),
              [](MeasureParams& p, const std::string& v) {
                p.multipoles.clear();
                for (const std::string& item : split_commas(v)) p.multipoles.push_back(parse_int(item));

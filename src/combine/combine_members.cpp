@@ -63,10 +63,7 @@ std::vector<CombinedColumn> combine_multipoles(const std::vector<Member>& member
   std::vector<CombinedColumn> out;
   for (const Column<Table>& c : columns) {
     if (!c.optional || !c.combined) continue;
-    const auto values = std::get<std::vector<double> Table::*>(c.member);
-    const auto column = [&](const Measurement& m) -> const std::vector<double>& {
-      return (m.*table).*values;
-    };
+    const auto column = [&](const Measurement& m) -> const std::vector<double>& { return double_column(m.*table, c); };
     for (const int m : used) {
       const Member& other = members[static_cast<std::size_t>(m)];
       if (column(other.second).empty() != column(ref.second).empty()) {

@@ -119,8 +119,8 @@ void write_single(std::FILE* out, const Measurement& m, const ShapeSet& set) {
   std::string values = "B B_shot Q P_k1 P_k2 P_k3 var_gauss B_err_gauss";
   for (const Column<BispectrumTable>& c : present_columns(b, bispectrum_columns()))
     if (c.optional) {
-      multipoles.push_back(&(b.*std::get<std::vector<double> BispectrumTable::*>(c.member)));
-      values += std::string(" ") + c.name;
+      multipoles.push_back(&double_column(b, c));
+      values += " " + c.name;
     }
   write_columns_line(out, set, values);
   for (std::size_t n = 0; n < set.rows.size(); ++n) {

@@ -2,6 +2,28 @@
 
 namespace bispec {
 
+const std::vector<double>& named_column(const NamedColumns& columns, const std::string& name) {
+  static const std::vector<double> none;
+  const auto found = columns.find(name);
+  return found == columns.end() ? none : found->second;
+}
+
+std::vector<double>& power_multipole(PowerSpectrumTable& table, int ell, MultipolePart part) {
+  return table.multipoles[power_multipole_name(ell, part)];
+}
+
+std::vector<double>& bispectrum_multipole(BispectrumTable& table, int ell, int leg, MultipolePart part) {
+  return table.multipoles[bispectrum_multipole_name(ell, leg, part)];
+}
+
+const std::vector<double>& power_multipole(const PowerSpectrumTable& table, int ell, MultipolePart part) {
+  return named_column(table.multipoles, power_multipole_name(ell, part));
+}
+
+const std::vector<double>& bispectrum_multipole(const BispectrumTable& table, int ell, int leg, MultipolePart part) {
+  return named_column(table.multipoles, bispectrum_multipole_name(ell, leg, part));
+}
+
 const Columns<TriangleRows>& triangle_row_columns() {
   using T = TriangleRows;
   static const Columns<T> columns = {{"i1", &T::i1},         {"i2", &T::i2},
@@ -26,27 +48,12 @@ const Columns<BispectrumTable>& bispectrum_columns() {
                        {"P_k3", &T::P_k3, false, true, "P3"},
                        {"var_gauss", &T::var_gauss}});
     // Each multipole, its shot noise and its Gaussian variance (not combined over realizations).
-    c.insert(c.end(), {{"B0_1", &T::B0_1, true},
-                       {"B0_1_shot", &T::B0_1_shot, true},
-                       {"B0_1_var_gauss", &T::B0_1_var_gauss, true, false},
-                       {"B2_1", &T::B2_1, true},
-                       {"B2_1_shot", &T::B2_1_shot, true},
-                       {"B2_1_var_gauss", &T::B2_1_var_gauss, true, false},
-                       {"B2_2", &T::B2_2, true},
-                       {"B2_2_shot", &T::B2_2_shot, true},
-                       {"B2_2_var_gauss", &T::B2_2_var_gauss, true, false},
-                       {"B2_3", &T::B2_3, true},
-                       {"B2_3_shot", &T::B2_3_shot, true},
-                       {"B2_3_var_gauss", &T::B2_3_var_gauss, true, false},
-                       {"B4_1", &T::B4_1, true},
-                       {"B4_1_shot", &T::B4_1_shot, true},
-                       {"B4_1_var_gauss", &T::B4_1_var_gauss, true, false},
-                       {"B4_2", &T::B4_2, true},
-                       {"B4_2_shot", &T::B4_2_shot, true},
-                       {"B4_2_var_gauss", &T::B4_2_var_gauss, true, false},
-                       {"B4_3", &T::B4_3, true},
-                       {"B4_3_shot", &T::B4_3_shot, true},
-                       {"B4_3_var_gauss", &T::B4_3_var_gauss, true, false}});
+    for (const int ell : kMultipoleOrders)
+      for (int leg = 0; leg < multipole_legs(ell); ++leg) {
+        c.push_back({bispectrum_multipole_name(ell, leg), &T::multipoles, true});
+        c.push_back({bispectrum_multipole_name(ell, leg, MultipolePart::shot), &T::multipoles, true});
+        c.push_back({bispectrum_multipole_name(ell, leg, MultipolePart::var_gauss), &T::multipoles, true, false});
+      }
     return c;
   }();
   return columns;
@@ -68,12 +75,9 @@ const Columns<PowerSpectrumTable>& power_columns() {
   static const Columns<T> columns = [] {
     Columns<T> c = columns_of_base<T>(power_row_columns());
     c.insert(c.end() - 1, {"P", &T::P});
-    c.insert(c.end(), {{"P0", &T::P0, true},
-                       {"P2", &T::P2, true},
-                       {"P4", &T::P4, true},
-                       {"P0_var_gauss", &T::P0_var_gauss, true, false},
-                       {"P2_var_gauss", &T::P2_var_gauss, true, false},
-                       {"P4_var_gauss", &T::P4_var_gauss, true, false}});
+    for (const int ell : kMultipoleOrders) c.push_back({power_multipole_name(ell), &T::multipoles, true});
+    for (const int ell : kMultipoleOrders)
+      c.push_back({power_multipole_name(ell, MultipolePart::var_gauss), &T::multipoles, true, false});
     return c;
   }();
   return columns;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <string>
+#include <type_traits>
 
 #include "bispec/core/error.hpp"
 #include "bispec/core/named_choice.hpp"
@@ -12,9 +13,8 @@ namespace bispec {
 namespace {
 
 template <class Rows>
-bool is_row_column(const char* name, const Columns<Rows>& rows) {
-  return std::any_of(rows.begin(), rows.end(),
-                     [&](const Column<Rows>& c) { return std::string(name) == c.name; });
+bool is_row_column(const std::string& name, const Columns<Rows>& rows) {
+  return std::any_of(rows.begin(), rows.end(), [&](const Column<Rows>& c) { return name == c.name; });
 }
 
 // tables[0] with every double column that is not a row column replaced by the mean over `tables`.
@@ -22,18 +22,20 @@ template <class Table, class Rows>
 Table mean_table(const std::vector<const Table*>& tables, const Columns<Table>& columns,
                  const Columns<Rows>& rows, const std::string& group) {
   Table mean = *tables.front();
-  for (const Column<Table>& c : columns) {
-    const auto* member = std::get_if<std::vector<double> Table::*>(&c.member);
-    if (member == nullptr || is_row_column(c.name, rows)) continue;  // integers are all row columns
-    std::vector<double>& values = mean.**member;
-    for (const Table* t : tables)
-      if ((t->**member).size() != values.size())
-        throw Error("--rsd-axis all", group + " column " + c.name + " differs in length between the axes");
-    for (std::size_t i = 0; i < values.size(); ++i) {
-      double sum = 0;
-      for (const Table* t : tables) sum += (t->**member)[i];
-      values[i] = sum / static_cast<double>(tables.size());
-    }
+  for (const Column<Table>& c : present_columns(mean, columns)) {
+    if (is_row_column(c.name, rows)) continue;  // the integers are all row columns
+    visit_column(mean, c, [&](auto& values) {
+      if constexpr (std::is_same_v<std::decay_t<decltype(values)>, std::vector<double>>) {
+        for (const Table* t : tables)
+          if (double_column(*t, c).size() != values.size())
+            throw Error("--rsd-axis all", group + " column " + c.name + " differs in length between the axes");
+        for (std::size_t i = 0; i < values.size(); ++i) {
+          double sum = 0;
+          for (const Table* t : tables) sum += double_column(*t, c)[i];
+          values[i] = sum / static_cast<double>(tables.size());
+        }
+      }
+    });
   }
   return mean;
 }

@@ -16,22 +16,40 @@ namespace bispec {
 
 namespace {
 
-// Trapezoid nodes in φ and Gauss–Legendre panels in μ1 for the triangles' averages: the integrand
-// L_ℓ L_ℓ Π_a P_tot has degree ≤ 8 + 3·4 = 20 in n̂.
-constexpr int kAzimuths = 24;
-constexpr std::size_t kPanels = 2;
+// The triangles' averages: Gauss–Legendre panels in μ1 and trapezoid nodes in φ. The integrand
+// L_ℓ L_ℓ Π_a P_tot has degree ≤ 2ℓ + 3ℓ_max = 5ℓ_max in n̂ (20 for ℓ_max = 4: 2 panels, 24 azimuths).
+struct OrientationRule {
+  std::size_t panels = 2;
+  int azimuths = 24;
+};
 
-// P_tot(k_b, μ) of docs/conventions.md: Redshift space for one shell b of one pair of inputs.
+OrientationRule orientation_rule(const std::vector<int>& ells) {
+  const int degree = 5 * (ells.empty() ? 0 : *std::max_element(ells.begin(), ells.end()));
+  OrientationRule rule;
+  rule.panels = std::max<std::size_t>(rule.panels, static_cast<std::size_t>((degree + 9) / 10));
+  rule.azimuths = std::max(rule.azimuths, degree + 2);
+  return rule;
+}
+
+// P_tot(k_b, μ) of docs/conventions.md: Redshift space for one shell b of one pair of inputs:
+// p[i] the P_ℓ of kMultipoleOrders[i] (0 where not measured), p[0] = P + P_shot.
 struct ShellPower {
-  double p0 = 0, p2 = 0, p4 = 0;
-  double at(double mu) const { return p0 + p2 * legendre(2, mu) + p4 * legendre(4, mu); }
+  std::array<double, kMultipoleOrders.size()> p{};
+  double at(double mu) const {
+    double sum = p[0];
+    for (std::size_t i = 1; i < p.size(); ++i)
+      if (p[i] != 0) sum += p[i] * legendre(kMultipoleOrders[i], mu);
+    return sum;
+  }
 };
 
 ShellPower shell_power(const PowerSpectrumTable& power, std::size_t b, double p_shot) {
   ShellPower s;
-  s.p0 = power.P[b] + p_shot;
-  if (!power.P2.empty()) s.p2 = power.P2[b];
-  if (!power.P4.empty()) s.p4 = power.P4[b];
+  s.p[0] = power.P[b] + p_shot;
+  for (std::size_t i = 1; i < s.p.size(); ++i) {
+    const std::vector<double>& p_ell = power_multipole(power, kMultipoleOrders[i]);
+    if (!p_ell.empty()) s.p[i] = p_ell[b];
+  }
   return s;
 }
 
@@ -52,7 +70,7 @@ void add_power_multipole_variances(PowerSpectrumTable& xy, const PowerSpectrumTa
       });
       column[b] = (2.0 * ell + 1) * (2.0 * ell + 1) * average / static_cast<double>(xy.n_modes[b]);
     }
-    xy.*power_multipole_variance_column(ell) = std::move(column);
+    power_multipole(xy, ell, MultipolePart::var_gauss) = std::move(column);
   }
 }
 
@@ -65,7 +83,8 @@ void add_bispectrum_multipole_variances(BispectrumTable& table, const std::vecto
                                         double volume) {
   std::vector<MultipoleLeg> measured = bispectrum_multipoles(ells);
   if (std::find(ells.begin(), ells.end(), 0) != ells.end()) measured.insert(measured.begin(), {0, 0});
-  for (const MultipoleLeg& m : measured) (table.*bispectrum_multipole_variance_column(m.ell, m.leg)).clear();
+  for (const MultipoleLeg& m : measured) bispectrum_multipole(table, m.ell, m.leg, MultipolePart::var_gauss).clear();
+  const OrientationRule rule = orientation_rule(ells);
   for (std::size_t r = 0; r < table.size(); ++r) {
     const std::array<int, 3> bins = {table.i1[r], table.i2[r], table.i3[r]};
     // P_tot of the inputs of legs a and s at the shell of leg a (the same shell as leg s's for the
@@ -79,7 +98,7 @@ void add_bispectrum_multipole_variances(BispectrumTable& table, const std::vecto
     const TriangleSides sides{table.k1_eff[r], table.k2_eff[r], table.k3_eff[r]};
     std::vector<double> sums(measured.size(), 0.0);
     std::vector<std::array<double, 3>> l(measured.size());  // L_ℓ(μ_a) of each multipole
-    for_each_orientation(sides, kPanels, kAzimuths, [&](const LegCosines& cosines, double w) {
+    for_each_orientation(sides, rule.panels, rule.azimuths, [&](const LegCosines& cosines, double w) {
       const std::array<double, 3> mu = {cosines.mu1, cosines.mu2, cosines.mu3};
       std::array<std::array<double, 3>, 3> at{};  // P_tot of legs a and s at (k_a, μ_a), s in a's shell
       for (std::size_t a = 0; a < 3; ++a)
@@ -101,7 +120,7 @@ void add_bispectrum_multipole_variances(BispectrumTable& table, const std::vecto
     for (std::size_t i = 0; i < measured.size(); ++i) {
       const double norm = (2.0 * measured[i].ell + 1) * (2.0 * measured[i].ell + 1) * volume /
                           static_cast<double>(table.ntri[r]);
-      (table.*bispectrum_multipole_variance_column(measured[i].ell, measured[i].leg)).push_back(norm * sums[i]);
+      bispectrum_multipole(table, measured[i].ell, measured[i].leg, MultipolePart::var_gauss).push_back(norm * sums[i]);
     }
   }
 }

@@ -24,7 +24,7 @@ std::vector<MultipoleLeg> bispectrum_multipoles(const std::vector<int>& ells) {
   std::vector<MultipoleLeg> out;
   for (int ell : ells)
     if (ell > 0)
-      for (int leg = 0; leg < 3; ++leg) out.push_back({ell, leg});
+      for (int leg = 0; leg < multipole_legs(ell); ++leg) out.push_back({ell, leg});
   return out;
 }
 
@@ -45,41 +45,6 @@ std::vector<LegTriple> multipole_products(const SlabField<double>& delta, int ax
   return multipole_products({&delta, &delta, &delta}, axis, multipoles);
 }
 
-std::vector<double> PowerSpectrumTable::*power_multipole_column(int ell) {
-  using T = PowerSpectrumTable;
-  return ell == 0 ? &T::P0 : ell == 2 ? &T::P2 : &T::P4;
-}
-
-std::vector<double> BispectrumTable::*bispectrum_multipole_column(int ell, int leg) {
-  using T = BispectrumTable;
-  static const std::array<std::array<std::vector<double> T::*, 3>, 3> columns = {
-      {{&T::B0_1, &T::B0_1, &T::B0_1}, {&T::B2_1, &T::B2_2, &T::B2_3}, {&T::B4_1, &T::B4_2, &T::B4_3}}};
-  return columns[static_cast<std::size_t>(ell / 2)][static_cast<std::size_t>(leg)];
-}
-
-std::vector<double> BispectrumTable::*bispectrum_multipole_shot_column(int ell, int leg) {
-  using T = BispectrumTable;
-  static const std::array<std::array<std::vector<double> T::*, 3>, 3> columns = {
-      {{&T::B0_1_shot, &T::B0_1_shot, &T::B0_1_shot},
-       {&T::B2_1_shot, &T::B2_2_shot, &T::B2_3_shot},
-       {&T::B4_1_shot, &T::B4_2_shot, &T::B4_3_shot}}};
-  return columns[static_cast<std::size_t>(ell / 2)][static_cast<std::size_t>(leg)];
-}
-
-std::vector<double> BispectrumTable::*bispectrum_multipole_variance_column(int ell, int leg) {
-  using T = BispectrumTable;
-  static const std::array<std::array<std::vector<double> T::*, 3>, 3> columns = {
-      {{&T::B0_1_var_gauss, &T::B0_1_var_gauss, &T::B0_1_var_gauss},
-       {&T::B2_1_var_gauss, &T::B2_2_var_gauss, &T::B2_3_var_gauss},
-       {&T::B4_1_var_gauss, &T::B4_2_var_gauss, &T::B4_3_var_gauss}}};
-  return columns[static_cast<std::size_t>(ell / 2)][static_cast<std::size_t>(leg)];
-}
-
-std::vector<double> PowerSpectrumTable::*power_multipole_variance_column(int ell) {
-  using T = PowerSpectrumTable;
-  return ell == 0 ? &T::P0_var_gauss : ell == 2 ? &T::P2_var_gauss : &T::P4_var_gauss;
-}
-
 void add_power_multipoles(PowerSpectrumTable& table, const SlabField<double>& a, const SlabField<double>& b,
                           const Binning& binning, double p_shot, int axis, const std::vector<int>& ells,
                           MPI_Comm comm) {
@@ -87,7 +52,7 @@ void add_power_multipoles(PowerSpectrumTable& table, const SlabField<double>& a,
     // docs/conventions.md: Redshift space: (2 ell + 1) times the L_ell-weighted shell mean.
     const PowerSpectrumTable weighted =
         measure_cross_power(a, b, binning, p_shot, comm, legendre_weight(ell, axis));
-    std::vector<double>& column = table.*power_multipole_column(ell);
+    std::vector<double>& column = power_multipole(table, ell);
     column.clear();
     for (double p : weighted.P) column.push_back((2.0 * ell + 1.0) * p);
   }
@@ -104,21 +69,21 @@ void add_bispectrum_multipoles(BispectrumTable& table, const std::vector<Triangl
                                const std::vector<std::vector<double>>& mode_sums, const InputSpectra& inputs,
                                const std::array<int, 3>& legs) {
   if (std::find(ells.begin(), ells.end(), 0) != ells.end()) {
-    table.B0_1 = table.B;  // L_0 = 1
-    table.B0_1_shot = table.B_shot;
+    bispectrum_multipole(table, 0, 0) = table.B;  // L_0 = 1
+    bispectrum_multipole(table, 0, 0, MultipolePart::shot) = table.B_shot;
   }
   const double volume = binning.box * binning.box * binning.box;
   const auto input = [&](int a) { return static_cast<std::size_t>(legs[static_cast<std::size_t>(a)]); };
   for (std::size_t m = 0; m < multipoles.size(); ++m) {
     const int ell = multipoles[m].ell, j = multipoles[m].leg;
-    std::vector<double>& column = table.*bispectrum_multipole_column(ell, j);
-    std::vector<double>& shot_column = table.*bispectrum_multipole_shot_column(ell, j);
+    std::vector<double>& column = bispectrum_multipole(table, ell, j);
+    std::vector<double>& shot_column = bispectrum_multipole(table, ell, j, MultipolePart::shot);
     column.clear();
     shot_column.clear();
     // P_ell of the inputs of legs a and c.
     const auto p_ell = [&](int a, int c) -> const std::vector<double>& {
       const PowerSpectrumTable& power = inputs.power[input(a)][input(c)];
-      const std::vector<double>& p = power.*power_multipole_column(ell);
+      const std::vector<double>& p = power_multipole(power, ell);
       if (p.size() != power.P.size())
         throw Error("multipoles", "B" + std::to_string(ell) + " needs P" + std::to_string(ell));
       return p;

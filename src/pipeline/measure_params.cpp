@@ -13,6 +13,7 @@
 #include "bispec/core/format.hpp"
 #include "bispec/core/named_choice.hpp"
 #include "bispec/core/atomic_output.hpp"
+#include "bispec/estimate/multipole_orders.hpp"
 #include "bispec/output/measurement_writer.hpp"
 
 namespace bispec {
@@ -170,8 +171,8 @@ void MeasureParams::validate_settings() const {
     throw Error("--shapes", "writes the shape sets of one input's bispectrum; not with --input2");
   for (std::size_t k = 0; k < multipoles.size(); ++k) {
     const int ell = multipoles[k];
-    if (ell < 0 || ell > 4 || ell % 2 != 0)
-      throw Error("--multipoles", "ell = " + std::to_string(ell) + " is not one of 0, 2, 4 (even, at most 4)");
+    if (!is_multipole_order(ell))
+      throw Error("--multipoles", "ell = " + std::to_string(ell) + " is not one of " + multipole_orders_text());
     if (std::find(multipoles.begin(), multipoles.begin() + static_cast<std::ptrdiff_t>(k), ell) !=
         multipoles.begin() + static_cast<std::ptrdiff_t>(k))
       throw Error("--multipoles", "ell = " + std::to_string(ell) + " is listed twice");

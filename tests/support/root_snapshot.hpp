@@ -40,13 +40,13 @@ inline void write_root_snapshot(const std::string& stem, double box, double reds
 // displacement.
 inline void expect_displaced_as_by_hand(const Measurement& rsd, const Measurement& expected, const Measurement& real) {
   ASSERT_EQ(rsd.power.size(), expected.power.size());
-  const bool quadrupole = !rsd.power.P2.empty() && !expected.power.P2.empty() && rsd.los == expected.los;
+  const bool quadrupole = !power_multipole(rsd.power, 2).empty() && !power_multipole(expected.power, 2).empty() && rsd.los == expected.los;
   double change = 0;
   for (std::size_t b = 0; b < rsd.power.size(); ++b) {
     if (rsd.power.n_modes[b] == 0) continue;
     EXPECT_NEAR(rsd.power.P[b], expected.power.P[b], 1e-9 * std::abs(expected.power.P[b])) << "bin " << b;
     if (quadrupole) {
-      EXPECT_NEAR(rsd.power.P2[b], expected.power.P2[b], 1e-9 * std::abs(expected.power.P[b])) << "bin " << b;
+      EXPECT_NEAR(rsd.power.multipoles.at("P2")[b], expected.power.multipoles.at("P2")[b], 1e-9 * std::abs(expected.power.P[b])) << "bin " << b;
     }
     change = std::max(change, std::abs(rsd.power.P[b] / real.power.P[b] - 1));
   }

@@ -2,15 +2,21 @@
 // The result of one `bispec measure` run: the rows and attributes of docs/conventions.md: Output file, as held on the root
 // rank before writing.
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "bispec/core/provenance.hpp"
+#include "bispec/estimate/multipole_orders.hpp"
 #include "bispec/math/primordial_templates.hpp"
 
 namespace bispec {
+
+// Columns kept by name: the multipoles, whose names come from the list of orders
+// (estimate/multipole_orders.hpp). A column not measured is absent (or empty).
+using NamedColumns = std::map<std::string, std::vector<double>>;
 
 // What identifies a power-spectrum row (a shell), in measurements and combined files alike.
 struct PowerRows {
@@ -21,11 +27,10 @@ struct PowerRows {
 
 struct PowerSpectrumTable : PowerRows {
   std::vector<double> P;  // (Mpc/h)^3
-  // Multipoles about the line of sight, shot noise subtracted (docs/conventions.md: Redshift space);
-  // empty when not measured.
-  std::vector<double> P0, P2, P4;
-  // Their Gaussian variances (docs/conventions.md: Redshift space), beside them when measured.
-  std::vector<double> P0_var_gauss, P2_var_gauss, P4_var_gauss;
+  // Multipoles about the line of sight, shot noise subtracted, P{ell}, and their Gaussian variances,
+  // P{ell}_var_gauss (docs/conventions.md: Redshift space), for the orders measured: reached through
+  // power_multipole().
+  NamedColumns multipoles;
   std::size_t size() const { return P.size(); }
 };
 
@@ -42,15 +47,25 @@ struct TriangleRows {
 struct BispectrumTable : TriangleRows {
   // P_k1 P_k2 P_k3: the power of each leg's shell (formerly P1 P2 P3; docs/conventions.md: Output file).
   std::vector<double> B, B_shot, Q, P_k1, P_k2, P_k3, var_gauss;
-  // B{ell}_{j}: L_ell(mu) on sorted leg j, shot noise subtracted, and its shot noise
-  // (docs/conventions.md: Redshift space); empty when not measured. B0_1 = B.
-  std::vector<double> B0_1, B0_1_shot, B2_1, B2_1_shot, B2_2, B2_2_shot, B2_3, B2_3_shot;
-  std::vector<double> B4_1, B4_1_shot, B4_2, B4_2_shot, B4_3, B4_3_shot;
-  // The Gaussian variance of each B{ell}_{j} (docs/conventions.md: Redshift space).
-  std::vector<double> B0_1_var_gauss, B2_1_var_gauss, B2_2_var_gauss, B2_3_var_gauss;
-  std::vector<double> B4_1_var_gauss, B4_2_var_gauss, B4_3_var_gauss;
+  // B{ell}_{j}: L_ell(mu) on sorted leg j, shot noise subtracted, its shot noise B{ell}_{j}_shot and
+  // Gaussian variance B{ell}_{j}_var_gauss (docs/conventions.md: Redshift space), for the orders
+  // measured: reached through bispectrum_multipole(). B0_1 = B.
+  NamedColumns multipoles;
   std::size_t size() const { return B.size(); }
 };
+
+// A multipole column of a table: created empty by the first two, an empty one returned by the
+// last two when absent.
+std::vector<double>& power_multipole(PowerSpectrumTable& table, int ell,
+                                     MultipolePart part = MultipolePart::value);
+std::vector<double>& bispectrum_multipole(BispectrumTable& table, int ell, int leg,
+                                          MultipolePart part = MultipolePart::value);
+const std::vector<double>& power_multipole(const PowerSpectrumTable& table, int ell,
+                                           MultipolePart part = MultipolePart::value);
+const std::vector<double>& bispectrum_multipole(const BispectrumTable& table, int ell, int leg,
+                                                MultipolePart part = MultipolePart::value);
+// The column `name` of `columns`, or an empty one.
+const std::vector<double>& named_column(const NamedColumns& columns, const std::string& name);
 
 // One input of a measurement of several fields (docs/conventions.md: Output file).
 struct InputSummary {

@@ -27,7 +27,7 @@ struct MultipoleLeg {
   int leg = 0;
 };
 
-// The weighted multipoles measured for `ells`: every leg for ell = 2, 4 (ell = 0 is B itself, L_0 = 1
+// The weighted multipoles measured for `ells`: every leg for ell > 0 (ell = 0 is B itself, L_0 = 1
 // on any leg: B0_1 = B).
 std::vector<MultipoleLeg> bispectrum_multipoles(const std::vector<int>& ells);
 
@@ -39,7 +39,7 @@ std::vector<LegTriple> multipole_products(const std::array<const SlabField<doubl
 std::vector<LegTriple> multipole_products(const SlabField<double>& delta, int axis,
                                           const std::vector<MultipoleLeg>& multipoles);
 
-// Fills table.P0, P2, P4 for the ell in `ells` from the modes of a and b:
+// Fills table's P{ell} for the ell in `ells` from the modes of a and b:
 // (2 ell + 1) V Σ Re(a_n b_n*) L_ell / M_b minus the white noise's (2 ell + 1) p_shot Σ L_ell / M_b
 // (p_shot the pair's, 0 for two tracers). Collective.
 void add_power_multipoles(PowerSpectrumTable& table, const SlabField<double>& a, const SlabField<double>& b,
@@ -65,14 +65,5 @@ void add_bispectrum_multipoles(BispectrumTable& table, const std::vector<Triangl
                                const std::vector<int>& ells, const std::vector<MultipoleLeg>& multipoles,
                                const std::vector<std::vector<double>>& mode_sums,
                                const PowerSpectrumTable& power, const ShotNoise& shot);
-
-// The column of B{ell}_{j} (leg = j − 1) and of its shot noise.
-std::vector<double> BispectrumTable::*bispectrum_multipole_column(int ell, int leg);
-std::vector<double> BispectrumTable::*bispectrum_multipole_shot_column(int ell, int leg);
-// The column of P{ell}.
-std::vector<double> PowerSpectrumTable::*power_multipole_column(int ell);
-// The columns of their Gaussian variances, B{ell}_{j}_var_gauss and P{ell}_var_gauss.
-std::vector<double> BispectrumTable::*bispectrum_multipole_variance_column(int ell, int leg);
-std::vector<double> PowerSpectrumTable::*power_multipole_variance_column(int ell);
 
 }  // namespace bispec

@@ -27,22 +27,19 @@ void write_column(hid_t group, const std::string& name, const std::vector<T>& co
 template <class Table>
 void write_columns(hid_t group, const Table& table, const Columns<Table>& columns, const std::string& file) {
   for (const Column<Table>& c : columns)
-    std::visit(
-        [&](auto member) {
-          const auto& values = table.*member;
-          using V = typename std::decay_t<decltype(values)>::value_type;
-          const hid_t type = std::is_same_v<V, double> ? H5T_IEEE_F64LE
-                             : std::is_same_v<V, int>  ? H5T_STD_I32LE
-                                                       : H5T_STD_I64LE;
-          write_column(group, c.name, values, type, file);
-        },
-        c.member);
+    visit_column(table, c, [&](const auto& values) {
+      using V = typename std::decay_t<decltype(values)>::value_type;
+      const hid_t type = std::is_same_v<V, double> ? H5T_IEEE_F64LE
+                         : std::is_same_v<V, int>  ? H5T_STD_I32LE
+                                                   : H5T_STD_I64LE;
+      write_column(group, c.name, values, type, file);
+    });
 }
 
 // The dataset a column is read from: its name, or its former name in a file written before the
 // rename (docs/conventions.md: Output file).
 template <class Table>
-const char* stored_name(hid_t group, const Column<Table>& column) {
+std::string stored_name(hid_t group, const Column<Table>& column) {
   if (column.former && !h5::link_exists(group, column.name) && h5::link_exists(group, column.former))
     return column.former;
   return column.name;
@@ -54,13 +51,10 @@ template <class Table>
 void read_columns(hid_t group, Table& table, const Columns<Table>& columns, const std::string& file) {
   for (const Column<Table>& c : columns)
     if (!c.optional || h5::link_exists(group, c.name))
-      std::visit(
-        [&](auto member) {
-          auto& values = table.*member;
-          using V = typename std::decay_t<decltype(values)>::value_type;
-          values = h5::read_dataset_1d<V>(group, stored_name(group, c), file);
-        },
-        c.member);
+      visit_column(table, c, [&](auto& values) {
+        using V = typename std::decay_t<decltype(values)>::value_type;
+        values = h5::read_dataset_1d<V>(group, stored_name(group, c), file);
+      });
 }
 
 void write_triangle_rows(hid_t group, const TriangleRows& rows, const std::string& file);
