@@ -16,17 +16,29 @@ namespace bispec {
 
 namespace {
 
+int highest_order(const std::vector<int>& ells) {
+  return ells.empty() ? 0 : *std::max_element(ells.begin(), ells.end());
+}
+
+// The shells' averages over μ: L_ℓ² P_tot² has degree ≤ 4ℓ_max in μ, which two panels of
+// Gauss–Legendre give to ~1e-7 up to ℓ_max = 4 (degree 16) and eight to ~1e-11 at ℓ_max = 6.
+std::size_t cosine_panels(const std::vector<int>& ells) {
+  const int degree = 4 * highest_order(ells);
+  return degree <= 16 ? 2 : static_cast<std::size_t>(degree / 3);
+}
+
 // The triangles' averages: Gauss–Legendre panels in μ1 and trapezoid nodes in φ. The integrand
-// L_ℓ L_ℓ Π_a P_tot has degree ≤ 2ℓ + 3ℓ_max = 5ℓ_max in n̂ (20 for ℓ_max = 4: 2 panels, 24 azimuths).
+// L_ℓ L_ℓ Π_a P_tot has degree ≤ 2ℓ + 3ℓ_max = 5ℓ_max in n̂: for ℓ_max ≤ 4, 2 panels and 24 azimuths
+// (to ~1e-5 at degree 20); for ℓ_max = 6, 6 panels and 32 azimuths (to ~1e-9 at degree 30).
 struct OrientationRule {
   std::size_t panels = 2;
   int azimuths = 24;
 };
 
 OrientationRule orientation_rule(const std::vector<int>& ells) {
-  const int degree = 5 * (ells.empty() ? 0 : *std::max_element(ells.begin(), ells.end()));
+  const int degree = 5 * highest_order(ells);
   OrientationRule rule;
-  rule.panels = std::max<std::size_t>(rule.panels, static_cast<std::size_t>((degree + 9) / 10));
+  if (degree > 20) rule.panels = static_cast<std::size_t>(degree / 5);
   rule.azimuths = std::max(rule.azimuths, degree + 2);
   return rule;
 }
@@ -58,6 +70,7 @@ ShellPower shell_power(const PowerSpectrumTable& power, std::size_t b, double p_
 void add_power_multipole_variances(PowerSpectrumTable& xy, const PowerSpectrumTable& xx,
                                    const PowerSpectrumTable& yy, const std::vector<int>& ells,
                                    const std::array<double, 3>& p_shot) {
+  const std::size_t panels = cosine_panels(ells);
   for (const int ell : ells) {
     std::vector<double> column(xy.size(), std::numeric_limits<double>::quiet_NaN());
     for (std::size_t b = 0; b < xy.size(); ++b) {
@@ -67,7 +80,7 @@ void add_power_multipole_variances(PowerSpectrumTable& xy, const PowerSpectrumTa
       const double average = average_over_cosine([&](double mu) {
         const double l2 = legendre(ell, mu) * legendre(ell, mu);
         return l2 * (pxx.at(mu) * pyy.at(mu) + pxy.at(mu) * pxy.at(mu));
-      });
+      }, panels);
       column[b] = (2.0 * ell + 1) * (2.0 * ell + 1) * average / static_cast<double>(xy.n_modes[b]);
     }
     power_multipole(xy, ell, MultipolePart::var_gauss) = std::move(column);

@@ -54,8 +54,8 @@ void for_each_orientation(const TriangleSides& t, std::size_t panels, int azimut
   });
 }
 
-double average_over_cosine(const std::function<double(double)>& g) {
-  return 0.5 * math::integrate(g, -1.0, 1.0, 2);
+double average_over_cosine(const std::function<double(double)>& g, std::size_t panels) {
+  return 0.5 * math::integrate(g, -1.0, 1.0, panels);
 }
 
 }  // namespace bispec

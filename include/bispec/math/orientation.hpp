@@ -30,8 +30,8 @@ LegCosines leg_cosines(const TriangleSides& t, double mu1, double phi);
 void for_each_orientation(const TriangleSides& t, std::size_t panels, int azimuths,
                           const std::function<void(const LegCosines&, double)>& visit);
 
-// ⟨g⟩_μ = ½ ∫_{−1}^{1} g(μ) dμ, by two panels of 8-point Gauss–Legendre (exact to degree 15 and
-// accurate far beyond: the Legendre products of the multipoles' variances have degree ≤ 16).
-double average_over_cosine(const std::function<double(double)>& g);
+// ⟨g⟩_μ = ½ ∫_{−1}^{1} g(μ) dμ, by `panels` panels of 8-point Gauss–Legendre (two are exact to
+// degree 15 and accurate far beyond, to ~1e-7 at degree 16; eight to ~1e-11 at degree 24).
+double average_over_cosine(const std::function<double(double)>& g, std::size_t panels = 2);
 
 }  // namespace bispec
