@@ -272,7 +272,7 @@ int expect_multipoles_match(const CrossFields& f, const TriangleGeometry& geomet
 TEST(DirectSum, MultipolesMatchModeSums) {
   const CrossFields f;
   const double volume = kBox * kBox * kBox;
-  const std::vector<int> ells = {0, 2, 4};
+  const std::vector<int> ells = {0, 2, 4, 6};
   const auto& a = cross_direct(0);
   for (const int axis : {0, 2}) {
     SCOPED_TRACE("line of sight " + std::to_string(axis));
@@ -282,14 +282,14 @@ TEST(DirectSum, MultipolesMatchModeSums) {
     for (int b = 0; b < f.binning.n_power; ++b) {
       EXPECT_EQ(power.multipoles.at("P0")[b], power.P[b]);
       const auto shell = shell_of(b);
-      for (const int ell : {2, 4}) {
+      for (const int ell : {2, 4, 6}) {
         const double ref = (2 * ell + 1) * a.cross_power(a, shell, volume, testing::legendre_reference(ell, axis));
         EXPECT_NEAR(power_multipole(power, ell)[b], ref, 1e-6 * power.P[b]) << "bin " << b << " ell " << ell;
       }
     }
 
     const std::vector<MultipoleLeg> multipoles = bispectrum_multipoles(ells);
-    ASSERT_EQ(multipoles.size(), 6u);
+    ASSERT_EQ(multipoles.size(), 9u);
     const auto sums = bispectrum_mode_sums(multipole_products(f.delta[0], axis, multipoles), f.layout, f.binning,
                                            f.shells, f.triangles, Precision::Double, MPI_COMM_WORLD);
     const std::vector<double> plain = bispectrum_mode_sums(f.delta[0], f.binning, f.shells, f.triangles,
@@ -308,7 +308,7 @@ TEST(DirectSum, MultipolesMatchModeSums) {
 TEST(DirectSum, CrossMultipolesMatchModeSums) {
   const CrossFields f;
   const double volume = kBox * kBox * kBox;
-  const std::vector<int> ells = {0, 2, 4};
+  const std::vector<int> ells = {0, 2, 4, 6};
   const int axis = 2;
   // Three distinct tracers without shot noise: every P_xy and its multipoles.
   InputSpectra inputs;
@@ -326,7 +326,7 @@ TEST(DirectSum, CrossMultipolesMatchModeSums) {
   for (int b = 0; b < f.binning.n_power; ++b) {
     EXPECT_EQ(ab.multipoles.at("P0")[b], ab.P[b]);
     const auto shell = shell_of(b);
-    for (const int ell : {2, 4}) {
+    for (const int ell : {2, 4, 6}) {
       const double ref = (2 * ell + 1) * cross_direct(0).cross_power(cross_direct(1), shell, volume,
                                                                      testing::legendre_reference(ell, axis));
       // Independent fields: P_AB,ell scatters around 0, so compare with the scale of P_AA.

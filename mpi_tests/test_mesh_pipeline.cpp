@@ -114,7 +114,7 @@ TEST(MeshPipeline, CrossSpectraMatchDirectSumsAtEveryRankCount) {
     p.more_inputs[0].input = names[1];
     p.more_inputs[1].input = names[2];
     p.combinations = {"AAB", "ABA", "BAA", "ABC", "AAA"};
-    p.multipoles = {0, 2, 4};  // about z, the default line of sight
+    p.multipoles = {0, 2, 4, 6};  // about z, the default line of sight
     p.output = dir + "/abc_" + std::to_string(s) + ".h5";
     run_measure(p, sub);
     // A crossed with a copy of itself (another file: another field with the same values), every
@@ -146,7 +146,7 @@ TEST(MeshPipeline, CrossSpectraMatchDirectSumsAtEveryRankCount) {
       EXPECT_NEAR(pab.P[b], direct[0].cross_power(direct[1], modes, volume), 1e-6 * paa.P[b]) << "bin " << b;
       EXPECT_NEAR(power_of(m, "BC").P[b], direct[1].cross_power(direct[2], modes, volume), 1e-6 * paa.P[b]);
       EXPECT_EQ(pab.multipoles.at("P0")[b], pab.P[b]);
-      for (const int ell : {2, 4}) {
+      for (const int ell : {2, 4, 6}) {
         const double ref = (2 * ell + 1) * direct[0].cross_power(direct[1], modes, volume, testing::legendre_reference(ell, 2));
         EXPECT_NEAR(power_multipole(pab, ell)[b], ref, 1e-6 * paa.P[b]) << "bin " << b << " ell " << ell;
         EXPECT_GT(power_multipole(pab, ell, MultipolePart::var_gauss)[b], 0.0);
@@ -170,7 +170,7 @@ TEST(MeshPipeline, CrossSpectraMatchDirectSumsAtEveryRankCount) {
         EXPECT_EQ(t.B_shot[r], 0.0);
         // The multipoles with L_ell about z on each sorted leg (docs/conventions.md: Redshift space).
         EXPECT_EQ(t.multipoles.at("B0_1")[r], t.B[r]);
-        for (const int ell : {2, 4})
+        for (const int ell : {2, 4, 6})
           for (int leg = 0; leg < 3; ++leg) {
             std::array<testing::DirectWeight, 3> w;
             w[static_cast<std::size_t>(leg)] = testing::legendre_reference(ell, 2);
@@ -200,7 +200,7 @@ TEST(MeshPipeline, CrossSpectraMatchDirectSumsAtEveryRankCount) {
         EXPECT_NEAR(t.var_gauss[r], one.bispectrum.var_gauss[r], 1e-6 * one.bispectrum.var_gauss[r]) << letters;
         EXPECT_NEAR(t.Q[r], one.bispectrum.Q[r], 1e-6 * std::abs(one.bispectrum.Q[r])) << letters;
         // The multipoles of a field crossed with its copy are its auto multipoles, variances too.
-        for (const int ell : {2, 4})
+        for (const int ell : {2, 4, 6})
           for (int leg = 0; leg < 3; ++leg) {
             const double auto_ell = bispectrum_multipole(one.bispectrum, ell, leg)[r];
             const double auto_var = bispectrum_multipole(one.bispectrum, ell, leg, MultipolePart::var_gauss)[r];
@@ -214,7 +214,7 @@ TEST(MeshPipeline, CrossSpectraMatchDirectSumsAtEveryRankCount) {
     }
     for (std::size_t b = 0; b < one.power.size(); ++b) {
       EXPECT_NEAR(power_of(twice, "AB").P[b], one.power.P[b], 1e-6 * one.power.P[b]);
-      for (const int ell : {2, 4}) {
+      for (const int ell : {2, 4, 6}) {
         const double auto_var = power_multipole(one.power, ell, MultipolePart::var_gauss)[b];
         EXPECT_NEAR(power_multipole(power_of(twice, "AB"), ell)[b], power_multipole(one.power, ell)[b],
                     1e-6 * one.power.P[b]);

@@ -16,7 +16,7 @@ class Result:
     ``power_los_x`` ... with ``rsd_axis="all"``), ``power_AA``, ``power_AB``, ``bispectrum_AAB`` ...
     for several. For one input ``power`` and ``bispectrum`` are those two groups (``k_lo k_hi
     k_center k_eff P n_modes``; ``i1 i2 i3 k1 k2 k3 k1_eff k2_eff k3_eff cos12_eff ntri B B_shot Q P_k1
-    P_k2 P_k3 var_gauss``, with ``multipoles=``: ``P0 P2 P4`` and ``B0_1 B2_1 ...`` with their ``_shot``
+    P_k2 P_k3 var_gauss``, with ``multipoles=``: ``P0 P2 P4`` (``P6``) and ``B0_1 B2_1 ...`` with their ``_shot``
     and ``_var_gauss``; for a combined file ``NAME_mean``/``NAME_err``). ``attrs`` holds the root
     attributes (with several inputs also ``input_A``, ``mas_B``, ... and ``combinations``),
     ``options`` (measurements) every option as used.

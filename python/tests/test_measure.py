@@ -50,15 +50,16 @@ def test_mesh_equals_program(tmp_path, program, dtype):
 
 
 def test_multipoles_equal_program(tmp_path, program):
-    """The redshift-space columns (P2, B2_1 ..., their shot noise and variances) and the los attribute."""
+    """The redshift-space columns (P2, B2_1 ..., P6, B6_1 ..., their shot noise and variances) and the los attribute."""
     rng = np.random.default_rng(8)
     delta = rng.normal(size=(16, 16, 16))
     write_mesh(tmp_path / "mesh.h5", delta, 500.0)
     run_program(program, "measure", "--input", tmp_path / "mesh.h5", "--output", tmp_path / "cli.h5",
-                "--quiet", "--cache-dir", "none", "--dk", "1", "--multipoles", "0,2", "--los", "x")
-    result = bispec.measure(delta=delta, box=500.0, cache_dir="none", dk=1, multipoles="0,2", los="x")
+                "--quiet", "--cache-dir", "none", "--dk", "1", "--multipoles", "0,2,6", "--los", "x")
+    result = bispec.measure(delta=delta, box=500.0, cache_dir="none", dk=1, multipoles="0,2,6", los="x")
     assert result.attrs["los"] == "x"
-    assert {"P2", "P2_var_gauss", "B2_3", "B2_3_shot", "B2_3_var_gauss"} <= set(result.power) | set(result.bispectrum)
+    assert {"P2", "P2_var_gauss", "B2_3", "B2_3_shot", "B2_3_var_gauss", "P6", "P6_var_gauss", "B6_1", "B6_3_shot",
+            "B6_2_var_gauss"} <= set(result.power) | set(result.bispectrum)
     compare_result(result, tmp_path / "cli.h5")
 
 

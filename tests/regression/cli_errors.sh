@@ -29,8 +29,8 @@ for launch in plain 1 2; do
     --input snap_005 --ngrid 16 --output bk.h5 --multipoles 0,2 --los w
   check "$launch" "odd multipole" "--multipoles" \
     --input snap_005 --ngrid 16 --output bk.h5 --multipoles 0,1
-  check "$launch" "multipole above 4" "--multipoles" \
-    --input snap_005 --ngrid 16 --output bk.h5 --multipoles 6
+  check "$launch" "multipole above 6" "--multipoles" \
+    --input snap_005 --ngrid 16 --output bk.h5 --multipoles 8
   check "$launch" "every line of sight with several inputs" "--rsd-axis" \
     --input snap_005 --input2 snap_005 --ngrid 16 --output bk.h5 --rsd-axis all --multipoles 2
   check "$launch" "malformed number" "--ngrid" \

@@ -62,8 +62,8 @@ for launch in plain 1 2; do
     --input mesh.h5 --output bk.h5 --multipoles 0,2 --los up
   check "$launch" "odd ell" "--multipoles" \
     --input mesh.h5 --output bk.h5 --multipoles 0,3
-  check "$launch" "ell above 4" "--multipoles" \
-    --input mesh.h5 --output bk.h5 --multipoles 0,2,4,6
+  check "$launch" "ell above 6" "--multipoles" \
+    --input mesh.h5 --output bk.h5 --multipoles 0,2,4,6,8
   check "$launch" "--rsd-axis on a mesh" "mesh.h5: is a mesh" \
     --input mesh.h5 --output bk.h5 --rsd-axis z --multipoles 2
   check "$launch" "snapshot without velocities" "novel.hdf5" \

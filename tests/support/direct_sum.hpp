@@ -25,13 +25,15 @@ struct DirectTriangle {
 // A weight on one leg's modes, w(nx, ny, nz).
 using DirectWeight = std::function<double(int, int, int)>;
 
-// L_ell(mu) about `axis` (0, 1, 2 = x, y, z) for ell = 2, 4, written from the polynomials' formulas
+// L_ell(mu) about `axis` (0, 1, 2 = x, y, z) for ell = 2, 4, 6, written from the polynomials' formulas
 // (docs/conventions.md: Redshift space).
 inline DirectWeight legendre_reference(int ell, int axis) {
   return [ell, axis](int x, int y, int z) {
     const double along = axis == 0 ? x : axis == 1 ? y : z;
     const double mu2 = along * along / static_cast<double>(x * x + y * y + z * z);
-    return ell == 2 ? 1.5 * mu2 - 0.5 : (35.0 * mu2 * mu2 - 30.0 * mu2 + 3.0) / 8.0;
+    if (ell == 2) return 1.5 * mu2 - 0.5;
+    if (ell == 4) return (35.0 * mu2 * mu2 - 30.0 * mu2 + 3.0) / 8.0;
+    return (231.0 * mu2 * mu2 * mu2 - 315.0 * mu2 * mu2 + 105.0 * mu2 - 5.0) / 16.0;  // ell = 6
   };
 }
 

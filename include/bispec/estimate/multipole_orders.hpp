@@ -10,11 +10,11 @@ namespace bispec {
 
 // The orders, in the order of the columns. Odd ℓ vanish for the sums over every mode and its
 // negative (docs/conventions.md: Redshift space).
-inline constexpr std::array<int, 3> kMultipoleOrders = {0, 2, 4};
+inline constexpr std::array<int, 4> kMultipoleOrders = {0, 2, 4, 6};
 
 // Whether `ell` is one of kMultipoleOrders.
 bool is_multipole_order(int ell);
-// "0, 2, 4", for messages and help.
+// "0, 2, 4, 6", for messages and help.
 std::string multipole_orders_text();
 
 // The legs a bispectrum multipole of order ell is measured with L_ell on (0, 1, 2 for sorted legs
