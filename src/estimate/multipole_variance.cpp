@@ -16,22 +16,52 @@ namespace bispec {
 
 namespace {
 
-// Trapezoid nodes in φ and Gauss–Legendre panels in μ1 for the triangles' averages: the integrand
-// L_ℓ L_ℓ Π_a P_tot has degree ≤ 8 + 3·4 = 20 in n̂.
-constexpr int kAzimuths = 24;
-constexpr std::size_t kPanels = 2;
+int highest_order(const std::vector<int>& ells) {
+  return ells.empty() ? 0 : *std::max_element(ells.begin(), ells.end());
+}
 
-// P_tot(k_b, μ) of docs/conventions.md: Redshift space for one shell b of one pair of inputs.
+// The shells' averages over μ: L_ℓ² P_tot² has degree ≤ 4ℓ_max in μ, which two panels of
+// Gauss–Legendre give to ~1e-7 up to ℓ_max = 4 (degree 16) and eight to ~1e-11 at ℓ_max = 6.
+std::size_t cosine_panels(const std::vector<int>& ells) {
+  const int degree = 4 * highest_order(ells);
+  return degree <= 16 ? 2 : static_cast<std::size_t>(degree / 3);
+}
+
+// The triangles' averages: Gauss–Legendre panels in μ1 and trapezoid nodes in φ. The integrand
+// L_ℓ L_ℓ Π_a P_tot has degree ≤ 2ℓ + 3ℓ_max = 5ℓ_max in n̂: for ℓ_max ≤ 4, 2 panels and 24 azimuths
+// (to ~1e-5 at degree 20); for ℓ_max = 6, 6 panels and 32 azimuths (to ~1e-9 at degree 30).
+struct OrientationRule {
+  std::size_t panels = 2;
+  int azimuths = 24;
+};
+
+OrientationRule orientation_rule(const std::vector<int>& ells) {
+  const int degree = 5 * highest_order(ells);
+  OrientationRule rule;
+  if (degree > 20) rule.panels = static_cast<std::size_t>(degree / 5);
+  rule.azimuths = std::max(rule.azimuths, degree + 2);
+  return rule;
+}
+
+// P_tot(k_b, μ) of docs/conventions.md: Redshift space for one shell b of one pair of inputs:
+// p[i] the P_ℓ of kMultipoleOrders[i] (0 where not measured), p[0] = P + P_shot.
 struct ShellPower {
-  double p0 = 0, p2 = 0, p4 = 0;
-  double at(double mu) const { return p0 + p2 * legendre(2, mu) + p4 * legendre(4, mu); }
+  std::array<double, kMultipoleOrders.size()> p{};
+  double at(double mu) const {
+    double sum = p[0];
+    for (std::size_t i = 1; i < p.size(); ++i)
+      if (p[i] != 0) sum += p[i] * legendre(kMultipoleOrders[i], mu);
+    return sum;
+  }
 };
 
 ShellPower shell_power(const PowerSpectrumTable& power, std::size_t b, double p_shot) {
   ShellPower s;
-  s.p0 = power.P[b] + p_shot;
-  if (!power.P2.empty()) s.p2 = power.P2[b];
-  if (!power.P4.empty()) s.p4 = power.P4[b];
+  s.p[0] = power.P[b] + p_shot;
+  for (std::size_t i = 1; i < s.p.size(); ++i) {
+    const std::vector<double>& p_ell = power_multipole(power, kMultipoleOrders[i]);
+    if (!p_ell.empty()) s.p[i] = p_ell[b];
+  }
   return s;
 }
 
@@ -40,6 +70,7 @@ ShellPower shell_power(const PowerSpectrumTable& power, std::size_t b, double p_
 void add_power_multipole_variances(PowerSpectrumTable& xy, const PowerSpectrumTable& xx,
                                    const PowerSpectrumTable& yy, const std::vector<int>& ells,
                                    const std::array<double, 3>& p_shot) {
+  const std::size_t panels = cosine_panels(ells);
   for (const int ell : ells) {
     std::vector<double> column(xy.size(), std::numeric_limits<double>::quiet_NaN());
     for (std::size_t b = 0; b < xy.size(); ++b) {
@@ -49,10 +80,10 @@ void add_power_multipole_variances(PowerSpectrumTable& xy, const PowerSpectrumTa
       const double average = average_over_cosine([&](double mu) {
         const double l2 = legendre(ell, mu) * legendre(ell, mu);
         return l2 * (pxx.at(mu) * pyy.at(mu) + pxy.at(mu) * pxy.at(mu));
-      });
+      }, panels);
       column[b] = (2.0 * ell + 1) * (2.0 * ell + 1) * average / static_cast<double>(xy.n_modes[b]);
     }
-    xy.*power_multipole_variance_column(ell) = std::move(column);
+    power_multipole(xy, ell, MultipolePart::var_gauss) = std::move(column);
   }
 }
 
@@ -65,7 +96,8 @@ void add_bispectrum_multipole_variances(BispectrumTable& table, const std::vecto
                                         double volume) {
   std::vector<MultipoleLeg> measured = bispectrum_multipoles(ells);
   if (std::find(ells.begin(), ells.end(), 0) != ells.end()) measured.insert(measured.begin(), {0, 0});
-  for (const MultipoleLeg& m : measured) (table.*bispectrum_multipole_variance_column(m.ell, m.leg)).clear();
+  for (const MultipoleLeg& m : measured) bispectrum_multipole(table, m.ell, m.leg, MultipolePart::var_gauss).clear();
+  const OrientationRule rule = orientation_rule(ells);
   for (std::size_t r = 0; r < table.size(); ++r) {
     const std::array<int, 3> bins = {table.i1[r], table.i2[r], table.i3[r]};
     // P_tot of the inputs of legs a and s at the shell of leg a (the same shell as leg s's for the
@@ -79,7 +111,7 @@ void add_bispectrum_multipole_variances(BispectrumTable& table, const std::vecto
     const TriangleSides sides{table.k1_eff[r], table.k2_eff[r], table.k3_eff[r]};
     std::vector<double> sums(measured.size(), 0.0);
     std::vector<std::array<double, 3>> l(measured.size());  // L_ℓ(μ_a) of each multipole
-    for_each_orientation(sides, kPanels, kAzimuths, [&](const LegCosines& cosines, double w) {
+    for_each_orientation(sides, rule.panels, rule.azimuths, [&](const LegCosines& cosines, double w) {
       const std::array<double, 3> mu = {cosines.mu1, cosines.mu2, cosines.mu3};
       std::array<std::array<double, 3>, 3> at{};  // P_tot of legs a and s at (k_a, μ_a), s in a's shell
       for (std::size_t a = 0; a < 3; ++a)
@@ -101,7 +133,7 @@ void add_bispectrum_multipole_variances(BispectrumTable& table, const std::vecto
     for (std::size_t i = 0; i < measured.size(); ++i) {
       const double norm = (2.0 * measured[i].ell + 1) * (2.0 * measured[i].ell + 1) * volume /
                           static_cast<double>(table.ntri[r]);
-      (table.*bispectrum_multipole_variance_column(measured[i].ell, measured[i].leg)).push_back(norm * sums[i]);
+      bispectrum_multipole(table, measured[i].ell, measured[i].leg, MultipolePart::var_gauss).push_back(norm * sums[i]);
     }
   }
 }
