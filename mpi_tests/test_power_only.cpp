@@ -31,6 +31,7 @@ void expect_same_power(const PowerSpectrumTable& full, const PowerSpectrumTable&
   for (const Column<PowerSpectrumTable>& c : power_columns())
     std::visit([&](auto member) { EXPECT_EQ(alone.*member, full.*member) << group << " column " << c.name; },
                c.member);
+  EXPECT_EQ(alone.multipoles, full.multipoles) << group << " multipole columns";
 }
 
 // The groups and root attributes of the power-only file: power groups alone, bispectrum_measured = 0.
@@ -106,7 +107,7 @@ TEST(PowerOnly, EqualsTheFullRunsPowerAtEveryRankCount) {
     EXPECT_FALSE(auto_power.alone.bispectrum_measured);
     EXPECT_GT(auto_power.full.bispectrum.size(), 3u);
     EXPECT_EQ(auto_power.alone.bispectrum.size(), 0u);
-    ASSERT_FALSE(auto_power.full.power.P4.empty());
+    ASSERT_FALSE(power_multipole(auto_power.full.power, 4).empty());
     expect_same_power(auto_power.full.power, auto_power.alone.power, "power");
 
     ASSERT_EQ(cross.full.cross_power.size(), 6u);  // AA AB AC BB BC CC
