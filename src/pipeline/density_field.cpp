@@ -20,32 +20,71 @@
 namespace bispec {
 
 namespace {
-SlabField<double> assigned_modes(const ParticleSet& particles, const SlabLayout& layout, double box,
-                                 MassAssignment mas, double shift_cells, const std::vector<int>& owners,
-                                 MPI_Comm comm) {
+// This rank's planes of δ of a deposit of `particles` (on their slab owners), shifted by shift_cells.
+SlabField<double> assigned_contrast(const ParticleSet& particles, const SlabLayout& layout, double box,
+                                    MassAssignment mas, double shift_cells, const std::vector<int>& owners,
+                                    MPI_Comm comm) {
   SlabField<double> field(layout);
   const double total = assign_mass(particles, box, mas, shift_cells, field, owners, comm);
   to_density_contrast(field, total);
-  forward_transform_normalised(field, comm);
   return field;
+}
+
+// The modes of the deposits, transformed in place: the plain one, interlaced with the shifted one,
+// and deconvolved unless params.deconvolve is false.
+SlabField<double> painted_modes(SlabField<double> delta, std::optional<SlabField<double>> shifted,
+                                const MeasureParams& params, MassAssignment mas, MPI_Comm comm) {
+  forward_transform_normalised(delta, comm);
+  if (shifted) {
+    forward_transform_normalised(*shifted, comm);
+    combine_interlaced(delta, *shifted);
+  }
+  if (params.deconvolve.value_or(true)) deconvolve_window(delta, mas);
+  return delta;
+}
+
+SlabField<double> copy_of(const SlabField<double>& field) {
+  SlabField<double> copy(field.layout());
+  std::copy(field.real(), field.real() + field.size(), copy.real());
+  return copy;
 }
 }  // namespace
 
-SlabField<double> density_modes_from_particles(ParticleSet particles, const SlabLayout& layout, double box,
-                                               const MeasureParams& params, const Log& log, MPI_Comm comm) {
+PaintedMesh paint_particles(ParticleSet particles, const SnapshotInfo& info, const SlabLayout& layout, double box,
+                            MassAssignment mas, bool interlace, const Log& log, MPI_Comm comm) {
   const std::vector<int> owners = plane_owners(layout, comm);
   StageTimer exchange(log, comm, "distribute");
   const ParticleSet local = exchange_to_slab_owners(std::move(particles), owners, box, comm);
   exchange.done();
 
-  StageTimer assign(log, comm, "assign+fft");
-  SlabField<double> delta = assigned_modes(local, layout, box, params.mas, 0.0, owners, comm);
-  if (params.interlace) {
-    const SlabField<double> shifted = assigned_modes(local, layout, box, params.mas, 0.5, owners, comm);
-    combine_interlaced(delta, shifted);
-  }
-  if (params.deconvolve.value_or(true)) deconvolve_window(delta, params.mas);
-  assign.done(std::string(to_string(params.mas)) + (params.interlace ? ", interlaced" : ""));
+  StageTimer assign(log, comm, "assign");
+  PaintedMesh mesh(layout);
+  mesh.plain = assigned_contrast(local, layout, box, mas, 0.0, owners, comm);
+  if (interlace) mesh.shifted = assigned_contrast(local, layout, box, mas, 0.5, owners, comm);
+  mesh.mas = mas;
+  mesh.box = box;
+  mesh.info = info;
+  assign.done(std::string(to_string(mas)) + (interlace ? ", interlaced" : ""));
+  return mesh;
+}
+
+SlabField<double> density_modes_from_particles(ParticleSet particles, const SlabLayout& layout, double box,
+                                               const MeasureParams& params, const Log& log, MPI_Comm comm) {
+  PaintedMesh mesh = paint_particles(std::move(particles), SnapshotInfo(), layout, box, params.mas,
+                                     params.interlace, log, comm);
+  StageTimer fft(log, comm, "fft");
+  SlabField<double> delta = painted_modes(std::move(mesh.plain), std::move(mesh.shifted), params, params.mas, comm);
+  fft.done(std::string(to_string(params.mas)) + (params.interlace ? ", interlaced" : ""));
+  return delta;
+}
+
+SlabField<double> density_modes_from_painted(const PaintedMesh& mesh, const MeasureParams& params, const Log& log,
+                                             MPI_Comm comm) {
+  StageTimer fft(log, comm, "copy painted mesh+fft");
+  std::optional<SlabField<double>> shifted;
+  if (mesh.shifted) shifted = copy_of(*mesh.shifted);
+  SlabField<double> delta = painted_modes(copy_of(mesh.plain), std::move(shifted), params, mesh.mas, comm);
+  fft.done(std::string(to_string(mesh.mas)) + (mesh.interlaced() ? ", interlaced" : ""));
   return delta;
 }
 

@@ -5,6 +5,7 @@
 #include <utility>
 #include <vector>
 
+#include "bispec/core/collective.hpp"
 #include "bispec/core/error.hpp"
 #include "bispec/core/log.hpp"
 #include "bispec/core/threads.hpp"
@@ -131,6 +132,22 @@ Measurement measure_mesh(const MeshArray& mesh, const MeasureParams& params, MPI
   sources.push_back(mesh_source(mesh, params));
   Measurement m = new_measurement(params, comm);
   m.input = mesh.label;
+  return measure_sources(std::move(sources), std::move(m), params, log, t_start, comm);
+}
+
+Measurement measure_painted(const PaintedMesh& mesh, const MeasureParams& params, MPI_Comm comm) {
+  const SlabLayout mine = mesh.plain.layout();
+  const SlabLayout plan = make_slab_layout(mine.n, comm);
+  if (any_rank_failed(comm, plan.local_n0 == mine.local_n0 && plan.local_0_start == mine.local_0_start))
+    throw Error(mesh.info.path, "painted on other slabs than this communicator's; measure it with the comm= it "
+                                "was painted on");
+  const Log log(comm, params.quiet);
+  const double t_start = MPI_Wtime();
+  const ScopedThreads threads(start_run(log, params, comm));
+  std::vector<MeasureSource> sources;
+  sources.push_back(painted_source(mesh, params));
+  Measurement m = new_measurement(params, comm);
+  if (m.input.empty()) m.input = mesh.info.path;
   return measure_sources(std::move(sources), std::move(m), params, log, t_start, comm);
 }
 

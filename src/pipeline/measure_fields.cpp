@@ -12,6 +12,7 @@ namespace {
 // The density modes of one input: its snapshot streamed in chunks (the read then completes its
 // metadata), its particles read whole, or its mesh.
 SlabField<double> density_field(MeasureSource& s, const MeasurePlan& plan, const Log& log, MPI_Comm comm) {
+  if (s.painted) return density_modes_from_painted(*s.painted, s.params, log, comm);
   if (!s.stream) {
     if (!s.is_mesh)
       return density_modes_from_particles(std::move(s.particles.particles), plan.layout, plan.box, s.params, log,

@@ -277,4 +277,33 @@ MeasureSource mesh_source(const MeshArray& mesh, const MeasureParams& params) {
 }
 
 
+// The source of particles painted in memory: their metadata (and shot noise) from the mesh, its
+// scheme, interlacing, grid and box those of `params` (an Error naming the one that differs).
+MeasureSource painted_source(const PaintedMesh& mesh, const MeasureParams& params) {
+  const std::string& label = mesh.info.path;
+  const auto n = static_cast<int>(mesh.plain.layout().n);
+  if (params.ngrid != 0 && params.ngrid != n)
+    throw Error(label, "painted on " + std::to_string(n) + "^3 but --ngrid " + std::to_string(params.ngrid) +
+                           " was given");
+  if (params.mas != mesh.mas)
+    throw Error(label, std::string("painted with ") + to_string(mesh.mas) + " but --mas " + to_string(params.mas) +
+                           " was given");
+  if (params.interlace != mesh.interlaced())
+    throw Error(label, std::string("painted ") + (mesh.interlaced() ? "with" : "without") +
+                           " interlacing; --interlace must say the same");
+  if (params.box > 0 && std::abs(params.box - mesh.box) > 1e-12 * mesh.box)
+    throw Error(label, "painted in a box of " + short_number(mesh.box, 12) + " Mpc/h but --box " +
+                           short_number(params.box, 12) + " was given");
+  if (params.in_redshift_space())
+    throw Error(label, "is painted already: --rsd-axis moves particles before they are assigned");
+  MeasureSource source;
+  source.params = params;
+  source.painted = &mesh;
+  source.ngrid = n;
+  source.particles.info = mesh.info;
+  take_particle_info(source);
+  source.box = mesh.box;
+  return source;
+}
+
 }  // namespace bispec

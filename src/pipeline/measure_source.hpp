@@ -16,6 +16,7 @@
 #include "bispec/input/particle_stream.hpp"
 #include "bispec/input/particles.hpp"
 #include "bispec/math/primordial_templates.hpp"
+#include "bispec/pipeline/density_field.hpp"
 #include "bispec/pipeline/measure_params.hpp"
 #include "bispec/pipeline/redshift_space_positions.hpp"
 
@@ -28,6 +29,8 @@ struct MeasureSource {
   bool is_mesh = false;
   MeshInfo mesh;
   const MeshArray* mesh_array = nullptr;  // a mesh in memory instead of `mesh`
+  // Particles already assigned (paint_particles): their deposits instead of `particles`.
+  const PaintedMesh* painted = nullptr;
   ParticleInput particles;
   // A snapshot read in chunks with the assignment (its info is in particles.info, completed by
   // the read); null for particles read whole (catalogues, particles in memory).
@@ -59,6 +62,10 @@ MeasureSource particle_source(ParticleInput particles, const MeasureParams& para
 
 // The source of a whole mesh in memory: its metadata from `mesh` (`params.box` still overrides the box).
 MeasureSource mesh_source(const MeshArray& mesh, const MeasureParams& params);
+
+// The source of particles painted in memory: their metadata (and shot noise) from the mesh, its
+// scheme, interlacing, grid and box those of `params` (an Error naming the one that differs).
+MeasureSource painted_source(const PaintedMesh& mesh, const MeasureParams& params);
 
 // The particle half of the read stage's bookkeeping, shared by files and particles in memory.
 void take_particle_info(MeasureSource& source);

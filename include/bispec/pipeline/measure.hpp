@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "bispec/pipeline/density_field.hpp"
 #include "bispec/pipeline/measure_params.hpp"
 #include "bispec/estimate/measurement.hpp"
 #include "bispec/input/memory_input.hpp"
@@ -25,6 +26,12 @@ Measurement measure_particles(ParticleInput particles, const MeasureParams& para
 // metadata come from `mesh` (`params.box` still overrides the box), `params.ngrid` must be 0 or the
 // mesh's N. Collective.
 Measurement measure_mesh(const MeshArray& mesh, const MeasureParams& params, MPI_Comm comm);
+
+// The same for particles painted already (paint_particles on `comm`, or a communicator with the same
+// slabs): the mesh is not assigned again and is left as it is; the result is measure_particles' on
+// the same particles with the mesh's scheme and interlacing, which `params` must repeat, to the bit.
+// Collective; throws the same Error on every rank when a rank's slab is not the plan's.
+Measurement measure_painted(const PaintedMesh& mesh, const MeasureParams& params, MPI_Comm comm);
 
 // One input in memory: this rank's particles, or (when `mesh` is set) a whole mesh.
 struct MemoryInput {
