@@ -72,12 +72,18 @@ void copy_mesh_slab(const MeshArray& mesh, SlabField<double>& field, MPI_Comm co
     if (layout.n != mesh.ngrid)
       throw Error(mesh.label, "mesh has N = " + std::to_string(mesh.ngrid) +
                                   " but the grid has N = " + std::to_string(layout.n));
+    const std::ptrdiff_t held = mesh.planes > 0 ? mesh.planes : layout.n;
+    const std::ptrdiff_t from = mesh.planes > 0 ? mesh.first_plane : 0;
+    if (layout.local_n0 > 0 && (layout.local_0_start < from || layout.local_0_start + layout.local_n0 > from + held))
+      throw Error(mesh.label, "holds x-planes " + std::to_string(from) + ".." + std::to_string(from + held - 1) +
+                                  " but this rank owns " + std::to_string(layout.local_0_start) + ".." +
+                                  std::to_string(layout.local_0_start + layout.local_n0 - 1));
     const auto n = static_cast<std::size_t>(layout.n);
     double* values = field.real();
     for (std::ptrdiff_t x = 0; x < layout.local_n0; ++x)
       for (std::ptrdiff_t y = 0; y < layout.n; ++y) {
         const std::size_t first =
-            (static_cast<std::size_t>(layout.local_0_start + x) * n + static_cast<std::size_t>(y)) * n;
+            (static_cast<std::size_t>(layout.local_0_start + x - from) * n + static_cast<std::size_t>(y)) * n;
         double* row = values + layout.real_index(x, y, 0);
         if (mesh.values)
           copy_values(mesh.values + first, row, n);

@@ -45,11 +45,15 @@ struct ParticleArrays {
 ParticleInput particles_from_arrays(const ParticleArrays& arrays, MPI_Comm comm);
 
 // A whole ngrid^3 mesh in C order (float or double: exactly one of `values`, `values_single` set),
-// the same on every rank; each rank takes its own x-planes.
+// the same on every rank; each rank takes its own x-planes. Or, with `planes` > 0, only the x-planes
+// [first_plane, first_plane + planes) of the mesh, (planes, ngrid, ngrid) in C order: a rank's slab,
+// which must hold the planes the rank owns.
 struct MeshArray {
   const double* values = nullptr;
   const float* values_single = nullptr;
   int ngrid = 0;
+  std::ptrdiff_t first_plane = 0;
+  std::ptrdiff_t planes = 0;  // 0: the whole mesh
   double box = 0;  // Mpc/h, > 0
   double redshift = 0;
   std::optional<double> fnl;
