@@ -11,6 +11,7 @@ find_package(pybind11 2.6 CONFIG REQUIRED)
 
 set(BISPEC_PYTHON_FILES
     bispec/__init__.py
+    bispec/_mesh.py
     bispec/_options.py
     bispec/_result.py
     bispec/theory.py

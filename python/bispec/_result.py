@@ -258,7 +258,8 @@ def measure(positions: Union[np.ndarray, Sequence[np.ndarray], None] = None,
       weights: optional (N,) weights (the masses of a Gadget snapshot); shot noise from
           (sum w)^2/sum w^2. With several fields a list, None for an unweighted one.
       delta: an (N, N, N) mesh of the density contrast in C order (of the density with
-          ``mesh_kind="density"``), the whole mesh on every rank; or a list of 2 or 3 meshes.
+          ``mesh_kind="density"``), the whole mesh on every rank, or on each rank its own slab
+          (local_n, N, N) of ``bispec.slab_layout(N, comm)``; or a list of 2 or 3 meshes.
       box: the box side in Mpc/h (required). redshift: recorded in ``attrs``; with ``rsd_axis``
           also the epoch of the velocities.
 

@@ -20,6 +20,7 @@
 
 #include "bispec/cli/options.hpp"
 #include "bispec/combine/combined.hpp"
+#include "bispec/core/collective.hpp"
 #include "bispec/core/error.hpp"
 #include "bispec/estimate/columns.hpp"
 #include "bispec/estimate/measurement.hpp"
@@ -310,19 +311,69 @@ ParticleArrays particle_arrays(const py::array& positions, const py::object& wei
   return arrays;
 }
 
-MeshArray mesh_array(const py::array& delta, double box, double redshift, const std::string& label) {
-  check_floating(delta, label.c_str());
-  if (delta.ndim() != 3 || delta.shape(0) != delta.shape(1) || delta.shape(0) != delta.shape(2))
-    throw py::value_error(label + " must be a cube, shape (N, N, N)");
+// This rank's slab of an ngrid^3 mesh on `comm`, as FFTW-MPI splits it: (first x-plane, planes).
+std::pair<long, long> slab_layout(int ngrid, const py::object& comm_object) {
+  if (ngrid < 4 || ngrid % 2 != 0)
+    throw py::value_error("ngrid: must be an even number >= 4, got " + std::to_string(ngrid));
+  const SlabLayout layout = make_slab_layout(ngrid, to_comm(comm_object));
+  return {static_cast<long>(layout.local_0_start), static_cast<long>(layout.local_n0)};
+}
+
+std::string shape_text(const py::array& a) {
+  std::string text = "(";
+  for (py::ssize_t d = 0; d < a.ndim(); ++d) text += (d ? ", " : "") + std::to_string(a.shape(d));
+  return text + (a.ndim() == 1 ? ",)" : ")");
+}
+
+// The side N of the ranks' meshes (the last axis of each 3-d array), the same on every rank: an
+// Error on every rank when an array is no (n, N, N) or the ranks disagree. Collective.
+int agreed_side(const py::array& delta, const std::string& label, MPI_Comm comm) {
+  const bool three = delta.ndim() == 3 && delta.shape(1) == delta.shape(2);
+  int sides[2] = {three ? static_cast<int>(delta.shape(2)) : INT32_MAX, three ? -static_cast<int>(delta.shape(2))
+                                                                              : INT32_MAX};
+  MPI_Allreduce(MPI_IN_PLACE, sides, 2, MPI_INT, MPI_MIN, comm);
+  const int n = sides[0], largest = -sides[1];
+  collective_try(comm, [&] {
+    check_floating(delta, label.c_str());
+    if (!three)
+      throw Error(label, "must be the whole mesh, a cube (N, N, N), or this rank's slab (local_n, N, N) of "
+                         "bispec.slab_layout(N, comm); got shape " + shape_text(delta));
+    if (n != largest)
+      throw Error(label, "the ranks' meshes have different sides N, from " + std::to_string(n) + " to " +
+                             std::to_string(largest));
+    if (n < 4 || n % 2 != 0) throw Error(label, "the mesh side must be even and >= 4, got " + std::to_string(n));
+  });
+  return n;
+}
+
+// `delta` on this rank, decided on every rank together (a wrong shape on one rank raises the same
+// ValueError on all, none is left in a collective): the whole N^3 mesh, or this rank's slab
+// (local_n, N, N) of slab_layout(N, comm). Collective.
+MeshArray mesh_array_on(const py::array& delta, double box, double redshift, const std::string& label,
+                        MPI_Comm comm) {
+  const int n = agreed_side(delta, label, comm);
+  const SlabLayout layout = make_slab_layout(n, comm);
+  const auto planes = static_cast<py::ssize_t>(layout.local_n0);
+  const bool whole = delta.shape(0) == n, slab = delta.shape(0) == planes;
+  collective_try(comm, [&] {
+    if (!whole && !slab)
+      throw Error(label, "shape " + shape_text(delta) + " is neither this rank's slab (" + std::to_string(planes) +
+                             ", " + std::to_string(n) + ", " + std::to_string(n) + ") of bispec.slab_layout(" +
+                             std::to_string(n) + ", comm) (x-planes from " + std::to_string(layout.local_0_start) +
+                             ") nor the whole mesh (" + std::to_string(n) + ", " + std::to_string(n) + ", " +
+                             std::to_string(n) + ")");
+  });
   MeshArray mesh;
   mesh.label = label;
   mesh.values = data_if<double>(delta);
   mesh.values_single = data_if<float>(delta);
-  mesh.ngrid = static_cast<int>(delta.shape(0));
+  mesh.ngrid = n;
+  if (!whole) {
+    mesh.first_plane = layout.local_0_start;
+    mesh.planes = layout.local_n0;
+  }
   mesh.box = box;
   mesh.redshift = redshift;
-  if (mesh.ngrid < 4 || mesh.ngrid % 2 != 0)
-    throw py::value_error(label + ": the mesh side must be even and >= 4, got " + std::to_string(mesh.ngrid));
   return mesh;
 }
 
@@ -340,8 +391,8 @@ Measurement measure_positions(const py::array& positions, const py::object& weig
 
 Measurement measure_delta(const py::array& delta, double box, const Options& options, double redshift,
                           const py::object& comm_object) {
-  const MeshArray mesh = mesh_array(delta, box, redshift, "delta");
   const MPI_Comm comm = to_comm(comm_object);
+  const MeshArray mesh = mesh_array_on(delta, box, redshift, "delta", comm);
   const MeasureParams params = measure_params(options);
   return compute([&] { return measure_mesh(mesh, params, comm); });
 }
@@ -364,7 +415,7 @@ Measurement measure_several(const std::vector<py::array>& positions, const std::
   }
   std::vector<MeshArray> meshes;
   for (std::size_t k = 0; k < deltas.size(); ++k)
-    meshes.push_back(mesh_array(deltas[k], box, redshift, "delta[" + std::to_string(k) + "]"));
+    meshes.push_back(mesh_array_on(deltas[k], box, redshift, "delta[" + std::to_string(k) + "]", comm));
   return compute([&] {
     std::vector<MemoryInput> inputs;
     for (const ParticleArrays& arrays : particles) inputs.push_back({particles_from_arrays(arrays, comm), nullptr});
@@ -463,6 +514,7 @@ PYBIND11_MODULE(_bispec, m) {
         py::arg("comm"));
   m.def("measure_delta", &measure_delta, py::arg("delta"), py::arg("box"), py::arg("options"),
         py::arg("redshift"), py::arg("comm"));
+  m.def("slab_layout", &slab_layout, py::arg("ngrid"), py::arg("comm"));
   m.def("theory", &theory, py::arg("action"), py::arg("options"), py::arg("comm"));
   m.def("file_kind", &file_kind, py::arg("path"));
   m.def("read_measurement", &read_measurement_hdf5, py::arg("path"));

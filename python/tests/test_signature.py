@@ -20,5 +20,14 @@ def test_measure_signature():
     assert "Pylians" in text
 
 
+def test_slab_layout_signature():
+    layout = inspect.signature(bispec.slab_layout)
+    assert list(layout.parameters) == ["ngrid", "comm"] and layout.parameters["ngrid"].annotation is int
+    assert layout.parameters["comm"].default is None and layout.return_annotation is bispec.SlabLayout
+    assert "first_plane" in pydoc.render_doc(bispec.slab_layout, renderer=pydoc.plaintext)
+    for name in ("slab_layout", "SlabLayout"):
+        assert name in bispec.__all__
+
+
 def test_version_is_the_programs(program):
     assert run_program(program, "--version").stdout.split() == ["bispec", bispec.__version__]
