@@ -22,13 +22,14 @@ cross-spectra, in ``Result.groups``; ``velocities=`` with ``rsd_axis=`` measure 
 MPI: without ``mpirun`` the module runs as one process (it initialises MPI itself if nobody has).
 Under ``mpirun`` pass ``comm=`` an mpi4py communicator; each rank passes its own particles (or the
 whole mesh, or its own slab of ``bispec.slab_layout(N, comm)``), and every rank gets the whole
-result. Threads per rank follow ``threads=`` (default: the cores the rank may use, as for the
-program). The GIL is released while it computes.
+result. ``bispec.paint`` assigns particles once into a Mesh that ``measure(mesh=...)`` measures
+again and again. Threads per rank follow ``threads=`` (default: the cores the rank may use, as
+for the program). The GIL is released while it computes.
 """
 from . import _bispec
-from ._mesh import SlabLayout, slab_layout
+from ._mesh import Mesh, SlabLayout, paint, slab_layout
 from ._result import Result, measure, read
 from . import theory
 
 __version__ = _bispec.version
-__all__ = ["measure", "read", "theory", "Result", "slab_layout", "SlabLayout", "__version__"]
+__all__ = ["measure", "read", "theory", "Result", "paint", "Mesh", "slab_layout", "SlabLayout", "__version__"]

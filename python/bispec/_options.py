@@ -3,7 +3,19 @@
 import difflib
 import re
 
+import numpy as np
+
 from . import _bispec
+
+
+def floating(array, name):
+    """`array` as a C-ordered float32 or float64 numpy array (other numeric types as float64)."""
+    a = np.asarray(array)
+    if a.dtype not in (np.float32, np.float64):
+        if not np.issubdtype(a.dtype, np.number):
+            raise ValueError(f"{name} must be a numeric array, got dtype {a.dtype}")
+        a = a.astype(np.float64)
+    return np.ascontiguousarray(a)
 
 
 def option_text(value):

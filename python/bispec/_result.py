@@ -5,7 +5,8 @@ from typing import Optional, Sequence, Union
 import numpy as np
 
 from . import _bispec
-from ._options import option_pairs, option_text, refusal
+from ._mesh import Mesh
+from ._options import floating as _floating, option_pairs, option_text, refusal
 
 
 class Result:
@@ -71,15 +72,6 @@ class Result:
         a = self.attrs
         sizes = ", ".join(f"{name} {len(next(iter(columns.values()), []))}" for name, columns in self.groups.items())
         return (f"<bispec.Result {self.kind}: {sizes} rows; box {a['box_size']} Mpc/h, ngrid {a['ngrid']}>")
-
-
-def _floating(array, name):
-    a = np.asarray(array)
-    if a.dtype not in (np.float32, np.float64):
-        if not np.issubdtype(a.dtype, np.number):
-            raise ValueError(f"{name} must be a numeric array, got dtype {a.dtype}")
-        a = a.astype(np.float64)
-    return np.ascontiguousarray(a)
 
 
 _AXES = ("x", "y", "z")
@@ -206,12 +198,31 @@ def _option_pairs(mesh, n, options, per_field):
     return pairs
 
 
+def _painted_settings(mesh, box, ngrid, mas, interlace, weights, mesh_kind):
+    """box, ngrid, mas and interlace of measure(mesh=): the Mesh's, ValueError naming a keyword
+    that says otherwise or that a painted mesh cannot use."""
+    if not isinstance(mesh, Mesh):
+        raise ValueError(f"mesh: a bispec.paint Mesh, got {type(mesh).__name__} (an array is delta=)")
+    for name, given, painted in (("box", box, mesh.box), ("ngrid", ngrid, mesh.ngrid), ("mas", mas, mesh.mas)):
+        if given is not None and (given.lower() if name == "mas" and isinstance(given, str) else given) != painted:
+            raise ValueError(f"{name}: the mesh was painted with {name}={painted!r}, not {given!r}; "
+                             "leave it out (or paint again)")
+    if interlace and not mesh.interlace:
+        raise ValueError("interlace: the mesh was painted without interlacing; paint(..., interlace=True)")
+    if weights is not None:
+        raise ValueError("weights: pass them to bispec.paint (the mesh holds them already)")
+    if mesh_kind != "delta":
+        raise ValueError("mesh_kind: only with delta= (a painted mesh holds particles' deposits)")
+    return mesh.box, mesh.ngrid, mesh.mas, mesh.interlace
+
+
 def measure(positions: Union[np.ndarray, Sequence[np.ndarray], None] = None,
             box: Optional[float] = None,
             ngrid: Optional[int] = None,
             weights: Union[np.ndarray, Sequence[Optional[np.ndarray]], None] = None,
             *,
             delta: Union[np.ndarray, Sequence[np.ndarray], None] = None,
+            mesh: Optional[Mesh] = None,
             velocities: Union[np.ndarray, Sequence[Optional[np.ndarray]], None] = None,
             velocity_units: str = "u",
             rsd_axis: Union[str, int, None] = None,
@@ -260,6 +271,10 @@ def measure(positions: Union[np.ndarray, Sequence[np.ndarray], None] = None,
       delta: an (N, N, N) mesh of the density contrast in C order (of the density with
           ``mesh_kind="density"``), the whole mesh on every rank, or on each rank its own slab
           (local_n, N, N) of ``bispec.slab_layout(N, comm)``; or a list of 2 or 3 meshes.
+      mesh: a ``bispec.paint`` Mesh (this rank's slab of particles assigned already): measured as
+          ``positions=`` with the mesh's mas and interlacing, to the bit, without assigning again;
+          the mesh is copied, not changed. box, ngrid, mas, interlace default to the mesh's
+          (ValueError if given otherwise); weights, velocities, rsd_axis are the paint's business.
       box: the box side in Mpc/h (required). redshift: recorded in ``attrs``; with ``rsd_axis``
           also the epoch of the velocities.
 
@@ -298,21 +313,26 @@ def measure(positions: Union[np.ndarray, Sequence[np.ndarray], None] = None,
     if program_options:
         key = next(iter(program_options))
         raise refusal(key, list(inspect.signature(measure).parameters)[:-1])
+    if mesh is not None:
+        if positions is not None or delta is not None:
+            raise ValueError("give exactly one of positions= and delta= (or mesh=, a bispec.paint Mesh)")
+        box, ngrid, mas, interlace = _painted_settings(mesh, box, ngrid, mas, interlace, weights, mesh_kind)
+        positions = mesh
     if box is None:
         raise ValueError("box: required (the box side in Mpc/h)")
     if (positions is None) == (delta is None):
-        raise ValueError("give exactly one of positions= and delta=")
+        raise ValueError("give exactly one of positions= and delta= (or mesh=, a bispec.paint Mesh)")
     several = _fields(positions if delta is None else delta, "positions" if delta is None else "delta")
     n = len(several) if several else 1
-    mesh = delta is not None
+    on_mesh = delta is not None
     if not bispectrum:
         _refuse_bispectrum_settings(open_triangles=open_triangles, allow_aliasing=allow_aliasing, kmax=kmax,
                                     combinations=combinations, precision=precision, shell_grid=shell_grid)
-    _refuse_unusable(mesh, several is not None, n, weights=weights, velocities=velocities,
+    _refuse_unusable(on_mesh, several is not None, n, weights=weights, velocities=velocities,
                      velocity_units=velocity_units, rsd_axis=rsd_axis, omega_m=omega_m, interlace=interlace,
                      deconvolve=deconvolve, mesh_kind=mesh_kind, multipoles=multipoles, los=los,
                      combinations=combinations)
-    pairs = _option_pairs(mesh, n, dict(
+    pairs = _option_pairs(on_mesh, n, dict(
         ngrid=ngrid, dk=dk, kmin=kmin, kmax=kmax, open_triangles=open_triangles, allow_aliasing=allow_aliasing,
         fnl=fnl, seed=seed, fields_made_by=fields_made_by, precision=precision, shell_grid=shell_grid,
         threads=threads, cache_dir=cache_dir, memory_budget=memory_budget, quiet=quiet, mesh_kind=mesh_kind,
@@ -331,7 +351,9 @@ def measure(positions: Union[np.ndarray, Sequence[np.ndarray], None] = None,
 
     omega = None if omega_m is None else float(omega_m)
     if several is None:
-        if not mesh:
+        if mesh is not None:
+            native = _bispec.measure_painted(mesh._native, pairs, comm)
+        elif not on_mesh:
             positions = _floating(positions, "positions")
             if weights is not None:
                 weights = _floating(weights, "weights")
@@ -341,10 +363,10 @@ def measure(positions: Union[np.ndarray, Sequence[np.ndarray], None] = None,
             native = _bispec.measure_delta(_floating(delta, "delta"), float(box), pairs, float(redshift), comm)
         return Result(native, "measurement")
 
-    label = "delta" if mesh else "positions"
+    label = "delta" if on_mesh else "positions"
     pairs += [("input" + (str(k + 1) if k else ""), f"{label}[{k}]") for k in range(n)]
     arrays = [_floating(a, f"{label}[{k}]") for k, a in enumerate(several)]
-    if mesh:
+    if on_mesh:
         native = _bispec.measure_several([], [], [], arrays, float(box), pairs, float(redshift), omega, comm)
     else:
         w = [None if x is None else _floating(x, f"weights[{k}]")

@@ -19,8 +19,9 @@
 #endif
 
 #include "bispec/cli/options.hpp"
-#include "bispec/combine/combined.hpp"
 #include "bispec/core/collective.hpp"
+#include "bispec/core/threads.hpp"
+#include "bispec/combine/combined.hpp"
 #include "bispec/core/error.hpp"
 #include "bispec/estimate/columns.hpp"
 #include "bispec/estimate/measurement.hpp"
@@ -28,6 +29,7 @@
 #include "bispec/io/hdf5_handle.hpp"
 #include "bispec/io/measurement_writer.hpp"
 #include "bispec/io/memory_input.hpp"
+#include "bispec/pipeline/density_field.hpp"
 #include "bispec/pipeline/measure.hpp"
 #include "bispec/theory/run_theory.hpp"
 #include "bispec/version.hpp"
@@ -377,6 +379,42 @@ MeshArray mesh_array_on(const py::array& delta, double box, double redshift, con
   return mesh;
 }
 
+// bispec.paint: this rank's particles assigned on `comm` with the settings of `options` (ngrid, mas,
+// interlace, threads), through the program's parser, kept for measure(mesh=).
+PaintedMesh paint(const py::array& positions, const py::object& weights, double box, const Options& options,
+                  const py::object& comm_object) {
+  const ParticleArrays arrays = particle_arrays(positions, weights, py::none(), box, 0.0, "positions");
+  const MPI_Comm comm = to_comm(comm_object);
+  const MeasureParams params = measure_params(options);
+  if (params.ngrid == 0) throw py::value_error("ngrid: required (FFT cells per side, even)");
+  std::lock_guard<std::mutex> lock(compute_mutex());
+  py::gil_scoped_release release;
+  const ScopedThreads threads(resolve_threads(params.threads, comm));
+  ParticleInput input = particles_from_arrays(arrays, comm);
+  const SlabLayout layout = make_slab_layout(params.ngrid, comm);
+  const Log log(comm, params.quiet);
+  return paint_particles(std::move(input.particles), input.info, layout, input.info.box, params.mas,
+                         params.interlace, log, comm);
+}
+
+// A numpy view (planes, N, N) of a painted slab, read-only, keeping `owner` (the Python mesh) alive.
+py::array painted_view(const SlabField<double>& field, const py::object& owner) {
+  const SlabLayout& l = field.layout();
+  const auto d = static_cast<py::ssize_t>(sizeof(double));
+  py::array view(py::dtype::of<double>(), {static_cast<py::ssize_t>(l.local_n0), static_cast<py::ssize_t>(l.n),
+                                           static_cast<py::ssize_t>(l.n)},
+                 {static_cast<py::ssize_t>(l.n * l.nz_padded()) * d, static_cast<py::ssize_t>(l.nz_padded()) * d, d},
+                 field.real(), owner);
+  view.attr("setflags")(py::arg("write") = false);
+  return view;
+}
+
+Measurement measure_painted_mesh(const PaintedMesh& mesh, const Options& options, const py::object& comm_object) {
+  const MPI_Comm comm = to_comm(comm_object);
+  const MeasureParams params = measure_params(options);
+  return compute([&] { return measure_painted(mesh, params, comm); });
+}
+
 Measurement measure_positions(const py::array& positions, const py::object& weights, const py::object& velocities,
                               double box, const Options& options, double redshift, std::optional<double> omega_m,
                               const py::object& comm_object) {
@@ -514,7 +552,30 @@ PYBIND11_MODULE(_bispec, m) {
         py::arg("comm"));
   m.def("measure_delta", &measure_delta, py::arg("delta"), py::arg("box"), py::arg("options"),
         py::arg("redshift"), py::arg("comm"));
+  py::class_<PaintedMesh>(m, "PaintedMesh")
+      .def_property_readonly("ngrid", [](const PaintedMesh& x) { return static_cast<int>(x.plain.layout().n); })
+      .def_property_readonly("box", [](const PaintedMesh& x) { return x.box; })
+      .def_property_readonly("mas", [](const PaintedMesh& x) { return std::string(to_string(x.mas)); })
+      .def_property_readonly("interlaced", &PaintedMesh::interlaced)
+      .def_property_readonly("n_particles", [](const PaintedMesh& x) { return x.info.n_total; })
+      .def_property_readonly("n_wrapped", [](const PaintedMesh& x) { return x.info.n_wrapped; })
+      .def_property_readonly("weight_sums",
+                             [](const PaintedMesh& x) {
+                               return py::make_tuple(x.info.weights.w, x.info.weights.w2, x.info.weights.w3);
+                             })
+      .def_property_readonly("first_plane",
+                             [](const PaintedMesh& x) { return static_cast<long>(x.plain.layout().local_0_start); })
+      .def_property_readonly("planes", [](const PaintedMesh& x) { return static_cast<long>(x.plain.layout().local_n0); })
+      .def_property_readonly("plain", [](py::object self) { return painted_view(self.cast<const PaintedMesh&>().plain, self); })
+      .def_property_readonly("shifted", [](py::object self) -> py::object {
+        const PaintedMesh& x = self.cast<const PaintedMesh&>();
+        if (!x.shifted) return py::none();
+        return painted_view(*x.shifted, self);
+      });
   m.def("slab_layout", &slab_layout, py::arg("ngrid"), py::arg("comm"));
+  m.def("paint", &paint, py::arg("positions"), py::arg("weights"), py::arg("box"), py::arg("options"),
+        py::arg("comm"));
+  m.def("measure_painted", &measure_painted_mesh, py::arg("mesh"), py::arg("options"), py::arg("comm"));
   m.def("theory", &theory, py::arg("action"), py::arg("options"), py::arg("comm"));
   m.def("file_kind", &file_kind, py::arg("path"));
   m.def("read_measurement", &read_measurement_hdf5, py::arg("path"));

@@ -29,5 +29,20 @@ def test_slab_layout_signature():
         assert name in bispec.__all__
 
 
+def test_paint_signature():
+    parameters = inspect.signature(bispec.paint).parameters
+    assert list(parameters)[:6] == ["positions", "box", "ngrid", "mas", "interlace", "weights"]
+    assert parameters["mas"].default == "cic" and parameters["interlace"].default is False
+    assert parameters["weights"].default is None and parameters["comm"].default is None
+    assert parameters["box"].annotation is float and parameters["ngrid"].annotation is int
+    assert inspect.signature(bispec.paint).return_annotation is bispec.Mesh
+    text = pydoc.render_doc(bispec.paint, renderer=pydoc.plaintext)
+    assert "interlace: bool = False" in text and "measure(mesh=" in text
+    assert "mesh" in inspect.signature(bispec.measure).parameters
+    assert "delta_interlaced" in pydoc.render_doc(bispec.Mesh, renderer=pydoc.plaintext)
+    for name in ("paint", "Mesh"):
+        assert name in bispec.__all__
+
+
 def test_version_is_the_programs(program):
     assert run_program(program, "--version").stdout.split() == ["bispec", bispec.__version__]

@@ -1,6 +1,7 @@
 """Run under mpiexec with 2 ranks (ctest's python_mpi_np2): delta= as each rank's slab of
 bispec.slab_layout equals the whole mesh on every rank (at 2 ranks, to the bit) and one process on the
-whole mesh; a wrong slab on one rank raises on both."""
+whole mesh; bispec.paint with each rank's own particles equals measure(positions=) at 2 ranks; a
+wrong slab on one rank raises on both."""
 import numpy as np
 import pytest
 from mpi4py import MPI
@@ -61,3 +62,20 @@ def test_wrong_slab_on_one_rank_raises_on_both():
     with pytest.raises(ValueError, match="different sides"):
         bispec.measure(delta=other, box=BOX, comm=comm, cache_dir="none")
     assert comm.allreduce(1) == 2
+
+
+def test_paint_equals_particles_at_two_ranks():
+    rng = np.random.default_rng(22)
+    positions, weights = rng.uniform(0, BOX, size=(4001, 3)), rng.uniform(0.5, 1.5, size=4001)
+    mine = slice(comm.Get_rank(), None, 2)
+    for mas, interlace in (("cic", False), ("tsc", True)):
+        mesh = bispec.paint(positions[mine], BOX, N, mas=mas, interlace=interlace, weights=weights[mine], comm=comm)
+        assert mesh.n_particles == len(positions) and mesh.delta.shape == bispec.slab_layout(N, comm).shape
+        options = dict(dk=1, cache_dir="none", comm=comm)
+        direct = bispec.measure(positions=positions[mine], weights=weights[mine], box=BOX, ngrid=N, mas=mas,
+                                interlace=interlace, **options)
+        painted = bispec.measure(mesh=mesh, **options)
+        assert_same_groups(direct, painted)
+        assert painted.attrs == direct.attrs
+        power = bispec.measure(mesh=mesh, bispectrum=False, **options)
+        assert same_bits(power.power["P"], direct.power["P"])
