@@ -383,8 +383,10 @@ MeshArray mesh_array_on(const py::array& delta, double box, double redshift, con
 // interlace, threads), through the program's parser, kept for measure(mesh=).
 PaintedMesh paint(const py::array& positions, const py::object& weights, double box, const Options& options,
                   const py::object& comm_object) {
-  const ParticleArrays arrays = particle_arrays(positions, weights, py::none(), box, 0.0, "positions");
   const MPI_Comm comm = to_comm(comm_object);
+  // A bad array on one rank raises on every rank, before the collectives of the assignment.
+  ParticleArrays arrays;
+  collective_try(comm, [&] { arrays = particle_arrays(positions, weights, py::none(), box, 0.0, "positions"); });
   const MeasureParams params = measure_params(options);
   if (params.ngrid == 0) throw py::value_error("ngrid: required (FFT cells per side, even)");
   std::lock_guard<std::mutex> lock(compute_mutex());

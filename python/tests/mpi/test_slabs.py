@@ -79,3 +79,11 @@ def test_paint_equals_particles_at_two_ranks():
         assert painted.attrs == direct.attrs
         power = bispec.measure(mesh=mesh, bispectrum=False, **options)
         assert same_bits(power.power["P"], direct.power["P"])
+
+
+def test_bad_particles_on_one_rank_raise_on_both():
+    positions = np.random.default_rng(23).uniform(0, BOX, size=(100, 3))
+    mine = positions[:, :2] if comm.Get_rank() == 1 else positions
+    with pytest.raises(ValueError, match=r"shape \(N, 3\)"):
+        bispec.paint(mine, BOX, N, comm=comm)
+    assert comm.allreduce(1) == 2
