@@ -261,7 +261,7 @@ def measure(positions: Union[np.ndarray, Sequence[np.ndarray], None] = None,
     ValueError. open_triangles, allow_aliasing, kmax, combinations, precision and shell_grid shape
     the bispectrum only and raise ValueError with it unless left at their defaults.
 
-    Inputs (exactly one of positions and delta):
+    Inputs (exactly one of positions, delta and mesh):
       positions: (N, 3) array of this rank's particles in Mpc/h (float32 or float64; others are
           converted), wrapped into [0, box). Needs ``ngrid`` (FFT cells per side, even). A list of 2
           or 3 such arrays measures every auto- and cross-spectrum of the fields (``power_AB``,
