@@ -135,12 +135,21 @@ Measurement measure_mesh(const MeshArray& mesh, const MeasureParams& params, MPI
   return measure_sources(std::move(sources), std::move(m), params, log, t_start, comm);
 }
 
-Measurement measure_painted(const PaintedMesh& mesh, const MeasureParams& params, MPI_Comm comm) {
+namespace {
+
+// An Error on every rank when `mesh` was painted on other slabs than those of `comm`. Collective.
+void check_painted_slabs(const PaintedMesh& mesh, MPI_Comm comm) {
   const SlabLayout mine = mesh.plain.layout();
   const SlabLayout plan = make_slab_layout(mine.n, comm);
   if (any_rank_failed(comm, plan.local_n0 == mine.local_n0 && plan.local_0_start == mine.local_0_start))
     throw Error(mesh.info.path, "painted on other slabs than this communicator's; measure it with the comm= it "
                                 "was painted on");
+}
+
+}  // namespace
+
+Measurement measure_painted(const PaintedMesh& mesh, const MeasureParams& params, MPI_Comm comm) {
+  check_painted_slabs(mesh, comm);
   const Log log(comm, params.quiet);
   const double t_start = MPI_Wtime();
   const ScopedThreads threads(start_run(log, params, comm));
@@ -155,14 +164,19 @@ Measurement measure_memory_inputs(std::vector<MemoryInput> inputs, const Measure
   if (static_cast<int>(inputs.size()) != params.n_inputs())
     throw Error("--input2", std::to_string(inputs.size()) + " inputs in memory but " +
                                 std::to_string(params.n_inputs()) + " labelled");
+  for (const MemoryInput& input : inputs)
+    if (input.painted) check_painted_slabs(*input.painted, comm);
   const Log log(comm, params.quiet);
   const double t_start = MPI_Wtime();
   const ScopedThreads threads(start_run(log, params, comm));
   std::vector<MeasureSource> sources;
   for (std::size_t k = 0; k < inputs.size(); ++k) {
     const MeasureParams own = params.for_input(static_cast<int>(k));
-    sources.push_back(inputs[k].mesh ? mesh_source(*inputs[k].mesh, own)
-                                     : particle_source(std::move(inputs[k].particles), own, log, comm));
+    if (inputs[k].painted)
+      sources.push_back(painted_source(*inputs[k].painted, own));
+    else
+      sources.push_back(inputs[k].mesh ? mesh_source(*inputs[k].mesh, own)
+                                       : particle_source(std::move(inputs[k].particles), own, log, comm));
     sources.back().field = static_cast<int>(k);
     sources.back().tracer = static_cast<int>(k);
   }

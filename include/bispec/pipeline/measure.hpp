@@ -33,10 +33,12 @@ Measurement measure_mesh(const MeshArray& mesh, const MeasureParams& params, MPI
 // Collective; throws the same Error on every rank when a rank's slab is not the plan's.
 Measurement measure_painted(const PaintedMesh& mesh, const MeasureParams& params, MPI_Comm comm);
 
-// One input in memory: this rank's particles, or (when `mesh` is set) a whole mesh.
+// One input in memory: this rank's particles, or (when `mesh` is set) a whole mesh, or (when
+// `painted` is set) particles painted already, measured as measure_painted does.
 struct MemoryInput {
   ParticleInput particles;
   const MeshArray* mesh = nullptr;
+  const PaintedMesh* painted = nullptr;
 };
 
 // The cross-spectra of two or three inputs in memory, as `run_measure` with --input2 (and
