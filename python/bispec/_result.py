@@ -199,21 +199,40 @@ def _option_pairs(mesh, n, options, per_field):
 
 
 def _painted_settings(mesh, box, ngrid, mas, interlace, weights, mesh_kind):
-    """box, ngrid, mas and interlace of measure(mesh=): the Mesh's, ValueError naming a keyword
-    that says otherwise or that a painted mesh cannot use."""
-    if not isinstance(mesh, Mesh):
-        raise ValueError(f"mesh: a bispec.paint Mesh, got {type(mesh).__name__} (an array is delta=)")
-    for name, given, painted in (("box", box, mesh.box), ("ngrid", ngrid, mesh.ngrid), ("mas", mas, mesh.mas)):
-        if given is not None and (given.lower() if name == "mas" and isinstance(given, str) else given) != painted:
-            raise ValueError(f"{name}: the mesh was painted with {name}={painted!r}, not {given!r}; "
+    """box, ngrid, mas and interlace of measure(mesh=) (a Mesh, or a list of 2 or 3): the meshes',
+    ValueError naming a keyword that says otherwise or that a painted mesh cannot use."""
+    meshes = _fields(mesh, "mesh") or [mesh]
+    for m in meshes:
+        if not isinstance(m, Mesh):
+            raise ValueError(f"mesh: a bispec.paint Mesh, got {type(m).__name__} (an array is delta=)")
+    first = meshes[0]
+    for m in meshes[1:]:
+        if (m.box, m.ngrid) != (first.box, first.ngrid):
+            raise ValueError(f"mesh: every mesh on one grid in one box; painted with ngrid {m.ngrid}, box {m.box} "
+                             f"and ngrid {first.ngrid}, box {first.box}")
+    n = len(meshes)
+    painted_mas = [m.mas for m in meshes]
+    shown = painted_mas if n > 1 else painted_mas[0]
+    for name, given, value in (("box", box, first.box), ("ngrid", ngrid, first.ngrid)):
+        if given is not None and given != value:
+            raise ValueError(f"{name}: the mesh was painted with {name}={value!r}, not {given!r}; "
                              "leave it out (or paint again)")
-    if interlace and not mesh.interlace:
-        raise ValueError("interlace: the mesh was painted without interlacing; paint(..., interlace=True)")
+    if mas is not None:
+        given = _per_field(mas, "mas", n) if isinstance(mas, (list, tuple)) else [mas] * n
+        if [v.lower() if isinstance(v, str) else v for v in given] != painted_mas:
+            raise ValueError(f"mas: the mesh was painted with mas={shown!r}, not {mas!r}; leave it out (or paint "
+                             "again)")
+    asked = _per_field(interlace, "interlace", n) if isinstance(interlace, (list, tuple)) else [interlace] * n
+    for m, wanted in zip(meshes, asked):
+        if wanted and not m.interlace:
+            raise ValueError("interlace: the mesh was painted without interlacing; paint(..., interlace=True)")
     if weights is not None:
         raise ValueError("weights: pass them to bispec.paint (the mesh holds them already)")
     if mesh_kind != "delta":
         raise ValueError("mesh_kind: only with delta= (a painted mesh holds particles' deposits)")
-    return mesh.box, mesh.ngrid, mesh.mas, mesh.interlace
+    if n == 1:
+        return first.box, first.ngrid, first.mas, first.interlace
+    return first.box, first.ngrid, painted_mas, [m.interlace for m in meshes]
 
 
 def measure(positions: Union[np.ndarray, Sequence[np.ndarray], None] = None,
@@ -317,7 +336,7 @@ def measure(positions: Union[np.ndarray, Sequence[np.ndarray], None] = None,
         if positions is not None or delta is not None:
             raise ValueError("give exactly one of positions= and delta= (or mesh=, a bispec.paint Mesh)")
         box, ngrid, mas, interlace = _painted_settings(mesh, box, ngrid, mas, interlace, weights, mesh_kind)
-        positions = mesh
+        positions = list(mesh) if isinstance(mesh, (list, tuple)) else mesh
     if box is None:
         raise ValueError("box: required (the box side in Mpc/h)")
     if (positions is None) == (delta is None):
@@ -365,10 +384,13 @@ def measure(positions: Union[np.ndarray, Sequence[np.ndarray], None] = None,
 
     label = "delta" if on_mesh else "positions"
     pairs += [("input" + (str(k + 1) if k else ""), f"{label}[{k}]") for k in range(n)]
-    arrays = [_floating(a, f"{label}[{k}]") for k, a in enumerate(several)]
-    if on_mesh:
+    if mesh is not None:
+        native = _bispec.measure_painted_several([m._native for m in several], pairs, comm)
+    elif on_mesh:
+        arrays = [_floating(a, f"{label}[{k}]") for k, a in enumerate(several)]
         native = _bispec.measure_several([], [], [], arrays, float(box), pairs, float(redshift), omega, comm)
     else:
+        arrays = [_floating(a, f"{label}[{k}]") for k, a in enumerate(several)]
         w = [None if x is None else _floating(x, f"weights[{k}]")
              for k, x in enumerate(_per_field_arrays(weights, "weights", n))]
         v = [moving(x, f"velocities[{k}]") for k, x in enumerate(_per_field_arrays(velocities, "velocities", n))]

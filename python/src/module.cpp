@@ -411,6 +411,20 @@ py::array painted_view(const SlabField<double>& field, const py::object& owner) 
   return view;
 }
 
+// Two or three painted meshes, labelled by `options` (--input, --input2, --input3) as measure_several.
+Measurement measure_painted_several(const std::vector<py::object>& meshes, const Options& options,
+                                    const py::object& comm_object) {
+  const MPI_Comm comm = to_comm(comm_object);
+  const MeasureParams params = measure_params(options);
+  std::vector<const PaintedMesh*> painted;
+  for (const py::object& mesh : meshes) painted.push_back(&mesh.cast<const PaintedMesh&>());
+  return compute([&] {
+    std::vector<MemoryInput> inputs;
+    for (const PaintedMesh* mesh : painted) inputs.push_back({ParticleInput(), nullptr, mesh});
+    return measure_memory_inputs(std::move(inputs), params, comm);
+  });
+}
+
 Measurement measure_painted_mesh(const PaintedMesh& mesh, const Options& options, const py::object& comm_object) {
   const MPI_Comm comm = to_comm(comm_object);
   const MeasureParams params = measure_params(options);
@@ -578,6 +592,8 @@ PYBIND11_MODULE(_bispec, m) {
   m.def("paint", &paint, py::arg("positions"), py::arg("weights"), py::arg("box"), py::arg("options"),
         py::arg("comm"));
   m.def("measure_painted", &measure_painted_mesh, py::arg("mesh"), py::arg("options"), py::arg("comm"));
+  m.def("measure_painted_several", &measure_painted_several, py::arg("meshes"), py::arg("options"),
+        py::arg("comm"));
   m.def("theory", &theory, py::arg("action"), py::arg("options"), py::arg("comm"));
   m.def("file_kind", &file_kind, py::arg("path"));
   m.def("read_measurement", &read_measurement_hdf5, py::arg("path"));

@@ -68,6 +68,25 @@ def test_mesh_views():
     np.testing.assert_allclose(as_delta.power["P"], painted.power["P"], rtol=1e-12)
 
 
+def test_painted_cross_spectra_equal_particles():
+    pos, w = particles()
+    other = np.mod(pos[:2000] + 3.0, BOX)
+    a = bispec.paint(pos, BOX, N, mas="tsc", interlace=True, weights=w)
+    b = bispec.paint(other, BOX, N, mas="cic")
+    options = dict(dk=1, cache_dir="none", combinations="AAB,ABB", shot_noise=["poisson", "none"])
+    direct = bispec.measure(positions=[pos, other], weights=[w, None], box=BOX, ngrid=N, mas=["tsc", "cic"],
+                            interlace=[True, False], **options)
+    painted = bispec.measure(mesh=[a, b], **options)
+    assert "bispectrum_ABB" in painted.groups and painted.attrs["n_particles_B"] == len(other)
+    assert_same_result(direct, painted)
+    power = bispec.measure(mesh=(a, b), dk=1, bispectrum=False, mas=["TSC", "cic"])
+    assert_same_bits(power.groups["power_AB"]["P"], direct.groups["power_AB"]["P"], "power_AB/P")
+    with pytest.raises(ValueError, match="every mesh on one grid"):
+        bispec.measure(mesh=[a, bispec.paint(other, BOX, 2 * N)])
+    with pytest.raises(ValueError, match="mas: the mesh was painted with mas=\\['tsc', 'cic'\\]"):
+        bispec.measure(mesh=[a, b], mas="tsc")
+
+
 def test_painted_refusals():
     pos, w = particles()
     mesh = bispec.paint(pos, BOX, N, mas="cic")

@@ -81,6 +81,20 @@ def test_paint_equals_particles_at_two_ranks():
         assert same_bits(power.power["P"], direct.power["P"])
 
 
+def test_painted_cross_spectra_at_two_ranks():
+    rng = np.random.default_rng(24)
+    a, b = rng.uniform(0, BOX, size=(3001, 3)), rng.uniform(0, BOX, size=(2000, 3))
+    mine = slice(comm.Get_rank(), None, 2)
+    meshes = [bispec.paint(a[mine], BOX, N, mas="pcs", comm=comm),
+              bispec.paint(b[mine], BOX, N, mas="cic", interlace=True, comm=comm)]
+    options = dict(dk=1, cache_dir="none", comm=comm)
+    direct = bispec.measure(positions=[a[mine], b[mine]], box=BOX, ngrid=N, mas=["pcs", "cic"],
+                            interlace=[False, True], **options)
+    painted = bispec.measure(mesh=meshes, **options)
+    assert_same_groups(direct, painted)
+    assert painted.attrs == direct.attrs
+
+
 def test_bad_particles_on_one_rank_raise_on_both():
     positions = np.random.default_rng(23).uniform(0, BOX, size=(100, 3))
     mine = positions[:, :2] if comm.Get_rank() == 1 else positions
