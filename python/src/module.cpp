@@ -434,9 +434,11 @@ Measurement measure_painted_mesh(const PaintedMesh& mesh, const Options& options
 Measurement measure_positions(const py::array& positions, const py::object& weights, const py::object& velocities,
                               double box, const Options& options, double redshift, std::optional<double> omega_m,
                               const py::object& comm_object) {
-  ParticleArrays arrays = particle_arrays(positions, weights, velocities, box, redshift, "positions");
-  arrays.omega_m = omega_m;
   const MPI_Comm comm = to_comm(comm_object);
+  // A bad array on one rank raises on every rank, before the collectives of the assignment.
+  ParticleArrays arrays;
+  collective_try(comm, [&] { arrays = particle_arrays(positions, weights, velocities, box, redshift, "positions"); });
+  arrays.omega_m = omega_m;
   const MeasureParams params = measure_params(options);
   arrays.fnl = params.fnl;
   arrays.seed = params.seed;
@@ -460,12 +462,15 @@ Measurement measure_several(const std::vector<py::array>& positions, const std::
   const MPI_Comm comm = to_comm(comm_object);
   const MeasureParams params = measure_params(options);
   std::vector<ParticleArrays> particles;
-  for (std::size_t k = 0; k < positions.size(); ++k) {
-    particles.push_back(particle_arrays(positions[k], weights.at(k), velocities.at(k), box, redshift,
-                                        "positions[" + std::to_string(k) + "]"));
-    particles.back().omega_m = omega_m;
-    particles.back().fnl = params.fnl;
-    particles.back().seed = params.seed;
+  collective_try(comm, [&] {  // as measure_positions: a bad array on one rank raises on every rank
+    for (std::size_t k = 0; k < positions.size(); ++k)
+      particles.push_back(particle_arrays(positions[k], weights.at(k), velocities.at(k), box, redshift,
+                                          "positions[" + std::to_string(k) + "]"));
+  });
+  for (ParticleArrays& arrays : particles) {
+    arrays.omega_m = omega_m;
+    arrays.fnl = params.fnl;
+    arrays.seed = params.seed;
   }
   std::vector<MeshArray> meshes;
   for (std::size_t k = 0; k < deltas.size(); ++k)

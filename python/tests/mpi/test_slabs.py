@@ -101,3 +101,18 @@ def test_bad_particles_on_one_rank_raise_on_both():
     with pytest.raises(ValueError, match=r"shape \(N, 3\)"):
         bispec.paint(mine, BOX, N, comm=comm)
     assert comm.allreduce(1) == 2
+
+
+def test_bad_particles_to_measure_on_one_rank_raise_on_both():
+    rng = np.random.default_rng(24)
+    positions = rng.uniform(0, BOX, size=(100, 3))
+    mine = positions[:, :2] if comm.Get_rank() == 1 else positions
+    with pytest.raises(ValueError, match=r"shape \(N, 3\)"):
+        bispec.measure(positions=mine, box=BOX, ngrid=N, comm=comm, cache_dir="none")
+    with pytest.raises(ValueError, match=r"shape \(N, 3\)"):
+        bispec.measure(positions=[positions, mine], box=BOX, ngrid=N, comm=comm, cache_dir="none")
+    velocities = np.zeros((100 if comm.Get_rank() == 0 else 99, 3))
+    with pytest.raises(ValueError, match="velocities"):
+        bispec.measure(positions=positions, velocities=velocities, rsd_axis="z", box=BOX, ngrid=N, comm=comm,
+                       cache_dir="none")
+    assert comm.allreduce(1) == 2
