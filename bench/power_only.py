@@ -9,8 +9,8 @@
 2. An N^3 Gaussian mesh, one process with THREADS threads: the program on the mesh file with
    --no-bispectrum, bispec.measure(delta=..., bispectrum=False) from numpy, and a plain numpy P(k)
    of the same mesh (numpy.fft.rfftn, the shells of docs/conventions.md: Shells, binned with
-   numpy.bincount), alternating; it checks that the numpy P equals bispec's. This is numpy, not
-   Pylians: Pylians3 is not installed here.
+   numpy.bincount), alternating; it checks that the numpy P equals bispec's. Pylians3's Pk is
+   compared and timed by bench/pylians_comparison.py (Pylians3 is not a dependency).
 
     PYTHONPATH=build/python /usr/bin/python3 bench/power_only.py [N=256] [NP=256] [REPEAT=3]
     (environment: RANKS=2, THREADS=1, BISPEC_BIN=build/bin/bispec)
