@@ -16,7 +16,8 @@ float32 meshes; bispec gets the same array):
      (so P2, P4 are nonzero), CIC-painted with Pylians' MASL.MA into one mesh; delta = n/mean - 1.
      Pylians with MAS='CIC', bispec with mas="cic" on that mesh: both divide every mode by
      prod_d sinc(pi n_d / N)^2. Also bispec painting the same (float32) particles itself
-     (mas="cic", shot_noise="none"), against Pylians' MASL.MA + Pk.
+     (mas="cic", shot_noise="none"), against Pylians' MASL.MA + Pk, and against Pylians' Pk of a
+     CIC painting of the same particles in double precision (numpy), since MASL.MA paints in float32.
 
 Bins. Pylians puts a mode in the bin int(|n|) (|n| = |k|/k_f, n the integer mode vector), i.e. the
 shell [i, i + 1) k_f, drops i = 0 (the DC mode) and runs up to the mesh's corner (sqrt(3) N/2); its
@@ -145,6 +146,19 @@ def zeldovich_particles(n, seed, f=0.6):
     return np.mod(pos, BOX).astype(np.float32)
 
 
+def cic_float64(pos, n):
+    """The CIC number counts of pos on nodes iH in double precision (numpy)."""
+    u = pos.astype(np.float64) / (BOX / n)
+    cell = np.floor(u).astype(np.int64)
+    frac = u - cell
+    mesh = np.zeros(n**3)
+    for corner in np.ndindex(2, 2, 2):
+        w = np.prod([frac[:, d] if c else 1 - frac[:, d] for d, c in enumerate(corner)], axis=0)
+        index = (((cell[:, 0] + corner[0]) % n) * n + (cell[:, 1] + corner[1]) % n) * n + (cell[:, 2] + corner[2]) % n
+        mesh += np.bincount(index, weights=w, minlength=n**3)
+    return mesh.reshape(n, n, n)
+
+
 def self_conjugate(n, shells):
     """Per shell [1 + b, 2 + b) k_f: the modes that are their own negative (components 0 or N/2)."""
     s = np.zeros(shells, dtype=np.int64)
@@ -210,9 +224,9 @@ class Table:
 
     def summary(self):
         print("\nsummary (shells below k_Ny; the k_Ny shell apart):")
-        print(f"  {'case':44s} {'col':3s} {'max rel':>9s} {'max/P0':>9s} {'k_Ny':>9s} {'reweighed':>9s}")
+        print(f"  {'case':50s} {'col':3s} {'max rel':>9s} {'max/P0':>9s} {'k_Ny':>9s} {'reweighed':>9s}")
         for label, name, rel, of_p0, last, reweighted in self.rows:
-            print(f"  {label:44s} {name:3s} {rel:9.2e} {of_p0:9.2e} {last:9.2e} {reweighted:9.2e}")
+            print(f"  {label:50s} {name:3s} {rel:9.2e} {of_p0:9.2e} {last:9.2e} {reweighted:9.2e}")
 
 
 def comparison(PKL, MASL, n):
@@ -257,6 +271,13 @@ def comparison(PKL, MASL, n):
                        dk=1.0, kmin=kf, multipoles=(0, 2, 4), los="z", bispectrum=False)
     ok &= t.compare("bispec paints the particles (CIC) itself", r.power, theirs.k3D, theirs.Pk,
                     theirs.Nmodes3D, n, sc)
+    number = cic_float64(pos, n)
+    delta64 = number / np.mean(number) - 1.0
+    print(f"  Pylians' float32 CIC against a float64 one of the same particles: max |delta difference| "
+          f"{np.max(np.abs(delta64 - delta)):.1e}")
+    theirs = quiet_call(PKL.Pk, delta64.astype(np.float32), BOX, 2, "CIC", 1, False)
+    ok &= t.compare("bispec paints itself; Pylians Pk of a float64 CIC", r.power, theirs.k3D, theirs.Pk,
+                    theirs.Nmodes3D, n, self_conjugate_sums([delta64], n, 2, 2))
     t.summary()
     print(f"mode counts as stated in every case: {bool(ok)}")
 
