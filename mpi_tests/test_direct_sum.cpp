@@ -149,6 +149,27 @@ TEST(DirectSum, CrossPowerMatchesModeSum) {
   }
 }
 
+// Several mode weights in one pass give, value for value, the tables of one call per weight (the
+// multipoles of every order come from that pass).
+TEST(DirectSum, CrossPowerOfSeveralWeightsInOnePassEqualsOneCallEach) {
+  const CrossFields f;
+  const std::vector<ModeWeight> weights = {legendre_weight(2, 2), ModeWeight(), legendre_weight(4, 0),
+                                           legendre_weight(6, 1)};
+  const double p_shot = 3.5;
+  const std::vector<PowerSpectrumTable> together =
+      measure_cross_power(f.delta[0], f.delta[1], f.binning, p_shot, MPI_COMM_WORLD, weights);
+  ASSERT_EQ(together.size(), weights.size());
+  for (std::size_t w = 0; w < weights.size(); ++w) {
+    const PowerSpectrumTable alone =
+        measure_cross_power(f.delta[0], f.delta[1], f.binning, p_shot, MPI_COMM_WORLD, weights[w]);
+    EXPECT_EQ(together[w].P, alone.P) << weights[w].name();
+    EXPECT_EQ(together[w].k_eff, alone.k_eff) << weights[w].name();
+    EXPECT_EQ(together[w].n_modes, alone.n_modes) << weights[w].name();
+    EXPECT_EQ(together[w].k_lo, alone.k_lo) << weights[w].name();
+  }
+  EXPECT_NE(together[0].P, together[1].P);  // the weights do act
+}
+
 // B_XYZ for the products listed (legs of i1, i2, i3 from inputs X, Y, Z) against the direct sum
 // over the same mode triples, in both precisions.
 TEST(DirectSum, CrossBispectraMatchModeSums) {

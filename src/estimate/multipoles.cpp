@@ -48,13 +48,15 @@ std::vector<LegTriple> multipole_products(const SlabField<double>& delta, int ax
 void add_power_multipoles(PowerSpectrumTable& table, const SlabField<double>& a, const SlabField<double>& b,
                           const Binning& binning, double p_shot, int axis, const std::vector<int>& ells,
                           MPI_Comm comm) {
-  for (int ell : ells) {
-    // docs/conventions.md: Redshift space: (2 ell + 1) times the L_ell-weighted shell mean.
-    const PowerSpectrumTable weighted =
-        measure_cross_power(a, b, binning, p_shot, comm, legendre_weight(ell, axis));
-    std::vector<double>& column = power_multipole(table, ell);
+  // docs/conventions.md: Redshift space: (2 ell + 1) times the L_ell-weighted shell mean, every order
+  // from one pass over the modes.
+  std::vector<ModeWeight> weights;
+  for (int ell : ells) weights.push_back(legendre_weight(ell, axis));
+  const std::vector<PowerSpectrumTable> weighted = measure_cross_power(a, b, binning, p_shot, comm, weights);
+  for (std::size_t k = 0; k < ells.size(); ++k) {
+    std::vector<double>& column = power_multipole(table, ells[k]);
     column.clear();
-    for (double p : weighted.P) column.push_back((2.0 * ell + 1.0) * p);
+    for (double p : weighted[k].P) column.push_back((2.0 * ells[k] + 1.0) * p);
   }
 }
 

@@ -126,8 +126,6 @@ InputSpectra power_spectra(const std::vector<MeasureSource>& sources, const Dens
                                                 spectra.pair_shot(static_cast<int>(x), static_cast<int>(y)), comm);
       spectra.power[y][x] = spectra.power[x][y];
     }
-  power_timer.done();
-  warn_shot_noise_excess(sources, spectra, plan, m, log);
 
   // The power multipoles of every pair on the full mesh, up to its own limit, before the modes are
   // reduced to the shell grid (docs/conventions.md: Redshift space); the variances of a pair need
@@ -147,6 +145,8 @@ InputSpectra power_spectra(const std::vector<MeasureSource>& sources, const Dens
     for (std::size_t x = 0; x < n_inputs; ++x)
       for (std::size_t y = x + 1; y < n_inputs; ++y) spectra.power[y][x] = spectra.power[x][y];
   }
+  power_timer.done();
+  warn_shot_noise_excess(sources, spectra, plan, m, log);
   return spectra;
 }
 

@@ -3,6 +3,8 @@
 // the cross power of two fields P_ab = V Σ_{n∈b} Re(a_n b_n^*) / M_b − P_shot likewise.
 #include <mpi.h>
 
+#include <vector>
+
 #include "bispec/estimate/measurement.hpp"
 #include "bispec/grid/slab_field.hpp"
 #include "bispec/shells/binning.hpp"
@@ -18,6 +20,11 @@ PowerSpectrumTable measure_power_spectrum(const SlabField<double>& delta, const 
 // multipoles of docs/conventions.md: Redshift space).
 PowerSpectrumTable measure_cross_power(const SlabField<double>& a, const SlabField<double>& b, const Binning& binning,
                                        double p_shot, MPI_Comm comm, const ModeWeight& weight = ModeWeight());
+// The same under several mode weights in one pass over the modes: table w equals the call above with
+// weights[w], value for value (the multipoles of every order from one sweep).
+std::vector<PowerSpectrumTable> measure_cross_power(const SlabField<double>& a, const SlabField<double>& b,
+                                                    const Binning& binning, double p_shot, MPI_Comm comm,
+                                                    const std::vector<ModeWeight>& weights);
 
 // The bins of `table` (measured with `p_shot` subtracted) whose power before the subtraction is below
 // p_shot, and the k_eff of the first of them (0 if none). Bins without modes do not count.
