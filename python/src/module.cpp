@@ -313,6 +313,15 @@ ParticleArrays particle_arrays(const py::array& positions, const py::object& wei
   return arrays;
 }
 
+// particle_arrays decided on every rank of `comm` together: a bad array on one rank raises the same
+// ValueError on all, before the collectives of the assignment. Collective.
+ParticleArrays particle_arrays_on(const py::array& positions, const py::object& weights, const py::object& velocities,
+                                  double box, double redshift, MPI_Comm comm) {
+  ParticleArrays arrays;
+  collective_try(comm, [&] { arrays = particle_arrays(positions, weights, velocities, box, redshift, "positions"); });
+  return arrays;
+}
+
 // This rank's slab of an ngrid^3 mesh on `comm`, as FFTW-MPI splits it: (first x-plane, planes).
 std::pair<long, long> slab_layout(int ngrid, const py::object& comm_object) {
   if (ngrid < 4 || ngrid % 2 != 0)
@@ -384,9 +393,7 @@ MeshArray mesh_array_on(const py::array& delta, double box, double redshift, con
 PaintedMesh paint(const py::array& positions, const py::object& weights, double box, const Options& options,
                   const py::object& comm_object) {
   const MPI_Comm comm = to_comm(comm_object);
-  // A bad array on one rank raises on every rank, before the collectives of the assignment.
-  ParticleArrays arrays;
-  collective_try(comm, [&] { arrays = particle_arrays(positions, weights, py::none(), box, 0.0, "positions"); });
+  const ParticleArrays arrays = particle_arrays_on(positions, weights, py::none(), box, 0.0, comm);
   const MeasureParams params = measure_params(options);
   if (params.ngrid == 0) throw py::value_error("ngrid: required (FFT cells per side, even)");
   std::lock_guard<std::mutex> lock(compute_mutex());
@@ -435,9 +442,7 @@ Measurement measure_positions(const py::array& positions, const py::object& weig
                               double box, const Options& options, double redshift, std::optional<double> omega_m,
                               const py::object& comm_object) {
   const MPI_Comm comm = to_comm(comm_object);
-  // A bad array on one rank raises on every rank, before the collectives of the assignment.
-  ParticleArrays arrays;
-  collective_try(comm, [&] { arrays = particle_arrays(positions, weights, velocities, box, redshift, "positions"); });
+  ParticleArrays arrays = particle_arrays_on(positions, weights, velocities, box, redshift, comm);
   arrays.omega_m = omega_m;
   const MeasureParams params = measure_params(options);
   arrays.fnl = params.fnl;
@@ -462,7 +467,7 @@ Measurement measure_several(const std::vector<py::array>& positions, const std::
   const MPI_Comm comm = to_comm(comm_object);
   const MeasureParams params = measure_params(options);
   std::vector<ParticleArrays> particles;
-  collective_try(comm, [&] {  // as measure_positions: a bad array on one rank raises on every rank
+  collective_try(comm, [&] {  // as particle_arrays_on, one collective for every input
     for (std::size_t k = 0; k < positions.size(); ++k)
       particles.push_back(particle_arrays(positions[k], weights.at(k), velocities.at(k), box, redshift,
                                           "positions[" + std::to_string(k) + "]"));

@@ -43,6 +43,11 @@ SlabField<double> painted_modes(SlabField<double> delta, std::optional<SlabField
   return delta;
 }
 
+// The assignment's part of a stage's log line: "cic" or "tsc, interlaced".
+std::string assignment_label(MassAssignment mas, bool interlaced) {
+  return std::string(to_string(mas)) + (interlaced ? ", interlaced" : "");
+}
+
 SlabField<double> copy_of(const SlabField<double>& field) {
   SlabField<double> copy(field.layout());
   std::copy(field.real(), field.real() + field.size(), copy.real());
@@ -64,7 +69,7 @@ PaintedMesh paint_particles(ParticleSet particles, const SnapshotInfo& info, con
   mesh.mas = mas;
   mesh.box = box;
   mesh.info = info;
-  assign.done(std::string(to_string(mas)) + (interlace ? ", interlaced" : ""));
+  assign.done(assignment_label(mas, interlace));
   return mesh;
 }
 
@@ -74,7 +79,7 @@ SlabField<double> density_modes_from_particles(ParticleSet particles, const Slab
                                      params.interlace, log, comm);
   StageTimer fft(log, comm, "fft");
   SlabField<double> delta = painted_modes(std::move(mesh.plain), std::move(mesh.shifted), params, params.mas, comm);
-  fft.done(std::string(to_string(params.mas)) + (params.interlace ? ", interlaced" : ""));
+  fft.done(assignment_label(params.mas, params.interlace));
   return delta;
 }
 
@@ -84,7 +89,7 @@ SlabField<double> density_modes_from_painted(const PaintedMesh& mesh, const Meas
   std::optional<SlabField<double>> shifted;
   if (mesh.shifted) shifted = copy_of(*mesh.shifted);
   SlabField<double> delta = painted_modes(copy_of(mesh.plain), std::move(shifted), params, mesh.mas, comm);
-  fft.done(std::string(to_string(mesh.mas)) + (mesh.interlaced() ? ", interlaced" : ""));
+  fft.done(assignment_label(mesh.mas, mesh.interlaced()));
   return delta;
 }
 
@@ -178,15 +183,10 @@ SlabField<double> density_modes_from_stream(ParticleStream& stream, std::uint64_
 
   StageTimer fft(log, comm, "fft");
   to_density_contrast(delta, total);
-  forward_transform_normalised(delta, comm);
-  if (shifted) {
-    to_density_contrast(*shifted, total_shifted);
-    forward_transform_normalised(*shifted, comm);
-    combine_interlaced(delta, *shifted);
-  }
-  if (params.deconvolve.value_or(true)) deconvolve_window(delta, params.mas);
-  fft.done(std::string(to_string(params.mas)) + (params.interlace ? ", interlaced" : ""));
-  return delta;
+  if (shifted) to_density_contrast(*shifted, total_shifted);
+  SlabField<double> modes = painted_modes(std::move(delta), std::move(shifted), params, params.mas, comm);
+  fft.done(assignment_label(params.mas, params.interlace));
+  return modes;
 }
 
 namespace {
