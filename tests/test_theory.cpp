@@ -287,6 +287,31 @@ TEST(TreeLevel, PrimordialBispectrumScalesWithFnl) {
   EXPECT_DOUBLE_EQ(b.B_tree, b.B0 + b.B112);
 }
 
+// The separable form of every template (the terms a bin average sums) is its closed form, term by term.
+TEST(TreeLevel, SeparableTermsSumToTheTemplate) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> log_p(-2.0, 3.0);
+  for (const PrimordialTemplate shape :
+       {PrimordialTemplate::local, PrimordialTemplate::equilateral, PrimordialTemplate::orthogonal}) {
+    const std::vector<SeparableTerm> terms = separable_terms(shape);
+    EXPECT_EQ(terms.size(), shape == PrimordialTemplate::local ? 3u : 10u);
+    for (int trial = 0; trial < 20; ++trial) {
+      const double P[3] = {std::pow(10.0, log_p(rng)), std::pow(10.0, log_p(rng)),
+                           std::pow(10.0, log_p(rng))};
+      double sum = 0;
+      for (const SeparableTerm& t : terms) {
+        double product = t.coefficient;
+        for (int a = 0; a < 3; ++a) product *= std::pow(P[a], t.thirds[static_cast<std::size_t>(a)] / 3.0);
+        sum += product;
+      }
+      const double closed = curvature_bispectrum(shape, 1.0, P[0], P[1], P[2]);
+      EXPECT_NEAR(sum, closed,
+                  1e-12 * (std::abs(P[0] * P[1]) + std::abs(P[1] * P[2]) + std::abs(P[0] * P[2])))
+          << to_string(shape);
+    }
+  }
+}
+
 TEST(TreeLevel, SymmetricUnderPermutations) {
   const LinearPower power{CosmologyParams{}};
   const TreeLevelModel model(power, 0.5, 100.0);

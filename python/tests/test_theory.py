@@ -33,3 +33,20 @@ def test_bispectrum_equals_program(program, tmp_path):
     got = theory.bispectrum(k1, k2, k3, z=0, fnl=100)
     for name in expected:
         assert_same_bits(got[name], expected[name], name)
+
+
+def test_bin_average_equals_program(program, tmp_path):
+    # B0 averaged over the bins of a measurement (bin_average=True, --bin-average): the same column to
+    # the last bit, beside B0 at the effective triangles, on the measurement's own rows.
+    import bispec
+    rng = np.random.default_rng(5)
+    result = bispec.measure(delta=rng.standard_normal((24, 24, 24)), box=400.0)
+    result.to_hdf5(tmp_path / "m.h5")
+    run_program(program, "theory", "bispectrum", "--from", tmp_path / "m.h5", "--fnl", "50", "--template",
+                "orthogonal", "--bin-average", "--output", tmp_path / "b.h5")
+    expected, _ = program_table(tmp_path / "b.h5", "bispectrum")
+    got = theory.bispectrum(measurement=result, fnl=50, template="orthogonal", bin_average=True)
+    assert "B0_bin" in got and len(got["B0_bin"]) == len(result.bispectrum["i1"])
+    for name in expected:
+        assert_same_bits(got[name], expected[name], name)
+    assert np.all(np.isfinite(got["B0_bin"])) and not np.array_equal(got["B0_bin"], got["B0"])

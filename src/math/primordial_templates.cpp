@@ -52,4 +52,25 @@ double curvature_bispectrum(PrimordialTemplate shape, double fnl, double P1, dou
   return 6.0 * fnl * (-3.0 * pairs - 8.0 * product + 3.0 * mixed);  // Senatore et al. (2010)
 }
 
+std::vector<SeparableTerm> separable_terms(PrimordialTemplate shape) {
+  // The three pairs P_a P_b, and the six P_a^{1/3} P_b^{2/3} P_c.
+  const std::array<std::array<int, 3>, 3> pairs = {{{3, 3, 0}, {3, 0, 3}, {0, 3, 3}}};
+  const std::array<std::array<int, 3>, 6> mixed = {
+      {{1, 2, 3}, {1, 3, 2}, {2, 1, 3}, {3, 1, 2}, {2, 3, 1}, {3, 2, 1}}};
+  std::vector<SeparableTerm> terms;
+  if (shape == PrimordialTemplate::local) {  // paper eq. 2
+    for (const auto& p : pairs) terms.push_back({2.0, p});
+    return terms;
+  }
+  // Creminelli et al. (2006): 6 [−pairs − 2 (P1 P2 P3)^{2/3} + mixed]; Senatore et al. (2010):
+  // 6 [−3 pairs − 8 (P1 P2 P3)^{2/3} + 3 mixed].
+  const bool equilateral = shape == PrimordialTemplate::equilateral;
+  const double c_pairs = equilateral ? -6.0 : -18.0, c_product = equilateral ? -12.0 : -48.0,
+               c_mixed = equilateral ? 6.0 : 18.0;
+  for (const auto& p : pairs) terms.push_back({c_pairs, p});
+  terms.push_back({c_product, {2, 2, 2}});
+  for (const auto& p : mixed) terms.push_back({c_mixed, p});
+  return terms;
+}
+
 }  // namespace bispec

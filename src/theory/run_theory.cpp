@@ -18,6 +18,7 @@
 #include "bispec/core/error.hpp"
 #include "bispec/core/atomic_output.hpp"
 #include "bispec/core/hdf5_handle.hpp"
+#include "bispec/theory/binned_primordial.hpp"
 #include "bispec/theory/linear_power.hpp"
 #include "bispec/theory/one_loop_bispectrum.hpp"
 #include "bispec/theory/one_loop_power.hpp"
@@ -423,6 +424,24 @@ void add_loop_header(const TheoryParams& params, Table& table, double k_ir, cons
                             "of S with P22 + P13 + P12; B112II has internal P_phi cut below kir");
 }
 
+// Collective: B0_bin of every row of the --from file (binned_primordial.hpp). Every rank reads the
+// bins; a failure there is everyone's before the collective sums start.
+std::vector<double> bin_averaged_rows(const TheoryParams& params, const EffectiveTriangles& file, double z,
+                                      double fnl, PrimordialTemplate shape, MPI_Comm comm) {
+  MeasuredBins bins;
+  std::unique_ptr<LinearPower> power;
+  collective_try(comm, [&] {
+    bins = read_measured_bins(params.from, file);
+    power = std::make_unique<LinearPower>(make_power(params));
+  });
+  std::vector<double> rows =
+      bin_averaged_primordial(*power, z, fnl, shape, bins.binning, bins.triangles, comm);
+  // The rows the file has no triangle for (B0 is NaN there too).
+  for (std::size_t r = 0; r < rows.size(); ++r)
+    if (!has_triangle({file.k1_eff[r], file.k2_eff[r], file.k3_eff[r]})) rows[r] = std::nan("");
+  return rows;
+}
+
 // Collective: every rank reads the triangles; the one-loop columns are shared out, rank 0 writes.
 void run_bispectrum(const TheoryParams& params, MPI_Comm comm, OneLoopIntegralCache* loop_cache) {
   int rank = 0;
@@ -472,6 +491,8 @@ void run_bispectrum(const TheoryParams& params, MPI_Comm comm, OneLoopIntegralCa
   if (params.one_loop)
     loop = one_loop_bispectrum_rows(params, tri, z, fnl, k_ir,
                                     params.from.empty() ? params.triangles : params.from, comm, loop_cache);
+  std::vector<double> b0_bin;
+  if (params.bin_average) b0_bin = bin_averaged_rows(params, file, z, fnl, shape, comm);
   collective_try(comm, [&] {
     if (rank != 0) return;
     const LinearPower power = make_power(params);
@@ -509,6 +530,12 @@ void run_bispectrum(const TheoryParams& params, MPI_Comm comm, OneLoopIntegralCa
       if (file.fnl) table.header.emplace_back("measurement_fnl", short_number(*file.fnl));
       table.header.emplace_back("measurement_redshift", short_number(file.redshift));
       table.header.emplace_back("note", "k1 k2 k3 are the effective sides k1_eff k2_eff k3_eff of each row");
+      if (params.bin_average) {
+        table.columns.push_back({"B0_bin", b0_bin});
+        table.header.emplace_back("note_bin",
+                                  "B0_bin = B0 averaged over the fundamental triangles of each row's bins "
+                                  "(B0 is at the effective triangle)");
+      }
     } else {
       table.columns = {{"k1", {}}, {"k2", {}}, {"k3", {}}};
       for (Column& c : prediction_columns()) table.columns.push_back(std::move(c));

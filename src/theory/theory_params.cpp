@@ -81,6 +81,9 @@ void TheoryParams::validate() const {
   if (action == TheoryAction::bispectrum) {
     if (triangles.empty() == from.empty())
       throw Error("--triangles", "give exactly one of --triangles TRI.txt and --from MEAS.h5");
+    // The bins' fundamental triangles are known only from the measurement's grid and shells.
+    if (bin_average && from.empty())
+      throw Error("--bin-average", "needs --from MEAS.h5 (a table of sides has no bins to average over)");
   }
   if (action != TheoryAction::summary) {
     if (output.empty()) throw Error("--output", "is required");

@@ -10,6 +10,7 @@
 
 #include "bispec/core/error.hpp"
 #include "bispec/core/hdf5_handle.hpp"
+#include "bispec/output/grid_binning.hpp"
 
 namespace bispec {
 
@@ -84,6 +85,31 @@ EffectiveTriangles read_effective_triangles(const std::string& path) {
   if (!std::isfinite(t.redshift) || t.redshift <= -1)
     throw Error(path, "attribute redshift must be a number > -1");
   return t;
+}
+
+MeasuredBins read_measured_bins(const std::string& path, const EffectiveTriangles& file) {
+  const h5::QuietErrors quiet_hdf5;
+  const h5::Id handle = h5::open_file(path);
+  const GridBinning g = read_grid_binning(handle.get(), path);
+  MeasuredBins bins;
+  try {
+    bins.binning = make_binning(g.ngrid, g.box_size, g.dk, g.kmin, g.kmax, true);
+  } catch (const Error& e) {
+    throw Error(path, std::string("its binning attributes: ") + e.what());
+  }
+  const Binning& b = bins.binning;
+  for (std::size_t r = 0; r < file.size(); ++r) {
+    const long long i = file.i1[r], j = file.i2[r], l = file.i3[r];
+    if (!(0 <= i && i <= j && j <= l && l < b.n_bispec))
+      throw Error(path, "bispectrum row " + std::to_string(r) + ": bins (" + std::to_string(i) + ", " +
+                            std::to_string(j) + ", " + std::to_string(l) + ") are not sorted bins below " +
+                            std::to_string(b.n_bispec) + " (its kmax)");
+    const Triangle t{static_cast<int>(i), static_cast<int>(j), static_cast<int>(l),
+                     b.center(static_cast<int>(l)) <=
+                         b.center(static_cast<int>(i)) + b.center(static_cast<int>(j)) + 1e-12};
+    bins.triangles.push_back(t);
+  }
+  return bins;
 }
 
 }  // namespace bispec

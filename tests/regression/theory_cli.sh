@@ -180,6 +180,24 @@ for launch in plain 2; do
   else
     fail "[$launch] bispectrum --from: exit status $?"; cat "$work/logs/stderr"
   fi
+
+  # B0 averaged over the measurement's own bins: a B0_bin column on the same rows, of B0's sign, and
+  # not B0 itself (the average over a bin is not the value at its effective triangle)
+  rm -f bb.txt
+  if run "$launch" theory bispectrum --from meas.h5 --fnl 100 --template equilateral --bin-average --output bb.txt; then
+    if ! grep -qx '# columns: i1 i2 i3 k1 k2 k3 B0 B112 B_tree B_sc01 B_tree_nowiggle B0_bin' bb.txt; then
+      fail "[$launch] bispectrum --from --bin-average: column header"
+    elif [ "$(data_rows bb.txt)" -ne "$measured_rows" ] || [ "$(field_counts bb.txt)" != "12 " ]; then
+      fail "[$launch] bispectrum --from --bin-average: $(data_rows bb.txt) rows, field counts $(field_counts bb.txt)"
+    elif ! grep -v '^#' bb.txt | awk '{ r = $12 / $7; if (!(r > 0.5 && r < 1.5)) bad = 1; if (r != 1) moved = 1 }
+           END { exit bad || !moved }'; then
+      fail "[$launch] bispectrum --from --bin-average: B0_bin not within 50% of (and different from) B0"
+    else
+      pass "[$launch] bispectrum --from --bin-average"
+    fi
+  else
+    fail "[$launch] bispectrum --from --bin-average: exit status $?"; cat "$work/logs/stderr"
+  fi
 done
 
 # The one-loop table is the same computed by 1 and 2 ranks (each k is evaluated by one rank alone).
@@ -316,6 +334,7 @@ for launch in plain 2; do
   check_command "$launch" "malformed number" "--nk" theory power --z 0 --kmin 0.01 --kmax 1 --nk 4x --output new.txt
   check_command "$launch" "existing output" "existing.txt" theory power --z 0 --kmin 0.01 --kmax 1 --nk 4 --output existing.txt
   check_command "$launch" "triangle that does not close" "open.txt:2" theory bispectrum --triangles open.txt --z 0 --output new.txt
+  check_command "$launch" "bin average of a triangle table" "--bin-average" theory bispectrum --triangles tri.txt --z 0 --bin-average --output new.txt
   check_command "$launch" "both inputs" "--triangles" theory bispectrum --triangles tri.txt --from meas.h5 --z 0 --output new.txt
   check_command "$launch" "missing measurement" "no_such.h5" theory bispectrum --from no_such.h5 --output new.txt
   check_command "$launch" "unknown transfer" "eh99" theory summary --z 0 --transfer eh99

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "bispec/math/primordial_templates.hpp"
+#include "bispec/shells/binning.hpp"
 #include "bispec/theory/tree_level.hpp"
 
 namespace bispec {
@@ -29,5 +30,15 @@ struct EffectiveTriangles {
 };
 // Throws bispec::Error naming the file for anything missing or inconsistent.
 EffectiveTriangles read_effective_triangles(const std::string& path);
+
+// The shells and triangle bins the rows of `file` (read from `path`) were measured in: the binning of
+// its root attributes box_size, ngrid, dk, kmin and kmax (docs/conventions.md: Output file), and one
+// bin triple per row. Throws bispec::Error naming the file for a missing attribute or a row outside
+// the bins.
+struct MeasuredBins {
+  Binning binning;
+  std::vector<Triangle> triangles;
+};
+MeasuredBins read_measured_bins(const std::string& path, const EffectiveTriangles& file);
 
 }  // namespace bispec
