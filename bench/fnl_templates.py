@@ -1,5 +1,7 @@
 """Analysis of bench/fnl_templates.sh: (B+ - B-)/2 of each template's paired linear fields against
-B0 of `bispec theory bispectrum --from` at the effective triangles.
+B0 of `bispec theory bispectrum --from` at the effective triangles, and against its B0_bin (--bin-average),
+B0 averaged over each bin's fundamental triangles, which this script also sums itself with numpy as a
+check of the program's.
 
 Usage: fnl_templates.py WORK SEEDS FNL (the files WORK/{template}_{seed}_{p,m}_bk.h5 and the theory
 tables WORK/{template}_theory.h5, WORK/{template}_as_{other}.h5, WORK/power.txt)."""
@@ -18,9 +20,9 @@ def load(path):
         return attrs, {k: f["bispectrum"][k][()] for k in f["bispectrum"]}, {k: f["power"][k][()] for k in f["power"]}
 
 
-def theory_b0(path):
+def theory_b0(path, column="B0"):
     with h5py.File(path, "r") as f:
-        return f["bispectrum"]["B0"][()]
+        return f["bispectrum"][column][()]
 
 
 def curvature_terms(template):
@@ -92,7 +94,11 @@ def main(work, seeds, fnl):
             averaged = bin_averaged_b0(attrs, rows, f"{work}/power.txt", fnl, TEMPLATES, KMAX)
         comparisons = [(other, theory_b0(f"{work}/{template}_as_{other}.h5" if other != template
                                          else f"{work}/{template}_theory.h5"), "") for other in TEMPLATES]
-        comparisons.append((template, averaged[template], " (bin-averaged)"))
+        program = theory_b0(f"{work}/{template}_theory.h5", "B0_bin")
+        both = np.isfinite(averaged[template]) & np.isfinite(program) & (program != 0)
+        print(f"   B0_bin of the program against this script's numpy sum: largest relative difference "
+              f"{np.max(np.abs(program[both] / averaged[template][both] - 1)):.1e} over {both.sum()} rows")
+        comparisons.append((template, program, " (B0_bin)"))
         for other, b0, how in comparisons:
             ok = use & np.isfinite(b0) & (b0 != 0)
             ratio, var = mean[ok] / b0[ok], (err[ok] / b0[ok]) ** 2

@@ -2,10 +2,12 @@
 # The primordial templates on their own linear fields (docs/conventions.md: Initial conditions,
 # Templates): for each template and seed, `bispec ics --template T --fnl +F/-F --mesh-out` makes the
 # linear delta_L of both members, `bispec measure` measures each, `bispec theory bispectrum --from`
-# gives B0 of the file's template at the effective triangles, and bench/fnl_templates.py compares
-# (B+ - B-)/2 with it: the inverse-variance weighted mean ratio over k < 0.1 h/Mpc, the shape sets
-# against theory, the squeezed/equilateral ratio, (P+ - P-)/2 against 0, and each template's signal
-# against the other templates' B0. The numbers are in docs/development.md.
+# gives B0 of the file's template at the effective triangles and, with --bin-average, B0_bin averaged
+# over each bin's fundamental triangles, and bench/fnl_templates.py compares (B+ - B-)/2 with both:
+# the inverse-variance weighted mean ratio over k < 0.1 h/Mpc, the shape sets against theory, the
+# squeezed/equilateral ratio, (P+ - P-)/2 against 0, and each template's signal against the other
+# templates' B0. It also checks the program's B0_bin against its own numpy sum of the same average.
+# The numbers are in docs/development.md.
 # Usage: bench/fnl_templates.sh [NP=64] [SEEDS=8] [RANKS=2] [BOX=1600] [FNL=100]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -33,7 +35,7 @@ for template in local equilateral orthogonal; do
       rm -f "${tag}_snap.hdf5" "${tag}_lin.h5"
     done
   done
-  run theory bispectrum --from "$work/${template}_1_p_bk.h5" --output "$work/${template}_theory.h5"
+  run theory bispectrum --from "$work/${template}_1_p_bk.h5" --bin-average --output "$work/${template}_theory.h5"
   for other in local equilateral orthogonal; do
     run theory bispectrum --from "$work/${template}_1_p_bk.h5" --template "$other" \
       --output "$work/${template}_as_${other}.h5"

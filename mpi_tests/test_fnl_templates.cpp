@@ -1,9 +1,10 @@
 // The primordial templates end to end (docs/conventions.md: Initial conditions, "Templates"): `ics
 // --template T --mesh-out` at fNL = +f and −f on the same seeds, `measure` of each linear field, and
 // half their difference, (B₊ − B₋)/2 = f B0_T + O(f³) (the Gaussian part cancels exactly), against
-// `theory bispectrum --from` at the effective triangles, which takes T from the file's fnl_template.
-// The same comparison against another template's theory must fail, so a kernel swapped for another
-// template's cannot pass.
+// `theory bispectrum --from` (which takes T from the file's fnl_template): B0 at the effective
+// triangles, and B0_bin of --bin-average, B0 averaged over each bin's fundamental triangles, which is
+// what a bin measures. The same comparison against another template's theory must fail, so a kernel
+// swapped for another template's cannot pass.
 #include <gtest/gtest.h>
 #include <mpi.h>
 
@@ -14,8 +15,8 @@
 #include <vector>
 
 #include "bispec/combine/shape_sets.hpp"
-#include "bispec/ics/run_ics.hpp"
 #include "bispec/core/hdf5_handle.hpp"
+#include "bispec/ics/run_ics.hpp"
 #include "bispec/output/measurement_writer.hpp"
 #include "bispec/pipeline/measure.hpp"
 #include "bispec/theory/run_theory.hpp"
@@ -29,6 +30,8 @@ using testing::rank_of;
 constexpr int kParticles = 32;
 constexpr double kBox = 1000.0, kFnl = 100.0, kRedshift = 0.0;
 constexpr int kSeeds = 4;
+// Below 0.6 k_Ny of the 32^3 mesh for the checks against B0_bin.
+constexpr double kBinnedKmax = 0.06;
 
 // The linear field of one member, measured: ics writes it with --mesh-out, measure reads it back.
 std::string measured_member(const std::string& dir, PrimordialTemplate shape, long long seed, double fnl) {
@@ -56,15 +59,16 @@ std::string measured_member(const std::string& dir, PrimordialTemplate shape, lo
   return m.output;
 }
 
-// B0 of `theory bispectrum --from FILE` at its effective triangles; `shape` given as --template when
-// set, else the file's fnl_template is used.
+// B0 of `theory bispectrum --from FILE` at its effective triangles (`column` B0), or averaged over its
+// bins (B0_bin); `shape` given as --template when set, else the file's fnl_template is used.
 std::vector<double> theory_b0(const std::string& from, const std::string& output,
-                              const PrimordialTemplate* shape) {
+                              const PrimordialTemplate* shape, const char* column = "B0") {
   TheoryParams t;
   t.action = TheoryAction::bispectrum;
   t.from = from;
   t.output = output;
   t.quiet = true;
+  t.bin_average = std::string(column) == "B0_bin";
   if (shape) {
     t.primordial = *shape;
     t.primordial_given = true;
@@ -73,7 +77,7 @@ std::vector<double> theory_b0(const std::string& from, const std::string& output
   if (rank_of(MPI_COMM_WORLD) != 0) return {};
   const h5::Id file = h5::open_file(output);
   const h5::Id group = h5::open_group(file.get(), "bispectrum", output);
-  return h5::read_dataset_1d<double>(group.get(), "B0", output);
+  return h5::read_dataset_1d<double>(group.get(), column, output);
 }
 
 // Half the difference of the ±f members per seed, per triangle row (rank 0).
@@ -88,14 +92,14 @@ struct Agreement {
   int rows = 0;
 };
 
-// d̄ and its error from the scatter over seeds, against `b0`, over rows with triangles and k < 0.1 h/Mpc.
-Agreement agreement(const PairedDifferences& pairs, const std::vector<double>& b0) {
+// d̄ and its error from the scatter over seeds, against `b0`, over rows with triangles and k < kmax (h/Mpc).
+Agreement agreement(const PairedDifferences& pairs, const std::vector<double>& b0, double kmax = 0.1) {
   Agreement a;
   double sum_w = 0, sum_wr = 0, chi2 = 0;
   const auto seeds = static_cast<double>(pairs.half.size());
   for (std::size_t t = 0; t < b0.size(); ++t) {
     if (pairs.plus.bispectrum.ntri[t] == 0 || !std::isfinite(b0[t]) || b0[t] == 0) continue;
-    if (pairs.plus.bispectrum.k3_eff[t] >= 0.1) continue;
+    if (pairs.plus.bispectrum.k3_eff[t] >= kmax) continue;
     double mean = 0, var = 0;
     for (const auto& d : pairs.half) mean += d[t] / seeds;
     for (const auto& d : pairs.half) var += (d[t] - mean) * (d[t] - mean) / (seeds - 1);
@@ -140,6 +144,7 @@ TEST(FnlTemplates, PairedLinearFieldsFollowTheirTemplateAndNoOther) {
     // The file's own template (fnl_template, from ics through measure), then every template given.
     const std::string stem = dir + "/" + to_string(shape) + "_theory";
     const std::vector<double> own = theory_b0(first_plus, stem + ".h5", nullptr);
+    const std::vector<double> binned = theory_b0(first_plus, stem + "_bin.h5", nullptr, "B0_bin");
     std::vector<double> given[3];
     for (int o = 0; o < 3; ++o)
       given[o] = theory_b0(first_plus, stem + "_as_" + to_string(shapes[o]) + ".h5", &shapes[o]);
@@ -153,6 +158,14 @@ TEST(FnlTemplates, PairedLinearFieldsFollowTheirTemplateAndNoOther) {
                 to_string(shape), right.amplitude, right.amplitude_err, right.chi2_per_row, right.rows);
     EXPECT_NEAR(right.amplitude, 1.0, 0.1);
     EXPECT_LT(right.chi2_per_row, 6.0);
+    // The bin average describes the fields at least as well, below 0.6 k_Ny. Four seeds of 32^3 are too
+    // few for the shape sets (bench/fnl_templates.sh tests those on 8 seeds of 64^3 and 128^3).
+    const Agreement averaged = agreement(pairs, binned, kBinnedKmax);
+    std::printf("[templates] %-11s vs own B0_bin: amplitude %.3f +- %.3f, chi2/row %.2f over %d rows\n",
+                to_string(shape), averaged.amplitude, averaged.amplitude_err, averaged.chi2_per_row,
+                averaged.rows);
+    EXPECT_NEAR(averaged.amplitude, 1.0, 0.15);
+    EXPECT_LT(averaged.chi2_per_row, 6.0);
     for (int o = 0; o < 3; ++o) {
       const Agreement a = agreement(pairs, given[o]);
       if (shapes[o] == shape) {
