@@ -302,8 +302,8 @@ MemberWork run_member(const SuiteParams& params, const SuiteMember& m, const Fin
 }
 
 // The theory tables beside one combined file (its stem STEM: STEM.theory.txt, STEM.power_theory.txt).
-// Real space: tree level (and the one loop) at the effective triangles and the one-loop P with the
-// suite's fNL; redshift space: the tree-level multipoles B{ell}_{j} at the effective triangles and
+// Real space: tree level (and the one loop) at the effective triangles, B0 averaged over the bins, and
+// the one-loop P with the suite's fNL; redshift space: the tree-level multipoles B{ell}_{j} at the effective triangles and
 // Kaiser's P_ell, both for Gaussian initial conditions, the members the figures compare with them
 // (docs/conventions.md: Realization suites).
 void write_theory_tables(const SuiteParams& params, double z, const SuiteMeasurement& kind,
@@ -328,6 +328,8 @@ void write_theory_tables(const SuiteParams& params, double z, const SuiteMeasure
       params.one_loop && !kind.redshift_space() && params.fnl_template == PrimordialTemplate::local;
   theory.rsd = kind.redshift_space();
   if (kind.redshift_space()) theory.fnl = 0.0;  // f(z) from the cosmology at the file's redshift
+  // B0 averaged over the bins too, for the figures' difference rows (docs/conventions.md: Theory).
+  theory.bin_average = !kind.redshift_space() && params.fnl != 0;
   theory.output = stem + ".theory.txt";
   theory.overwrite = true;
   theory.quiet = params.quiet;
@@ -475,9 +477,11 @@ std::string results_tree_readme(const SuiteParams& params) {
       << "combined/zZ.<set>.txt        the shape sets: equilateral, isosceles, squeezed, generic1, generic2\n"
       << "combined/zZ.theory.txt       `bispec theory bispectrum --from combined/zZ.h5"
       << (params.one_loop && params.fnl_template == PrimordialTemplate::local ? " --one-loop" : "")
-      << "`: B0, B112,\n"
+      << (params.fnl != 0 ? " --bin-average" : "") << "`: B0, B112,\n"
       << "                             B_tree, SC01 (and the nine one-loop terms) at each row's effective "
-         "triangle\n"
+         "triangle"
+      << (params.fnl != 0 ? ",\n                             and B0_bin, B0 averaged over the row's bins" : "")
+      << "\n"
       << "combined/zZ.power_theory.txt `bispec theory power --one-loop --fnl F --template "
       << to_string(params.fnl_template) << "`: P_lin, P22, P13, P12, P_1loop\n"
       << "combined/zZ.fisher.txt       `bispec fisher --covariance gaussian`: sigma(fNL, "
