@@ -107,16 +107,16 @@ TEST(RedshiftSpace, KaiserMultipolesAreTheLegendreIntegralsOfKaiser) {
   std::vector<double> x, w;
   gauss_legendre(12, x, w);
   for (const double f : {0.0, 0.48, 0.97}) {
-    const KaiserMultipoles m = kaiser_multipoles(1000.0, f);
-    const double expected[3] = {m.P0, m.P2, m.P4};
-    for (int l = 0; l < 3; ++l) {
+    for (const int ell : kMultipoleOrders) {
       double integral = 0;
       for (std::size_t i = 0; i < x.size(); ++i)
-        integral += w[i] * std::pow(1 + f * x[i] * x[i], 2) * 1000.0 * legendre_by_recursion(2 * l, x[i]);
-      EXPECT_NEAR(expected[l], (4 * l + 1) / 2.0 * integral, 1e-9) << "f " << f << " ell " << 2 * l;
+        integral += w[i] * std::pow(1 + f * x[i] * x[i], 2) * 1000.0 * legendre_by_recursion(ell, x[i]);
+      EXPECT_NEAR(kaiser_multipole(ell, 1000.0, f), (2 * ell + 1) / 2.0 * integral, 1e-9)
+          << "f " << f << " ell " << ell;
     }
     // The ratio the measurements are compared with.
-    EXPECT_NEAR(m.P2 / m.P0, (4 * f / 3 + 4 * f * f / 7) / (1 + 2 * f / 3 + f * f / 5), 1e-14);
+    EXPECT_NEAR(kaiser_multipole(2, 1000.0, f) / kaiser_multipole(0, 1000.0, f),
+                (4 * f / 3 + 4 * f * f / 7) / (1 + 2 * f / 3 + f * f / 5), 1e-14);
   }
 }
 
@@ -177,22 +177,23 @@ TEST_F(RedshiftSpaceModel, MultipolesEqualAnOrientationAverageInAnotherFrame) {
                                   TriangleSides{0.02, 0.1, 0.1}, TriangleSides{0.1, 0.1, 0.19}}) {
       const VectorTriangle tri = tilted(t);
       const double B0 = real.primordial(t);
-      double expected[3][3] = {};
+      constexpr std::size_t kOrders = kMultipoleOrders.size();
+      double expected[kOrders][3] = {};
       for (std::size_t i = 0; i < x.size(); ++i)
         for (int p = 0; p < azimuths; ++p) {
           const double phi = 2 * kPi * p / azimuths, s = std::sqrt(1 - x[i] * x[i]);
           const Vec3 n = {s * std::cos(phi), s * std::sin(phi), x[i]};
           const double B = vector_bs(tri, n, f, power, z, B0);
-          for (int l = 0; l < 3; ++l)
+          for (std::size_t o = 0; o < kOrders; ++o)
             for (int j = 0; j < 3; ++j)
-              expected[l][j] += (4 * l + 1) * w[i] / (2.0 * azimuths) * B *
-                                legendre_by_recursion(2 * l, dot(tri.k[j], n) / norm(tri.k[j]));
+              expected[o][j] += (2 * kMultipoleOrders[o] + 1) * w[i] / (2.0 * azimuths) * B *
+                                legendre_by_recursion(kMultipoleOrders[o], dot(tri.k[j], n) / norm(tri.k[j]));
         }
       const RedshiftSpaceBispectrum got = rsd.multipoles(t);
-      for (int l = 0; l < 3; ++l)
+      for (std::size_t o = 0; o < kOrders; ++o)
         for (int j = 0; j < 3; ++j)
-          EXPECT_NEAR(got.B[l][j], expected[l][j], 1e-10 * std::fabs(expected[0][0]))
-              << "fnl " << fnl << " ell " << 2 * l << " leg " << j + 1 << " k " << t.k1 << " " << t.k2 << " "
+          EXPECT_NEAR(got.B[o][j], expected[o][j], 1e-10 * std::fabs(expected[0][0]))
+              << "fnl " << fnl << " ell " << kMultipoleOrders[o] << " leg " << j + 1 << " k " << t.k1 << " " << t.k2 << " "
               << t.k3;
     }
   }
@@ -239,7 +240,7 @@ TEST_F(RedshiftSpaceModel, NoGrowthRateIsRealSpace) {
   EXPECT_NEAR(m.B[0][1], m.B[0][0], 1e-12 * m.B[0][0]);
   EXPECT_NEAR(m.B[0][2], m.B[0][0], 1e-12 * m.B[0][0]);
   const RedshiftSpaceBispectrum e = rsd.multipoles({0.05, 0.05, 0.05});
-  for (int l = 1; l < 3; ++l) {
+  for (std::size_t l = 1; l < kMultipoleOrders.size(); ++l) {
     EXPECT_NEAR(e.B[l][1], e.B[l][0], 1e-10 * e.B[0][0]);
     EXPECT_NEAR(e.B[l][2], e.B[l][0], 1e-10 * e.B[0][0]);
   }

@@ -50,7 +50,7 @@ const OptionTable<TheoryParams> kTheoryPowerOptions = {
      [](TheoryParams& p, const std::string& v) { p.one_loop = parse_bool(v); }},
     {"loop-resolution", "R", "multiply the one-loop quadrature panels by R (default 1; for checks)",
      [](TheoryParams& p, const std::string& v) { p.loop_resolution = parse_int(v); }},
-    {"rsd", nullptr, "add Kaiser's redshift-space multipoles P0 P2 P4 of the linear spectrum",
+    {"rsd", nullptr, "add Kaiser's redshift-space multipoles P0 P2 P4 P6 of the linear spectrum",
      [](TheoryParams& p, const std::string& v) { p.rsd = parse_bool(v); }},
 };
 
@@ -70,7 +70,7 @@ const OptionTable<TheoryParams> kTheoryBispectrumOptions = {
     {"loop-resolution", "R", "multiply the one-loop quadrature panels by R (default 1; for checks)",
      [](TheoryParams& p, const std::string& v) { p.loop_resolution = parse_int(v); }},
     {"rsd", nullptr,
-     "add the tree-level redshift-space multipoles B0_1 B2_1 B2_2 B2_3 B4_1 B4_2 B4_3 (L_ell on leg j)",
+     "add the tree-level redshift-space multipoles B0_1 B2_1 ... B6_3 (L_ell on leg j)",
      [](TheoryParams& p, const std::string& v) { p.rsd = parse_bool(v); }},
 };
 

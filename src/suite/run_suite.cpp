@@ -502,10 +502,10 @@ std::string results_tree_readme(const SuiteParams& params) {
         << "combined/zZ" << s << ".<set>.txt the shape sets of the redshift-space multipoles\n"
         << "combined/zZ" << s << ".theory.txt  `bispec theory bispectrum --rsd --fnl 0 --from combined/zZ"
         << s
-        << ".h5`:\n                             tree-level B0_1 B2_j (and B4_j) at the effective triangles, "
+        << ".h5`:\n                             tree-level B0_1 B2_j (and B4_j, B6_j) at the effective triangles, "
            "for the G members\n"
         << "combined/zZ" << s
-        << ".power_theory.txt  `bispec theory power --rsd`: Kaiser's P0 P2 P4 of P_lin\n"
+        << ".power_theory.txt  `bispec theory power --rsd`: Kaiser's P0 P2 P4 (P6 = 0) of P_lin\n"
         << "plots/redshift_space.png     P0, P2 and the equilateral B0, B2 of the G members against that "
            "theory\n";
   }

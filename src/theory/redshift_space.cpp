@@ -9,9 +9,11 @@ namespace bispec {
 
 namespace {
 
-// Trapezoid nodes in φ: exact for trigonometric polynomials of degree < kAzimuths, and B_s L_4 has
-// degree 12 in cos φ, sin φ.
+// Trapezoid nodes in φ: exact for trigonometric polynomials of degree < kAzimuths, and B_s L_ℓ has
+// degree 8 + ℓ in cos φ, sin φ; one panel of 8-point Gauss–Legendre in μ1 is exact to degree 15.
 constexpr int kAzimuths = 16;
+static_assert(8 + kMultipoleOrders.back() < kAzimuths && 8 + kMultipoleOrders.back() <= 15,
+              "the orientation quadrature is exact only up to L_7: add azimuths and panels for a higher order");
 
 // G2 = 3/7 + (μ/2)(k1/k2 + k2/k1) + (4/7) μ² (e.g. Bernardeau et al. 2002 eq. 45).
 double kernel_g2(double k1, double k2, double mu) {
@@ -26,12 +28,17 @@ double cos_between(double a, double b, double c) {
 
 }  // namespace
 
-KaiserMultipoles kaiser_multipoles(double P_lin, double f) {
-  KaiserMultipoles m;
-  m.P0 = (1 + 2 * f / 3 + f * f / 5) * P_lin;
-  m.P2 = (4 * f / 3 + 4 * f * f / 7) * P_lin;
-  m.P4 = 8 * f * f / 35 * P_lin;
-  return m;
+double kaiser_multipole(int ell, double P_lin, double f) {
+  switch (ell) {
+    case 0:
+      return (1 + 2 * f / 3 + f * f / 5) * P_lin;
+    case 2:
+      return (4 * f / 3 + 4 * f * f / 7) * P_lin;
+    case 4:
+      return 8 * f * f / 35 * P_lin;
+    default:
+      return 0.0;
+  }
 }
 
 RedshiftSpaceTreeModel::RedshiftSpaceTreeModel(const TreeLevelModel& real_space, const LinearPower& power,
@@ -65,8 +72,10 @@ RedshiftSpaceBispectrum RedshiftSpaceTreeModel::multipoles(const TriangleSides& 
   for_each_orientation(t, 1, kAzimuths, [&](const LegCosines& mu, double weight) {
     const double B = at(t, mu);
     const double legs[3] = {mu.mu1, mu.mu2, mu.mu3};
-    for (int l = 0; l < 3; ++l)
-      for (int j = 0; j < 3; ++j) result.B[l][j] += (4 * l + 1) * weight * B * legendre(2 * l, legs[j]);
+    for (std::size_t o = 0; o < kMultipoleOrders.size(); ++o) {
+      const int ell = kMultipoleOrders[o];
+      for (int j = 0; j < 3; ++j) result.B[o][j] += (2 * ell + 1) * weight * B * legendre(ell, legs[j]);
+    }
   });
   return result;
 }

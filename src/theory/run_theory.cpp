@@ -18,6 +18,7 @@
 #include "bispec/core/error.hpp"
 #include "bispec/core/atomic_output.hpp"
 #include "bispec/core/hdf5_handle.hpp"
+#include "bispec/estimate/multipole_orders.hpp"
 #include "bispec/theory/binned_primordial.hpp"
 #include "bispec/theory/linear_power.hpp"
 #include "bispec/theory/one_loop_bispectrum.hpp"
@@ -221,42 +222,35 @@ bool has_triangle(const TriangleSides& t) {
   return t.k1 > 0 && t.k2 > 0 && t.k3 > 0 && std::isfinite(t.k1 + t.k2 + t.k3);
 }
 
-// Kaiser's P0 P2 P4 of the linear spectrum at z (redshift_space.hpp).
+// Kaiser's P_ell of the linear spectrum at z for every order of kMultipoleOrders (redshift_space.hpp).
 void add_kaiser_columns(Table& table, const LinearPower& power, double z, const std::vector<double>& k) {
   const double f = power.background().growth_rate(z);
-  std::vector<double> P0, P2, P4;
-  for (const double ki : k) {
-    const KaiserMultipoles m = kaiser_multipoles(power.linear(ki, z), f);
-    P0.push_back(m.P0);
-    P2.push_back(m.P2);
-    P4.push_back(m.P4);
+  for (const int ell : kMultipoleOrders) {
+    std::vector<double> values;
+    for (const double ki : k) values.push_back(kaiser_multipole(ell, power.linear(ki, z), f));
+    table.columns.push_back({power_multipole_name(ell), std::move(values)});
   }
-  table.columns.push_back({"P0", std::move(P0)});
-  table.columns.push_back({"P2", std::move(P2)});
-  table.columns.push_back({"P4", std::move(P4)});
-  table.header.emplace_back("note_rsd", "P0 P2 P4: Kaiser multipoles (2l+1)/2 int dmu (1 + f mu^2)^2 P_lin L_l(mu)");
+  table.header.emplace_back("note_rsd",
+                            "Pl: Kaiser multipoles (2l+1)/2 int dmu (1 + f mu^2)^2 P_lin L_l(mu), 0 for l > 4");
 }
 
-// The redshift-space multipole columns: ell = 0 (the same on every leg), then ell = 2 and 4 on legs
-// 1, 2, 3 (the sides k1, k2, k3 of each row).
-const char* const kRsdColumnNames[7] = {"B0_1", "B2_1", "B2_2", "B2_3", "B4_1", "B4_2", "B4_3"};
-
+// The redshift-space multipole columns, named and ordered as a measurement's: for each order of
+// kMultipoleOrders, ell = 0 once (the same on every leg), every other ell on legs 1, 2, 3 (the sides
+// k1, k2, k3 of each row).
 void add_rsd_columns(Table& table, const TreeLevelModel& real_space, const LinearPower& power, double z,
                      const std::vector<TriangleSides>& tri) {
   const RedshiftSpaceTreeModel model(real_space, power, z);
   const std::size_t first = table.columns.size();
-  for (const char* name : kRsdColumnNames) table.columns.push_back({name, {}});
+  for (const int ell : kMultipoleOrders)
+    for (int j = 0; j < multipole_legs(ell); ++j)
+      table.columns.push_back({bispectrum_multipole_name(ell, j), {}});
   for (const TriangleSides& t : tri) {
-    double values[7];
-    if (!has_triangle(t)) {
-      for (double& v : values) v = std::nan("");
-    } else {
-      const RedshiftSpaceBispectrum b = model.multipoles(t);
-      values[0] = b.B[0][0];
-      for (int l = 1; l < 3; ++l)
-        for (int j = 0; j < 3; ++j) values[1 + 3 * (l - 1) + j] = b.B[l][j];
-    }
-    for (int c = 0; c < 7; ++c) table.columns[first + c].values.push_back(values[c]);
+    const bool closes = has_triangle(t);
+    const RedshiftSpaceBispectrum b = closes ? model.multipoles(t) : RedshiftSpaceBispectrum{};
+    std::size_t c = first;
+    for (std::size_t o = 0; o < kMultipoleOrders.size(); ++o)
+      for (int j = 0; j < multipole_legs(kMultipoleOrders[o]); ++j)
+        table.columns[c++].values.push_back(closes ? b.B[o][static_cast<std::size_t>(j)] : std::nan(""));
   }
   table.header.emplace_back("note_rsd",
                             "Bl_j = (2l+1) <B_s L_l(mu_j)> over the triangle's orientation, B_s the tree-level "

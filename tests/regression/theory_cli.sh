@@ -288,18 +288,18 @@ printf 'previous table, must survive\n' > existing.txt
 printf 'previous HDF5 file, must survive\n' > existing.h5
 printf '0.1 0.1 0.1\n0.1 0.1 0.5\n' > open.txt
 printf '20 20 20\n' > big.txt
-# Redshift space (--rsd): Kaiser's P0 P2 P4 beside P_lin, with P2/P0 = (4f/3 + 4f^2/7)/(1 + 2f/3 + f^2/5)
-# and P0/P_lin = 1 + 2f/3 + f^2/5 for the header's f; and the bispectrum multipole columns, with the
-# equilateral row's l = 2 equal on its three legs.
+# Redshift space (--rsd): Kaiser's P0 P2 P4 P6 beside P_lin, with P2/P0 = (4f/3 + 4f^2/7)/(1 + 2f/3 + f^2/5),
+# P0/P_lin = 1 + 2f/3 + f^2/5 and P6 = 0 for the header's f; and the bispectrum multipole columns, with the
+# equilateral row's l = 2 and l = 6 equal on its three legs.
 rm -f rsd_p.txt rsd_b.txt
 if run plain theory power --z 0.5 --kmin 0.01 --kmax 0.2 --nk 5 --rsd --output rsd_p.txt; then
   f=$(awk '$2 == "f:" { print $3 }' rsd_p.txt)
-  if ! grep -qx '# columns: k P_lin P_nowiggle P0 P2 P4' rsd_p.txt; then
+  if ! grep -qx '# columns: k P_lin P_nowiggle P0 P2 P4 P6' rsd_p.txt; then
     fail "power --rsd: column header"
   elif ! grep -v '^#' rsd_p.txt | awk -v f="$f" '{ r = $5 / $4; e = (4*f/3 + 4*f*f/7) / (1 + 2*f/3 + f*f/5);
          m = $4 / $2; em = 1 + 2*f/3 + f*f/5; q = $6 / $2; eq = 8*f*f/35
-         if ((r/e - 1)^2 > 1e-14 || (m/em - 1)^2 > 1e-14 || (q/eq - 1)^2 > 1e-14) bad = 1 } END { exit bad }'; then
-    fail "power --rsd: P0 P2 P4 are not Kaiser's for f = $f"
+         if ((r/e - 1)^2 > 1e-14 || (m/em - 1)^2 > 1e-14 || (q/eq - 1)^2 > 1e-14 || $7 != 0) bad = 1 } END { exit bad }'; then
+    fail "power --rsd: P0 P2 P4 P6 are not Kaiser's for f = $f"
   else
     pass "power --rsd (Kaiser multipoles, f = $f)"
   fi
@@ -307,11 +307,12 @@ else
   fail "power --rsd: exit status $?"; cat "$work/logs/stderr"
 fi
 if run plain theory bispectrum --z 0 --fnl 100 --triangles tri.txt --rsd --output rsd_b.txt; then
-  if ! grep -qx '# columns: k1 k2 k3 B0 B112 B_tree B_sc01 B_tree_nowiggle B0_1 B2_1 B2_2 B2_3 B4_1 B4_2 B4_3' rsd_b.txt; then
+  if ! grep -qx '# columns: k1 k2 k3 B0 B112 B_tree B_sc01 B_tree_nowiggle B0_1 B2_1 B2_2 B2_3 B4_1 B4_2 B4_3 B6_1 B6_2 B6_3' rsd_b.txt; then
     fail "bispectrum --rsd: column header"
-  elif ! grep -v '^#' rsd_b.txt | awk 'NR == 1 { if ((($11 - $10) / $10)^2 > 1e-18 || (($12 - $10) / $10)^2 > 1e-18 || !($9 > $6)) bad = 1 }
+  elif ! grep -v '^#' rsd_b.txt | awk 'NR == 1 { if ((($11 - $10) / $10)^2 > 1e-18 || (($12 - $10) / $10)^2 > 1e-18 || !($9 > $6)) bad = 1
+                                            if ((($17 - $16) / $16)^2 > 1e-18 || (($18 - $16) / $16)^2 > 1e-18 || $16 == 0) bad = 1 }
          END { exit bad || NR != 4 }'; then
-    fail "bispectrum --rsd: the equilateral row's quadrupoles differ between legs, or B0_1 <= B_tree"
+    fail "bispectrum --rsd: the equilateral row's quadrupoles or l = 6 differ between legs, or B0_1 <= B_tree"
   else
     pass "bispectrum --rsd (multipole columns)"
   fi

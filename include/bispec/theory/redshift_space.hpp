@@ -9,23 +9,22 @@
 #include <cstddef>
 #include <functional>
 
+#include "bispec/estimate/multipole_orders.hpp"
 #include "bispec/math/legendre.hpp"
 #include "bispec/math/orientation.hpp"
 #include "bispec/theory/tree_level.hpp"
 
 namespace bispec {
 
-// P_ℓ(k) = (2ℓ+1)/2 ∫ dμ (1 + f μ²)² P(k) L_ℓ(μ) (Kaiser 1987; Hamilton 1992):
-//   P_0 = (1 + 2f/3 + f²/5) P, P_2 = (4f/3 + 4f²/7) P, P_4 = (8f²/35) P.
-struct KaiserMultipoles {
-  double P0 = 0, P2 = 0, P4 = 0;
-};
-KaiserMultipoles kaiser_multipoles(double P_lin, double f);
+// P_ℓ(k) = (2ℓ+1)/2 ∫ dμ (1 + f μ²)² P(k) L_ℓ(μ) (Kaiser 1987; Hamilton 1992) for every order of
+// kMultipoleOrders: P_0 = (1 + 2f/3 + f²/5) P, P_2 = (4f/3 + 4f²/7) P, P_4 = (8f²/35) P, and 0 for
+// ℓ > 4 ((1 + f μ²)² has degree 4 in μ).
+double kaiser_multipole(int ell, double P_lin, double f);
 
-// Redshift-space multipoles of one triangle: B[ℓ/2][j] = (2ℓ+1) ⟨B_s L_ℓ(μ_j)⟩ over orientations,
-// ℓ = 0, 2, 4 and j = 0, 1, 2 the legs of sides k1, k2, k3 (B[0][j] is the same for every j).
+// Redshift-space multipoles of one triangle: B[o][j] = (2ℓ+1) ⟨B_s L_ℓ(μ_j)⟩ over orientations, for
+// ℓ = kMultipoleOrders[o] and j = 0, 1, 2 the legs of sides k1, k2, k3 (B[0][j] is the same for every j).
 struct RedshiftSpaceBispectrum {
-  std::array<std::array<double, 3>, 3> B{};
+  std::array<std::array<double, 3>, kMultipoleOrders.size()> B{};
   double monopole() const { return B[0][0]; }
 };
 
@@ -40,7 +39,7 @@ class RedshiftSpaceTreeModel {
   // k12 μ12 = k1 μ1 + k2 μ2 the line-of-sight component of k1 + k2.
   double at(const TriangleSides& t, const LegCosines& mu) const;
   // The orientation average by quadrature over μ1 (Gauss–Legendre) and φ (uniform): both rules are
-  // exact for the polynomial of degree ≤ 12 in n̂ that B_s L_4 is.
+  // exact for the polynomial of degree ≤ 14 in n̂ that B_s L_6 is (B_s has degree 8).
   RedshiftSpaceBispectrum multipoles(const TriangleSides& t) const;
 
   double growth_rate() const { return f_; }
