@@ -9,11 +9,11 @@ from . import _bispec
 
 
 def floating(array, name):
-    """`array` as a C-ordered float32 or float64 numpy array (other numeric types as float64)."""
+    """`array` as a C-ordered float32 or float64 numpy array (other numeric types as float64). A
+    non-numeric array is passed on as it is: the module refuses it on every rank of the communicator
+    together, so a bad array on one rank cannot leave the others waiting."""
     a = np.asarray(array)
-    if a.dtype not in (np.float32, np.float64):
-        if not np.issubdtype(a.dtype, np.number):
-            raise ValueError(f"{name} must be a numeric array, got dtype {a.dtype}")
+    if a.dtype not in (np.float32, np.float64) and np.issubdtype(a.dtype, np.number):
         a = a.astype(np.float64)
     return np.ascontiguousarray(a)
 

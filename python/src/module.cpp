@@ -274,7 +274,8 @@ const T* data_if(const py::array& a) {
 
 void check_floating(const py::array& a, const char* name) {
   if (!(a.dtype().is(py::dtype::of<double>()) || a.dtype().is(py::dtype::of<float>())))
-    throw py::value_error(std::string(name) + " must be float32 or float64");
+    throw py::value_error(std::string(name) + " must be a numeric array, got dtype " +
+                          py::str(a.dtype()).cast<std::string>());
   if (!(a.flags() & py::array::c_style)) throw py::value_error(std::string(name) + " must be C-ordered");
 }
 

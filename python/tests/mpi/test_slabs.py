@@ -111,6 +111,12 @@ def test_bad_particles_to_measure_on_one_rank_raise_on_both():
         bispec.measure(positions=mine, box=BOX, ngrid=N, comm=comm, cache_dir="none")
     with pytest.raises(ValueError, match=r"shape \(N, 3\)"):
         bispec.measure(positions=[positions, mine], box=BOX, ngrid=N, comm=comm, cache_dir="none")
+    # A non-numeric array on one rank: refused by both, not by the Python layer of one alone.
+    text = positions.astype(str) if comm.Get_rank() == 1 else positions
+    with pytest.raises(ValueError, match="numeric array"):
+        bispec.measure(positions=text, box=BOX, ngrid=N, comm=comm, cache_dir="none")
+    with pytest.raises(ValueError, match="numeric array"):
+        bispec.paint(text, BOX, N, comm=comm)
     velocities = np.zeros((100 if comm.Get_rank() == 0 else 99, 3))
     with pytest.raises(ValueError, match="velocities"):
         bispec.measure(positions=positions, velocities=velocities, rsd_axis="z", box=BOX, ngrid=N, comm=comm,
