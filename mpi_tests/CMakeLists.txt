@@ -4,7 +4,7 @@ find_package(GTest REQUIRED)
 set(BISPEC_MPI_TEST_SOURCES
     main.cpp
     test_assignment_mpi.cpp
-    test_binned_primordial.cpp
+    test_binned_tree_level.cpp
     test_catalog_readers.cpp
     test_cross_shot_noise.cpp
     test_direct_sum.cpp

@@ -25,9 +25,9 @@ an error bar that reaches back towards it), which are drawn as triangles on the 
 labelled with value and error. Titles say what made the fields (the combined files' attributes
 fields_made_by, n_particles, box_size, ngrid). Theory lines (short-dashed: tree level; continuous:
 one loop, when the tables carry one-loop columns; long-dashed green: Scoccimarro & Couchman 2001) are
-evaluated at the effective triangles, except that B0 in the difference rows is B0_bin, its average
-over each bin's fundamental triangles, when the table has it (`theory bispectrum --bin-average`, which
-the suite runs). At tree level the fNL rows are ratio = 1 + B0/B112, difference = B0 and even = 0
+evaluated at the effective triangles, except that in the fNL rows (ratio, difference, even) the
+tree-level B0 and B112 are B0_bin and B112_bin, their averages over each bin's fundamental triangles,
+when the table has them (`theory bispectrum --bin-average`, which the suite runs). At tree level the fNL rows are ratio = 1 + B0/B112, difference = B0 and even = 0
 (paper eqs. 8, 17). For P, the one-loop expansion (paper eq. 12) has P12 as
 its only fNL term, linear in fNL: the even part of P is 0 at that order (drawn, and said so in the
 figure); see docs/plots.md for the terms that make the measured one. A theory table computed for
@@ -308,9 +308,12 @@ def bispectrum_theory(zd, rows):
         out["ref_label"] = "B_tree"
         zd.notes.append(f"{os.path.basename(zd.theory_b_path)}: no B_tree_nowiggle column, "
                         "row 2 divides by the tree level with wiggles")
-    # The odd part measures B0 over the bin's triangles, which B0_bin is exactly (the effective
-    # triangle's B0 misses it by up to 20% in squeezed bins).
-    b0_odd = t["B0_bin"][trows] if "B0_bin" in t else b0
+    # The fNL rows measure B0 and B112 over each bin's triangles, which B0_bin and B112_bin are
+    # exactly (the effective triangle's B0 misses it by up to 24% in squeezed bins); the one-loop terms
+    # stay at the effective triangle.
+    binned = "B0_bin" in t and "B112_bin" in t
+    b0_odd = t["B0_bin"][trows] if binned else b0
+    out["B112_fnl"] = t["B112_bin"][trows] if binned else out["B112"]
     if scale is not None:
         out["odd_tree"] = b0_odd * scale
         out["even_tree"] = np.zeros(len(trows))
@@ -318,6 +321,7 @@ def bispectrum_theory(zd, rows):
     one_loop_odd = ("B122I", "B122II", "B113I", "B113II")
     if all(c in t for c in one_loop_gauss + one_loop_odd + ("B112II",)):
         out["G_1loop"] = out["B112"] + sum(t[c][trows] for c in one_loop_gauss)
+        out["G_1loop_fnl"] = out["B112_fnl"] + sum(t[c][trows] for c in one_loop_gauss)
         if scale is not None:
             out["odd_1loop"] = (b0_odd + sum(t[c][trows] for c in one_loop_odd)) * scale
             out["even_1loop"] = t["B112II"][trows] * scale ** 2
@@ -668,9 +672,9 @@ def draw_bispectrum_figure(name, zlist, args):
                 continue
             # One loop: B(+f) - B(0) = odd + even (B112II is even in fNL), B(0) = G_1loop.
             if key == "ratio":
-                panel.line(x, 1 + th["odd_tree"] / th["B112"], "k--")
+                panel.line(x, 1 + th["odd_tree"] / th["B112_fnl"], "k--")
                 if "odd_1loop" in th:
-                    panel.line(x, 1 + (th["odd_1loop"] + th["even_1loop"]) / th["G_1loop"], "k-")
+                    panel.line(x, 1 + (th["odd_1loop"] + th["even_1loop"]) / th["G_1loop_fnl"], "k-")
             elif key == "diff":
                 panel.line(x, th["odd_tree"], "k--")
                 if "odd_1loop" in th:

@@ -99,7 +99,7 @@ set(BISPEC_CORE_SOURCES
     shells/shell_fields.cpp
     shells/shell_grid.cpp
     shells/shell_modes.cpp
-    theory/binned_primordial.cpp
+    theory/binned_tree_level.cpp
     theory/cosmology.cpp
     theory/kernels.cpp
     theory/linear_power.cpp

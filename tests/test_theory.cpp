@@ -312,6 +312,24 @@ TEST(TreeLevel, SeparableTermsSumToTheTemplate) {
   }
 }
 
+// 2 F2 P1 P2 in the sides alone (the terms a bin average of B112 sums) is F2 of the angle.
+TEST(TreeLevel, GravitationalTermsAreF2OfTheSides) {
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> side(0.01, 0.3), cosine(-1.0, 1.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    const double k1 = side(rng), k2 = side(rng), mu = cosine(rng);
+    const double k3 = std::sqrt(k1 * k1 + k2 * k2 + 2 * k1 * k2 * mu);  // |k1 + k2|, k1·k2 = k1 k2 mu
+    const double k[3] = {k1, k2, k3};
+    double sum = 0;
+    for (const GravitationalTerm& t : gravitational_terms()) {
+      double product = t.coefficient;
+      for (int a = 0; a < 3; ++a) product *= std::pow(k[a], 2 * t.half_powers[static_cast<std::size_t>(a)]);
+      sum += product;
+    }
+    EXPECT_NEAR(sum, 2 * kernel_f2(k1, k2, mu), 1e-12 * (1 + k1 / k2 + k2 / k1));
+  }
+}
+
 TEST(TreeLevel, SymmetricUnderPermutations) {
   const LinearPower power{CosmologyParams{}};
   const TreeLevelModel model(power, 0.5, 100.0);

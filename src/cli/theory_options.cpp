@@ -60,7 +60,7 @@ const OptionTable<TheoryParams> kTheoryBispectrumOptions = {
     {"from", "FILE.h5", "evaluate at the effective triangles of a `bispec measure` or `combine` file",
      [](TheoryParams& p, const std::string& v) { p.from = v; }},
     {"bin-average", nullptr,
-     "with --from: add B0_bin, the primordial B0 averaged over each bin's fundamental triangles",
+     "with --from: add B0_bin B112_bin B_tree_bin, averaged over each bin's fundamental triangles",
      [](TheoryParams& p, const std::string& v) { p.bin_average = parse_bool(v); }},
     {"one-loop", nullptr, "add the one-loop columns B222 ... B113II B_1loop Q_tree Q_1loop (local template)",
      [](TheoryParams& p, const std::string& v) { p.one_loop = parse_bool(v); }},

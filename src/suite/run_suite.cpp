@@ -480,7 +480,8 @@ std::string results_tree_readme(const SuiteParams& params) {
       << (params.fnl != 0 ? " --bin-average" : "") << "`: B0, B112,\n"
       << "                             B_tree, SC01 (and the nine one-loop terms) at each row's effective "
          "triangle"
-      << (params.fnl != 0 ? ",\n                             and B0_bin, B0 averaged over the row's bins" : "")
+      << (params.fnl != 0 ? ",\n                             and B0_bin, B112_bin, B_tree_bin, averaged over the row's bins"
+                          : "")
       << "\n"
       << "combined/zZ.power_theory.txt `bispec theory power --one-loop --fnl F --template "
       << to_string(params.fnl_template) << "`: P_lin, P22, P13, P12, P_1loop\n"

@@ -19,7 +19,7 @@
 #include "bispec/core/atomic_output.hpp"
 #include "bispec/core/hdf5_handle.hpp"
 #include "bispec/estimate/multipole_orders.hpp"
-#include "bispec/theory/binned_primordial.hpp"
+#include "bispec/theory/binned_tree_level.hpp"
 #include "bispec/theory/linear_power.hpp"
 #include "bispec/theory/one_loop_bispectrum.hpp"
 #include "bispec/theory/one_loop_power.hpp"
@@ -418,21 +418,21 @@ void add_loop_header(const TheoryParams& params, Table& table, double k_ir, cons
                             "of S with P22 + P13 + P12; B112II has internal P_phi cut below kir");
 }
 
-// Collective: B0_bin of every row of the --from file (binned_primordial.hpp). Every rank reads the
-// bins; a failure there is everyone's before the collective sums start.
-std::vector<double> bin_averaged_rows(const TheoryParams& params, const EffectiveTriangles& file, double z,
-                                      double fnl, PrimordialTemplate shape, MPI_Comm comm) {
+// Collective: the bin averages of every row of the --from file (binned_tree_level.hpp). Every rank
+// reads the bins; a failure there is everyone's before the collective sums start.
+BinnedTreeLevel bin_averaged_rows(const TheoryParams& params, const EffectiveTriangles& file, double z, double fnl,
+                                  PrimordialTemplate shape, MPI_Comm comm) {
   MeasuredBins bins;
   std::unique_ptr<LinearPower> power;
   collective_try(comm, [&] {
     bins = read_measured_bins(params.from, file);
     power = std::make_unique<LinearPower>(make_power(params));
   });
-  std::vector<double> rows =
-      bin_averaged_primordial(*power, z, fnl, shape, bins.binning, bins.triangles, comm);
+  BinnedTreeLevel rows =
+      bin_averaged_tree_level(*power, z, fnl, shape, bins.binning, bins.triangles, comm);
   // The rows the file has no triangle for (B0 is NaN there too).
-  for (std::size_t r = 0; r < rows.size(); ++r)
-    if (!has_triangle({file.k1_eff[r], file.k2_eff[r], file.k3_eff[r]})) rows[r] = std::nan("");
+  for (std::size_t r = 0; r < file.size(); ++r)
+    if (!has_triangle({file.k1_eff[r], file.k2_eff[r], file.k3_eff[r]})) rows.B0[r] = rows.B112[r] = std::nan("");
   return rows;
 }
 
@@ -485,8 +485,8 @@ void run_bispectrum(const TheoryParams& params, MPI_Comm comm, OneLoopIntegralCa
   if (params.one_loop)
     loop = one_loop_bispectrum_rows(params, tri, z, fnl, k_ir,
                                     params.from.empty() ? params.triangles : params.from, comm, loop_cache);
-  std::vector<double> b0_bin;
-  if (params.bin_average) b0_bin = bin_averaged_rows(params, file, z, fnl, shape, comm);
+  BinnedTreeLevel binned;
+  if (params.bin_average) binned = bin_averaged_rows(params, file, z, fnl, shape, comm);
   collective_try(comm, [&] {
     if (rank != 0) return;
     const LinearPower power = make_power(params);
@@ -525,10 +525,15 @@ void run_bispectrum(const TheoryParams& params, MPI_Comm comm, OneLoopIntegralCa
       table.header.emplace_back("measurement_redshift", short_number(file.redshift));
       table.header.emplace_back("note", "k1 k2 k3 are the effective sides k1_eff k2_eff k3_eff of each row");
       if (params.bin_average) {
-        table.columns.push_back({"B0_bin", b0_bin});
+        std::vector<double> tree(binned.B0.size());
+        for (std::size_t r = 0; r < tree.size(); ++r) tree[r] = binned.B0[r] + binned.B112[r];
+        table.columns.push_back({"B0_bin", binned.B0});
+        table.columns.push_back({"B112_bin", binned.B112});
+        table.columns.push_back({"B_tree_bin", std::move(tree)});
         table.header.emplace_back("note_bin",
-                                  "B0_bin = B0 averaged over the fundamental triangles of each row's bins "
-                                  "(B0 is at the effective triangle)");
+                                  "B0_bin, B112_bin, B_tree_bin = B0, B112, B_tree averaged over the "
+                                  "fundamental triangles of each row's bins (B0, B112, B_tree are at the "
+                                  "effective triangle)");
       }
     } else {
       table.columns = {{"k1", {}}, {"k2", {}}, {"k3", {}}};

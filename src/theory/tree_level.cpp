@@ -59,6 +59,18 @@ double TreeLevelModel::primordial(const TriangleSides& t, bool no_wiggle) const 
   return M(t.k1) * M(t.k2) * M(t.k3) * B_phi;  // paper eq. 8
 }
 
+const std::array<GravitationalTerm, 6>& gravitational_terms() {
+  // 4 k1² k2² F2 = (10/7) k1² k2² + (3/7) k3² (k1² + k2²) − (5/7)(k1⁴ + k2⁴) + (2/7) k3⁴, with
+  // μ k1 k2 = (k3² − k1² − k2²)/2 in F2 (tests/test_theory.cpp checks the sum against kernel_f2).
+  static const std::array<GravitationalTerm, 6> terms = {{{5.0 / 7.0, {0, 0, 0}},
+                                                          {3.0 / 14.0, {-1, 0, 1}},
+                                                          {3.0 / 14.0, {0, -1, 1}},
+                                                          {-5.0 / 14.0, {1, -1, 0}},
+                                                          {-5.0 / 14.0, {-1, 1, 0}},
+                                                          {1.0 / 7.0, {-1, -1, 2}}}};
+  return terms;
+}
+
 double TreeLevelModel::gravitational(const TriangleSides& t, bool no_wiggle) const {
   const auto P = [&](double k) { return no_wiggle ? power_.no_wiggle(k, z_) : power_.linear(k, z_); };
   const double P1 = P(t.k1), P2 = P(t.k2), P3 = P(t.k3);

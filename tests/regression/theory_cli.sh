@@ -181,17 +181,18 @@ for launch in plain 2; do
     fail "[$launch] bispectrum --from: exit status $?"; cat "$work/logs/stderr"
   fi
 
-  # B0 averaged over the measurement's own bins: a B0_bin column on the same rows, of B0's sign, and
-  # not B0 itself (the average over a bin is not the value at its effective triangle)
+  # The tree level averaged over the measurement's own bins: B0_bin, B112_bin and their sum on the
+  # same rows, near but not equal to the values at the effective triangles (the first bins here are
+  # 3 k_f wide at 1.5-4.5 k_f, where B112's average is up to twice its value at the effective triangle)
   rm -f bb.txt
   if run "$launch" theory bispectrum --from meas.h5 --fnl 100 --template equilateral --bin-average --output bb.txt; then
-    if ! grep -qx '# columns: i1 i2 i3 k1 k2 k3 B0 B112 B_tree B_sc01 B_tree_nowiggle B0_bin' bb.txt; then
+    if ! grep -qx '# columns: i1 i2 i3 k1 k2 k3 B0 B112 B_tree B_sc01 B_tree_nowiggle B0_bin B112_bin B_tree_bin' bb.txt; then
       fail "[$launch] bispectrum --from --bin-average: column header"
-    elif [ "$(data_rows bb.txt)" -ne "$measured_rows" ] || [ "$(field_counts bb.txt)" != "12 " ]; then
+    elif [ "$(data_rows bb.txt)" -ne "$measured_rows" ] || [ "$(field_counts bb.txt)" != "14 " ]; then
       fail "[$launch] bispectrum --from --bin-average: $(data_rows bb.txt) rows, field counts $(field_counts bb.txt)"
-    elif ! grep -v '^#' bb.txt | awk '{ r = $12 / $7; if (!(r > 0.5 && r < 1.5)) bad = 1; if (r != 1) moved = 1 }
-           END { exit bad || !moved }'; then
-      fail "[$launch] bispectrum --from --bin-average: B0_bin not within 50% of (and different from) B0"
+    elif ! grep -v '^#' bb.txt | awk '{ r = $12 / $7; s = $13 / $8; if (!(r > 0.5 && r < 1.5 && s > 0.5 && s < 2.5)) bad = 1
+           if (r != 1 && s != 1) moved = 1; if (($14 - $12 - $13)^2 > (1e-8 * $14)^2) bad = 1 } END { exit bad || !moved }'; then
+      fail "[$launch] bispectrum --from --bin-average: B0_bin/B0 not in (0.5, 1.5), B112_bin/B112 not in (0.5, 2.5), either equal to 1, or B_tree_bin != their sum"
     else
       pass "[$launch] bispectrum --from --bin-average"
     fi

@@ -26,7 +26,7 @@ double curvature_bispectrum(PrimordialTemplate shape, double fnl, double P1, dou
 // The same B_Φ as a sum of separable terms, B_Φ = fNL Σ_t c_t P1^{a_t/3} P2^{b_t/3} P3^{c_t/3}, with
 // every permutation of the sides its own term (3 for local, 10 for equilateral and orthogonal).
 // Each term is a product of one function of each side, so its average over a bin's fundamental
-// triangles is one product of weighted shell fields (theory/binned_primordial.hpp).
+// triangles is one product of weighted shell fields (theory/binned_tree_level.hpp).
 struct SeparableTerm {
   double coefficient = 0;
   std::array<int, 3> thirds{};  // the powers of P1, P2, P3, in thirds

@@ -31,7 +31,8 @@ struct TheoryParams {
   int loop_resolution = 1;  // quadrature panels multiplier of the one-loop integrals
   // power: Kaiser's P0 P2 P4; bispectrum: the tree-level multipoles B{ell}_{leg} (redshift_space.hpp)
   bool rsd = false;
-  // bispectrum --from: add B0_bin, B0 averaged over each bin's fundamental triangles (binned_primordial.hpp)
+  // bispectrum --from: add B0_bin, B112_bin, B_tree_bin, averaged over each bin's fundamental triangles
+  // (binned_tree_level.hpp)
   bool bin_average = false;
 
   // power

@@ -2,6 +2,8 @@
 // Tree-level matter bispectrum with local primordial non-Gaussianity (paper §2, docs/conventions.md: Initial conditions and Theory), and the
 // Scoccimarro & Couchman (2001, MNRAS 325, 1312; "SC01") fitting formula for Gaussian initial
 // conditions. Triangles are given by their sides; k in h/Mpc, B in (Mpc/h)⁶.
+#include <array>
+
 #include "bispec/math/orientation.hpp"  // TriangleSides, cos_theta12
 #include "bispec/theory/linear_power.hpp"
 #include "bispec/math/primordial_templates.hpp"
@@ -10,6 +12,17 @@ namespace bispec {
 
 // The second-order PT kernel, F2 = 5/7 + (μ/2)(k1/k2 + k2/k1) + (2/7) μ² (e.g. Bernardeau et al. 2002).
 double kernel_f2(double k1, double k2, double mu);
+
+// 2 F2(k1, k2) P1 P2 of a closed triangle in its sides alone (k1·k2 = (k3² − k1² − k2²)/2):
+//   2 F2 P1 P2 = Σ_t c_t (P1 k1^{2 a_t}) (P2 k2^{2 b_t}) k3^{2 c_t}
+//             = [5/7 + (3/14)(k3²/k1² + k3²/k2²) − (5/14)(k1²/k2² + k2²/k1²) + (1/7) k3⁴/(k1² k2²)] P1 P2,
+// six terms, each a product of one function of each side, so that its average over a bin's
+// fundamental triangles is one product of weighted shell fields (theory/binned_tree_level.hpp).
+struct GravitationalTerm {
+  double coefficient = 0;
+  std::array<int, 3> half_powers{};  // a_t, b_t, c_t: the powers of k1², k2², k3²
+};
+const std::array<GravitationalTerm, 6>& gravitational_terms();
 
 // SC01 eqs. 9–13 (§3) with their original coefficients a1..a6 = 0.25, 3.5, 2, 1, 2, −0.2:
 //   a = [1 + σ8(z)^{a6} √(0.7 Q3(n)) (q a1)^{n+a2}] / [1 + (q a1)^{n+a2}],

@@ -1,7 +1,8 @@
-// B0 averaged over the bins' fundamental triangles (theory/binned_primordial.hpp) against a direct
-// sum: every pair of integer modes (q1, q2) with q3 = −q1 − q2 in the bins of a triangle, B0 of each
-// fundamental triangle from the closed form of the template (curvature_bispectrum), averaged.
-// The separable terms, the shell products and the kernel are all bypassed by the reference.
+// The tree level averaged over the bins' fundamental triangles (theory/binned_tree_level.hpp) against a
+// direct sum: every pair of integer modes (q1, q2) with q3 = −q1 − q2 in the bins of a triangle, B0 and
+// B112 of each fundamental triangle from their closed forms (curvature_bispectrum, and
+// TreeLevelModel::gravitational with F2 of the angle), averaged. The separable terms, the shell
+// products and the kernel are all bypassed by the reference.
 #include <gtest/gtest.h>
 #include <mpi.h>
 
@@ -15,7 +16,7 @@
 #include "bispec/core/hdf5_handle.hpp"
 #include "bispec/ics/run_ics.hpp"
 #include "bispec/pipeline/measure.hpp"
-#include "bispec/theory/binned_primordial.hpp"
+#include "bispec/theory/binned_tree_level.hpp"
 #include "bispec/theory/run_theory.hpp"
 #include "bispec/theory/tree_level.hpp"
 #include "mpi_test_support.hpp"
@@ -24,7 +25,7 @@ namespace bispec {
 namespace {
 
 struct DirectAverage {
-  std::vector<double> b0;
+  std::vector<double> b0, b112;
   std::vector<std::int64_t> count;
 };
 
@@ -50,7 +51,8 @@ DirectAverage direct_average(const LinearPower& power, double redshift, double f
       }
   const double kf = binning.kf();
   const auto k_of = [kf](std::int64_t n2) { return std::sqrt(static_cast<double>(n2)) * kf; };
-  DirectAverage out{std::vector<double>(triangles.size(), 0.0),
+  const TreeLevelModel gravity(power, redshift, 0.0);
+  DirectAverage out{std::vector<double>(triangles.size(), 0.0), std::vector<double>(triangles.size(), 0.0),
                     std::vector<std::int64_t>(triangles.size(), 0)};
   for (std::size_t t = 0; t < triangles.size(); ++t) {
     const Triangle& tri = triangles[t];
@@ -67,14 +69,18 @@ DirectAverage direct_average(const LinearPower& power, double redshift, double f
                                                 power.primordial_power(k2), power.primordial_power(k3));
       out.b0[t] += static_cast<double>(count) * power.poisson_factor(k1, redshift) *
                    power.poisson_factor(k2, redshift) * power.poisson_factor(k3, redshift) * b_phi;
+      out.b112[t] += static_cast<double>(count) * gravity.gravitational({k1, k2, k3});
       out.count[t] += count;
     }
-    if (out.count[t] > 0) out.b0[t] /= static_cast<double>(out.count[t]);
+    if (out.count[t] > 0) {
+      out.b0[t] /= static_cast<double>(out.count[t]);
+      out.b112[t] /= static_cast<double>(out.count[t]);
+    }
   }
   return out;
 }
 
-TEST(BinnedPrimordial, EqualsTheDirectAverageOverFundamentalTriangles) {
+TEST(BinnedTreeLevel, EqualsTheDirectAverageOverFundamentalTriangles) {
   const LinearPower power{CosmologyParams{}};
   const double z = 0.5, fnl = 37.0;
   // Seven bins of 1.5 k_f from 0.75 k_f in a 400 Mpc/h box: the first bins, where B0 varies most
@@ -87,16 +93,18 @@ TEST(BinnedPrimordial, EqualsTheDirectAverageOverFundamentalTriangles) {
        {PrimordialTemplate::local, PrimordialTemplate::equilateral, PrimordialTemplate::orthogonal}) {
     SCOPED_TRACE(to_string(shape));
     const TreeLevelModel model(power, z, fnl, shape);
-    const std::vector<double> fft =
-        bin_averaged_primordial(power, z, fnl, shape, binning, triangles, MPI_COMM_WORLD);
+    const BinnedTreeLevel fft =
+        bin_averaged_tree_level(power, z, fnl, shape, binning, triangles, MPI_COMM_WORLD);
     const DirectAverage direct = direct_average(power, z, fnl, shape, binning, triangles);
-    ASSERT_EQ(fft.size(), triangles.size());
+    ASSERT_EQ(fft.B0.size(), triangles.size());
+    ASSERT_EQ(fft.B112.size(), triangles.size());
     int compared = 0;
     double largest_shift = 0;  // of the bin average from B0 at the bins' centres
     for (std::size_t t = 0; t < triangles.size(); ++t) {
       if (direct.count[t] == 0) continue;
       const Triangle& tri = triangles[t];
-      EXPECT_NEAR(fft[t] / direct.b0[t], 1.0, 1e-10) << tri.i << " " << tri.j << " " << tri.l;
+      EXPECT_NEAR(fft.B0[t] / direct.b0[t], 1.0, 1e-10) << tri.i << " " << tri.j << " " << tri.l;
+      EXPECT_NEAR(fft.B112[t] / direct.b112[t], 1.0, 1e-10) << tri.i << " " << tri.j << " " << tri.l;
       const TriangleSides centre{binning.center(tri.i) * binning.kf(), binning.center(tri.j) * binning.kf(),
                                  binning.center(tri.l) * binning.kf()};
       if (tri.closed)
@@ -107,12 +115,21 @@ TEST(BinnedPrimordial, EqualsTheDirectAverageOverFundamentalTriangles) {
     // The average is not B0 at one triangle: in these bins it differs by far more than round-off.
     EXPECT_GT(largest_shift, 0.05);
   }
+  // At fNL = 0 no primordial term is summed, and B112 is the same.
+  const BinnedTreeLevel gaussian =
+      bin_averaged_tree_level(power, z, 0.0, PrimordialTemplate::local, binning, triangles, MPI_COMM_WORLD);
+  const DirectAverage direct = direct_average(power, z, 0.0, PrimordialTemplate::local, binning, triangles);
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    if (direct.count[t] == 0) continue;
+    EXPECT_EQ(gaussian.B0[t], 0.0);
+    EXPECT_NEAR(gaussian.B112[t] / direct.b112[t], 1.0, 1e-10);
+  }
 }
 
 // Through the command: `theory bispectrum --from MEAS.h5 --bin-average` takes the bins of the file
-// (its box_size, dk, kmin and kmax, and the rows' bin triples) and its template, and its B0_bin column
-// equals the direct average over the same bins.
-TEST(BinnedPrimordial, TheoryFromAMeasurementAveragesOverItsOwnBins) {
+// (its box_size, dk, kmin and kmax, and the rows' bin triples) and its template, and its B0_bin,
+// B112_bin and B_tree_bin columns equal the direct averages over the same bins.
+TEST(BinnedTreeLevel, TheoryFromAMeasurementAveragesOverItsOwnBins) {
   const std::string dir = testing::shared_temp_dir("bispec_binned_b0", MPI_COMM_WORLD);
   ASSERT_FALSE(dir.empty());
   IcsParams ics;
@@ -145,7 +162,9 @@ TEST(BinnedPrimordial, TheoryFromAMeasurementAveragesOverItsOwnBins) {
   if (testing::rank_of(MPI_COMM_WORLD) == 0) {
     const h5::Id file = h5::open_file(t.output);
     const h5::Id group = h5::open_group(file.get(), "bispectrum", t.output);
-    const std::vector<double> b0_bin = h5::read_dataset_1d<double>(group.get(), "B0_bin", t.output);
+    const std::vector<double> b0_bin = h5::read_dataset_1d<double>(group.get(), "B0_bin", t.output),
+                              b112_bin = h5::read_dataset_1d<double>(group.get(), "B112_bin", t.output),
+                              tree_bin = h5::read_dataset_1d<double>(group.get(), "B_tree_bin", t.output);
     const std::vector<long long> i1 = h5::read_dataset_1d<long long>(group.get(), "i1", t.output),
                                  i2 = h5::read_dataset_1d<long long>(group.get(), "i2", t.output),
                                  i3 = h5::read_dataset_1d<long long>(group.get(), "i3", t.output);
@@ -160,10 +179,12 @@ TEST(BinnedPrimordial, TheoryFromAMeasurementAveragesOverItsOwnBins) {
     ASSERT_GT(rows.size(), 20u);
     for (std::size_t r = 0; r < rows.size(); ++r) {
       if (direct.count[r] == 0) {
-        EXPECT_TRUE(std::isnan(b0_bin[r]));
+        EXPECT_TRUE(std::isnan(b0_bin[r]) && std::isnan(b112_bin[r]) && std::isnan(tree_bin[r]));
         continue;
       }
       EXPECT_NEAR(b0_bin[r] / direct.b0[r], 1.0, 1e-10) << i1[r] << " " << i2[r] << " " << i3[r];
+      EXPECT_NEAR(b112_bin[r] / direct.b112[r], 1.0, 1e-10) << i1[r] << " " << i2[r] << " " << i3[r];
+      EXPECT_NEAR(tree_bin[r] / (direct.b0[r] + direct.b112[r]), 1.0, 1e-10);
     }
   }
   MPI_Barrier(MPI_COMM_WORLD);
