@@ -186,15 +186,21 @@ std::vector<std::vector<double>> grouped_triangle_sums(ShellFieldCache<T>& cache
         if (first_of[p] == p) sums[p].assign(subset.size(), 0.0);
       for (const auto& piece : cache.pieces(segment)) {
         cache.load(piece);
+        // Every product of the pass in one sweep over the piece (TriangleSums::add of a list).
+        std::vector<typename TriangleSums<T>::Product> fields;
+        std::vector<std::vector<double>*> into;
         for (std::size_t p = 0; p < products.size(); ++p) {
           if (first_of[p] != p) continue;
-          const double start = MPI_Wtime();
-          kernel.add(cache.pointers(products[p].a, n_bins), cache.pointers(products[p].b, n_bins),
-                     cache.pointers(products[p].c, n_bins), piece.length, sums[p]);
-          if (work) {
-            work->seconds += MPI_Wtime() - start;
-            work->flops += 2.0 * static_cast<double>(piece.length) * static_cast<double>(subset.size());
-          }
+          fields.push_back({cache.pointers(products[p].a, n_bins), cache.pointers(products[p].b, n_bins),
+                            cache.pointers(products[p].c, n_bins)});
+          into.push_back(&sums[p]);
+        }
+        const double start = MPI_Wtime();
+        kernel.add(fields, piece.length, into);
+        if (work) {
+          work->seconds += MPI_Wtime() - start;
+          work->flops += 2.0 * static_cast<double>(piece.length) * static_cast<double>(subset.size()) *
+                         static_cast<double>(fields.size());
         }
       }
       for (std::size_t p = 0; p < products.size(); ++p)

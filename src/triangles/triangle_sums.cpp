@@ -121,28 +121,39 @@ TriangleSums<T>::~TriangleSums() = default;
 template <class T>
 void TriangleSums<T>::add(const std::vector<const T*>& a, const std::vector<const T*>& b,
                           const std::vector<const T*>& c, std::size_t length, std::vector<double>& total) const {
+  add({Product{a, b, c}}, length, {&total});
+}
+
+template <class T>
+void TriangleSums<T>::add(const std::vector<Product>& products, std::size_t length,
+                          const std::vector<std::vector<double>*>& totals) const {
   const std::vector<Tile>& tiles = tiles_->tiles;
   const std::vector<Triangle>& triangles = triangles_;
   const std::size_t widest = tiles_->widest;
   const std::size_t n_blocks = (length + kBlock - 1) / kBlock;
+  const std::size_t n_products = products.size();
   const KernelTable<T>& kernel = best_kernels<T>();
   // Every field block the call reads, to prefetch the next block while this one is summed.
   std::vector<const T*> streams;
-  for (const Triangle& t : triangles)
-    for (const T* f : {a[static_cast<std::size_t>(t.i)], b[static_cast<std::size_t>(t.j)],
-                       c[static_cast<std::size_t>(t.l)]})
-      streams.push_back(f);
+  for (const Product& product : products)
+    for (const Triangle& t : triangles)
+      for (const T* f : {product.a[static_cast<std::size_t>(t.i)], product.b[static_cast<std::size_t>(t.j)],
+                         product.c[static_cast<std::size_t>(t.l)]})
+        streams.push_back(f);
   std::sort(streams.begin(), streams.end());
   streams.erase(std::unique(streams.begin(), streams.end()), streams.end());
-  // Each thread sums a fixed (static) set of blocks into its own row, the first thread's row
-  // starting from the running totals; the rows are added in thread order, so a given thread count
-  // always gives the same result, and one thread adds block after block to the totals.
-  std::vector<std::vector<double>> per_thread(static_cast<std::size_t>(omp_get_max_threads()),
-                                              std::vector<double>(triangles.size(), 0.0));
-  per_thread.front() = total;
+  // Each thread sums a fixed (static) set of blocks into its own row per product, the first
+  // thread's rows starting from the running totals; the rows are added in thread order, so a given
+  // thread count always gives the same result, and one thread adds block after block to the totals.
+  // Every product's block sums are those of a call for that product alone: the products share the
+  // sweep over the blocks (each block's fields read from memory once for all of them), not a sum.
+  const auto n_threads = static_cast<std::size_t>(omp_get_max_threads());
+  std::vector<std::vector<std::vector<double>>> per_thread(
+      n_threads, std::vector<std::vector<double>>(n_products, std::vector<double>(triangles.size(), 0.0)));
+  for (std::size_t p = 0; p < n_products; ++p) per_thread.front()[p] = *totals[p];
 #pragma omp parallel
   {
-    std::vector<double>& sums = per_thread[static_cast<std::size_t>(omp_get_thread_num())];
+    std::vector<std::vector<double>>& sums = per_thread[static_cast<std::size_t>(omp_get_thread_num())];
     std::vector<double> block_sums(widest);
 #pragma omp for schedule(static)
     for (std::size_t block = 0; block < n_blocks; ++block) {
@@ -153,30 +164,38 @@ void TriangleSums<T>::add(const std::vector<const T*>& a, const std::vector<cons
         for (const T* f : streams)
           for (std::size_t x = 0; x < next; x += 64 / sizeof(T)) prefetch(f + start + kBlock + x);
       }
+      // Products inside the tiles: a tile's fields of every product are summed while in cache.
       for (const Tile& tile : tiles) {
         const std::size_t np = tile.pairs.size(), nt = tile.thirds.size();
-        const T* first[kPairs];
-        for (std::size_t p = 0; p < np; ++p)
-          first[p] = a[static_cast<std::size_t>(tile.pairs[p].first)] + start;
-        const T* second = b[static_cast<std::size_t>(tile.pairs.front().second)] + start;
-        // Thirds in near-equal groups of at most kThirds (7 as 4 + 3, not 6 + 1: a group of one
-        // third needs nearly as many loads as multiply-adds).
-        const std::size_t n_groups = (nt + kThirds - 1) / kThirds;
-        for (std::size_t g = 0, m = 0; g < n_groups; ++g) {
-          const std::size_t nm = (nt - m) / (n_groups - g);
-          const T* third[kThirds];
-          for (std::size_t k = 0; k < nm; ++k)
-            third[k] = c[static_cast<std::size_t>(tile.thirds[m + k])] + start;
-          kernel[np - 1][nm - 1](first, second, third, count, block_sums.data() + m, nt);
-          m += nm;
+        for (std::size_t q = 0; q < n_products; ++q) {
+          const Product& product = products[q];
+          const T* first[kPairs];
+          for (std::size_t p = 0; p < np; ++p)
+            first[p] = product.a[static_cast<std::size_t>(tile.pairs[p].first)] + start;
+          const T* second = product.b[static_cast<std::size_t>(tile.pairs.front().second)] + start;
+          // Thirds in near-equal groups of at most kThirds (7 as 4 + 3, not 6 + 1: a group of one
+          // third needs nearly as many loads as multiply-adds).
+          const std::size_t n_groups = (nt + kThirds - 1) / kThirds;
+          for (std::size_t g = 0, m = 0; g < n_groups; ++g) {
+            const std::size_t nm = (nt - m) / (n_groups - g);
+            const T* third[kThirds];
+            for (std::size_t k = 0; k < nm; ++k)
+              third[k] = product.c[static_cast<std::size_t>(tile.thirds[m + k])] + start;
+            kernel[np - 1][nm - 1](first, second, third, count, block_sums.data() + m, nt);
+            m += nm;
+          }
+          std::vector<double>& out = sums[q];
+          for (const auto& [t, slot] : tile.slots) out[t] += block_sums[slot];
         }
-        for (const auto& [t, slot] : tile.slots) sums[t] += block_sums[slot];
       }
     }
   }
-  total = per_thread.front();
-  for (std::size_t row = 1; row < per_thread.size(); ++row)
-    for (std::size_t t = 0; t < total.size(); ++t) total[t] += per_thread[row][t];
+  for (std::size_t p = 0; p < n_products; ++p) {
+    std::vector<double>& total = *totals[p];
+    total = per_thread.front()[p];
+    for (std::size_t row = 1; row < per_thread.size(); ++row)
+      for (std::size_t t = 0; t < total.size(); ++t) total[t] += per_thread[row][p][t];
+  }
 }
 
 template <class T>

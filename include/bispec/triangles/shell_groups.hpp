@@ -104,7 +104,8 @@ std::vector<Leg> distinct_legs(const std::vector<LegTriple>& products);
 
 // Collective-free: the local (this rank's) sums Σ_x A_i(x) B_j(x) C_l(x) of every product (A, B, C)
 // in `products` for every triangle, pass by pass, result[p][t]. Each leg's fields are built once per
-// pass however many products use it, and a product listed twice is summed once.
+// pass however many products use it, a product listed twice is summed once, and the products of a
+// pass are summed in one sweep over each piece of the fields (TriangleSums::add of a list).
 template <class T>
 std::vector<std::vector<double>> grouped_triangle_sums(ShellFieldCache<T>& cache, const std::vector<GroupPass>& passes,
                                                        const std::vector<Triangle>& triangles, int n_bins,

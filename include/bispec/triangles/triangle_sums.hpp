@@ -30,9 +30,17 @@ class TriangleSums {
   ~TriangleSums();
   TriangleSums(const TriangleSums&) = delete;
   TriangleSums& operator=(const TriangleSums&) = delete;
+  // The per-bin fields of the three legs of one product.
+  struct Product {
+    std::vector<const T*> a, b, c;
+  };
   // sums[t] += the sum of triangle t over `length` values (sums has one entry per triangle).
   void add(const std::vector<const T*>& a, const std::vector<const T*>& b, const std::vector<const T*>& c,
            std::size_t length, std::vector<double>& sums) const;
+  // The same for several products in one sweep over the values, *sums[p] for products[p]: each
+  // product's sums have the bits of its own add() (the products share the loads of each block).
+  void add(const std::vector<Product>& products, std::size_t length,
+           const std::vector<std::vector<double>*>& sums) const;
 
  private:
   struct Tiles;
