@@ -82,26 +82,35 @@ void ShellFieldCache<T>::require(const std::vector<Leg>& legs, const std::vector
   for (auto it = chunks_.begin(); it != chunks_.end();) it = wanted(it->first) ? std::next(it) : chunks_.erase(it);
   for (auto it = folded_.begin(); it != folded_.end();) it = wanted(it->first) ? std::next(it) : folded_.erase(it);
   loaded_ = Piece();
-  for (const int leg : wanted_legs)
-    for (const int bin : bins) {
+  for (const int bin : bins) {
+    // The bin's fields not held yet, from one pass over its modes (shell_mode_values).
+    std::vector<std::pair<int, int>> keys;
+    std::vector<Leg> missing;
+    for (const int leg : wanted_legs) {
       const std::pair<int, int> key(leg, bin);
       if (spectra_.count(key) || folded_.count(key)) continue;
-      const double start = MPI_Wtime();
-      const Leg& field_leg = legs_[static_cast<std::size_t>(leg)];
-      if (!mesh_) mesh_.emplace(layout_);
+      keys.push_back(key);
+      missing.push_back(legs_[static_cast<std::size_t>(leg)]);
+    }
+    if (keys.empty()) continue;
+    const double start = MPI_Wtime();
+    if (!mesh_) mesh_.emplace(layout_);
+    const std::vector<std::vector<std::complex<T>>> values = shell_mode_values<T>(layout_, shells_, bin, missing);
+    for (std::size_t k = 0; k < keys.size(); ++k) {
       if (folding_) {
-        make_shell_field(*mesh_, fft_, shells_, bin, field_leg);
-        std::vector<T>& values = folded_[key];
-        values.resize(folding_->size());
-        folding_->gather(mesh_->real(), values.data());
+        make_shell_field(*mesh_, fft_, shells_, bin, values[k]);
+        std::vector<T>& folded = folded_[keys[k]];
+        folded.resize(folding_->size());
+        folding_->gather(mesh_->real(), folded.data());
         mesh_->fill_zero();  // make_shell_field starts from a zero mesh
       } else {
         // spectrum() leaves the mesh zero again.
-        fill_shell_modes(*mesh_, shells_, bin, field_leg);
-        fft_.spectrum(*mesh_, shells_.band[static_cast<std::size_t>(bin)], spectra_[key]);
+        scatter_shell_modes(*mesh_, shells_, bin, values[k]);
+        fft_.spectrum(*mesh_, shells_.band[static_cast<std::size_t>(bin)], spectra_[keys[k]]);
       }
-      build_seconds_ += MPI_Wtime() - start;
     }
+    build_seconds_ += MPI_Wtime() - start;
+  }
   // Without folding the mesh is only where fields are built: its memory serves the real rows next.
   if (!folding_) mesh_.reset();
 }

@@ -20,6 +20,24 @@ template <class T>
 void make_shell_field(SlabField<T>& out, const PrunedShellFft<T>& fft, const ShellModes& shells, int bin,
                       const Leg& leg);
 
+// The same from the shell's values (shell_mode_values).
+template <class T>
+void make_shell_field(SlabField<T>& out, const PrunedShellFft<T>& fft, const ShellModes& shells, int bin,
+                      const std::vector<std::complex<T>>& values);
+
+// The values w(n) f_n of shell `bin` of every leg of `legs`, values[k][m] for legs[k] and the m-th
+// mode of shells.index[bin], in one pass over the modes: a mode's vector is found once for all the
+// weighted legs, such as the unweighted and L_ell-weighted legs of one density (docs/conventions.md:
+// Redshift space). `layout` is the slab the modes' indices refer to.
+template <class T>
+std::vector<std::vector<std::complex<T>>> shell_mode_values(const SlabLayout& layout, const ShellModes& shells,
+                                                            int bin, const std::vector<Leg>& legs);
+
+// Writes `values` (one leg's shell_mode_values) at the modes of shell `bin` of `out`.
+template <class T>
+void scatter_shell_modes(SlabField<T>& out, const ShellModes& shells, int bin,
+                         const std::vector<std::complex<T>>& values);
+
 // Writes shell `bin` of `leg` into the modes of `out` (only the shell's modes are written).
 template <class T>
 void fill_shell_modes(SlabField<T>& out, const ShellModes& shells, int bin, const Leg& leg);
