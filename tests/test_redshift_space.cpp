@@ -142,6 +142,16 @@ TEST(RedshiftSpace, LegendrePolynomialsAndUnsupportedOrders) {
   EXPECT_THROW(legendre(-1, 0.5), Error);
 }
 
+TEST(RedshiftSpace, LegendreUpToHasTheBitsOfEachOrder) {
+  double values[9];
+  for (const double mu : {-1.0, -0.7, -0.3, 0.0, 0.1234567, 0.25, 0.6, 0.9, 1.0})
+    for (int top = 0; top <= 8; ++top) {
+      legendre_up_to(top, mu, values);
+      for (int ell = 0; ell <= top; ++ell) EXPECT_EQ(values[ell], legendre(ell, mu)) << "ell " << ell << " mu " << mu;
+    }
+  EXPECT_THROW(legendre_up_to(-1, 0.5, values), Error);
+}
+
 TEST(RedshiftSpace, LegCosinesAreThoseOfTheVectors) {
   const TriangleSides t{0.05, 0.08, 0.1};
   const double c = (t.k3 * t.k3 - t.k1 * t.k1 - t.k2 * t.k2) / (2 * t.k1 * t.k2);

@@ -5,8 +5,10 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <string>
 #include <utility>
 
+#include "bispec/core/error.hpp"
 #include "bispec/estimate/bispectrum.hpp"
 #include "bispec/estimate/multipoles.hpp"
 #include "bispec/math/legendre.hpp"
@@ -45,15 +47,36 @@ OrientationRule orientation_rule(const std::vector<int>& ells) {
 
 // P_tot(k_b, μ) of docs/conventions.md: Redshift space for one shell b of one pair of inputs:
 // p[i] the P_ℓ of kMultipoleOrders[i] (0 where not measured), p[0] = P + P_shot.
+using OrderValues = std::array<double, kMultipoleOrders.size()>;
+
+// L_ℓ(μ) of every order of kMultipoleOrders, from one recursion (legendre_up_to: the bits of legendre).
+OrderValues legendre_of_orders(double mu) {
+  double all[kMultipoleOrders.back() + 1];
+  legendre_up_to(kMultipoleOrders.back(), mu, all);
+  OrderValues out{};
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = all[kMultipoleOrders[i]];
+  return out;
+}
+
 struct ShellPower {
-  std::array<double, kMultipoleOrders.size()> p{};
-  double at(double mu) const {
+  OrderValues p{};
+  double at(double mu) const { return at(legendre_of_orders(mu)); }
+  // The same from L_ℓ(μ) of every order (legendre_of_orders), as one μ's cosines serve several.
+  double at(const OrderValues& l) const {
     double sum = p[0];
     for (std::size_t i = 1; i < p.size(); ++i)
-      if (p[i] != 0) sum += p[i] * legendre(kMultipoleOrders[i], mu);
+      if (p[i] != 0) sum += p[i] * l[i];
     return sum;
   }
 };
+
+// Where `ell` sits in kMultipoleOrders.
+std::size_t order_index(int ell) {
+  const auto found = std::find(kMultipoleOrders.begin(), kMultipoleOrders.end(), ell);
+  if (found == kMultipoleOrders.end())
+    throw Error("multipoles", "no Gaussian variance for ell = " + std::to_string(ell) + " (of 0, 2, 4, 6)");
+  return static_cast<std::size_t>(found - kMultipoleOrders.begin());
+}
 
 ShellPower shell_power(const PowerSpectrumTable& power, std::size_t b, double p_shot) {
   ShellPower s;
@@ -111,14 +134,19 @@ void add_bispectrum_multipole_variances(BispectrumTable& table, const std::vecto
     const TriangleSides sides{table.k1_eff[r], table.k2_eff[r], table.k3_eff[r]};
     std::vector<double> sums(measured.size(), 0.0);
     std::vector<std::array<double, 3>> l(measured.size());  // L_ℓ(μ_a) of each multipole
+    std::vector<std::size_t> order(measured.size());  // of each multipole in kMultipoleOrders
+    for (std::size_t i = 0; i < measured.size(); ++i) order[i] = order_index(measured[i].ell);
     for_each_orientation(sides, rule.panels, rule.azimuths, [&](const LegCosines& cosines, double w) {
-      const std::array<double, 3> mu = {cosines.mu1, cosines.mu2, cosines.mu3};
+      // L_ℓ(μ_a) of every order once per leg, for P_tot and the multipoles' weights alike.
+      const std::array<OrderValues, 3> legendre_at = {legendre_of_orders(cosines.mu1),
+                                                      legendre_of_orders(cosines.mu2),
+                                                      legendre_of_orders(cosines.mu3)};
       std::array<std::array<double, 3>, 3> at{};  // P_tot of legs a and s at (k_a, μ_a), s in a's shell
       for (std::size_t a = 0; a < 3; ++a)
         for (std::size_t s = 0; s < 3; ++s)
-          if (bins[a] == bins[s]) at[a][s] = p[a][s].at(mu[a]);
+          if (bins[a] == bins[s]) at[a][s] = p[a][s].at(legendre_at[a]);
       for (std::size_t i = 0; i < measured.size(); ++i)
-        for (std::size_t a = 0; a < 3; ++a) l[i][a] = legendre(measured[i].ell, mu[a]);
+        for (std::size_t a = 0; a < 3; ++a) l[i][a] = legendre_at[a][order[i]];
       for (const std::array<int, 3>& s : pairings) {
         // Π_a P_tot of the inputs of legs a and σ(a) (docs/conventions.md: Redshift space).
         const std::array<std::size_t, 3> sigma = {static_cast<std::size_t>(s[0]), static_cast<std::size_t>(s[1]),

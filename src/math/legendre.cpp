@@ -19,4 +19,20 @@ double legendre(int ell, double mu) {
   return current;
 }
 
+void legendre_up_to(int ell_max, double mu, double* out) {
+  if (ell_max < 0)
+    throw Error("multipole", "ell = " + std::to_string(ell_max) + " is not a Legendre order (ell >= 0)");
+  // legendre()'s recursion, every step kept.
+  double previous = 1, current = mu;
+  out[0] = previous;
+  if (ell_max == 0) return;
+  out[1] = current;
+  for (int n = 1; n < ell_max; ++n) {
+    const double next = ((2 * n + 1) * mu * current - n * previous) / (n + 1);
+    previous = current;
+    current = next;
+    out[n + 1] = current;
+  }
+}
+
 }  // namespace bispec
