@@ -7,6 +7,7 @@
 #include <map>
 #include <utility>
 
+#include "bispec/core/error.hpp"
 #include "tile_kernel.hpp"
 
 namespace bispec {
@@ -127,6 +128,8 @@ void TriangleSums<T>::add(const std::vector<const T*>& a, const std::vector<cons
 template <class T>
 void TriangleSums<T>::add(const std::vector<Product>& products, std::size_t length,
                           const std::vector<std::vector<double>*>& totals) const {
+  if (totals.size() != products.size())
+    throw Error("triangle sums", "one list of sums per product is needed");
   const std::vector<Tile>& tiles = tiles_->tiles;
   const std::vector<Triangle>& triangles = triangles_;
   const std::size_t widest = tiles_->widest;
