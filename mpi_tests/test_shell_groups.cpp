@@ -8,6 +8,7 @@
 
 #include "bispec/core/error.hpp"
 #include "bispec/estimate/bispectrum.hpp"
+#include "bispec/estimate/multipoles.hpp"
 #include "bispec/estimate/triangle_geometry.hpp"
 #include "bispec/fft/slab_fft.hpp"
 #include "bispec/ics/initial_field.hpp"
@@ -69,6 +70,41 @@ TEST(ShellGroups, GroupedSumsEqualTheAllAtOnceSums) {
           bispectrum_mode_sums(delta, binning, shells, triangles, precision, MPI_COMM_WORLD, size);
       EXPECT_EQ(once, in_groups) << "group size " << size;
     }
+  }
+}
+
+// The multipoles' products (docs/conventions.md: Redshift space) are summed family by family in one
+// pass (weight_families: B with the L_2 products, then the L_4 products), all together with shell
+// groups, and each product alone: the same bits every way.
+TEST(ShellGroups, MultipoleProductsByWeightFamilyEqualEachProductAlone) {
+  const int n = 32;
+  const double box = 1000.0;
+  const SlabLayout layout = make_slab_layout(n, MPI_COMM_WORLD);
+  const Binning binning = make_binning(n, box, 2, 0, 0, false);
+  const std::vector<Triangle> triangles = make_triangles(binning, true);
+  const ShellModes shells = collect_shell_modes(layout, binning);
+  const LinearPower power{CosmologyParams{}};
+  SlabField<double> delta =
+      primordial_potential_modes(layout, box, 5, 500.0, PrimordialTemplate::local, power, MPI_COMM_WORLD);
+  apply_poisson_factor(delta, box, power, 0.0);
+  const Leg plain{&delta, ModeWeight()};
+  std::vector<LegTriple> products = {{plain, plain, plain}};
+  for (const LegTriple& p : multipole_products(delta, 2, bispectrum_multipoles({0, 2, 4}))) products.push_back(p);
+  ASSERT_EQ(products.size(), 7u);
+  const std::vector<std::vector<std::size_t>> families = weight_families(products);
+  ASSERT_EQ(families.size(), 2u);
+  EXPECT_EQ(families[0], (std::vector<std::size_t>{0, 1, 2, 3}));
+  EXPECT_EQ(families[1], (std::vector<std::size_t>{4, 5, 6}));
+  const std::vector<std::vector<double>> by_family = bispectrum_mode_sums(
+      products, layout, binning, shells, triangles, Precision::Single, MPI_COMM_WORLD);
+  const std::vector<std::vector<double>> in_groups = bispectrum_mode_sums(
+      products, layout, binning, shells, triangles, Precision::Single, MPI_COMM_WORLD, 3);
+  ASSERT_EQ(by_family.size(), products.size());
+  for (std::size_t p = 0; p < products.size(); ++p) {
+    const std::vector<double> alone = bispectrum_mode_sums({products[p]}, layout, binning, shells, triangles,
+                                                           Precision::Single, MPI_COMM_WORLD).front();
+    EXPECT_EQ(by_family[p], alone) << "product " << p;
+    EXPECT_EQ(in_groups[p], alone) << "product " << p << " with shell groups";
   }
 }
 

@@ -21,7 +21,22 @@ std::vector<std::vector<double>> mode_sums_in(const std::vector<LegTriple>& prod
   const int nb = binning.n_bispec;
   const std::vector<GroupPass> passes = group_passes(triangles, nb, group_size > 0 ? group_size : nb);
   KernelWork kernel;
-  std::vector<std::vector<double>> sums = grouped_triangle_sums(cache, passes, triangles, nb, products, &kernel);
+  // In one pass the products are summed family by family (weight_families): the multipoles' L_2
+  // fields, then their L_4 fields, beside the unweighted ones, not all at once (a third less memory
+  // for B0, B2, B4, and so less fresh memory to fault in). With shell groups every family would
+  // build the unweighted fields again, so there all products are summed together.
+  std::vector<std::vector<std::size_t>> families = weight_families(products);
+  if (passes.size() > 1) {
+    families.assign(1, std::vector<std::size_t>(products.size()));
+    for (std::size_t p = 0; p < products.size(); ++p) families.front()[p] = p;
+  }
+  std::vector<std::vector<double>> sums(products.size());
+  for (const std::vector<std::size_t>& family : families) {
+    std::vector<LegTriple> these;
+    for (const std::size_t p : family) these.push_back(products[p]);
+    std::vector<std::vector<double>> family_sums = grouped_triangle_sums(cache, passes, triangles, nb, these, &kernel);
+    for (std::size_t k = 0; k < family.size(); ++k) sums[family[k]] = std::move(family_sums[k]);
+  }
   if (work) {
     const auto& timing = fft.timing();
     *work = {plan_seconds,     cache.build_seconds(), kernel.seconds,    kernel.flops,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <set>
+#include <string>
 #include <tuple>
 #include <utility>
 
@@ -165,6 +166,33 @@ std::vector<Leg> distinct_legs(const std::vector<LegTriple>& products) {
     for (const Leg* leg : {&p.a, &p.b, &p.c})
       if (std::find(legs.begin(), legs.end(), *leg) == legs.end()) legs.push_back(*leg);
   return legs;
+}
+
+std::vector<std::vector<std::size_t>> weight_families(const std::vector<LegTriple>& products) {
+  std::vector<std::set<std::string>> keys;  // each family's weights
+  std::vector<std::vector<std::size_t>> families;
+  std::vector<std::size_t> unweighted;
+  for (std::size_t p = 0; p < products.size(); ++p) {
+    std::set<std::string> key;
+    for (const Leg* leg : {&products[p].a, &products[p].b, &products[p].c})
+      if (!leg->weight.is_unit()) key.insert(leg->weight.name());
+    if (key.empty()) {
+      unweighted.push_back(p);
+      continue;
+    }
+    const auto found = std::find(keys.begin(), keys.end(), key);
+    if (found == keys.end()) {
+      keys.push_back(key);
+      families.emplace_back();
+    }
+    families[static_cast<std::size_t>(std::find(keys.begin(), keys.end(), key) - keys.begin())].push_back(p);
+  }
+  if (families.empty()) families.emplace_back();
+  std::vector<std::size_t>& first = families.front();
+  first.insert(first.end(), unweighted.begin(), unweighted.end());
+  std::sort(first.begin(), first.end());
+  if (first.empty()) families.clear();
+  return families;
 }
 
 template <class T>

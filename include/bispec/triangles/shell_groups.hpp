@@ -102,6 +102,14 @@ struct KernelWork {
 // The distinct legs of `products`, in order of first use.
 std::vector<Leg> distinct_legs(const std::vector<LegTriple>& products);
 
+// The indices of `products` in families by the weights of their weighted legs (the ModeWeight
+// names of the legs whose weight is not 1), families in order of first use; products of unit
+// weights only join the first family. Summed family after family on one ShellFieldCache in one
+// pass, the unweighted fields are built once and held throughout and each family's weighted fields
+// replace the previous family's (require() frees them first): the L_2 legs, then the L_4 legs of the
+// multipoles (docs/conventions.md: Redshift space) instead of both at once.
+std::vector<std::vector<std::size_t>> weight_families(const std::vector<LegTriple>& products);
+
 // Collective-free: the local (this rank's) sums Σ_x A_i(x) B_j(x) C_l(x) of every product (A, B, C)
 // in `products` for every triangle, pass by pass, result[p][t]. Each leg's fields are built once per
 // pass however many products use it, a product listed twice is summed once, and the products of a
