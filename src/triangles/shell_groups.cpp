@@ -180,12 +180,12 @@ std::vector<std::vector<std::size_t>> weight_families(const std::vector<LegTripl
       unweighted.push_back(p);
       continue;
     }
-    const auto found = std::find(keys.begin(), keys.end(), key);
-    if (found == keys.end()) {
+    const auto family = static_cast<std::size_t>(std::find(keys.begin(), keys.end(), key) - keys.begin());
+    if (family == keys.size()) {
       keys.push_back(key);
       families.emplace_back();
     }
-    families[static_cast<std::size_t>(std::find(keys.begin(), keys.end(), key) - keys.begin())].push_back(p);
+    families[family].push_back(p);
   }
   if (families.empty()) families.emplace_back();
   std::vector<std::size_t>& first = families.front();
