@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <set>
+#include <string>
 #include <tuple>
 #include <utility>
 
@@ -82,26 +83,35 @@ void ShellFieldCache<T>::require(const std::vector<Leg>& legs, const std::vector
   for (auto it = chunks_.begin(); it != chunks_.end();) it = wanted(it->first) ? std::next(it) : chunks_.erase(it);
   for (auto it = folded_.begin(); it != folded_.end();) it = wanted(it->first) ? std::next(it) : folded_.erase(it);
   loaded_ = Piece();
-  for (const int leg : wanted_legs)
-    for (const int bin : bins) {
+  for (const int bin : bins) {
+    // The bin's fields not held yet, from one pass over its modes (shell_mode_values).
+    std::vector<std::pair<int, int>> keys;
+    std::vector<Leg> missing;
+    for (const int leg : wanted_legs) {
       const std::pair<int, int> key(leg, bin);
       if (spectra_.count(key) || folded_.count(key)) continue;
-      const double start = MPI_Wtime();
-      const Leg& field_leg = legs_[static_cast<std::size_t>(leg)];
-      if (!mesh_) mesh_.emplace(layout_);
+      keys.push_back(key);
+      missing.push_back(legs_[static_cast<std::size_t>(leg)]);
+    }
+    if (keys.empty()) continue;
+    const double start = MPI_Wtime();
+    if (!mesh_) mesh_.emplace(layout_);
+    const std::vector<std::vector<std::complex<T>>> values = shell_mode_values<T>(layout_, shells_, bin, missing);
+    for (std::size_t k = 0; k < keys.size(); ++k) {
       if (folding_) {
-        make_shell_field(*mesh_, fft_, shells_, bin, field_leg);
-        std::vector<T>& values = folded_[key];
-        values.resize(folding_->size());
-        folding_->gather(mesh_->real(), values.data());
+        make_shell_field(*mesh_, fft_, shells_, bin, values[k]);
+        std::vector<T>& folded = folded_[keys[k]];
+        folded.resize(folding_->size());
+        folding_->gather(mesh_->real(), folded.data());
         mesh_->fill_zero();  // make_shell_field starts from a zero mesh
       } else {
         // spectrum() leaves the mesh zero again.
-        fill_shell_modes(*mesh_, shells_, bin, field_leg);
-        fft_.spectrum(*mesh_, shells_.band[static_cast<std::size_t>(bin)], spectra_[key]);
+        scatter_shell_modes(*mesh_, shells_, bin, values[k]);
+        fft_.spectrum(*mesh_, shells_.band[static_cast<std::size_t>(bin)], spectra_[keys[k]]);
       }
-      build_seconds_ += MPI_Wtime() - start;
     }
+    build_seconds_ += MPI_Wtime() - start;
+  }
   // Without folding the mesh is only where fields are built: its memory serves the real rows next.
   if (!folding_) mesh_.reset();
 }
@@ -158,6 +168,33 @@ std::vector<Leg> distinct_legs(const std::vector<LegTriple>& products) {
   return legs;
 }
 
+std::vector<std::vector<std::size_t>> weight_families(const std::vector<LegTriple>& products) {
+  std::vector<std::set<std::string>> keys;  // each family's weights
+  std::vector<std::vector<std::size_t>> families;
+  std::vector<std::size_t> unweighted;
+  for (std::size_t p = 0; p < products.size(); ++p) {
+    std::set<std::string> key;
+    for (const Leg* leg : {&products[p].a, &products[p].b, &products[p].c})
+      if (!leg->weight.is_unit()) key.insert(leg->weight.name());
+    if (key.empty()) {
+      unweighted.push_back(p);
+      continue;
+    }
+    const auto family = static_cast<std::size_t>(std::find(keys.begin(), keys.end(), key) - keys.begin());
+    if (family == keys.size()) {
+      keys.push_back(key);
+      families.emplace_back();
+    }
+    families[family].push_back(p);
+  }
+  if (families.empty()) families.emplace_back();
+  std::vector<std::size_t>& first = families.front();
+  first.insert(first.end(), unweighted.begin(), unweighted.end());
+  std::sort(first.begin(), first.end());
+  if (first.empty()) families.clear();
+  return families;
+}
+
 template <class T>
 std::vector<std::vector<double>> grouped_triangle_sums(ShellFieldCache<T>& cache, const std::vector<GroupPass>& passes,
                                                        const std::vector<Triangle>& triangles, int n_bins,
@@ -186,15 +223,21 @@ std::vector<std::vector<double>> grouped_triangle_sums(ShellFieldCache<T>& cache
         if (first_of[p] == p) sums[p].assign(subset.size(), 0.0);
       for (const auto& piece : cache.pieces(segment)) {
         cache.load(piece);
+        // Every product of the pass in one sweep over the piece (TriangleSums::add of a list).
+        std::vector<typename TriangleSums<T>::Product> fields;
+        std::vector<std::vector<double>*> into;
         for (std::size_t p = 0; p < products.size(); ++p) {
           if (first_of[p] != p) continue;
-          const double start = MPI_Wtime();
-          kernel.add(cache.pointers(products[p].a, n_bins), cache.pointers(products[p].b, n_bins),
-                     cache.pointers(products[p].c, n_bins), piece.length, sums[p]);
-          if (work) {
-            work->seconds += MPI_Wtime() - start;
-            work->flops += 2.0 * static_cast<double>(piece.length) * static_cast<double>(subset.size());
-          }
+          fields.push_back({cache.pointers(products[p].a, n_bins), cache.pointers(products[p].b, n_bins),
+                            cache.pointers(products[p].c, n_bins)});
+          into.push_back(&sums[p]);
+        }
+        const double start = MPI_Wtime();
+        kernel.add(fields, piece.length, into);
+        if (work) {
+          work->seconds += MPI_Wtime() - start;
+          work->flops += 2.0 * static_cast<double>(piece.length) * static_cast<double>(subset.size()) *
+                         static_cast<double>(fields.size());
         }
       }
       for (std::size_t p = 0; p < products.size(); ++p)
