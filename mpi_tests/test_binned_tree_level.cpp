@@ -13,6 +13,7 @@
 #include <map>
 #include <vector>
 
+#include "bispec/core/error.hpp"
 #include "bispec/core/hdf5_handle.hpp"
 #include "bispec/ics/run_ics.hpp"
 #include "bispec/pipeline/measure.hpp"
@@ -115,6 +116,22 @@ TEST(BinnedTreeLevel, EqualsTheDirectAverageOverFundamentalTriangles) {
     // The average is not B0 at one triangle: in these bins it differs by far more than round-off.
     EXPECT_GT(largest_shift, 0.05);
   }
+  // Shell groups (a budget of 3 MB over the ranks holds 3 groups of one or two of the 7 bins, where
+  // all 7 need about 4.6 MB) give the same averages, and a budget below one bin per group is refused.
+  int ranks = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+  const BinnedTreeLevel grouped = bin_averaged_tree_level(power, z, fnl, PrimordialTemplate::equilateral,
+                                                          binning, triangles, MPI_COMM_WORLD, 3e6 / ranks);
+  const BinnedTreeLevel whole = bin_averaged_tree_level(power, z, fnl, PrimordialTemplate::equilateral,
+                                                        binning, triangles, MPI_COMM_WORLD);
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    if (!std::isfinite(whole.B112[t])) continue;
+    EXPECT_NEAR(grouped.B0[t], whole.B0[t], 1e-12 * std::abs(whole.B0[t]));
+    EXPECT_NEAR(grouped.B112[t], whole.B112[t], 1e-12 * std::abs(whole.B112[t]));
+  }
+  EXPECT_THROW(bin_averaged_tree_level(power, z, fnl, PrimordialTemplate::equilateral, binning, triangles,
+                                       MPI_COMM_WORLD, 1e3),
+               Error);
   // At fNL = 0 no primordial term is summed, and B112 is the same.
   const BinnedTreeLevel gaussian =
       bin_averaged_tree_level(power, z, 0.0, PrimordialTemplate::local, binning, triangles, MPI_COMM_WORLD);

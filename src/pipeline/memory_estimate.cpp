@@ -11,11 +11,6 @@ namespace bispec {
 
 double MemoryEstimate::peak() const { return std::max({assignment, triangle_counts, bispectrum}); }
 
-double folded_field_bytes(const SlabLayout& slab) {
-  const double half = static_cast<double>(slab.n / 2);
-  return 8.0 * static_cast<double>(slab.local_n0) * (half + 1) * (half + 2) / 2;
-}
-
 double particle_bytes(std::size_t particles, bool with_masses, int position_bytes) {
   return (3.0 * position_bytes + (with_masses ? 8.0 : 0.0)) * static_cast<double>(particles);
 }

@@ -4,19 +4,50 @@
 #include <climits>
 #include <cmath>
 #include <functional>
+#include <set>
 #include <string>
 
+#include "bispec/core/error.hpp"
 #include "bispec/estimate/bispectrum.hpp"
 #include "bispec/grid/slab_layout.hpp"
 #include "bispec/shells/shell_grid.hpp"
 #include "bispec/shells/shell_modes.hpp"
 #include "bispec/theory/tree_level.hpp"
+#include "bispec/triangles/cell_folding.hpp"
 
 namespace bispec {
 
+namespace {
+
+// The group size for bispectrum_mode_sums (0: all bins at once) that keeps the shell fields held at
+// once below `budget` bytes per rank: every distinct leg's folded double field of every bin when they
+// fit, else 3 groups of as many bins as fit (triangles/shell_groups.hpp). The same on every rank.
+// Collective; an Error on every rank when not even 3 single-bin groups fit.
+int group_size(const std::vector<LegTriple>& products, const Binning& grid, const SlabLayout& layout,
+               double budget, MPI_Comm comm) {
+  std::set<std::string> legs;
+  for (const LegTriple& p : products)
+    for (const Leg* l : {&p.a, &p.b, &p.c}) legs.insert(l->weight.name());
+  double field = folded_field_bytes(layout);
+  MPI_Allreduce(MPI_IN_PLACE, &field, 1, MPI_DOUBLE, MPI_MAX, comm);
+  const double per_bin = static_cast<double>(legs.size()) * field;
+  if (per_bin * grid.n_bispec <= budget) return 0;
+  const int size = static_cast<int>(budget / (3 * per_bin));
+  if (size < 1)
+    throw Error("--bin-average",
+                "needs " + std::to_string(static_cast<long long>(3 * per_bin / 1e6)) + " MB per rank for " +
+                    std::to_string(legs.size()) + " weighted shells on " + std::to_string(grid.ngrid) +
+                    "^3, over its budget of " + std::to_string(static_cast<long long>(budget / 1e6)) +
+                    " MB: run on more ranks, or measure with a smaller --kmax");
+  return size;
+}
+
+}  // namespace
+
 BinnedTreeLevel bin_averaged_tree_level(const LinearPower& power, double z, double fnl,
                                         PrimordialTemplate shape, const Binning& binning,
-                                        const std::vector<Triangle>& triangles, MPI_Comm comm) {
+                                        const std::vector<Triangle>& triangles, MPI_Comm comm,
+                                        double shell_field_budget) {
   // Every side of a fundamental triangle is below kmax, so on M > 3 kmax/k_f the shell products
   // close exactly the triangles q1 + q2 + q3 = 0 (docs/conventions.md: Shells, "Shell grid").
   const int m = shell_grid_size(INT_MAX, binning.hi(binning.n_bispec - 1));
@@ -69,7 +100,8 @@ BinnedTreeLevel bin_averaged_tree_level(const LinearPower& power, double z, doub
       primordial.push_back(false);
     }
   const std::vector<std::vector<double>> sums =
-      bispectrum_mode_sums(products, layout, grid, shells, triangles, Precision::Double, comm);
+      bispectrum_mode_sums(products, layout, grid, shells, triangles, Precision::Double, comm,
+                           group_size(products, grid, layout, shell_field_budget, comm));
   BinnedTreeLevel out{std::vector<double>(triangles.size(), 0.0), std::vector<double>(triangles.size(), 0.0)};
   for (std::size_t r = 0; r < triangles.size(); ++r) {
     // The count is N_tri in the sums' normalisation, which the ratios do not depend on.

@@ -6,6 +6,11 @@
 
 namespace bispec {
 
+double folded_field_bytes(const SlabLayout& slab) {
+  const double half = static_cast<double>(slab.n / 2);
+  return 8.0 * static_cast<double>(slab.local_n0) * (half + 1) * (half + 2) / 2;
+}
+
 namespace {
 // Whether c represents its orbit {c, N - c} under c -> -c mod N: 0 <= c <= N/2.
 bool is_folded(std::ptrdiff_t c, std::ptrdiff_t n) { return 2 * c <= n; }

@@ -18,6 +18,7 @@
 
 #include "bispec/shells/shell_choices.hpp"
 #include "bispec/grid/slab_layout.hpp"
+#include "bispec/triangles/cell_folding.hpp"  // folded_field_bytes
 
 namespace bispec {
 
@@ -58,10 +59,6 @@ constexpr std::uint64_t min_budget_chunk_particles = std::uint64_t(1) << 16;
 constexpr double process_baseline_bytes = 64e6;
 std::uint64_t choose_chunk_particles(std::uint64_t requested, double budget_bytes, double mesh_bytes,
                                      double bytes_per_particle, std::uint64_t largest_share);
-
-// Bytes of one folded double field of `slab` (CellFolding's cells: 0 <= z <= x <= N/2 of every
-// local x-z plane).
-double folded_field_bytes(const SlabLayout& slab);
 
 // docs/conventions.md: Performance options --memory-budget: the shell group sizes (triangles/shell_groups.hpp) that keep each shell
 // stage under `budget_bytes` per rank; 0 means all shells at once (they fit, or no budget). A stage

@@ -25,9 +25,12 @@ struct BinnedTreeLevel {
 // The bin averages at redshift z for every triangle of `binning` (its box and edges; its ngrid is
 // replaced by the smallest FFT-friendly grid above 3 kmax/k_f), with B0 of `shape` at `fnl` (0 without
 // computing it at fnl = 0). Where a bin triple holds no fundamental triangle the values are NaN or
-// round-off: callers blank those rows by their count. Collective; complete on every rank.
+// round-off: callers blank those rows by their count. The weighted shell fields held at once stay
+// below `shell_field_budget` bytes per rank, in shell groups when all do not fit; an Error naming
+// --bin-average when not even one bin of each of 3 groups fits. Collective; complete on every rank.
 BinnedTreeLevel bin_averaged_tree_level(const LinearPower& power, double z, double fnl,
                                         PrimordialTemplate shape, const Binning& binning,
-                                        const std::vector<Triangle>& triangles, MPI_Comm comm);
+                                        const std::vector<Triangle>& triangles, MPI_Comm comm,
+                                        double shell_field_budget = 2e9);
 
 }  // namespace bispec

@@ -14,8 +14,13 @@
 #include <vector>
 
 #include "bispec/fft/pencil_layout.hpp"
+#include "bispec/grid/slab_layout.hpp"
 
 namespace bispec {
+
+// Bytes of one folded double field of `slab` (CellFolding's cells: 0 <= z <= x <= N/2 of every
+// local x-z plane).
+double folded_field_bytes(const SlabLayout& slab);
 
 class CellFolding {
  public:
