@@ -77,14 +77,35 @@ void evolve_particles(ParticleSet& particles, const PmRun& run, const Log& log, 
   }
 
   PmForce force(run.pm_grid, run.box, run.cosmology.omega_m, comm, run.kernel);
+  // Where the rest of a step's time goes, timed as the force times its parts (rank 0's wall seconds,
+  // the initial exchange and force included); `other` is what the parts leave of the whole.
+  struct {
+    double kick_drift = 0, exchange = 0, kick = 0, output = 0;
+  } outside;
+  const double t_begin = MPI_Wtime();
+  double t = t_begin;
+  const auto lap = [&t](double& into) {
+    const double now = MPI_Wtime();
+    into += now - t;
+    t = now;
+  };
+  double in_force = 0;  // the force's own time, skipped by the laps
+  const auto compute_force = [&](std::vector<double>& into) {
+    force.compute(particles, into);
+    const double now = MPI_Wtime();
+    in_force += now - t;
+    t = now;
+  };
   particles = exchange_to_slab_owners(std::move(particles), force.owners(), run.box, comm);
+  lap(outside.exchange);
   // u (km/s) → p = a^{3/2} u / 100 (docs/conventions.md: Evolution).
   {
     const double scale = std::pow(a_start, 1.5) / kVelocityUnit;
     for (double& v : particles.vel) v *= scale;
   }
   std::vector<double> acc;
-  force.compute(particles, acc);
+  t = MPI_Wtime();  // the momentum conversion above is left to `other`
+  compute_force(acc);
 
   const int steps = static_cast<int>(a.size()) - 1;
   const double t0 = MPI_Wtime();
@@ -107,12 +128,15 @@ void evolve_particles(ParticleSet& particles, const PmRun& run, const Log& log, 
       p[i] += kick1 * acc[i];
       pos[i] = wrap_into_box(pos[i] + drift * p[i], run.box);
     }
+    lap(outside.kick_drift);
     particles = exchange_to_slab_owners(std::move(particles), force.owners(), run.box, comm);
-    force.compute(particles, acc);
+    lap(outside.exchange);
+    compute_force(acc);
     const double kick2 = growth.kick_factor(ah, a1, a1);
     p = particles.vel.data();
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < particles.pos.size(); ++i) p[i] += kick2 * acc[i];
+    lap(outside.kick);
 
     const double elapsed = MPI_Wtime() - t0 - writing;
     const double per_step = elapsed / (s + 1);
@@ -128,7 +152,10 @@ void evolve_particles(ParticleSet& particles, const PmRun& run, const Log& log, 
       ++next_output;
     }
     writing += MPI_Wtime() - t_output;
+    t = t_output;
+    lap(outside.output);
   }
+  const double whole = MPI_Wtime() - t_begin;
   // Where the force's time went (rank 0's wall seconds, the initial force included).
   const PmForceTimes& f = force.times();
   std::ostringstream parts;
@@ -138,6 +165,15 @@ void evolve_particles(ParticleSet& particles, const PmRun& run, const Log& log, 
         << short_number(f.inverse_fft, 3) << " s, ghosts " << short_number(f.ghosts, 3)
         << " s, gradient and interpolation " << short_number(f.interpolation, 3) << " s";
   step_log.info(parts.str());
+  const double other =
+      whole - in_force - outside.kick_drift - outside.exchange - outside.kick - outside.output;
+  std::ostringstream step_parts;
+  step_parts << "PM steps " << short_number(whole, 3) << " s: force " << short_number(in_force, 3)
+             << " s, kick and drift " << short_number(outside.kick_drift, 3) << " s, exchange "
+             << short_number(outside.exchange, 3) << " s in " << steps + 1 << " calls, second kick "
+             << short_number(outside.kick, 3) << " s, output " << short_number(outside.output, 3)
+             << " s, other " << short_number(other, 3) << " s";
+  step_log.info(step_parts.str());
 }
 
 }  // namespace bispec
