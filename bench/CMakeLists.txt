@@ -13,3 +13,8 @@ bispec_set_warnings(bispec_bench_kernels)
 add_executable(bispec_input_floors input_floors.cpp)
 target_link_libraries(bispec_input_floors PRIVATE bispec_core)
 bispec_set_warnings(bispec_input_floors)
+
+# The PM force's particle passes against plain CIC interpolation and deposit (docs/performance.md).
+add_executable(bispec_pm_step_floors pm_step_floors.cpp)
+target_link_libraries(bispec_pm_step_floors PRIVATE bispec_core benchmark::benchmark)
+bispec_set_warnings(bispec_pm_step_floors)
