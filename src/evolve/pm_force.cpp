@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstring>
 
 #include "bispec/assign/ghost_slab.hpp"
 #include "bispec/assign/mas_kernel.hpp"
@@ -39,6 +40,15 @@ inline CicAxis cic_axis(double u, double shift, std::ptrdiff_t n, bool wrap) {
   a.w_lo = 1 - t;
   a.w_hi = t;
   return a;
+}
+
+// Two neighbouring mesh values (z and z + 1) as one pair of SSE2 lanes; each lane's arithmetic is
+// the scalar code's, operation for operation.
+typedef double Pair __attribute__((vector_size(16)));
+inline Pair load_pair(const double* at) {
+  Pair v;
+  std::memcpy(&v, at, sizeof v);
+  return v;
 }
 
 // i in [−n, 2n) wrapped into [0, n).
@@ -171,6 +181,7 @@ void PmForce::interpolate(const ParticleSet& particles, std::vector<double>& acc
   const bool spectral = kernel_.gradient == PmGradient::Spectral;
   const GradientStencil stencil = gradient_stencil(kernel_, lattice_weight_);
   const double near = stencil.near / h, far = stencil.far / h;
+  const Pair near2 = {near, near}, far2 = {far, far};
   GhostSlab potential(delta_, 2, 4, owners_, comm_);
   potential.fill_ghosts();
   lap(times_.ghosts);
@@ -201,6 +212,34 @@ void PmForce::interpolate(const ParticleSet& particles, std::vector<double>& acc
       plane[k] = potential.plane(ex + k - 2);
       row[k] = wrap_index(ay.lo + k - 2, n) * stride;
       col[k] = wrap_index(az.lo + k - 2, n);
+    }
+    if (!spectral && az.lo >= 2 && az.lo + 3 < n) {
+      // Columns lo − 2 … lo + 3 unwrapped (all but 5 of every n): the nodes c = 0 and 1 are
+      // neighbours in memory and are taken as the two lanes of a pair, with the same operations, in
+      // the same order, as the general path below, so the force is the same to the bit.
+      const std::ptrdiff_t z = az.lo;
+      Pair g[2][2][3];
+      for (int a = 0; a < 2; ++a)
+        for (int b = 0; b < 2; ++b) {
+          const double* at = plane[2 + a];
+          const std::ptrdiff_t r = row[2 + b] + z;
+          g[a][b][0] = near2 * (load_pair(plane[3 + a] + r) - load_pair(plane[1 + a] + r)) -
+                       far2 * (load_pair(plane[4 + a] + r) - load_pair(plane[a] + r));
+          g[a][b][1] = near2 * (load_pair(at + row[3 + b] + z) - load_pair(at + row[1 + b] + z)) -
+                       far2 * (load_pair(at + row[4 + b] + z) - load_pair(at + row[b] + z));
+          g[a][b][2] = near2 * (load_pair(at + r + 1) - load_pair(at + r - 1)) -
+                       far2 * (load_pair(at + r + 2) - load_pair(at + r - 2));
+        }
+      const Pair wz = {az.w_lo, az.w_hi};
+      for (int d = 0; d < 3; ++d) {
+        const auto along_z = [&](int a, int b) {
+          const Pair p = wz * g[a][b][d];
+          return p[0] + p[1];
+        };
+        const auto bilinear = [&](int a) { return ay.w_lo * along_z(a, 0) + ay.w_hi * along_z(a, 1); };
+        acc[3 * i + static_cast<std::size_t>(d)] = ax.w_lo * bilinear(0) + ax.w_hi * bilinear(1);
+      }
+      continue;
     }
     // The force at node (lo_x + a, lo_y + b, lo_z + c): the stencil on ψ, or the mesh's F_first.
     const auto node_force = [&](int a, int b, int c, double out[3]) {
