@@ -216,7 +216,8 @@ void PmForce::interpolate(const ParticleSet& particles, std::vector<double>& acc
     if (!spectral && az.lo >= 2 && az.lo + 3 < n) {
       // Columns lo − 2 … lo + 3 unwrapped (all but 5 of every n): the nodes c = 0 and 1 are
       // neighbours in memory and are taken as the two lanes of a pair, with the same operations, in
-      // the same order, as the general path below, so the force is the same to the bit.
+      // the same order, as the general path below, so the force is the same to the bit (in the default
+      // build; one with -march=native may fuse multiplies and adds differently in the two paths).
       const std::ptrdiff_t z = az.lo;
       Pair g[2][2][3];
       for (int a = 0; a < 2; ++a)
