@@ -8,7 +8,7 @@
 //
 // Run under mpirun with the ranks of the run it stands for (each rank times its own slab, so the
 // cores share memory bandwidth as in the run); the iteration counts are fixed, so the collective
-// BM_PmForce runs equally often on every rank. Only rank 0 reports. Counters: ns_per_particle (wall)
+// BM_PmForce runs equally often on every rank; threads per rank as `bispec evolve` has them. Only rank 0 reports. Counters: ns_per_particle (wall)
 // and cpu_ns_per_particle (the thread's CPU time, steadier on a shared machine), and
 // for BM_PmForce the force's parts per particle (deposit_ns, interpolation_ns) or per call.
 #include <benchmark/benchmark.h>
@@ -23,6 +23,7 @@
 #include <random>
 #include <vector>
 
+#include "bispec/core/threads.hpp"
 #include "bispec/distribute/slab_exchange.hpp"
 #include "bispec/evolve/pm_force.hpp"
 #include "bispec/fft/slab_fft.hpp"
@@ -259,6 +260,8 @@ int main(int argc, char** argv) {
   MPI_Init(&argc, &argv);
   {
     bispec::FftwMpiSession fftw;
+    // Threads per rank as `bispec evolve` resolves them (1 each for 2 ranks on 2 cores).
+    const bispec::ScopedThreads threads(bispec::resolve_threads(0, MPI_COMM_WORLD));
     benchmark::Initialize(&argc, argv);
     if (world_rank() == 0) {
       benchmark::RunSpecifiedBenchmarks();
