@@ -27,8 +27,8 @@ fields_made_by, n_particles, box_size, ngrid). Theory lines (short-dashed: tree 
 one loop, when the tables carry one-loop columns; long-dashed green: Scoccimarro & Couchman 2001) are
 evaluated at the effective triangles, except that in the fNL rows (ratio, difference, even) the
 tree-level B0 and B112 are B0_bin and B112_bin, their averages over each bin's fundamental triangles,
-when the table has them (`theory bispectrum --bin-average`, which the suite runs). At tree level the fNL rows are ratio = 1 + B0/B112, difference = B0 and even = 0
-(paper eqs. 8, 17). For P, the one-loop expansion (paper eq. 12) has P12 as
+when the table has them (`theory bispectrum --bin-average`, which the suite runs). At tree level the
+fNL rows are ratio = 1 + B0/B112, difference = B0 and even = 0 (paper eqs. 8, 17). For P, the one-loop expansion (paper eq. 12) has P12 as
 its only fNL term, linear in fNL: the even part of P is 0 at that order (drawn, and said so in the
 figure); see docs/plots.md for the terms that make the measured one. A theory table computed for
 another fNL than the combined file is rescaled (B0 and the one-loop terms linear in fNL by the ratio

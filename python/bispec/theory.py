@@ -5,7 +5,7 @@ bispectrum`` with the same options (``_`` for ``-``), checked by the program's p
     p = theory.power(z=0, kmin=0.01, kmax=0.3, nk=50, one_loop=True)      # p["k"], p["P_1loop"]
     b = theory.bispectrum(k1, k2, k3, z=1, fnl=100)                       # b["B_tree"]
     b = theory.bispectrum(measurement=result)                              # at its effective triangles
-    b = theory.bispectrum(measurement=result, bin_average=True)            # also B0 averaged over its bins
+    b = theory.bispectrum(measurement=result, bin_average=True)            # also B0_bin, B112_bin, B_tree_bin
 
 Each returns a dict of numpy arrays named as the program's output columns, plus ``attrs`` (a dict of
 the output's attributes: the cosmology, D, f, sigma8, k_nl, ...). Cosmology options: h, omega_m,
@@ -59,8 +59,8 @@ def bispectrum(k1=None, k2=None, k3=None, *, measurement=None, comm=None, **opti
     """Tree-level B (B0, B112, B_tree, B_sc01, B_tree_nowiggle; with ``one_loop=True`` the one-loop
     terms) for triangles of sides k1, k2, k3 (h/Mpc arrays), or at the effective triangles of
     ``measurement`` (a Result or a file name of a measure/combine output; z and fnl default to its
-    own; with ``bin_average=True`` also B0_bin, the primordial B0 averaged over each of its bins'
-    fundamental triangles)."""
+    own; with ``bin_average=True`` also B0_bin, B112_bin and B_tree_bin, the tree level averaged over
+    each of its bins' fundamental triangles)."""
     if (measurement is None) == (k1 is None):
         raise ValueError("give the triangles as k1, k2, k3 or measurement=, not both")
 

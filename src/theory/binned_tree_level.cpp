@@ -77,16 +77,16 @@ BinnedTreeLevel bin_averaged_tree_level(const LinearPower& power, double z, doub
                                  [half_power](double k) { return std::pow(k, 2 * half_power); });
   };
 
-  std::vector<LegTriple> products = {{Leg{}, Leg{}, Leg{}}};  // the count N_tri
+  // Products in order: the count N_tri, B0's terms, B112's terms.
+  std::vector<LegTriple> products = {{Leg{}, Leg{}, Leg{}}};
   std::vector<double> coefficients = {0.0};
-  std::vector<bool> primordial = {false};
   if (fnl != 0)
     for (const SeparableTerm& t : separable_terms(shape)) {
       products.push_back(
           {primordial_leg(t.thirds[0]), primordial_leg(t.thirds[1]), primordial_leg(t.thirds[2])});
       coefficients.push_back(fnl * t.coefficient);
-      primordial.push_back(true);
     }
+  const std::size_t first_gravitational = products.size();
   // The pairs (1,2), (1,3), (2,3) with the third side c.
   const std::array<std::array<int, 3>, 3> pairs = {{{0, 1, 2}, {0, 2, 1}, {1, 2, 0}}};
   for (const auto& pair : pairs)
@@ -97,7 +97,6 @@ BinnedTreeLevel bin_averaged_tree_level(const LinearPower& power, double z, doub
       legs[static_cast<std::size_t>(pair[2])] = side_leg(t.half_powers[2]);
       products.push_back({legs[0], legs[1], legs[2]});
       coefficients.push_back(t.coefficient);
-      primordial.push_back(false);
     }
   const std::vector<std::vector<double>> sums =
       bispectrum_mode_sums(products, layout, grid, shells, triangles, Precision::Double, comm,
@@ -111,7 +110,7 @@ BinnedTreeLevel bin_averaged_tree_level(const LinearPower& power, double z, doub
       continue;
     }
     for (std::size_t p = 1; p < products.size(); ++p)
-      (primordial[p] ? out.B0 : out.B112)[r] += coefficients[p] * sums[p][r] / count;
+      (p < first_gravitational ? out.B0 : out.B112)[r] += coefficients[p] * sums[p][r] / count;
   }
   return out;
 }

@@ -29,7 +29,8 @@ struct TheoryParams {
   // bispectrum --one-loop: the infrared cutoff of B112^II (h/Mpc); default 2π/box_size of --from.
   std::optional<double> kir;
   int loop_resolution = 1;  // quadrature panels multiplier of the one-loop integrals
-  // power: Kaiser's P0 P2 P4; bispectrum: the tree-level multipoles B{ell}_{leg} (redshift_space.hpp)
+  // power: Kaiser's P_ell; bispectrum: the tree-level multipoles B{ell}_{leg}, for every order of
+  // kMultipoleOrders (redshift_space.hpp)
   bool rsd = false;
   // bispectrum --from: add B0_bin, B112_bin, B_tree_bin, averaged over each bin's fundamental triangles
   // (binned_tree_level.hpp)
