@@ -42,27 +42,27 @@ double mean_z(std::size_t rows, Value value, Sigma sigma) {
 
 // `twin`: the inputs are two files of the same objects.
 void expect_consistent_with_zero(const Measurement& m, bool shot_terms_expected, bool twin) {
-  ASSERT_FALSE(m.cross_bispectrum.empty());
-  for (const auto& [letters, t] : m.cross_bispectrum) {
+  ASSERT_FALSE(m.bispectra.empty());
+  for (const auto& [key, t] : m.bispectra) {
     const double z = mean_z(
         t.size(), [&](std::size_t r) { return t.B[r]; },
         [&](std::size_t r) { return std::sqrt(t.var_gauss[r]); });
-    EXPECT_LT(std::abs(z), 3.0) << "bispectrum_" << letters;
+    EXPECT_LT(std::abs(z), 3.0) << "bispectrum_" << key.letters;
     // The subtracted terms themselves are many σ away from zero where legs share an input.
-    const bool mixed = letters != "AAA" && letters != "BBB";
+    const bool mixed = key.letters != "AAA" && key.letters != "BBB";
     const double shot_z = mean_z(
         t.size(), [&](std::size_t r) { return t.B_shot[r]; },
         [&](std::size_t r) { return std::sqrt(t.var_gauss[r]); });
     if (shot_terms_expected || !mixed)
-      EXPECT_GT(shot_z, 4.0) << "bispectrum_" << letters;
+      EXPECT_GT(shot_z, 4.0) << "bispectrum_" << key.letters;
     else
-      EXPECT_LT(std::abs(shot_z), 3.0) << "bispectrum_" << letters;
+      EXPECT_LT(std::abs(shot_z), 3.0) << "bispectrum_" << key.letters;
   }
   // Gaussian variance of a power over M modes (M/2 independent): (P_xx P_yy + P_xy²)·2/M with total
   // (signal + noise) powers; the noise is in P_xy where x and y are one file.
   const auto table = [&](const std::string& xy) -> const PowerSpectrumTable& {
-    for (const auto& p : m.cross_power)
-      if (p.letters == xy) return p.table;
+    for (const auto& p : m.power_spectra)
+      if (p.key.letters == xy) return p.table;
     throw std::runtime_error("no power_" + xy);
   };
   const auto total = [&](const std::string& xy, std::size_t r) {

@@ -59,7 +59,7 @@ Measurement layout(long long seed, double fnl) {
   m.version = "test";
   m.fnl = fnl;
   m.seed = seed;
-  PowerSpectrumTable& p = m.power;
+  PowerSpectrumTable& p = m.power();
   for (int b = 0; b < kPower; ++b) {
     p.k_lo.push_back(m.kmin + b * width);
     p.k_hi.push_back(m.kmin + (b + 1) * width);
@@ -67,7 +67,7 @@ Measurement layout(long long seed, double fnl) {
     p.k_eff.push_back((b + 1.02) * width);
   }
   p.n_modes = {18, 90, 250};
-  BispectrumTable& t = m.bispectrum;
+  BispectrumTable& t = m.bispectrum();
   // Largest sides in bins 0, 1, 1, 2: the kmax scan takes 1, 3 and 4 triangles.
   t.i1 = {0, 0, 1, 1};
   t.i2 = {0, 1, 1, 2};
@@ -86,8 +86,8 @@ Measurement layout(long long seed, double fnl) {
 }
 
 void set_data(Measurement& m, const Eigen::VectorXd& x, const Eigen::VectorXd& var_gauss) {
-  m.power.P.assign(x.data(), x.data() + kPower);
-  BispectrumTable& t = m.bispectrum;
+  m.power().P.assign(x.data(), x.data() + kPower);
+  BispectrumTable& t = m.bispectrum();
   t.B.assign(x.data() + kPower, x.data() + kPoints);
   t.var_gauss.assign(var_gauss.data(), var_gauss.data() + kTriangles);
   t.B_shot.assign(kTriangles, 0.0);
@@ -138,7 +138,7 @@ Synthetic make_suite(int n, unsigned seed) {
     set_data(minus, x - kFnl * s.derivative - eta, 1e3 * var_g);
     for (int b = 0; b < kPower; ++b)
       s.gaussian_variance(b) +=
-          2 * (x(b) + kShot) * (x(b) + kShot) / static_cast<double>(g.power.n_modes[b]) / n;
+          2 * (x(b) + kShot) * (x(b) + kShot) / static_cast<double>(g.power().n_modes[b]) / n;
     s.gaussian_variance.tail(kTriangles) += var_g / n;
     s.gaussian.push_back(g), s.plus.push_back(plus), s.minus.push_back(minus);
   }
@@ -328,7 +328,7 @@ TEST_F(FisherTest, ShrinkageUsesTheDocumentedWeight) {
   for (int r = 0; r < n; ++r) {
     const Measurement& g = s.gaussian[r];
     for (int i = 0; i < kPoints; ++i)
-      x[r][i] = (i < kPower ? g.power.P[i] : g.bispectrum.B[i - kPower]) / std::sqrt(s.gaussian_variance(i));
+      x[r][i] = (i < kPower ? g.power().P[i] : g.bispectrum().B[i - kPower]) / std::sqrt(s.gaussian_variance(i));
   }
   std::vector<double> mean(kPoints, 0);
   for (int i = 0; i < kPoints; ++i)
@@ -423,14 +423,14 @@ TEST_F(FisherTest, BadSuitesAreRefusedOnEveryRankAndWriteNothing) {
 
   // A singular sample covariance: triangle 3 is twice triangle 2 in every fNL = 0 member.
   Synthetic collinear = make_suite(12, 4);
-  for (Measurement& g : collinear.gaussian) g.bispectrum.B[3] = 2 * g.bispectrum.B[2];
+  for (Measurement& g : collinear.gaussian) g.bispectrum().B[3] = 2 * g.bispectrum().B[2];
   const std::vector<std::string> collinear_files = write(collinear);
   const std::string singular = refusal(collinear_files, CovarianceKind::sample);
   EXPECT_NE(singular.find("sample covariance of B at kmax"), std::string::npos) << singular;
   EXPECT_NE(singular.find("is singular"), std::string::npos) << singular;
   // A zero Gaussian variance.
   Synthetic zero = make_suite(6, 4);
-  for (Measurement& g : zero.gaussian) g.bispectrum.var_gauss[0] = 0;
+  for (Measurement& g : zero.gaussian) g.bispectrum().var_gauss[0] = 0;
   const std::string zero_variance = refusal(write(zero), CovarianceKind::gaussian);
   EXPECT_NE(zero_variance.find("is singular: the variance of data point"), std::string::npos)
       << zero_variance;
@@ -439,7 +439,7 @@ TEST_F(FisherTest, BadSuitesAreRefusedOnEveryRankAndWriteNothing) {
 TEST_F(FisherTest, IllConditionedCovarianceIsAWarningWithItsNumber) {
   Synthetic s = make_suite(14, 9);
   for (Measurement& g : s.gaussian)
-    g.bispectrum.B[3] = 2 * g.bispectrum.B[2] * (1 + 1e-6 * std::sin(g.bispectrum.B[0]));
+    g.bispectrum().B[3] = 2 * g.bispectrum().B[2] * (1 + 1e-6 * std::sin(g.bispectrum().B[0]));
   std::vector<SuiteMemberFile> members;
   for (std::size_t r = 0; r < s.gaussian.size(); ++r) {
     members.emplace_back("g" + std::to_string(r), s.gaussian[r]);

@@ -98,8 +98,8 @@ Agreement agreement(const PairedDifferences& pairs, const std::vector<double>& b
   double sum_w = 0, sum_wr = 0, chi2 = 0;
   const auto seeds = static_cast<double>(pairs.half.size());
   for (std::size_t t = 0; t < b0.size(); ++t) {
-    if (pairs.plus.bispectrum.ntri[t] == 0 || !std::isfinite(b0[t]) || b0[t] == 0) continue;
-    if (pairs.plus.bispectrum.k3_eff[t] >= kmax) continue;
+    if (pairs.plus.bispectrum().ntri[t] == 0 || !std::isfinite(b0[t]) || b0[t] == 0) continue;
+    if (pairs.plus.bispectrum().k3_eff[t] >= kmax) continue;
     double mean = 0, var = 0;
     for (const auto& d : pairs.half) mean += d[t] / seeds;
     for (const auto& d : pairs.half) var += (d[t] - mean) * (d[t] - mean) / (seeds - 1);
@@ -125,8 +125,8 @@ PairedDifferences paired_differences(const std::string& dir, PrimordialTemplate 
     if (s == 0) first_plus = plus;
     if (rank_of(MPI_COMM_WORLD) != 0) continue;
     const Measurement p = read_measurement_hdf5(plus), m = read_measurement_hdf5(minus);
-    std::vector<double> d(p.bispectrum.B.size());
-    for (std::size_t t = 0; t < d.size(); ++t) d[t] = (p.bispectrum.B[t] - m.bispectrum.B[t]) / 2;
+    std::vector<double> d(p.bispectrum().B.size());
+    for (std::size_t t = 0; t < d.size(); ++t) d[t] = (p.bispectrum().B[t] - m.bispectrum().B[t]) / 2;
     pairs.half.push_back(d);
     if (s == 0) pairs.plus = p;
   }
@@ -151,7 +151,7 @@ TEST(FnlTemplates, PairedLinearFieldsFollowTheirTemplateAndNoOther) {
     if (rank_of(MPI_COMM_WORLD) != 0) continue;
     SCOPED_TRACE(to_string(shape));
     EXPECT_EQ(pairs.plus.fnl_template, shape);
-    ASSERT_EQ(own.size(), pairs.plus.bispectrum.B.size());
+    ASSERT_EQ(own.size(), pairs.plus.bispectrum().B.size());
     const Agreement right = agreement(pairs, own);
     ASSERT_GT(right.rows, 30);
     std::printf("[templates] %-11s vs own theory: amplitude %.3f +- %.3f, chi2/row %.2f over %d rows\n",

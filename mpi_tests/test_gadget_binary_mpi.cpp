@@ -98,18 +98,18 @@ TEST_F(GadgetBinaryMpiTest, SharesAreBalancedAndTogetherTheWrittenParticles) {
 }
 
 void expect_same_measurement(const Measurement& a, const Measurement& b, const std::string& what) {
-  ASSERT_EQ(a.power.size(), b.power.size()) << what;
-  ASSERT_EQ(a.bispectrum.size(), b.bispectrum.size()) << what;
-  ASSERT_GE(a.bispectrum.size(), 1u);
+  ASSERT_EQ(a.power().size(), b.power().size()) << what;
+  ASSERT_EQ(a.bispectrum().size(), b.bispectrum().size()) << what;
+  ASSERT_GE(a.bispectrum().size(), 1u);
   const auto close = [](double x, double y) {
     return std::abs(x - y) <= 1e-6 * std::max(std::abs(x), std::abs(y));
   };
-  for (std::size_t i = 0; i < a.power.size(); ++i)
-    EXPECT_TRUE(close(a.power.P[i], b.power.P[i]))
-        << what << " P bin " << i << ": " << a.power.P[i] << " vs " << b.power.P[i];
-  for (std::size_t t = 0; t < a.bispectrum.size(); ++t)
-    EXPECT_TRUE(close(a.bispectrum.B[t], b.bispectrum.B[t]))
-        << what << " B triangle " << t << ": " << a.bispectrum.B[t] << " vs " << b.bispectrum.B[t];
+  for (std::size_t i = 0; i < a.power().size(); ++i)
+    EXPECT_TRUE(close(a.power().P[i], b.power().P[i]))
+        << what << " P bin " << i << ": " << a.power().P[i] << " vs " << b.power().P[i];
+  for (std::size_t t = 0; t < a.bispectrum().size(); ++t)
+    EXPECT_TRUE(close(a.bispectrum().B[t], b.bispectrum().B[t]))
+        << what << " B triangle " << t << ": " << a.bispectrum().B[t] << " vs " << b.bispectrum().B[t];
   EXPECT_EQ(a.n_particles, b.n_particles) << what;
   EXPECT_DOUBLE_EQ(a.box_size, b.box_size) << what;
   EXPECT_DOUBLE_EQ(a.redshift, b.redshift) << what;
@@ -149,7 +149,7 @@ TEST_F(GadgetBinaryMpiTest, HdfAndEveryBinaryLayoutMeasureTheSame) {
     return run_measure(p, comm_);
   };
   const Measurement reference = measure(path("as_hdf5.hdf5"), InputFormat::Auto);
-  EXPECT_GT(reference.bispectrum.size(), 10u);
+  EXPECT_GT(reference.bispectrum().size(), 10u);
   for (const char* name : {"g1_le", "g1_be", "g2_kpc", "g2_be"}) {
     expect_same_measurement(measure(path(name), InputFormat::Auto), reference, name);
     expect_same_measurement(measure(path(name), InputFormat::Gadget), reference,

@@ -21,16 +21,16 @@ namespace {
 // Geometry from the cache is bit-identical; B also is on the same communicator, and equal to
 // round-off (`b_tolerance`, relative) on another rank count.
 void expect_identical_geometry(const Measurement& a, const Measurement& b, double b_tolerance = 0) {
-  ASSERT_EQ(a.bispectrum.size(), b.bispectrum.size());
-  for (std::size_t t = 0; t < a.bispectrum.size(); ++t) {
-    EXPECT_EQ(a.bispectrum.ntri[t], b.bispectrum.ntri[t]);
-    EXPECT_DOUBLE_EQ(a.bispectrum.k1_eff[t], b.bispectrum.k1_eff[t]);
-    EXPECT_DOUBLE_EQ(a.bispectrum.k3_eff[t], b.bispectrum.k3_eff[t]);
-    EXPECT_DOUBLE_EQ(a.bispectrum.cos12_eff[t], b.bispectrum.cos12_eff[t]);
+  ASSERT_EQ(a.bispectrum().size(), b.bispectrum().size());
+  for (std::size_t t = 0; t < a.bispectrum().size(); ++t) {
+    EXPECT_EQ(a.bispectrum().ntri[t], b.bispectrum().ntri[t]);
+    EXPECT_DOUBLE_EQ(a.bispectrum().k1_eff[t], b.bispectrum().k1_eff[t]);
+    EXPECT_DOUBLE_EQ(a.bispectrum().k3_eff[t], b.bispectrum().k3_eff[t]);
+    EXPECT_DOUBLE_EQ(a.bispectrum().cos12_eff[t], b.bispectrum().cos12_eff[t]);
     if (b_tolerance == 0)
-      EXPECT_DOUBLE_EQ(a.bispectrum.B[t], b.bispectrum.B[t]);
+      EXPECT_DOUBLE_EQ(a.bispectrum().B[t], b.bispectrum().B[t]);
     else
-      EXPECT_NEAR(a.bispectrum.B[t] / b.bispectrum.B[t], 1.0, b_tolerance);
+      EXPECT_NEAR(a.bispectrum().B[t] / b.bispectrum().B[t], 1.0, b_tolerance);
   }
 }
 
@@ -73,7 +73,7 @@ TEST(GeometryCache, WrittenReusedAndReplacedWhenDamaged) {
   // Closed triangles only: another triangle list, another cache file.
   p.open_triangles = false;
   const Measurement closed = run_measure(p, MPI_COMM_WORLD);
-  EXPECT_LT(closed.bispectrum.size(), first.bispectrum.size());
+  EXPECT_LT(closed.bispectrum().size(), first.bispectrum().size());
   p.open_triangles = true;
 
   // A damaged cache file is recomputed (same answer) and replaced by a valid one.
@@ -85,7 +85,7 @@ TEST(GeometryCache, WrittenReusedAndReplacedWhenDamaged) {
   Log quiet(MPI_COMM_WORLD, true);
   const auto reloaded = load_geometry(file, binning, make_triangles(binning, true), quiet, MPI_COMM_WORLD);
   ASSERT_TRUE(reloaded.has_value());
-  EXPECT_EQ(reloaded->ntri.size(), first.bispectrum.size());
+  EXPECT_EQ(reloaded->ntri.size(), first.bispectrum().size());
   // A file for other triangles is not trusted either.
   EXPECT_FALSE(load_geometry(file, binning, make_triangles(binning, false), quiet, MPI_COMM_WORLD).has_value());
 

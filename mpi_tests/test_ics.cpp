@@ -403,9 +403,9 @@ TEST(Ics, SnapshotPowerFollowsItsOwnLinearField) {
     const double growth = background.growth_factor(z) / background.growth_factor(0.0);
     for (std::size_t i = 0; i < linear.size(); ++i) linear.real()[i] = growth * member.delta0->real()[i];
     const PowerSpectrumTable p = measure_power_spectrum(linear, binning, 0.0, MPI_COMM_WORLD);
-    ASSERT_EQ(p.size(), m.power.size());
+    ASSERT_EQ(p.size(), m.power().size());
     for (std::size_t b = 0; b < 4; ++b)
-      EXPECT_NEAR(m.power.P[b] / p.P[b], 1.0, tolerance) << "z = " << z << ", k = " << p.k_eff[b];
+      EXPECT_NEAR(m.power().P[b] / p.P[b], 1.0, tolerance) << "z = " << z << ", k = " << p.k_eff[b];
 
     // P alone would not see a displacement of the wrong sign (δ → −δ): the snapshot's modes must
     // also correlate with the linear field's, r = Re Σ δ_s δ_L* / √(Σ|δ_s|² Σ|δ_L|²) over k < k_Ny/2.

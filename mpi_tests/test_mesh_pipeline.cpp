@@ -60,21 +60,21 @@ TEST(MeshPipeline, MatchesDirectSumAtEveryRankCount) {
     EXPECT_DOUBLE_EQ(m.redshift, 1.0);
     EXPECT_EQ(m.n_ranks, s);
     EXPECT_EQ(m.shot_noise_mode, "none");
-    ASSERT_EQ(m.power.size(), 5u);
-    for (std::size_t b = 0; b < m.power.size(); ++b) {
+    ASSERT_EQ(m.power().size(), 5u);
+    for (std::size_t b = 0; b < m.power().size(); ++b) {
       const auto shell = direct.shell(1.5 + 3 * b, 4.5 + 3 * b);
-      EXPECT_NEAR(m.power.P[b] / direct.power(shell, volume), 1.0, 1e-6);
+      EXPECT_NEAR(m.power().P[b] / direct.power(shell, volume), 1.0, 1e-6);
     }
-    ASSERT_EQ(m.bispectrum.size(), 9u);  // closed triangles of 3 shells
-    for (std::size_t t = 0; t < m.bispectrum.size(); ++t) {
-      const int i = m.bispectrum.i1[t], j = m.bispectrum.i2[t], l = m.bispectrum.i3[t];
+    ASSERT_EQ(m.bispectrum().size(), 9u);  // closed triangles of 3 shells
+    for (std::size_t t = 0; t < m.bispectrum().size(); ++t) {
+      const int i = m.bispectrum().i1[t], j = m.bispectrum().i2[t], l = m.bispectrum().i3[t];
       const auto ref = direct.triangle(direct.shell(1.5 + 3 * i, 4.5 + 3 * i), direct.shell(1.5 + 3 * j, 4.5 + 3 * j),
                                        1.5 + 3 * l, 4.5 + 3 * l);
-      EXPECT_EQ(m.bispectrum.ntri[t], ref.count);
+      EXPECT_EQ(m.bispectrum().ntri[t], ref.count);
       const double b_ref = volume * volume * ref.sum_re / static_cast<double>(ref.count);
-      EXPECT_NEAR(m.bispectrum.B[t] / b_ref, 1.0, 1e-5) << i << j << l;
-      const double p1 = m.bispectrum.P_k1[t], p2 = m.bispectrum.P_k2[t], p3 = m.bispectrum.P_k3[t];
-      EXPECT_NEAR(m.bispectrum.Q[t], m.bispectrum.B[t] / (p1 * p2 + p1 * p3 + p2 * p3), 1e-12 * std::abs(m.bispectrum.Q[t]));
+      EXPECT_NEAR(m.bispectrum().B[t] / b_ref, 1.0, 1e-5) << i << j << l;
+      const double p1 = m.bispectrum().P_k1[t], p2 = m.bispectrum().P_k2[t], p3 = m.bispectrum().P_k3[t];
+      EXPECT_NEAR(m.bispectrum().Q[t], m.bispectrum().B[t] / (p1 * p2 + p1 * p3 + p2 * p3), 1e-12 * std::abs(m.bispectrum().Q[t]));
     }
   }
   MPI_Barrier(MPI_COMM_WORLD);
@@ -137,8 +137,8 @@ TEST(MeshPipeline, CrossSpectraMatchDirectSumsAtEveryRankCount) {
     ASSERT_EQ(m.inputs.size(), 3u);
     EXPECT_EQ(m.inputs[1].input, names[1]);
     EXPECT_EQ(m.inputs[2].letter, "C");
-    EXPECT_EQ(m.power.size(), 0u);  // no group `power` with several inputs
-    ASSERT_EQ(m.cross_power.size(), 6u);  // AA AB AC BB BC CC
+    EXPECT_EQ(m.power().size(), 0u);  // no group `power` with several inputs
+    ASSERT_EQ(m.power_spectra.size(), 6u);  // AA AB AC BB BC CC
     const PowerSpectrumTable& pab = power_of(m, "AB");
     const PowerSpectrumTable& paa = power_of(m, "AA");
     for (std::size_t b = 0; b < pab.size(); ++b) {
@@ -152,7 +152,7 @@ TEST(MeshPipeline, CrossSpectraMatchDirectSumsAtEveryRankCount) {
         EXPECT_GT(power_multipole(pab, ell, MultipolePart::var_gauss)[b], 0.0);
       }
     }
-    ASSERT_EQ(m.cross_bispectrum.size(), 5u);
+    ASSERT_EQ(m.bispectra.size(), 5u);
     int checked = 0;
     for (const std::string letters : {"AAB", "ABA", "BAA", "ABC", "AAA"}) {
       const BispectrumTable& t = table_of(m, letters);
@@ -191,33 +191,33 @@ TEST(MeshPipeline, CrossSpectraMatchDirectSumsAtEveryRankCount) {
     const Measurement one = read_measurement_hdf5(alone.output);
     const Measurement twice = read_measurement_hdf5(self.output);
     EXPECT_TRUE(one.inputs.empty());
-    ASSERT_EQ(twice.cross_bispectrum.size(), 8u);  // AAA AAB ABA ABB BAA BAB BBA BBB
-    EXPECT_EQ(twice.cross_bispectrum[1].letters, "AAB");
-    for (const auto& [letters, t] : twice.cross_bispectrum) {
-      ASSERT_EQ(t.size(), one.bispectrum.size());
+    ASSERT_EQ(twice.bispectra.size(), 8u);  // AAA AAB ABA ABB BAA BAB BBA BBB
+    EXPECT_EQ(twice.bispectra[1].key.letters, "AAB");
+    for (const auto& [key, t] : twice.bispectra) {
+      ASSERT_EQ(t.size(), one.bispectrum().size());
       for (std::size_t r = 0; r < t.size(); ++r) {
-        EXPECT_NEAR(t.B[r], one.bispectrum.B[r], 1e-6 * std::abs(one.bispectrum.B[r])) << letters;
-        EXPECT_NEAR(t.var_gauss[r], one.bispectrum.var_gauss[r], 1e-6 * one.bispectrum.var_gauss[r]) << letters;
-        EXPECT_NEAR(t.Q[r], one.bispectrum.Q[r], 1e-6 * std::abs(one.bispectrum.Q[r])) << letters;
+        EXPECT_NEAR(t.B[r], one.bispectrum().B[r], 1e-6 * std::abs(one.bispectrum().B[r])) << key.letters;
+        EXPECT_NEAR(t.var_gauss[r], one.bispectrum().var_gauss[r], 1e-6 * one.bispectrum().var_gauss[r]) << key.letters;
+        EXPECT_NEAR(t.Q[r], one.bispectrum().Q[r], 1e-6 * std::abs(one.bispectrum().Q[r])) << key.letters;
         // The multipoles of a field crossed with its copy are its auto multipoles, variances too.
         for (const int ell : {2, 4, 6})
           for (int leg = 0; leg < 3; ++leg) {
-            const double auto_ell = bispectrum_multipole(one.bispectrum, ell, leg)[r];
-            const double auto_var = bispectrum_multipole(one.bispectrum, ell, leg, MultipolePart::var_gauss)[r];
+            const double auto_ell = bispectrum_multipole(one.bispectrum(), ell, leg)[r];
+            const double auto_var = bispectrum_multipole(one.bispectrum(), ell, leg, MultipolePart::var_gauss)[r];
             EXPECT_NEAR(bispectrum_multipole(t, ell, leg)[r], auto_ell,
                         1e-6 * (std::abs(auto_ell) + std::sqrt(auto_var)))
-                << letters << " ell " << ell << " leg " << leg;
+                << key.letters << " ell " << ell << " leg " << leg;
             EXPECT_NEAR(bispectrum_multipole(t, ell, leg, MultipolePart::var_gauss)[r], auto_var, 1e-6 * auto_var)
-                << letters << " ell " << ell << " leg " << leg;
+                << key.letters << " ell " << ell << " leg " << leg;
           }
       }
     }
-    for (std::size_t b = 0; b < one.power.size(); ++b) {
-      EXPECT_NEAR(power_of(twice, "AB").P[b], one.power.P[b], 1e-6 * one.power.P[b]);
+    for (std::size_t b = 0; b < one.power().size(); ++b) {
+      EXPECT_NEAR(power_of(twice, "AB").P[b], one.power().P[b], 1e-6 * one.power().P[b]);
       for (const int ell : {2, 4, 6}) {
-        const double auto_var = power_multipole(one.power, ell, MultipolePart::var_gauss)[b];
-        EXPECT_NEAR(power_multipole(power_of(twice, "AB"), ell)[b], power_multipole(one.power, ell)[b],
-                    1e-6 * one.power.P[b]);
+        const double auto_var = power_multipole(one.power(), ell, MultipolePart::var_gauss)[b];
+        EXPECT_NEAR(power_multipole(power_of(twice, "AB"), ell)[b], power_multipole(one.power(), ell)[b],
+                    1e-6 * one.power().P[b]);
         EXPECT_NEAR(power_multipole(power_of(twice, "AB"), ell, MultipolePart::var_gauss)[b], auto_var, 1e-6 * auto_var);
       }
     }

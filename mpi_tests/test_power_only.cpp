@@ -105,19 +105,19 @@ TEST(PowerOnly, EqualsTheFullRunsPowerAtEveryRankCount) {
 
     EXPECT_TRUE(auto_power.full.bispectrum_measured);
     EXPECT_FALSE(auto_power.alone.bispectrum_measured);
-    EXPECT_GT(auto_power.full.bispectrum.size(), 3u);
-    EXPECT_EQ(auto_power.alone.bispectrum.size(), 0u);
-    ASSERT_FALSE(power_multipole(auto_power.full.power, 4).empty());
-    expect_same_power(auto_power.full.power, auto_power.alone.power, "power");
+    EXPECT_GT(auto_power.full.bispectrum().size(), 3u);
+    EXPECT_EQ(auto_power.alone.bispectrum().size(), 0u);
+    ASSERT_FALSE(power_multipole(auto_power.full.power(), 4).empty());
+    expect_same_power(auto_power.full.power(), auto_power.alone.power(), "power");
 
-    ASSERT_EQ(cross.full.cross_power.size(), 6u);  // AA AB AC BB BC CC
-    ASSERT_EQ(cross.alone.cross_power.size(), 6u);
-    EXPECT_EQ(cross.alone.cross_bispectrum.size(), 0u);
+    ASSERT_EQ(cross.full.power_spectra.size(), 6u);  // AA AB AC BB BC CC
+    ASSERT_EQ(cross.alone.power_spectra.size(), 6u);
+    EXPECT_EQ(cross.alone.bispectra.size(), 0u);
     EXPECT_EQ(cross.alone.inputs.size(), 3u);
-    for (std::size_t g = 0; g < cross.full.cross_power.size(); ++g) {
-      EXPECT_EQ(cross.alone.cross_power[g].letters, cross.full.cross_power[g].letters);
-      expect_same_power(cross.full.cross_power[g].table, cross.alone.cross_power[g].table,
-                        "power_" + cross.full.cross_power[g].letters);
+    for (std::size_t g = 0; g < cross.full.power_spectra.size(); ++g) {
+      EXPECT_EQ(cross.alone.power_spectra[g].key.letters, cross.full.power_spectra[g].key.letters);
+      expect_same_power(cross.full.power_spectra[g].table, cross.alone.power_spectra[g].table,
+                        "power_" + cross.full.power_spectra[g].key.letters);
     }
   }
   MPI_Barrier(MPI_COMM_WORLD);

@@ -16,15 +16,15 @@ namespace bispec {
 namespace {
 
 void expect_same(const Measurement& a, const Measurement& b, double tolerance, const std::string& what) {
-  ASSERT_EQ(a.power.size(), b.power.size());
-  ASSERT_EQ(a.bispectrum.size(), b.bispectrum.size());
-  for (std::size_t i = 0; i < a.power.size(); ++i)
-    EXPECT_NEAR(a.power.P[i] / b.power.P[i], 1.0, tolerance) << what << " P bin " << i;
-  for (std::size_t t = 0; t < a.bispectrum.size(); ++t) {
-    EXPECT_EQ(a.bispectrum.ntri[t], b.bispectrum.ntri[t]) << what << " triangle " << t;
-    EXPECT_NEAR(a.bispectrum.B[t] / b.bispectrum.B[t], 1.0, tolerance) << what << " B triangle " << t;
-    EXPECT_NEAR(a.bispectrum.k1_eff[t], b.bispectrum.k1_eff[t], 1e-12) << what;
-    EXPECT_NEAR(a.bispectrum.cos12_eff[t], b.bispectrum.cos12_eff[t], 1e-12) << what;
+  ASSERT_EQ(a.power().size(), b.power().size());
+  ASSERT_EQ(a.bispectrum().size(), b.bispectrum().size());
+  for (std::size_t i = 0; i < a.power().size(); ++i)
+    EXPECT_NEAR(a.power().P[i] / b.power().P[i], 1.0, tolerance) << what << " P bin " << i;
+  for (std::size_t t = 0; t < a.bispectrum().size(); ++t) {
+    EXPECT_EQ(a.bispectrum().ntri[t], b.bispectrum().ntri[t]) << what << " triangle " << t;
+    EXPECT_NEAR(a.bispectrum().B[t] / b.bispectrum().B[t], 1.0, tolerance) << what << " B triangle " << t;
+    EXPECT_NEAR(a.bispectrum().k1_eff[t], b.bispectrum().k1_eff[t], 1e-12) << what;
+    EXPECT_NEAR(a.bispectrum().cos12_eff[t], b.bispectrum().cos12_eff[t], 1e-12) << what;
   }
 }
 
@@ -46,7 +46,7 @@ void check_every_rank_count(MeasureParams params, const std::string& what) {
   }
   if (rank == 0) {
     ASSERT_EQ(static_cast<int>(results.size()), size);
-    EXPECT_GE(results[0].bispectrum.size(), 1u);
+    EXPECT_GE(results[0].bispectrum().size(), 1u);
     for (int s = 1; s < size; ++s) expect_same(results[0], results[s], 1e-6, what + " at " + std::to_string(s + 1) + " ranks");
   }
 }

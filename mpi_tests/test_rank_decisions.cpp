@@ -74,12 +74,12 @@ TEST(RankDecisions, CacheFilledOnRankOneOnly) {
   const Measurement measured = run_measure(p, MPI_COMM_WORLD);
   // The same as rank 1 alone without groups: the same counts, B to the single-precision shells' round-off.
   if (rank == 1) {
-    ASSERT_EQ(measured.bispectrum.size(), alone_result.bispectrum.size());
+    ASSERT_EQ(measured.bispectrum().size(), alone_result.bispectrum().size());
     double scale = 0;
-    for (const double b : alone_result.bispectrum.B) scale = std::max(scale, std::abs(b));
-    for (std::size_t t = 0; t < measured.bispectrum.size(); ++t) {
-      EXPECT_EQ(measured.bispectrum.ntri[t], alone_result.bispectrum.ntri[t]) << t;
-      EXPECT_NEAR(measured.bispectrum.B[t], alone_result.bispectrum.B[t], 1e-6 * scale) << t;
+    for (const double b : alone_result.bispectrum().B) scale = std::max(scale, std::abs(b));
+    for (std::size_t t = 0; t < measured.bispectrum().size(); ++t) {
+      EXPECT_EQ(measured.bispectrum().ntri[t], alone_result.bispectrum().ntri[t]) << t;
+      EXPECT_NEAR(measured.bispectrum().B[t], alone_result.bispectrum().B[t], 1e-6 * scale) << t;
     }
   }
   // Rank 0 found no cache, so the counts were computed and stored in rank 0's folder.

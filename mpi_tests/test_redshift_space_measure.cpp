@@ -120,43 +120,46 @@ TEST_F(RedshiftSpaceMeasure, EveryAxisStoresTheMeanOfThreeSingleAxisRuns) {
     return std::abs(got - want) <= 1e-12 * std::abs(want) + 1e-9;
   };
   double spread = 0;
-  for (std::size_t b = 0; b < all.power.size(); ++b) {
-    if (all.power.n_modes[b] == 0) continue;
-    const auto &x = single[0].power, &y = single[1].power, &z = single[2].power;
-    EXPECT_PRED2(near, all.power.P[b], mean3(x.P[b], y.P[b], z.P[b])) << "bin " << b;
-    EXPECT_PRED2(near, all.power.multipoles.at("P0")[b], mean3(x.multipoles.at("P0")[b], y.multipoles.at("P0")[b], z.multipoles.at("P0")[b])) << "bin " << b;
-    EXPECT_PRED2(near, all.power.multipoles.at("P2")[b], mean3(x.multipoles.at("P2")[b], y.multipoles.at("P2")[b], z.multipoles.at("P2")[b])) << "bin " << b;
-    EXPECT_EQ(all.power.k_eff[b], x.k_eff[b]);
+  for (std::size_t b = 0; b < all.power().size(); ++b) {
+    if (all.power().n_modes[b] == 0) continue;
+    const auto &x = single[0].power(), &y = single[1].power(), &z = single[2].power();
+    EXPECT_PRED2(near, all.power().P[b], mean3(x.P[b], y.P[b], z.P[b])) << "bin " << b;
+    EXPECT_PRED2(near, all.power().multipoles.at("P0")[b], mean3(x.multipoles.at("P0")[b], y.multipoles.at("P0")[b], z.multipoles.at("P0")[b])) << "bin " << b;
+    EXPECT_PRED2(near, all.power().multipoles.at("P2")[b], mean3(x.multipoles.at("P2")[b], y.multipoles.at("P2")[b], z.multipoles.at("P2")[b])) << "bin " << b;
+    EXPECT_EQ(all.power().k_eff[b], x.k_eff[b]);
     spread = std::max(spread, std::abs(x.multipoles.at("P2")[b] - y.multipoles.at("P2")[b]) / std::abs(x.multipoles.at("P0")[b]));
   }
   EXPECT_GT(spread, 0.05);  // the three lines of sight differ: the mean is not one of them
-  ASSERT_EQ(all.bispectrum.size(), single[0].bispectrum.size());
-  ASSERT_GE(all.bispectrum.size(), 1u);  // 16^3 with dk = 3: the one equilateral bin
-  for (std::size_t t = 0; t < all.bispectrum.size(); ++t) {
-    const auto &x = single[0].bispectrum, &y = single[1].bispectrum, &z = single[2].bispectrum;
+  ASSERT_EQ(all.bispectrum().size(), single[0].bispectrum().size());
+  ASSERT_GE(all.bispectrum().size(), 1u);  // 16^3 with dk = 3: the one equilateral bin
+  for (std::size_t t = 0; t < all.bispectrum().size(); ++t) {
+    const auto &x = single[0].bispectrum(), &y = single[1].bispectrum(), &z = single[2].bispectrum();
     for (const auto column : {&BispectrumTable::B, &BispectrumTable::Q, &BispectrumTable::var_gauss})
-      EXPECT_PRED2(near, (all.bispectrum.*column)[t], mean3((x.*column)[t], (y.*column)[t], (z.*column)[t]))
+      EXPECT_PRED2(near, (all.bispectrum().*column)[t], mean3((x.*column)[t], (y.*column)[t], (z.*column)[t]))
           << "triangle " << t;
     for (const char* name : {"B0_1", "B2_1", "B2_2", "B2_3"}) {
       const auto column = [&](const BispectrumTable& b) { return b.multipoles.at(name)[t]; };
-      EXPECT_PRED2(near, column(all.bispectrum), mean3(column(x), column(y), column(z))) << name << " triangle " << t;
+      EXPECT_PRED2(near, column(all.bispectrum()), mean3(column(x), column(y), column(z))) << name << " triangle " << t;
     }
-    EXPECT_EQ(all.bispectrum.ntri[t], x.ntri[t]);
+    EXPECT_EQ(all.bispectrum().ntri[t], x.ntri[t]);
   }
   // Each axis's own tables, in memory and in the file.
   const Measurement read = read_measurement_hdf5(file);
   EXPECT_EQ(read.los, "all");
   for (const Measurement* m : {&all, &read}) {
-    ASSERT_EQ(m->los_power.size(), 3u);
-    ASSERT_EQ(m->los_bispectrum.size(), 3u);
+    ASSERT_EQ(m->power_spectra.size(), 4u);  // the mean, then x, y, z
+    ASSERT_EQ(m->bispectra.size(), 4u);
+    EXPECT_EQ(spectrum_group(*m, m->power_spectra[0].key, "power"), "power");
     for (std::size_t a = 0; a < 3; ++a) {
-      EXPECT_EQ(m->los_power[a].letters, std::string("los_") + "xyz"[a]);
-      expect_near(m->los_power[a].table.multipoles.at("P2"), single[a].power.multipoles.at("P2"));
-      expect_near(m->los_bispectrum[a].table.B, single[a].bispectrum.B);
-      expect_near(m->los_bispectrum[a].table.multipoles.at("B2_3"), single[a].bispectrum.multipoles.at("B2_3"));
+      const SpectrumKey along("A", std::string(1, "xyz"[a]));
+      EXPECT_EQ(m->power_spectra[a + 1].key, along);
+      EXPECT_EQ(spectrum_group(*m, along, "bispectrum"), std::string("bispectrum_los_") + "xyz"[a]);
+      expect_near(m->power(along).multipoles.at("P2"), single[a].power().multipoles.at("P2"));
+      expect_near(m->bispectrum(along).B, single[a].bispectrum().B);
+      expect_near(m->bispectrum(along).multipoles.at("B2_3"), single[a].bispectrum().multipoles.at("B2_3"));
     }
-    expect_near(m->power.multipoles.at("P2"), all.power.multipoles.at("P2"));
-    expect_near(m->bispectrum.multipoles.at("B2_1"), all.bispectrum.multipoles.at("B2_1"));
+    expect_near(m->power().multipoles.at("P2"), all.power().multipoles.at("P2"));
+    expect_near(m->bispectrum().multipoles.at("B2_1"), all.bispectrum().multipoles.at("B2_1"));
   }
 }
 

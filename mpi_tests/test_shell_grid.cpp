@@ -56,16 +56,16 @@ class ShellGrid : public testing::SharedTempDirTest {
   // triangle to double round-off, B within `b_tolerance` of the largest |B| (float round-off of the
   // shell fields: single precision sums of products of differently rounded FFTs).
   void expect_same(const Measurement& reduced, const Measurement& full, double b_tolerance) const {
-    ASSERT_EQ(reduced.power.size(), full.power.size());
-    for (std::size_t b = 0; b < full.power.size(); ++b) EXPECT_EQ(reduced.power.P[b], full.power.P[b]) << b;
-    ASSERT_EQ(reduced.bispectrum.size(), full.bispectrum.size());
-    ASSERT_GT(full.bispectrum.size(), 20u);
+    ASSERT_EQ(reduced.power().size(), full.power().size());
+    for (std::size_t b = 0; b < full.power().size(); ++b) EXPECT_EQ(reduced.power().P[b], full.power().P[b]) << b;
+    ASSERT_EQ(reduced.bispectrum().size(), full.bispectrum().size());
+    ASSERT_GT(full.bispectrum().size(), 20u);
     double largest = 0;
-    for (const double b : full.bispectrum.B) largest = std::max(largest, std::abs(b));
+    for (const double b : full.bispectrum().B) largest = std::max(largest, std::abs(b));
     ASSERT_GT(largest, 0);
-    for (std::size_t t = 0; t < full.bispectrum.size(); ++t) {
-      const auto& r = reduced.bispectrum;
-      const auto& f = full.bispectrum;
+    for (std::size_t t = 0; t < full.bispectrum().size(); ++t) {
+      const auto& r = reduced.bispectrum();
+      const auto& f = full.bispectrum();
       ASSERT_EQ(r.i1[t], f.i1[t]);
       ASSERT_EQ(r.i3[t], f.i3[t]);
       EXPECT_EQ(r.ntri[t], f.ntri[t]) << "triangle " << t;
@@ -105,13 +105,13 @@ TEST_F(ShellGrid, MultipolesGiveTheFullMeshResults) {
   const Measurement full = run_measure(full_params, comm_), reduced = run_measure(reduced_params, comm_);
   EXPECT_EQ(reduced.shell_grid, 27);
   expect_same(reduced, full, 1e-12);
-  ASSERT_EQ(reduced.power.multipoles.at("P2").size(), full.power.size());
-  for (std::size_t b = 0; b < full.power.size(); ++b) {
-    EXPECT_EQ(reduced.power.multipoles.at("P2")[b], full.power.multipoles.at("P2")[b]) << b;
-    EXPECT_EQ(reduced.power.multipoles.at("P4")[b], full.power.multipoles.at("P4")[b]) << b;
+  ASSERT_EQ(reduced.power().multipoles.at("P2").size(), full.power().size());
+  for (std::size_t b = 0; b < full.power().size(); ++b) {
+    EXPECT_EQ(reduced.power().multipoles.at("P2")[b], full.power().multipoles.at("P2")[b]) << b;
+    EXPECT_EQ(reduced.power().multipoles.at("P4")[b], full.power().multipoles.at("P4")[b]) << b;
   }
-  const auto& r = reduced.bispectrum;
-  const auto& f = full.bispectrum;
+  const auto& r = reduced.bispectrum();
+  const auto& f = full.bispectrum();
   ASSERT_EQ(r.multipoles.at("B2_1").size(), f.size());
   // Every weighted multipole, B2_1 ... B4_3, and its Gaussian variance.
   for (const int ell : {2, 4})

@@ -76,13 +76,13 @@ TEST(ShotNoiseWarning, PoissonOnALatticeIsFlaggedInEveryBin) {
   const Measurement m =
       measure_particles(on_rank_zero(lattice(16)), params_with(ShotNoiseMode::Poisson), MPI_COMM_WORLD);
   ASSERT_GT(m.shot_noise, 0);
-  EXPECT_EQ(m.shot_noise_exceeds_power, bins_with_modes(m.power));
+  EXPECT_EQ(m.shot_noise_exceeds_power, bins_with_modes(m.power()));
   EXPECT_NE(m.shot_noise_warning.find("exceeds the measured power"), std::string::npos)
       << m.shot_noise_warning;
   // The same count from the table alone, against the definition: raw power P + P_shot below P_shot.
   int below = 0;
-  for (std::size_t b = 0; b < m.power.size(); ++b)
-    if (m.power.n_modes[b] > 0 && m.power.P[b] + m.shot_noise < m.shot_noise) ++below;
+  for (std::size_t b = 0; b < m.power().size(); ++b)
+    if (m.power().n_modes[b] > 0 && m.power().P[b] + m.shot_noise < m.shot_noise) ++below;
   EXPECT_EQ(below, m.shot_noise_exceeds_power);
 
   // Written to the output's root attributes and read back.

@@ -217,15 +217,15 @@ TEST_F(StreamedParticles, MeasuredPowerAndBispectrumDoNotDependOnTheChunks) {
   EXPECT_NE(one_log.find("in 1 chunk(s) of up to"), std::string::npos) << one_log;
   const std::string rounds = "in " + std::to_string(expected_rounds(50)) + " chunk(s) of up to 50 per rank";
   EXPECT_NE(many_log.find(rounds), std::string::npos) << many_log;
-  ASSERT_EQ(one.power.size(), many.power.size());
-  ASSERT_EQ(one.bispectrum.size(), many.bispectrum.size());
-  ASSERT_GE(one.bispectrum.size(), 3u);
+  ASSERT_EQ(one.power().size(), many.power().size());
+  ASSERT_EQ(one.bispectrum().size(), many.bispectrum().size());
+  ASSERT_GE(one.bispectrum().size(), 3u);
   for (const Measurement* other : {&many, &whole}) {
-    for (std::size_t i = 0; i < one.power.size(); ++i)
-      EXPECT_NEAR(other->power.P[i] / one.power.P[i], 1.0, 1e-9) << "P bin " << i;
-    for (std::size_t t = 0; t < one.bispectrum.size(); ++t) {
-      EXPECT_EQ(other->bispectrum.ntri[t], one.bispectrum.ntri[t]);
-      EXPECT_NEAR(other->bispectrum.B[t], one.bispectrum.B[t], 1e-6 * std::abs(one.bispectrum.B[t]) + 1e-9)
+    for (std::size_t i = 0; i < one.power().size(); ++i)
+      EXPECT_NEAR(other->power().P[i] / one.power().P[i], 1.0, 1e-9) << "P bin " << i;
+    for (std::size_t t = 0; t < one.bispectrum().size(); ++t) {
+      EXPECT_EQ(other->bispectrum().ntri[t], one.bispectrum().ntri[t]);
+      EXPECT_NEAR(other->bispectrum().B[t], one.bispectrum().B[t], 1e-6 * std::abs(one.bispectrum().B[t]) + 1e-9)
           << "B triangle " << t;
     }
     EXPECT_EQ(other->shot_noise, one.shot_noise);
@@ -344,20 +344,20 @@ TEST_F(StreamedParticles, RedshiftSpaceChunksEqualTheWholeRead) {
           std::string::npos)
           << what << many_log;
       EXPECT_NE(one_log.find("in 1 chunk(s) of up to"), std::string::npos) << what << one_log;
-      ASSERT_GE(one.bispectrum.size(), 1u) << what;
+      ASSERT_GE(one.bispectrum().size(), 1u) << what;
       double change = 0;
       for (const Measurement* other : {&many, &whole}) {
-        ASSERT_EQ(other->power.size(), one.power.size()) << what;
-        for (std::size_t i = 0; i < one.power.size(); ++i) {
-          EXPECT_NEAR(other->power.P[i] / one.power.P[i], 1.0, 1e-5) << what << " P bin " << i;
-          EXPECT_NEAR(other->power.multipoles.at("P2")[i], one.power.multipoles.at("P2")[i], 1e-5 * std::abs(one.power.multipoles.at("P0")[i]))
+        ASSERT_EQ(other->power().size(), one.power().size()) << what;
+        for (std::size_t i = 0; i < one.power().size(); ++i) {
+          EXPECT_NEAR(other->power().P[i] / one.power().P[i], 1.0, 1e-5) << what << " P bin " << i;
+          EXPECT_NEAR(other->power().multipoles.at("P2")[i], one.power().multipoles.at("P2")[i], 1e-5 * std::abs(one.power().multipoles.at("P0")[i]))
               << what << " P2 bin " << i;
-          change = std::max(change, std::abs(one.power.P[i] / real_space.power.P[i] - 1));
+          change = std::max(change, std::abs(one.power().P[i] / real_space.power().P[i] - 1));
         }
-        ASSERT_EQ(other->bispectrum.size(), one.bispectrum.size()) << what;
-        for (std::size_t t = 0; t < one.bispectrum.size(); ++t)
-          EXPECT_NEAR(other->bispectrum.B[t], one.bispectrum.B[t],
-                      1e-5 * std::abs(one.bispectrum.B[t]) + 1e-9)
+        ASSERT_EQ(other->bispectrum().size(), one.bispectrum().size()) << what;
+        for (std::size_t t = 0; t < one.bispectrum().size(); ++t)
+          EXPECT_NEAR(other->bispectrum().B[t], one.bispectrum().B[t],
+                      1e-5 * std::abs(one.bispectrum().B[t]) + 1e-9)
               << what << " B triangle " << t;
       }
       EXPECT_GT(change, 0.02) << what;  // the velocities moved the particles

@@ -71,11 +71,11 @@ TEST_F(WeightedShotNoiseTest, PoissonCatalogueWithRandomWeightsHasZeroBeyondShot
   // With the equal-weight P_shot = V/N instead, every P would be off by V Σw²/(Σw)² − V/N.
   const double p_shift = p_shot - volume / static_cast<double>(kObjects);
   double p_sum = 0, p_inverse = 0, p_sum_unweighted = 0;
-  for (std::size_t b = 0; b < m.power.size(); ++b) {
-    if (m.power.n_modes[b] == 0) continue;
-    const double var = 2 * std::pow(m.power.P[b] + p_shot, 2) / static_cast<double>(m.power.n_modes[b]);
-    p_sum += m.power.P[b] / var;
-    p_sum_unweighted += (m.power.P[b] + p_shift) / var;
+  for (std::size_t b = 0; b < m.power().size(); ++b) {
+    if (m.power().n_modes[b] == 0) continue;
+    const double var = 2 * std::pow(m.power().P[b] + p_shot, 2) / static_cast<double>(m.power().n_modes[b]);
+    p_sum += m.power().P[b] / var;
+    p_sum_unweighted += (m.power().P[b] + p_shift) / var;
     p_inverse += 1 / var;
   }
   const double z_p = p_sum / std::sqrt(p_inverse), z_p_unweighted = p_sum_unweighted / std::sqrt(p_inverse);
@@ -84,7 +84,7 @@ TEST_F(WeightedShotNoiseTest, PoissonCatalogueWithRandomWeightsHasZeroBeyondShot
   // With the constant of equal weights, (V Σw²/(Σw)²)², in place of V² Σw³/(Σw)³.
   const double b_shift = b_shot_constant - p_shot * p_shot;
   double b_sum = 0, b_inverse = 0, b_sum_unweighted = 0;
-  const auto& t = m.bispectrum;
+  const auto& t = m.bispectrum();
   for (std::size_t r = 0; r < t.size(); ++r) {
     b_sum += t.B[r] / t.var_gauss[r];
     b_sum_unweighted += (t.B[r] + b_shift) / t.var_gauss[r];
@@ -99,7 +99,7 @@ TEST_F(WeightedShotNoiseTest, PoissonCatalogueWithRandomWeightsHasZeroBeyondShot
         "sigma (%.0f with the equal-weight P_shot), mean(B - B_shot) at %.2f sigma (%.1f with the "
         "equal-weight "
         "B_shot)\n",
-        kObjects, m.power.size(), t.size(), z_p, z_p_unweighted, z_b, z_b_unweighted);
+        kObjects, m.power().size(), t.size(), z_p, z_p_unweighted, z_b, z_b_unweighted);
   ASSERT_GE(t.size(), 50u);
   EXPECT_LT(std::abs(z_p), 3.0);
   EXPECT_LT(std::abs(z_b), 3.0);

@@ -32,6 +32,7 @@ set(BISPEC_CORE_SOURCES
     estimate/bispectrum.cpp
     estimate/columns.cpp
     estimate/line_of_sight_mean.cpp
+    estimate/measurement.cpp
     estimate/multipole_variance.cpp
     estimate/multipole_orders.cpp
     estimate/multipoles.cpp

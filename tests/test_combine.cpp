@@ -62,14 +62,14 @@ Measurement member(long long seed, double fnl, double b0, double p0) {
   m.version = "test";
   m.fnl = fnl;
   m.seed = seed;
-  PowerSpectrumTable& p = m.power;
+  PowerSpectrumTable& p = m.power();
   p.k_lo = {m.kmin, m.kmin + width};
   p.k_hi = {m.kmin + width, m.kmin + 2 * width};
   p.k_center = {width, 2 * width};
   p.k_eff = {1.01 * width, 2.01 * width};
   p.P = {p0, 100 * p0};
   p.n_modes = {18, 90};
-  BispectrumTable& t = m.bispectrum;
+  BispectrumTable& t = m.bispectrum();
   t.i1 = {0, 0};
   t.i2 = {0, 1};
   t.i3 = {0, 1};
@@ -397,10 +397,10 @@ TEST(CombineMembers, RefusesMismatchedMembers) {
       {"kmax", [](Measurement& m) { m.kmax *= 1.01; }},
       {"mas", [](Measurement& m) { m.mas = "tsc"; }},
       {"interlacing", [](Measurement& m) { m.interlacing = true; }},
-      {"triangle rows", [](Measurement& m) { m.bispectrum.i3[1] = 2; }},
+      {"triangle rows", [](Measurement& m) { m.bispectrum().i3[1] = 2; }},
       {"number of triangle rows",
        [](Measurement& m) {
-         BispectrumTable& t = m.bispectrum;
+         BispectrumTable& t = m.bispectrum();
          for (auto* column : {&t.i1, &t.i2, &t.i3}) column->pop_back();
          for (auto* column : {&t.k1, &t.k2, &t.k3, &t.k1_eff, &t.k2_eff, &t.k3_eff, &t.cos12_eff, &t.B,
                               &t.B_shot, &t.Q, &t.P_k1, &t.P_k2, &t.P_k3, &t.var_gauss})
@@ -409,11 +409,11 @@ TEST(CombineMembers, RefusesMismatchedMembers) {
        }},
       {"number of P bins",
        [](Measurement& m) {
-         PowerSpectrumTable& p = m.power;
+         PowerSpectrumTable& p = m.power();
          for (auto* column : {&p.k_lo, &p.k_hi, &p.k_center, &p.k_eff, &p.P}) column->push_back(1);
          p.n_modes.push_back(1);
        }},
-      {"P bins", [](Measurement& m) { m.power.k_hi[1] *= 1.001; }},
+      {"P bins", [](Measurement& m) { m.power().k_hi[1] *= 1.001; }},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.what);
@@ -489,11 +489,11 @@ Members three_realizations_with_multipoles() {
   Members members = three_realizations();
   for (auto& [name, m] : members) {
     m.los = "x";
-    for (const double b : m.bispectrum.B) {
-      m.bispectrum.multipoles["B2_1"].push_back(3 * b);
-      m.bispectrum.multipoles["B2_1_shot"].push_back(1);
+    for (const double b : m.bispectrum().B) {
+      m.bispectrum().multipoles["B2_1"].push_back(3 * b);
+      m.bispectrum().multipoles["B2_1_shot"].push_back(1);
     }
-    for (const double p : m.power.P) m.power.multipoles["P2"].push_back(-2 * p);
+    for (const double p : m.power().P) m.power().multipoles["P2"].push_back(-2 * p);
   }
   return members;
 }
@@ -530,12 +530,12 @@ TEST(CombineMembers, MultipolesAreCombinedLikeBWithoutARatio) {
 
 TEST(CombineMembers, RefusesMembersWithDifferentMultipolesOrLineOfSight) {
   Members members = three_realizations_with_multipoles();
-  members[4].second.bispectrum.multipoles.at("B2_1").clear();  // p20.h5 measured without ell = 2 on that leg
+  members[4].second.bispectrum().multipoles.at("B2_1").clear();  // p20.h5 measured without ell = 2 on that leg
   Error e = error_of([&] { combine_members(members); });
   EXPECT_EQ(e.where(), "p20.h5");
   EXPECT_TRUE(contains(e.message(), "B2_1")) << e.message();
   members = three_realizations_with_multipoles();
-  members[0].second.power.multipoles.at("P2").clear();  // g10.h5 lacks it: the others are named against it
+  members[0].second.power().multipoles.at("P2").clear();  // g10.h5 lacks it: the others are named against it
   e = error_of([&] { combine_members(members); });
   EXPECT_EQ(e.where(), "g10.h5");
   members = three_realizations_with_multipoles();
@@ -851,8 +851,8 @@ Measurement measurement_on_real_binning(Binning& binning) {
   m.input = "snap.hdf5";
   m.version = "test";
   m.provenance.made_by = "2LPT";
-  static_cast<TriangleRows&>(m.bispectrum) = c.bispectrum;
-  BispectrumTable& b = m.bispectrum;
+  static_cast<TriangleRows&>(m.bispectrum()) = c.bispectrum;
+  BispectrumTable& b = m.bispectrum();
   for (std::size_t r = 0; r < b.i1.size(); ++r) {
     b.B.push_back(100.0 * b.i1[r] + 10.0 * b.i2[r] + b.i3[r]);
     b.B_shot.push_back(0);
@@ -860,7 +860,7 @@ Measurement measurement_on_real_binning(Binning& binning) {
     b.P_k1.push_back(1), b.P_k2.push_back(2), b.P_k3.push_back(3);
     b.var_gauss.push_back(4);
   }
-  PowerSpectrumTable& p = m.power;
+  PowerSpectrumTable& p = m.power();
   p.k_lo = c.power.k_lo, p.k_hi = c.power.k_hi, p.k_center = c.power.k_center, p.k_eff = c.power.k_eff;
   p.n_modes = c.power.n_modes;
   p.P.assign(p.k_lo.size(), 1.0);

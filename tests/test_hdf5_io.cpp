@@ -556,13 +556,13 @@ Measurement example_measurement() {
   m.fnl = 100;
   m.seed = 7;
   m.options = {{"mas", "cic"}, {"dk", "3"}, {"input", "snap_005"}};
-  m.power.k_lo = {0.1, 0.2, 0.3};
-  m.power.k_hi = {0.2, 0.3, 0.4};
-  m.power.k_center = {0.15, 0.25, 0.35};
-  m.power.k_eff = {0.151, 0.252, 0.353};
-  m.power.P = {1e4, 5e3, 2e3};
-  m.power.n_modes = {10, 40, 9000000000LL};
-  BispectrumTable& b = m.bispectrum;
+  m.power().k_lo = {0.1, 0.2, 0.3};
+  m.power().k_hi = {0.2, 0.3, 0.4};
+  m.power().k_center = {0.15, 0.25, 0.35};
+  m.power().k_eff = {0.151, 0.252, 0.353};
+  m.power().P = {1e4, 5e3, 2e3};
+  m.power().n_modes = {10, 40, 9000000000LL};
+  BispectrumTable& b = m.bispectrum();
   b.i1 = {0, 1};
   b.i2 = {0, 1};
   b.i3 = {0, 2};
@@ -602,13 +602,13 @@ void expect_same(const Measurement& a, const Measurement& b) {
   EXPECT_EQ(a.fnl, b.fnl);
   EXPECT_EQ(a.seed, b.seed);
   EXPECT_EQ(a.options, b.options);
-  EXPECT_EQ(a.power.k_lo, b.power.k_lo);
-  EXPECT_EQ(a.power.k_hi, b.power.k_hi);
-  EXPECT_EQ(a.power.k_center, b.power.k_center);
-  EXPECT_EQ(a.power.k_eff, b.power.k_eff);
-  EXPECT_EQ(a.power.P, b.power.P);
-  EXPECT_EQ(a.power.n_modes, b.power.n_modes);
-  const BispectrumTable &x = a.bispectrum, &y = b.bispectrum;
+  EXPECT_EQ(a.power().k_lo, b.power().k_lo);
+  EXPECT_EQ(a.power().k_hi, b.power().k_hi);
+  EXPECT_EQ(a.power().k_center, b.power().k_center);
+  EXPECT_EQ(a.power().k_eff, b.power().k_eff);
+  EXPECT_EQ(a.power().P, b.power().P);
+  EXPECT_EQ(a.power().n_modes, b.power().n_modes);
+  const BispectrumTable &x = a.bispectrum(), &y = b.bispectrum();
   testing::expect_same_triangle_rows(x, y);
   EXPECT_EQ(x.B, y.B);
   EXPECT_EQ(x.B_shot, y.B_shot);
@@ -666,7 +666,7 @@ TEST_F(Hdf5IoTest, LegPowersOfFilesBeforeTheRenameAreReadUnderTheirFormerNames) 
   }
   const Measurement back = read_measurement_hdf5(file);
   expect_same(back, m);
-  EXPECT_EQ(back.bispectrum.P_k3, (std::vector<double>{1e4, 2e3}));
+  EXPECT_EQ(back.bispectrum().P_k3, (std::vector<double>{1e4, 2e3}));
 }
 
 TEST_F(Hdf5IoTest, MeasurementIsNotClobberedWithoutOverwrite) {
@@ -704,7 +704,7 @@ TEST_F(Hdf5IoTest, FailedMeasurementWriteLeavesNoTemporary) {
   EXPECT_TRUE(directory_listing().empty());
 
   m = example_measurement();
-  m.bispectrum.Q.pop_back();
+  m.bispectrum().Q.pop_back();
   EXPECT_THROW(write_measurement_hdf5(m, path("out.h5"), false), Error);
   EXPECT_THROW(write_measurement_text(m, path("out.txt"), false), Error);
   EXPECT_TRUE(directory_listing().empty());

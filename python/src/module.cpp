@@ -180,25 +180,19 @@ py::dict measurement_attrs(const Measurement& m) {
     a[py::str("shot_noise" + x)] = in.shot_noise;
     a[py::str("shot_noise_mode" + x)] = in.shot_noise_mode;
   }
-  for (const auto& b : m.cross_bispectrum) combinations += (combinations.empty() ? "" : ",") + b.letters;
-  if (!m.inputs.empty() && m.bispectrum_measured) a["combinations"] = combinations;
+  for (const auto& b : m.bispectra) combinations += (combinations.empty() ? "" : ",") + b.key.letters;
+  if (m.several_inputs() && m.bispectrum_measured) a["combinations"] = combinations;
   return a;
 }
 
-// Every spectrum of a measurement by the name of its group in the output file, in the file's order:
-// power and bispectrum (then power_los_x ... with --rsd-axis all) for one input, power_AB,
-// bispectrum_AAB ... for several; the power groups alone when the bispectrum was not measured.
+// Every spectrum of a measurement by the name of its group in the output file (spectrum_group), in
+// the file's order; the power groups alone when the bispectrum was not measured.
 py::dict measurement_groups(const Measurement& m) {
   py::dict groups;
-  if (m.inputs.empty()) {
-    groups["power"] = power_dict(m.power);
-    if (m.bispectrum_measured) groups["bispectrum"] = bispectrum_dict(m.bispectrum);
-    for (const auto& p : m.los_power) groups[py::str("power_" + p.letters)] = power_dict(p.table);
-    for (const auto& b : m.los_bispectrum) groups[py::str("bispectrum_" + b.letters)] = bispectrum_dict(b.table);
-    return groups;
-  }
-  for (const auto& p : m.cross_power) groups[py::str("power_" + p.letters)] = power_dict(p.table);
-  for (const auto& b : m.cross_bispectrum) groups[py::str("bispectrum_" + b.letters)] = bispectrum_dict(b.table);
+  for (const auto& p : m.power_spectra) groups[py::str(spectrum_group(m, p.key, "power"))] = power_dict(p.table);
+  if (m.bispectrum_measured)
+    for (const auto& b : m.bispectra)
+      groups[py::str(spectrum_group(m, b.key, "bispectrum"))] = bispectrum_dict(b.table);
   return groups;
 }
 
@@ -534,9 +528,9 @@ PYBIND11_MODULE(_bispec, m) {
   });
 
   py::class_<Measurement>(m, "Measurement")
-      .def_property_readonly("power", [](const Measurement& x) { return power_dict(x.power); })
+      .def_property_readonly("power", [](const Measurement& x) { return power_dict(x.power()); })
       .def_property_readonly("bispectrum",
-                             [](const Measurement& x) { return bispectrum_dict(x.bispectrum); })
+                             [](const Measurement& x) { return bispectrum_dict(x.bispectrum()); })
       .def_property_readonly("attrs", &measurement_attrs)
       .def_property_readonly("groups", &measurement_groups)
       .def_property_readonly("options",

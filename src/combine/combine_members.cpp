@@ -53,7 +53,7 @@ const Combination kEven = [](double g, double plus, double minus) { return (plus
 // that some members have and others lack, or lines of sight that differ, are refused.
 template <class Table>
 std::vector<CombinedColumn> combine_multipoles(const std::vector<Member>& members, const PairedSuite& suite,
-                                               const Columns<Table>& columns, Table Measurement::*table,
+                                               const Columns<Table>& columns, const Table& (*table)(const Measurement&),
                                                const char* group) {
   std::vector<int> used;  // the members in the suite, in its order
   for (const Realization& r : suite.realizations)
@@ -63,7 +63,7 @@ std::vector<CombinedColumn> combine_multipoles(const std::vector<Member>& member
   std::vector<CombinedColumn> out;
   for (const Column<Table>& c : columns) {
     if (!c.optional || !c.combined) continue;
-    const auto column = [&](const Measurement& m) -> const std::vector<double>& { return double_column(m.*table, c); };
+    const auto column = [&](const Measurement& m) -> const std::vector<double>& { return double_column(table(m), c); };
     for (const int m : used) {
       const Member& other = members[static_cast<std::size_t>(m)];
       if (column(other.second).empty() != column(ref.second).empty()) {
@@ -155,11 +155,11 @@ CombinedMeasurement combine_members(const std::vector<Member>& members) {
 
   // Counts and effective triangles depend only on grid and binning (docs/conventions.md: Estimators): the
   // reference's.
-  const BispectrumTable& rb = ref.bispectrum;
+  const BispectrumTable& rb = ref.bispectrum();
   CombinedBispectrum& b = c.bispectrum;
   static_cast<TriangleRows&>(b) = rb;
-  const auto B = [](const Measurement& m) -> const std::vector<double>& { return m.bispectrum.B; };
-  const auto Q = [](const Measurement& m) -> const std::vector<double>& { return m.bispectrum.Q; };
+  const auto B = [](const Measurement& m) -> const std::vector<double>& { return m.bispectrum().B; };
+  const auto Q = [](const Measurement& m) -> const std::vector<double>& { return m.bispectrum().Q; };
   if (b.size() > 0) {
     b.B_G = average(members, realizations, B, kGaussian);
     b.Q_G = average(members, realizations, Q, kGaussian);
@@ -171,13 +171,14 @@ CombinedMeasurement combine_members(const std::vector<Member>& members) {
     if (c.has_minus) b.even = average(members, realizations, B, kEven);
     // docs/conventions.md: Redshift space: the multipoles combined as B is.
     b.multipoles =
-        combine_multipoles(members, suite, bispectrum_columns(), &Measurement::bispectrum, "bispectrum");
+        combine_multipoles(members, suite, bispectrum_columns(), +[](const Measurement& m) -> const BispectrumTable& { return m.bispectrum(); },
+                           "bispectrum");
   }
 
-  const PowerSpectrumTable& rp = ref.power;
+  const PowerSpectrumTable& rp = ref.power();
   CombinedPower& p = c.power;
   static_cast<PowerRows&>(p) = rp;
-  const auto P = [](const Measurement& m) -> const std::vector<double>& { return m.power.P; };
+  const auto P = [](const Measurement& m) -> const std::vector<double>& { return m.power().P; };
   if (p.size() > 0) {
     p.P_G = average(members, realizations, P, kGaussian);
     if (c.has_ng) {
@@ -186,7 +187,8 @@ CombinedMeasurement combine_members(const std::vector<Member>& members) {
       p.diff = average(members, realizations, P, kDifference);
     }
     if (c.has_minus) p.even = average(members, realizations, P, kEven);
-    p.multipoles = combine_multipoles(members, suite, power_columns(), &Measurement::power, "power");
+    p.multipoles = combine_multipoles(members, suite, power_columns(), +[](const Measurement& m) -> const PowerSpectrumTable& { return m.power(); },
+                                      "power");
   }
   return c;
 }

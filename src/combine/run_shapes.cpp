@@ -55,8 +55,8 @@ Measurement selected_spectra(Measurement m, const ShapesParams& params) {
     throw Error(params.input, "holds power spectra only (measured with --no-bispectrum); shape sets need its "
                               "bispectrum");
   std::string list;
-  for (const auto& b : m.cross_bispectrum) list += (list.empty() ? "" : ",") + b.letters;
-  if (m.cross_bispectrum.empty()) {
+  for (const auto& b : m.bispectra) list += (list.empty() ? "" : ",") + b.key.letters;
+  if (!m.several_inputs()) {
     if (!params.combination.empty())
       throw Error("--combination", params.input +
                                        " is a measurement of one input; --combination chooses among the "
@@ -66,14 +66,16 @@ Measurement selected_spectra(Measurement m, const ShapesParams& params) {
   if (params.combination.empty())
     throw Error(params.input, "holds the bispectra of several inputs (" + list +
                                   "); choose one with --combination, e.g. --combination " +
-                                  m.cross_bispectrum.front().letters);
-  const auto chosen = std::find_if(m.cross_bispectrum.begin(), m.cross_bispectrum.end(),
-                                   [&](const auto& b) { return b.letters == params.combination; });
-  if (chosen == m.cross_bispectrum.end())
+                                  m.bispectra.front().key.letters);
+  const auto chosen = std::find_if(m.bispectra.begin(), m.bispectra.end(),
+                                   [&](const auto& b) { return b.key.letters == params.combination; });
+  if (chosen == m.bispectra.end())
     throw Error("--combination", params.combination + " is not measured in " + params.input +
                                      " (its combinations: " + list + ")");
-  m.bispectrum = chosen->table;
-  if (!m.cross_power.empty()) m.power = m.cross_power.front().table;  // every group has the same bins
+  // The chosen bispectrum as one input's, with the binning of the first power group (every group has
+  // the same bins).
+  m.bispectra = {{{}, chosen->table}};
+  m.power_spectra = {{{}, m.power_spectra.front().table}};
   std::string inputs;
   for (const InputSummary& in : m.inputs)
     if (params.combination.find(in.letter) != std::string::npos)
@@ -108,7 +110,7 @@ void run_shapes(const ShapesParams& params, MPI_Comm comm) {
     } else {
       const Measurement m = selected_spectra(read_measurement_hdf5(params.input), params);
       const std::string what = params.combination.empty() ? "measurement" : "bispectrum_" + params.combination;
-      notes.push_back(what + ": " + std::to_string(m.bispectrum.size()) + " triangles");
+      notes.push_back(what + ": " + std::to_string(m.bispectrum().size()) + " triangles");
       const auto written = write_shape_set_tables(m, params.stem(), params.generic_pairs(), params.overwrite);
       notes.insert(notes.end(), written.begin(), written.end());
     }

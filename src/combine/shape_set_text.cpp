@@ -113,7 +113,7 @@ void write_single(std::FILE* out, const Measurement& m, const ShapeSet& set) {
   std::fprintf(
       out, "# B_err_gauss = sqrt(var_gauss), the Gaussian error of B (docs/conventions.md: Estimators)\n");
   if (!m.los.empty()) std::fprintf(out, "# los = %s\n", m.los.c_str());
-  const BispectrumTable& b = m.bispectrum;
+  const BispectrumTable& b = m.bispectrum();
   // The measured multipoles after B's columns (docs/conventions.md: Redshift space).
   std::vector<const std::vector<double>*> multipoles;
   std::string values = "B B_shot Q P_k1 P_k2 P_k3 var_gauss B_err_gauss";

@@ -83,9 +83,9 @@ ShapeSetSource::ShapeSetSource(const CombinedMeasurement& c)
       kmax(c.kmax) {}
 
 ShapeSetSource::ShapeSetSource(const Measurement& m)
-    : triangles(m.bispectrum),
-      k_lo(m.power.k_lo),
-      k_hi(m.power.k_hi),
+    : triangles(m.bispectrum()),
+      k_lo(m.power().k_lo),
+      k_hi(m.power().k_hi),
       box_size(m.box_size),
       dk(m.dk),
       kmin(m.kmin),

@@ -181,15 +181,15 @@ void check_compatible(const Member& member, const Member& reference) {
   if (m.mas != ref.mas) differs("mas", m.mas, ref.mas);
   if (m.interlacing != ref.interlacing)
     differs("interlacing", m.interlacing ? "on" : "off", ref.interlacing ? "on" : "off");
-  const BispectrumTable& b = m.bispectrum;
-  const BispectrumTable& rb = ref.bispectrum;
+  const BispectrumTable& b = m.bispectrum();
+  const BispectrumTable& rb = ref.bispectrum();
   if (b.size() != rb.size())
     differs("the number of triangle rows", std::to_string(b.size()), std::to_string(rb.size()));
   if (!same_column(b.i1, rb.i1) || !same_column(b.i2, rb.i2) || !same_column(b.i3, rb.i3))
     throw Error(file, "triangle rows (i1 i2 i3) differ from those" + in_ref);
-  if (m.power.size() != ref.power.size())
-    differs("the number of P bins", std::to_string(m.power.size()), std::to_string(ref.power.size()));
-  if (!same_doubles(m.power.k_lo, ref.power.k_lo) || !same_doubles(m.power.k_hi, ref.power.k_hi))
+  if (m.power().size() != ref.power().size())
+    differs("the number of P bins", std::to_string(m.power().size()), std::to_string(ref.power().size()));
+  if (!same_doubles(m.power().k_lo, ref.power().k_lo) || !same_doubles(m.power().k_hi, ref.power().k_hi))
     throw Error(file, "P bins (k_lo, k_hi) differ from those" + in_ref);
 }
 

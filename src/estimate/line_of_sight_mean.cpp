@@ -47,24 +47,27 @@ Measurement mean_over_lines_of_sight(const std::vector<Measurement>& runs) {
   std::vector<const PowerSpectrumTable*> power;
   std::vector<const BispectrumTable*> bispectrum;
   for (const Measurement& run : runs) {
-    power.push_back(&run.power);
-    bispectrum.push_back(&run.bispectrum);
-    if (run.power.k_center != runs.front().power.k_center ||
-        run.bispectrum.i1 != runs.front().bispectrum.i1 || run.bispectrum.i2 != runs.front().bispectrum.i2 ||
-        run.bispectrum.i3 != runs.front().bispectrum.i3)
+    power.push_back(&run.power());
+    bispectrum.push_back(&run.bispectrum());
+    const BispectrumTable& b = run.bispectrum();
+    const BispectrumTable& first = runs.front().bispectrum();
+    if (run.power().k_center != runs.front().power().k_center || b.i1 != first.i1 || b.i2 != first.i2 ||
+        b.i3 != first.i3)
       throw Error("--rsd-axis all", "the axes' measurements have different rows");
   }
   Measurement m = runs.front();
-  // docs/conventions.md: Redshift space: the mean over the lines of sight, column by column.
-  m.power = mean_table(power, power_columns(), power_row_columns(), "power");
-  m.bispectrum = mean_table(bispectrum, bispectrum_columns(), triangle_row_columns(), "bispectrum");
   m.los = "all";
-  m.los_power.clear();
-  m.los_bispectrum.clear();
+  m.power_spectra.clear();
+  m.bispectra.clear();
+  // docs/conventions.md: Redshift space: the mean over the lines of sight, column by column, then each
+  // line of sight's own.
+  m.power_spectra.push_back({{}, mean_table(power, power_columns(), power_row_columns(), "power")});
+  if (m.bispectrum_measured)
+    m.bispectra.push_back({{}, mean_table(bispectrum, bispectrum_columns(), triangle_row_columns(), "bispectrum")});
   for (std::size_t a = 0; a < runs.size(); ++a) {
-    const std::string letters = std::string("los_") + axis_name(static_cast<int>(a));
-    m.los_power.push_back({letters, runs[a].power});
-    if (m.bispectrum_measured) m.los_bispectrum.push_back({letters, runs[a].bispectrum});
+    const SpectrumKey along("A", axis_name(static_cast<int>(a)));
+    m.power_spectra.push_back({along, runs[a].power()});
+    if (m.bispectrum_measured) m.bispectra.push_back({along, runs[a].bispectrum()});
     if (runs[a].shot_noise_exceeds_power > m.shot_noise_exceeds_power) {
       m.shot_noise_exceeds_power = runs[a].shot_noise_exceeds_power;
       m.shot_noise_warning = runs[a].shot_noise_warning;

@@ -27,22 +27,12 @@ void check_rows(const Table& table, const Columns<Table>& columns, const std::st
 }
 
 // Calls power(group name, table) and bispectrum(group name, table) for every spectrum, in the file's
-// order: `power` and `bispectrum` for one input (then power_los_x ... with --rsd-axis all), power_XY
-// and bispectrum_XYZ for several; the power groups alone when the bispectrum was not measured.
+// order (spectrum_group); the power groups alone when the bispectrum was not measured.
 template <class PowerFn, class BispectrumFn>
-void for_each_table(const Measurement& m, PowerFn power, BispectrumFn bispectrum_fn) {
-  const auto bispectrum = [&](const std::string& name, const BispectrumTable& b) {
-    if (m.bispectrum_measured) bispectrum_fn(name, b);
-  };
-  if (m.inputs.empty()) {
-    power("power", m.power);
-    bispectrum("bispectrum", m.bispectrum);
-    for (const auto& p : m.los_power) power("power_" + p.letters, p.table);
-    for (const auto& b : m.los_bispectrum) bispectrum("bispectrum_" + b.letters, b.table);
-    return;
-  }
-  for (const auto& p : m.cross_power) power("power_" + p.letters, p.table);
-  for (const auto& b : m.cross_bispectrum) bispectrum("bispectrum_" + b.letters, b.table);
+void for_each_table(const Measurement& m, PowerFn power, BispectrumFn bispectrum) {
+  for (const auto& p : m.power_spectra) power(spectrum_group(m, p.key, "power"), p.table);
+  if (m.bispectrum_measured)
+    for (const auto& b : m.bispectra) bispectrum(spectrum_group(m, b.key, "bispectrum"), b.table);
 }
 
 void check_tables(const Measurement& m, const std::string& path) {
@@ -53,7 +43,7 @@ void check_tables(const Measurement& m, const std::string& path) {
 
 std::string joined_letters(const Measurement& m) {
   std::string list;
-  for (const auto& b : m.cross_bispectrum) list += (list.empty() ? "" : ",") + b.letters;
+  for (const auto& b : m.bispectra) list += (list.empty() ? "" : ",") + b.key.letters;
   return list;
 }
 
@@ -84,7 +74,7 @@ void write_hdf5_contents(hid_t file, const Measurement& m, const std::string& pa
     h5::write_attribute(file, "shot_noise" + x, in.shot_noise, path);
     h5::write_attribute(file, "shot_noise_mode" + x, in.shot_noise_mode, path);
   }
-  if (!m.inputs.empty() && m.bispectrum_measured)
+  if (m.several_inputs() && m.bispectrum_measured)
     h5::write_attribute(file, "combinations", joined_letters(m), path);
 
   const h5::Id options = h5::create_group(file, "options", path, /*track_attribute_order=*/true);
@@ -141,7 +131,7 @@ void write_text_header(std::FILE* out, const Measurement& m, const char* table) 
                  in.letter.c_str(), in.input.c_str(), in.letter.c_str(), in.n_particles, in.letter.c_str(),
                  in.mas.c_str(), in.letter.c_str(), in.interlacing ? 1 : 0, in.letter.c_str(), in.shot_noise,
                  in.letter.c_str(), in.shot_noise_mode.c_str());
-  if (!m.inputs.empty() && m.bispectrum_measured)
+  if (m.several_inputs() && m.bispectrum_measured)
     std::fprintf(out, "# combinations = %s\n", joined_letters(m).c_str());
   for (const auto& [name, value] : m.options)
     std::fprintf(out, "# option %s = %s\n", name.c_str(), value.c_str());
@@ -281,16 +271,15 @@ Measurement read_measurement_hdf5(const std::string& path) {
   }
 
   if (!h5::has_attribute(root, "input_A")) {
-    m.power = read_table(root, "power", power_columns(), path);
-    if (m.bispectrum_measured) m.bispectrum = read_table(root, "bispectrum", bispectrum_columns(), path);
+    std::vector<SpectrumKey> keys{SpectrumKey()};
     if (m.los == "all")
-      for (const char* axis : {"x", "y", "z"}) {
-        const std::string letters = std::string("los_") + axis;
-        m.los_power.push_back({letters, read_table(root, "power_" + letters, power_columns(), path)});
-        if (m.bispectrum_measured)
-          m.los_bispectrum.push_back(
-              {letters, read_table(root, "bispectrum_" + letters, bispectrum_columns(), path)});
-      }
+      for (const char* axis : {"x", "y", "z"}) keys.emplace_back("A", axis);
+    for (const SpectrumKey& key : keys) {
+      m.power_spectra.push_back({key, read_table(root, spectrum_group(m, key, "power"), power_columns(), path)});
+      if (m.bispectrum_measured)
+        m.bispectra.push_back(
+            {key, read_table(root, spectrum_group(m, key, "bispectrum"), bispectrum_columns(), path)});
+    }
   } else {
     for (const char* letter : {"A", "B", "C"}) {
       const std::string x = std::string("_") + letter;
@@ -307,13 +296,14 @@ Measurement read_measurement_hdf5(const std::string& path) {
     }
     for (std::size_t a = 0; a < m.inputs.size(); ++a)
       for (std::size_t b = a; b < m.inputs.size(); ++b) {
-        const std::string letters = m.inputs[a].letter + m.inputs[b].letter;
-        m.cross_power.push_back({letters, read_table(root, "power_" + letters, power_columns(), path)});
+        const SpectrumKey key(m.inputs[a].letter + m.inputs[b].letter);
+        m.power_spectra.push_back({key, read_table(root, spectrum_group(m, key, "power"), power_columns(), path)});
       }
     const std::string combinations =
         m.bispectrum_measured ? h5::read_attribute_string(root, "combinations", "", path) : std::string();
     for (const std::string& letters : combinations.empty() ? std::vector<std::string>() : split_commas(combinations))
-      m.cross_bispectrum.push_back({letters, read_table(root, "bispectrum_" + letters, bispectrum_columns(), path)});
+      m.bispectra.push_back(
+          {letters, read_table(root, spectrum_group(m, letters, "bispectrum"), bispectrum_columns(), path)});
   }
   check_tables(m, path);
   return m;

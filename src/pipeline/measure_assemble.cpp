@@ -69,32 +69,25 @@ void assemble_measurement(Measurement& m, const std::vector<MeasureSource>& sour
   m.kmax = plan.binning.kmax();
   std::vector<InputSummary> inputs = summarise_inputs(m, sources, spectra);
 
-  // Every spectrum by its letters: P of each pair x <= y, B of each combination (none without the
-  // bispectrum).
-  std::vector<NamedTable<PowerSpectrumTable>> power;
+  // Every spectrum by its letters (docs/conventions.md: Output file): P of each pair x <= y, B of each
+  // combination (none without the bispectrum). One input's are "A"; several inputs' are written beside
+  // the inputs.
+  const auto letters_of_pair = [&](std::size_t x, std::size_t y) {
+    return plan.several() ? inputs[x].letter + inputs[y].letter : inputs[x].letter;
+  };
   for (std::size_t x = 0; x < plan.n_inputs; ++x)
     for (std::size_t y = x; y < plan.n_inputs; ++y)
-      power.push_back({inputs[x].letter + inputs[y].letter, spectra.power[x][y]});
-  std::vector<NamedTable<BispectrumTable>> bispectra;
+      m.power_spectra.push_back({letters_of_pair(x, y), spectra.power[x][y]});
   for (std::size_t c = 0; c < plan.combinations.size(); ++c) {
     const std::string& letters = plan.combinations[c];
-    bispectra.push_back({letters, assemble_bispectrum(plan.triangles, plan.binning, geometry, sums.combinations[c],
-                                                      spectra, legs_of(letters))});
-    if (!plan.multipoles.empty()) add_multipoles(bispectra.back().table, c, plan, spectra, geometry, sums);
+    m.bispectra.push_back({plan.several() ? letters : inputs.front().letter,
+                           assemble_bispectrum(plan.triangles, plan.binning, geometry, sums.combinations[c], spectra,
+                                               legs_of(letters))});
+    if (!plan.multipoles.empty()) add_multipoles(m.bispectra.back().table, c, plan, spectra, geometry, sums);
   }
   if (!plan.multipoles.empty()) m.los = axis_name(plan.los_axis);
   m.bispectrum_measured = plan.bispectrum;
-
-  // The file's layout (docs/conventions.md: Output file): one input's spectra are the groups power
-  // and bispectrum; several inputs' are named by their letters, beside the inputs.
-  if (plan.several()) {
-    m.inputs = std::move(inputs);
-    m.cross_power = std::move(power);
-    m.cross_bispectrum = std::move(bispectra);
-  } else {
-    m.power = std::move(power.front().table);
-    if (plan.bispectrum) m.bispectrum = std::move(bispectra.front().table);
-  }
+  if (plan.several()) m.inputs = std::move(inputs);
 }
 
 }  // namespace bispec

@@ -34,16 +34,17 @@ void write_outputs(const Measurement& m, const MeasureParams& params, const Log&
 
   double peak = peak_memory_bytes(), peak_max = 0;
   MPI_Reduce(&peak, &peak_max, 1, MPI_DOUBLE, MPI_MAX, 0, comm);
-  const bool several = !m.inputs.empty();
+  const bool several = m.several_inputs();
+  const bool along_axes = m.los == "all";
   std::ostringstream done;
   done << "done: ";
   if (!m.bispectrum_measured)
     done << "no bispectrum (--no-bispectrum), ";
   else
-    done << (several ? m.cross_bispectrum.front().table.size() : m.bispectrum.size()) << " triangles"
-         << (several ? " in each of " + std::to_string(m.cross_bispectrum.size()) + " combinations, " : ", ");
-  done << (several ? m.cross_power.front().table.size() : m.power.size()) << " P bins"
-       << (m.los_power.empty() ? "" : " (the mean over x, y, z)") << " in " << MPI_Wtime() - t_start
+    done << m.bispectra.front().table.size() << " triangles"
+         << (several ? " in each of " + std::to_string(m.bispectra.size()) + " combinations, " : ", ");
+  done << m.power_spectra.front().table.size() << " P bins" << (along_axes ? " (the mean over x, y, z)" : "")
+       << " in " << MPI_Wtime() - t_start
        << " s; peak memory per rank " << gigabytes(peak_max);
   log.info(done.str());
 }

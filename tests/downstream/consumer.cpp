@@ -23,9 +23,9 @@ int main(int argc, char** argv) {
     params.quiet = true;
     params.cache_dir = "none";
     const bispec::Measurement m = bispec::measure_mesh(mesh, params, MPI_COMM_WORLD);
-    std::printf("%zu P bins, %zu triangles, P[0] = %.6g\n", m.power.size(), m.bispectrum.size(),
-                m.power.P[0]);
-    status = m.power.size() > 0 && m.bispectrum.size() > 0 && m.power.P[0] > 0 ? 0 : 1;
+    std::printf("%zu P bins, %zu triangles, P[0] = %.6g\n", m.power().size(), m.bispectrum().size(),
+                m.power().P[0]);
+    status = m.power().size() > 0 && m.bispectrum().size() > 0 && m.power().P[0] > 0 ? 0 : 1;
   }
   MPI_Finalize();
   return status;

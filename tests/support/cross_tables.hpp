@@ -10,16 +10,16 @@
 namespace bispec::testing {
 
 inline const BispectrumTable& table_of(const Measurement& m, const std::string& letters) {
-  for (const auto& b : m.cross_bispectrum)
-    if (b.letters == letters) return b.table;
+  for (const auto& b : m.bispectra)
+    if (b.key.letters == letters) return b.table;
   ADD_FAILURE() << "no bispectrum_" << letters;
   static const BispectrumTable none;
   return none;
 }
 
 inline const PowerSpectrumTable& power_of(const Measurement& m, const std::string& letters) {
-  for (const auto& p : m.cross_power)
-    if (p.letters == letters) return p.table;
+  for (const auto& p : m.power_spectra)
+    if (p.key.letters == letters) return p.table;
   ADD_FAILURE() << "no power_" << letters;
   static const PowerSpectrumTable none;
   return none;

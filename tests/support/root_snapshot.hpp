@@ -39,21 +39,21 @@ inline void write_root_snapshot(const std::string& stem, double box, double reds
 // (+ 1e-6); and P at least 5% from the real-space `real` in some bin, so that the test sees the
 // displacement.
 inline void expect_displaced_as_by_hand(const Measurement& rsd, const Measurement& expected, const Measurement& real) {
-  ASSERT_EQ(rsd.power.size(), expected.power.size());
-  const bool quadrupole = !power_multipole(rsd.power, 2).empty() && !power_multipole(expected.power, 2).empty() && rsd.los == expected.los;
+  ASSERT_EQ(rsd.power().size(), expected.power().size());
+  const bool quadrupole = !power_multipole(rsd.power(), 2).empty() && !power_multipole(expected.power(), 2).empty() && rsd.los == expected.los;
   double change = 0;
-  for (std::size_t b = 0; b < rsd.power.size(); ++b) {
-    if (rsd.power.n_modes[b] == 0) continue;
-    EXPECT_NEAR(rsd.power.P[b], expected.power.P[b], 1e-9 * std::abs(expected.power.P[b])) << "bin " << b;
+  for (std::size_t b = 0; b < rsd.power().size(); ++b) {
+    if (rsd.power().n_modes[b] == 0) continue;
+    EXPECT_NEAR(rsd.power().P[b], expected.power().P[b], 1e-9 * std::abs(expected.power().P[b])) << "bin " << b;
     if (quadrupole) {
-      EXPECT_NEAR(rsd.power.multipoles.at("P2")[b], expected.power.multipoles.at("P2")[b], 1e-9 * std::abs(expected.power.P[b])) << "bin " << b;
+      EXPECT_NEAR(rsd.power().multipoles.at("P2")[b], expected.power().multipoles.at("P2")[b], 1e-9 * std::abs(expected.power().P[b])) << "bin " << b;
     }
-    change = std::max(change, std::abs(rsd.power.P[b] / real.power.P[b] - 1));
+    change = std::max(change, std::abs(rsd.power().P[b] / real.power().P[b] - 1));
   }
   EXPECT_GT(change, 0.05);
-  ASSERT_EQ(rsd.bispectrum.size(), expected.bispectrum.size());
-  for (std::size_t t = 0; t < rsd.bispectrum.size(); ++t)
-    EXPECT_NEAR(rsd.bispectrum.B[t], expected.bispectrum.B[t], 1e-9 * std::abs(expected.bispectrum.B[t]) + 1e-6)
+  ASSERT_EQ(rsd.bispectrum().size(), expected.bispectrum().size());
+  for (std::size_t t = 0; t < rsd.bispectrum().size(); ++t)
+    EXPECT_NEAR(rsd.bispectrum().B[t], expected.bispectrum().B[t], 1e-9 * std::abs(expected.bispectrum().B[t]) + 1e-6)
         << "triangle " << t;
 }
 

@@ -78,10 +78,25 @@ struct InputSummary {
   std::string shot_noise_mode;
 };
 
-// A spectrum of a measurement of several fields: its letters ("AB", "AAB") and its rows.
+// What a spectrum is of (docs/conventions.md: Output file): the letters of its legs' inputs, "A" for
+// one input and "AA", "AB", "AAB", ... for several; and, with --rsd-axis all, the axis ("x", "y", "z")
+// of a line of sight measured apart (empty for the mean over them, and for every other spectrum).
+// Its multipoles are columns of its table, named by order and leg.
+struct SpectrumKey {
+  std::string letters = "A";
+  std::string axis;
+  SpectrumKey() = default;
+  SpectrumKey(std::string letters_, std::string axis_ = {})  // NOLINT: a key from its letters
+      : letters(std::move(letters_)), axis(std::move(axis_)) {}
+  SpectrumKey(const char* letters_) : letters(letters_) {}  // NOLINT: a key from its letters
+  bool operator==(const SpectrumKey& o) const { return letters == o.letters && axis == o.axis; }
+  bool operator!=(const SpectrumKey& o) const { return !(*this == o); }
+};
+
+// A spectrum of a measurement: its key and its rows.
 template <class Table>
-struct NamedTable {
-  std::string letters;
+struct Spectrum {
+  SpectrumKey key;
   Table table;
 };
 
@@ -111,26 +126,33 @@ struct Measurement {
   PrimordialTemplate fnl_template = PrimordialTemplate::local;  // written with fnl; absent: local
   std::optional<long long> seed;
   FieldProvenance provenance;  // root attributes fields_made_by, fields_* (when known)
-  // False for the power spectra alone (--no-bispectrum, docs/conventions.md: Power only): every
-  // bispectrum table stays empty, and the file has only the power groups (root attribute
+  // False for the power spectra alone (--no-bispectrum, docs/conventions.md: Power only): the
+  // bispectra are not written, and the file has only the power groups (root attribute
   // `bispectrum_measured` = 0).
   bool bispectrum_measured = true;
   // Every option as used (written as attributes of the group "options").
   std::vector<std::pair<std::string, std::string>> options;
 
-  // One input: its spectra. Several: `power` and `bispectrum` stay empty; the inputs (the root
-  // attributes above are input A's) and every spectrum by its letters, the groups power_AB,
-  // bispectrum_AAB, ... of the file.
-  PowerSpectrumTable power;
-  BispectrumTable bispectrum;
+  // Several inputs: each one's summary (the root attributes above are input A's). Empty for one.
   std::vector<InputSummary> inputs;
-  std::vector<NamedTable<PowerSpectrumTable>> cross_power;
-  std::vector<NamedTable<BispectrumTable>> cross_bispectrum;
-  // --rsd-axis all (docs/conventions.md: Redshift space): `power` and `bispectrum` hold the mean over
-  // the lines of sight x, y, z, and these each one's own, with letters "los_x", "los_y", "los_z" (the
-  // groups power_los_x, bispectrum_los_x, ...). Empty otherwise.
-  std::vector<NamedTable<PowerSpectrumTable>> los_power;
-  std::vector<NamedTable<BispectrumTable>> los_bispectrum;
+  // Every spectrum measured, in the file's order (spectrum_group names each one's group): one
+  // input's "A" (then, with --rsd-axis all, its mean, followed by "A" along x, y and z); several
+  // inputs' P of every pair and B of every combination.
+  std::vector<Spectrum<PowerSpectrumTable>> power_spectra;
+  std::vector<Spectrum<BispectrumTable>> bispectra;
+
+  // The spectrum `key` (by default one input's, or the mean over the lines of sight). The first two
+  // add it, empty, when absent; the last two then return an empty table.
+  PowerSpectrumTable& power(const SpectrumKey& key = {});
+  BispectrumTable& bispectrum(const SpectrumKey& key = {});
+  const PowerSpectrumTable& power(const SpectrumKey& key = {}) const;
+  const BispectrumTable& bispectrum(const SpectrumKey& key = {}) const;
+  bool several_inputs() const { return !inputs.empty(); }
 };
+
+// The file's group of a spectrum (docs/conventions.md: Output file): `power` and `bispectrum` for one
+// input, power_los_x, bispectrum_los_x, ... for its lines of sight measured apart, power_AB,
+// bispectrum_AAB, ... for several inputs. `kind` is "power" or "bispectrum".
+std::string spectrum_group(const Measurement& m, const SpectrumKey& key, const std::string& kind);
 
 }  // namespace bispec
