@@ -710,6 +710,47 @@ TEST_F(Hdf5IoTest, FailedMeasurementWriteLeavesNoTemporary) {
   EXPECT_TRUE(directory_listing().empty());
 }
 
+// A spectrum that would land in a group no reader looks for (a stray one-input key in a measurement of
+// several inputs, an axis without --rsd-axis all, two of one name) is refused before anything is written.
+TEST_F(Hdf5IoTest, SpectraThatDoNotFitTheLayoutAreRefused) {
+  Measurement m = example_measurement();
+  m.power(SpectrumKey("A", "x")) = m.power();
+  EXPECT_NE(error_of([&] { write_measurement_hdf5(m, path("out.h5"), false); }).message().find("power_los_x"),
+            std::string::npos);
+  m.los = "all";
+  EXPECT_NE(error_of([&] { write_measurement_hdf5(m, path("out.h5"), false); }).message().find("bispectrum_los_x"),
+            std::string::npos);
+  for (const char* axis : {"x", "y", "z"}) {
+    m.power(SpectrumKey("A", axis)) = m.power();
+    m.bispectrum(SpectrumKey("A", axis)) = m.bispectrum();
+  }
+  m.power(SpectrumKey("A", "y")).P[0] = 7;
+  write_measurement_hdf5(m, path("axes.h5"), false);
+  const Measurement axes = read_measurement_hdf5(path("axes.h5"));
+  EXPECT_EQ(axes.power(SpectrumKey("A", "x")).P, m.power().P);
+  EXPECT_EQ(axes.power(SpectrumKey("A", "y")).P[0], 7);
+
+  Measurement cross = example_measurement();
+  for (const char* letter : {"A", "B"}) {
+    InputSummary in;
+    in.letter = letter;
+    in.input = std::string(letter) + ".hdf5";
+    cross.inputs.push_back(in);
+  }
+  cross.power_spectra.front().key = "AB";
+  cross.bispectra.front().key = "AAB";
+  write_measurement_hdf5(cross, path("cross.h5"), false);
+  cross.power();  // a one-input spectrum, added by the non-const accessor
+  EXPECT_NE(error_of([&] { write_measurement_hdf5(cross, path("stray.h5"), false); }).message().find("power_A:"),
+            std::string::npos);
+  cross.power_spectra.back().key = "AB";
+  EXPECT_NE(error_of([&] { write_measurement_hdf5(cross, path("twice.h5"), false); }).message().find("two spectra"),
+            std::string::npos);
+  cross.power_spectra.back().key = "AC";
+  EXPECT_THROW(write_measurement_text(cross, path("unknown.txt"), false), Error);
+  EXPECT_EQ(directory_listing(), (std::vector<std::string>{"axes.h5", "cross.h5"}));
+}
+
 // Every line of `file`.
 std::vector<std::string> lines_of(const std::string& file) {
   std::ifstream in(file);

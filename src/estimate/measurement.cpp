@@ -7,7 +7,7 @@ namespace bispec {
 namespace {
 
 template <class Table>
-Table& find_or_add(std::vector<Spectrum<Table>>& spectra, const SpectrumKey& key) {
+Table& find_or_add(std::deque<Spectrum<Table>>& spectra, const SpectrumKey& key) {
   const auto found =
       std::find_if(spectra.begin(), spectra.end(), [&](const Spectrum<Table>& s) { return s.key == key; });
   if (found != spectra.end()) return found->table;
@@ -16,7 +16,7 @@ Table& find_or_add(std::vector<Spectrum<Table>>& spectra, const SpectrumKey& key
 }
 
 template <class Table>
-const Table& find_or_empty(const std::vector<Spectrum<Table>>& spectra, const SpectrumKey& key) {
+const Table& find_or_empty(const std::deque<Spectrum<Table>>& spectra, const SpectrumKey& key) {
   static const Table empty;
   const auto found =
       std::find_if(spectra.begin(), spectra.end(), [&](const Spectrum<Table>& s) { return s.key == key; });

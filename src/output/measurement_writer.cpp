@@ -2,7 +2,9 @@
 
 #include <cinttypes>
 #include <cstdio>
+#include <algorithm>
 #include <memory>
+#include <set>
 
 #include "bispec/core/error.hpp"
 #include "bispec/estimate/columns.hpp"
@@ -35,7 +37,34 @@ void for_each_table(const Measurement& m, PowerFn power, BispectrumFn bispectrum
     for (const auto& b : m.bispectra) bispectrum(spectrum_group(m, b.key, "bispectrum"), b.table);
 }
 
+// A spectrum whose key does not fit the file's layout (docs/conventions.md: Output file), or two of one
+// name, would be written under a group no reader looks for.
+void check_keys(const Measurement& m, const std::string& path) {
+  std::set<std::string> groups;
+  const auto check = [&](const SpectrumKey& key, const std::string& kind, std::size_t legs) {
+    const bool known_letters = std::all_of(key.letters.begin(), key.letters.end(), [&](char x) {
+      return std::any_of(m.inputs.begin(), m.inputs.end(), [&](const InputSummary& in) { return in.letter[0] == x; });
+    });
+    const bool fits = m.several_inputs()
+                          ? key.axis.empty() && key.letters.size() == legs && known_letters
+                          : key.letters == "A" && (key.axis.empty() || m.los == "all");
+    const std::string group = spectrum_group(m, key, kind);
+    if (!fits) throw Error(path, "cannot write the spectrum " + group + ": it does not fit the file's layout");
+    if (!groups.insert(group).second) throw Error(path, "cannot write two spectra named " + group);
+  };
+  for (const auto& p : m.power_spectra) check(p.key, "power", 2);
+  for (const auto& b : m.bispectra) check(b.key, "bispectrum", 3);
+  if (m.several_inputs() || m.los != "all") return;
+  for (const char* axis : {"x", "y", "z"})
+    for (const std::string kind : {"power", "bispectrum"}) {
+      const std::string group = spectrum_group(m, SpectrumKey("A", axis), kind);
+      if ((kind == "power" || m.bispectrum_measured) && !groups.count(group))
+        throw Error(path, "cannot write a measurement along every axis (los = all) without " + group);
+    }
+}
+
 void check_tables(const Measurement& m, const std::string& path) {
+  check_keys(m, path);
   for_each_table(
       m, [&](const std::string& group, const PowerSpectrumTable& p) { check_rows(p, power_columns(), group, path); },
       [&](const std::string& group, const BispectrumTable& b) { check_rows(b, bispectrum_columns(), group, path); });

@@ -2,6 +2,7 @@
 // The result of one `bispec measure` run: the rows and attributes of docs/conventions.md: Output file, as held on the root
 // rank before writing.
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <optional>
 #include <string>
@@ -137,9 +138,10 @@ struct Measurement {
   std::vector<InputSummary> inputs;
   // Every spectrum measured, in the file's order (spectrum_group names each one's group): one
   // input's "A" (then, with --rsd-axis all, its mean, followed by "A" along x, y and z); several
-  // inputs' P of every pair and B of every combination.
-  std::vector<Spectrum<PowerSpectrumTable>> power_spectra;
-  std::vector<Spectrum<BispectrumTable>> bispectra;
+  // inputs' P of every pair and B of every combination. Deques, so that a reference to one spectrum
+  // stays valid while others are added.
+  std::deque<Spectrum<PowerSpectrumTable>> power_spectra;
+  std::deque<Spectrum<BispectrumTable>> bispectra;
 
   // The spectrum `key` (by default one input's, or the mean over the lines of sight). The first two
   // add it, empty, when absent; the last two then return an empty table.
