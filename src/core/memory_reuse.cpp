@@ -25,7 +25,13 @@ bool populate_pages(void* p, std::size_t bytes) {
   static const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
   const auto begin = (reinterpret_cast<std::uintptr_t>(p) + page - 1) / page * page;
   const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) / page * page;
-  return end <= begin || madvise(reinterpret_cast<void*>(begin), end - begin, kPopulateWrite) == 0;
+  if (end <= begin) return true;
+  // Huge pages for the 2 MiB-aligned interior where the system offers them on request (transparent
+  // huge pages "madvise"): one fault and one TLB entry per 2 MiB instead of 512.
+  constexpr std::uintptr_t huge = std::uintptr_t{2} << 20;
+  const auto huge_begin = (begin + huge - 1) / huge * huge, huge_end = end / huge * huge;
+  if (huge_end > huge_begin) madvise(reinterpret_cast<void*>(huge_begin), huge_end - huge_begin, MADV_HUGEPAGE);
+  return madvise(reinterpret_cast<void*>(begin), end - begin, kPopulateWrite) == 0;
 #else
   (void)p;
   (void)bytes;

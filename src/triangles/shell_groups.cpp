@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "bispec/core/error.hpp"
+#include "bispec/core/memory_reuse.hpp"
 #include "bispec/triangles/triangle_sums.hpp"
 
 namespace bispec {
@@ -101,7 +102,7 @@ void ShellFieldCache<T>::require(const std::vector<Leg>& legs, const std::vector
       if (folding_) {
         make_shell_field(*mesh_, fft_, shells_, bin, values[k]);
         std::vector<T>& folded = folded_[keys[k]];
-        folded.resize(folding_->size());
+        resize_populated(folded, folding_->size());  // fresh pages mapped in one call
         folding_->gather(mesh_->real(), folded.data());
         mesh_->fill_zero();  // make_shell_field starts from a zero mesh
       } else {
