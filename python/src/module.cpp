@@ -170,7 +170,6 @@ py::dict measurement_attrs(const Measurement& m) {
   if (!m.provenance.made_by.empty()) a["fields_made_by"] = m.provenance.made_by;
   for (const auto& [name, value] : m.provenance.numbers) a[py::str("fields_" + name)] = value;
   // Several inputs: each one's own attributes (NAME_A, NAME_B, ...) and the bispectra measured.
-  std::string combinations;
   for (const InputSummary& in : m.inputs) {
     const std::string x = "_" + in.letter;
     a[py::str("input" + x)] = in.input;
@@ -180,8 +179,7 @@ py::dict measurement_attrs(const Measurement& m) {
     a[py::str("shot_noise" + x)] = in.shot_noise;
     a[py::str("shot_noise_mode" + x)] = in.shot_noise_mode;
   }
-  for (const auto& b : m.bispectra) combinations += (combinations.empty() ? "" : ",") + b.key.letters;
-  if (m.several_inputs() && m.bispectrum_measured) a["combinations"] = combinations;
+  if (m.several_inputs() && m.bispectrum_measured) a["combinations"] = combination_letters(m);
   return a;
 }
 

@@ -49,6 +49,10 @@ const Combination kRatio = [](double g, double plus, double) { return plus / g; 
 const Combination kDifference = [](double g, double plus, double) { return plus - g; };
 const Combination kEven = [](double g, double plus, double minus) { return (plus + minus - 2 * g) / 2; };
 
+// A member's one spectrum of each kind (combine takes measurements of one input).
+const PowerSpectrumTable& one_input_power(const Measurement& m) { return m.power(); }
+const BispectrumTable& one_input_bispectrum(const Measurement& m) { return m.bispectrum(); }
+
 // The optional (multipole) columns of `columns` that the members have, combined as B is; a column
 // that some members have and others lack, or lines of sight that differ, are refused.
 template <class Table>
@@ -171,8 +175,7 @@ CombinedMeasurement combine_members(const std::vector<Member>& members) {
     if (c.has_minus) b.even = average(members, realizations, B, kEven);
     // docs/conventions.md: Redshift space: the multipoles combined as B is.
     b.multipoles =
-        combine_multipoles(members, suite, bispectrum_columns(), +[](const Measurement& m) -> const BispectrumTable& { return m.bispectrum(); },
-                           "bispectrum");
+        combine_multipoles(members, suite, bispectrum_columns(), &one_input_bispectrum, "bispectrum");
   }
 
   const PowerSpectrumTable& rp = ref.power();
@@ -187,8 +190,7 @@ CombinedMeasurement combine_members(const std::vector<Member>& members) {
       p.diff = average(members, realizations, P, kDifference);
     }
     if (c.has_minus) p.even = average(members, realizations, P, kEven);
-    p.multipoles = combine_multipoles(members, suite, power_columns(), +[](const Measurement& m) -> const PowerSpectrumTable& { return m.power(); },
-                                      "power");
+    p.multipoles = combine_multipoles(members, suite, power_columns(), &one_input_power, "power");
   }
   return c;
 }

@@ -54,8 +54,7 @@ Measurement selected_spectra(Measurement m, const ShapesParams& params) {
   if (!m.bispectrum_measured)
     throw Error(params.input, "holds power spectra only (measured with --no-bispectrum); shape sets need its "
                               "bispectrum");
-  std::string list;
-  for (const auto& b : m.bispectra) list += (list.empty() ? "" : ",") + b.key.letters;
+  const std::string list = combination_letters(m);
   if (!m.several_inputs()) {
     if (!params.combination.empty())
       throw Error("--combination", params.input +

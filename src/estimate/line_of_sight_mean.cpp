@@ -49,9 +49,8 @@ Measurement mean_over_lines_of_sight(const std::vector<Measurement>& runs) {
   for (const Measurement& run : runs) {
     power.push_back(&run.power());
     bispectrum.push_back(&run.bispectrum());
-    const BispectrumTable& b = run.bispectrum();
-    const BispectrumTable& first = runs.front().bispectrum();
-    if (run.power().k_center != runs.front().power().k_center || b.i1 != first.i1 || b.i2 != first.i2 ||
+    const BispectrumTable &b = *bispectrum.back(), &first = *bispectrum.front();
+    if (power.back()->k_center != power.front()->k_center || b.i1 != first.i1 || b.i2 != first.i2 ||
         b.i3 != first.i3)
       throw Error("--rsd-axis all", "the axes' measurements have different rows");
   }

@@ -37,4 +37,10 @@ std::string spectrum_group(const Measurement& m, const SpectrumKey& key, const s
   return key.axis.empty() ? kind : kind + "_los_" + key.axis;
 }
 
+std::string combination_letters(const Measurement& m) {
+  std::string list;
+  for (const auto& b : m.bispectra) list += (list.empty() ? "" : ",") + b.key.letters;
+  return list;
+}
+
 }  // namespace bispec

@@ -12,10 +12,12 @@ namespace {
 
 // P shells then B triangles of one member.
 Eigen::VectorXd data_vector(const Measurement& m) {
-  const std::size_t n_power = m.power().size(), n_triangles = m.bispectrum().size();
+  const PowerSpectrumTable& p = m.power();
+  const BispectrumTable& b = m.bispectrum();
+  const std::size_t n_power = p.size(), n_triangles = b.size();
   Eigen::VectorXd x(static_cast<Eigen::Index>(n_power + n_triangles));
-  for (std::size_t i = 0; i < n_power; ++i) x(static_cast<Eigen::Index>(i)) = m.power().P[i];
-  for (std::size_t t = 0; t < n_triangles; ++t) x(static_cast<Eigen::Index>(n_power + t)) = m.bispectrum().B[t];
+  for (std::size_t i = 0; i < n_power; ++i) x(static_cast<Eigen::Index>(i)) = p.P[i];
+  for (std::size_t t = 0; t < n_triangles; ++t) x(static_cast<Eigen::Index>(n_power + t)) = b.B[t];
   return x;
 }
 
@@ -23,14 +25,15 @@ Eigen::VectorXd data_vector(const Measurement& m) {
 // independent complex modes (a mode and its negative are both counted), so Var P = 2 (P + P_shot)² /
 // n_modes with the shot noise P subtracted added back; a triangle has var_gauss, which includes it.
 Eigen::VectorXd gaussian_variance(const Measurement& m) {
-  const std::size_t n_power = m.power().size(), n_triangles = m.bispectrum().size();
+  const PowerSpectrumTable& p = m.power();
+  const BispectrumTable& b = m.bispectrum();
+  const std::size_t n_power = p.size(), n_triangles = b.size();
   Eigen::VectorXd v(static_cast<Eigen::Index>(n_power + n_triangles));
   for (std::size_t i = 0; i < n_power; ++i) {
-    const double total = m.power().P[i] + m.shot_noise;
-    v(static_cast<Eigen::Index>(i)) = 2 * total * total / static_cast<double>(m.power().n_modes[i]);
+    const double total = p.P[i] + m.shot_noise;
+    v(static_cast<Eigen::Index>(i)) = 2 * total * total / static_cast<double>(p.n_modes[i]);
   }
-  for (std::size_t t = 0; t < n_triangles; ++t)
-    v(static_cast<Eigen::Index>(n_power + t)) = m.bispectrum().var_gauss[t];
+  for (std::size_t t = 0; t < n_triangles; ++t) v(static_cast<Eigen::Index>(n_power + t)) = b.var_gauss[t];
   return v;
 }
 
@@ -63,9 +66,10 @@ FisherSuite fisher_suite(const std::vector<SuiteMemberFile>& members) {
   s.dk = ref.dk, s.kmin = ref.kmin, s.kmax = ref.kmax;
   s.mas = ref.mas;
   s.interlacing = ref.interlacing;
-  s.k_center = ref.power().k_center;
-  s.k_eff = ref.power().k_eff;
-  s.n_modes = ref.power().n_modes;
+  const PowerSpectrumTable& ref_power = ref.power();
+  s.k_center = ref_power.k_center;
+  s.k_eff = ref_power.k_eff;
+  s.n_modes = ref_power.n_modes;
   s.triangles = ref.bispectrum();
   s.first_gaussian_file = members[first.gaussian].first;
   s.point_k = s.k_center;

@@ -1,8 +1,8 @@
 #include "bispec/output/measurement_writer.hpp"
 
+#include <algorithm>
 #include <cinttypes>
 #include <cstdio>
-#include <algorithm>
 #include <memory>
 #include <set>
 
@@ -70,12 +70,6 @@ void check_tables(const Measurement& m, const std::string& path) {
       [&](const std::string& group, const BispectrumTable& b) { check_rows(b, bispectrum_columns(), group, path); });
 }
 
-std::string joined_letters(const Measurement& m) {
-  std::string list;
-  for (const auto& b : m.bispectra) list += (list.empty() ? "" : ",") + b.key.letters;
-  return list;
-}
-
 void write_hdf5_contents(hid_t file, const Measurement& m, const std::string& path) {
   write_grid_binning(file, grid_binning_of(m), path);
   h5::write_attribute(file, "bispectrum_measured", m.bispectrum_measured ? 1 : 0, path);
@@ -104,7 +98,7 @@ void write_hdf5_contents(hid_t file, const Measurement& m, const std::string& pa
     h5::write_attribute(file, "shot_noise_mode" + x, in.shot_noise_mode, path);
   }
   if (m.several_inputs() && m.bispectrum_measured)
-    h5::write_attribute(file, "combinations", joined_letters(m), path);
+    h5::write_attribute(file, "combinations", combination_letters(m), path);
 
   const h5::Id options = h5::create_group(file, "options", path, /*track_attribute_order=*/true);
   for (const auto& [name, value] : m.options) h5::write_attribute(options.get(), name, value, path);
@@ -161,7 +155,7 @@ void write_text_header(std::FILE* out, const Measurement& m, const char* table) 
                  in.mas.c_str(), in.letter.c_str(), in.interlacing ? 1 : 0, in.letter.c_str(), in.shot_noise,
                  in.letter.c_str(), in.shot_noise_mode.c_str());
   if (m.several_inputs() && m.bispectrum_measured)
-    std::fprintf(out, "# combinations = %s\n", joined_letters(m).c_str());
+    std::fprintf(out, "# combinations = %s\n", combination_letters(m).c_str());
   for (const auto& [name, value] : m.options)
     std::fprintf(out, "# option %s = %s\n", name.c_str(), value.c_str());
 }

@@ -157,4 +157,8 @@ struct Measurement {
 // bispectrum_AAB, ... for several inputs. `kind` is "power" or "bispectrum".
 std::string spectrum_group(const Measurement& m, const SpectrumKey& key, const std::string& kind);
 
+// The letters of every bispectrum, comma-separated ("AAB,ABB,BBB"): the root attribute `combinations`
+// of a measurement of several inputs.
+std::string combination_letters(const Measurement& m);
+
 }  // namespace bispec
